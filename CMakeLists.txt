@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.18)
+project(zpm VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# scikit-build-core sets SKBUILD: the wheel needs only the module; a plain CMake
+# build (make test) builds the C++ tests instead.
+if(SKBUILD)
+  set(_zpm_default_python ON)
+  set(_zpm_default_tests OFF)
+else()
+  set(_zpm_default_python OFF)
+  set(_zpm_default_tests ON)
+endif()
+option(ZPM_BUILD_PYTHON "Build the pybind11 module zpm._core" ${_zpm_default_python})
+option(ZPM_BUILD_TESTS "Build the GoogleTest suite (ctest)" ${_zpm_default_tests})
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fcl REQUIRED)
+find_package(ompl REQUIRED)
+
+add_library(zpm_core STATIC
+  cpp/src/chain.cpp
+  cpp/src/connection.cpp
+  cpp/src/null_space.cpp
+  cpp/src/base_integration.cpp
+  cpp/src/collision_world.cpp
+)
+target_include_directories(zpm_core PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include
+  ${OMPL_INCLUDE_DIRS})
+target_link_libraries(zpm_core PUBLIC Eigen3::Eigen fcl ${OMPL_LIBRARIES})
+target_compile_options(zpm_core PRIVATE -Wall -Wextra)
+
+if(ZPM_BUILD_PYTHON)
+  find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
+  find_package(pybind11 CONFIG REQUIRED)
+  pybind11_add_module(_core cpp/bindings/module.cpp)
+  target_link_libraries(_core PRIVATE zpm_core)
+  install(TARGETS _core LIBRARY DESTINATION zpm)
+endif()
+
+if(ZPM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_executable(zpm_tests
+    tests/cpp/test_se2.cpp
+    tests/cpp/test_chain.cpp
+    tests/cpp/test_connection.cpp
+    tests/cpp/test_null_space.cpp
+    tests/cpp/test_base_integration.cpp
+    tests/cpp/test_collision_world.cpp
+  )
+  target_link_libraries(zpm_tests PRIVATE zpm_core GTest::gtest_main)
+  include(GoogleTest)
+  gtest_discover_tests(zpm_tests)
+endif()

@@ -1,0 +1,51 @@
+# The README's two commands: `make demo` and `make test`. Both install missing
+# Debian packages (apt-get, as root or with sudo), create .venv and build the
+# package into it; a second run reuses the builds.
+
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+JOBS ?= $(shell nproc)
+DEBIAN_PACKAGES := g++ make cmake pkg-config python3-venv python3-dev \
+  libeigen3-dev libompl-dev libfcl-dev libboost-serialization-dev \
+  libboost-filesystem-dev libboost-system-dev libgtest-dev libbenchmark-dev
+SOURCES := $(shell find cpp python -type f -not -name '*.pyc') CMakeLists.txt pyproject.toml
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+
+.PHONY: all deps install ctest pytest test demo clean
+
+all: install
+
+deps: $(VENV)/.deps
+$(VENV)/.deps:
+	@missing=$$(for p in $(DEBIAN_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "Installing Debian packages:" $$missing; \
+	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
+	fi
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q "scikit-build-core>=0.8" "pybind11>=2.11" numpy matplotlib pytest scipy hypothesis
+	touch $@
+
+install: $(VENV)/.installed
+$(VENV)/.installed: $(VENV)/.deps $(SOURCES)
+	$(PY) -m pip install -q --no-build-isolation --no-deps -Ccmake.define.CMAKE_BUILD_PARALLEL_LEVEL=$(JOBS) .
+	touch $@
+
+ctest: $(VENV)/.deps
+	cmake -S . -B build/ctest -DCMAKE_BUILD_TYPE=Release -DZPM_BUILD_TESTS=ON -DZPM_BUILD_PYTHON=OFF
+	cmake --build build/ctest -j $(JOBS)
+	cd build/ctest && ctest --output-on-failure -j $(JOBS)
+
+pytest: install
+	$(PY) -m pytest -q
+
+test: ctest pytest
+
+demo: install
+	$(PY) -m zpm demo
+
+clean:
+	rm -rf build $(VENV) zpm-out

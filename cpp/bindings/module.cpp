@@ -1,0 +1,133 @@
+// pybind11 bindings: zpm._core. Thin by design: argument checking with
+// messages that name the argument lives in the Python package, numerics in
+// the C++ library; here each call only allocates the per-call scratch and
+// forwards. C++ std::invalid_argument surfaces as ValueError.
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+
+#include "zpm/base_integration.hpp"
+#include "zpm/chain.hpp"
+#include "zpm/collision_world.hpp"
+#include "zpm/connection.hpp"
+#include "zpm/null_space.hpp"
+
+namespace py = pybind11;
+using namespace zpm;
+
+namespace {
+
+using Model = PerturbationModel;
+using ModelPtr = std::shared_ptr<Model>;
+
+Eigen::Matrix3Xd evaluate(const Model& model, const Eigen::VectorXd& theta) {
+  ChainState state(model.chain());
+  Eigen::Matrix3Xd p(3, model.chain().n_joints());
+  model.perturbation_map(theta, state, p);
+  return p;
+}
+
+Eigen::MatrixXd selected_rows(const Model& model, const Eigen::VectorXd& theta) {
+  Eigen::MatrixXd rows(model.n_selected(), model.chain().n_joints());
+  model.select_rows(evaluate(model, theta), rows);
+  return rows;
+}
+
+ChainState kinematics(const Chain& chain, const Eigen::VectorXd& theta) {
+  ChainState state(chain);
+  forward_kinematics(chain, theta, state);
+  return state;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "zpm compiled core (use the zpm package, not this module)";
+  m.attr("DEFAULT_RANK_TOLERANCE") = kDefaultRankTolerance;
+
+  py::class_<Chain>(m, "Chain")
+      .def(py::init<int, int, double>(), py::arg("n_links"), py::arg("base_link"), py::arg("link_length"))
+      .def_readonly("n_links", &Chain::n_links)
+      .def_readonly("base_link", &Chain::base_link)
+      .def_readonly("link_length", &Chain::link_length)
+      .def_property_readonly("n_joints", &Chain::n_joints)
+      .def("link_poses",
+           [](const Chain& c, const Eigen::VectorXd& theta) {
+             return RowMatrix(kinematics(c, theta).link_poses.transpose());
+           })
+      .def("hand_positions",
+           [](const Chain& c, const Eigen::VectorXd& theta) {
+             return Eigen::Matrix2d(hand_positions(c, kinematics(c, theta)).transpose());
+           })
+      .def("hand_jacobian", [](const Chain& c, const Eigen::VectorXd& theta) {
+        Eigen::Matrix<double, 4, Eigen::Dynamic> j(4, c.n_joints());
+        hand_jacobian(c, kinematics(c, theta), j);
+        return j;
+      });
+
+  py::class_<Model, ModelPtr>(m, "PerturbationModel")
+      .def_property_readonly("chain", &Model::chain)
+      .def_property_readonly("components", &Model::components)
+      .def("perturbation_map", &evaluate, py::arg("theta"))
+      .def("selected_rows", &selected_rows, py::arg("theta"))
+      .def("perturbation_map_derivative",
+           [](const Model& model, const Eigen::VectorXd& theta) {
+             const int n = model.chain().n_joints();
+             Eigen::MatrixXd d(3, n * n);
+             perturbation_map_derivative(model, theta, d);
+             return d;
+           })
+      .def("zpm_basis",
+           [](const Model& model, const Eigen::VectorXd& theta, double tolerance) {
+             Eigen::MatrixXd basis;
+             const int rank = null_space_basis(selected_rows(model, theta), tolerance, basis);
+             return py::make_tuple(basis, rank);
+           })
+      .def("project", [](const Model& model, const Eigen::VectorXd& theta, const Eigen::VectorXd& delta,
+                         double tolerance) {
+        NullSpaceProjector projector(model.chain().n_joints(), tolerance);
+        Eigen::VectorXd out(delta.size());
+        const int rank = projector.project(selected_rows(model, theta), delta, out);
+        return py::make_tuple(out, rank, projector.used_fallback());
+      });
+
+  m.def("viscous_connection",
+        [](const Chain& c, double k, unsigned components) -> ModelPtr {
+          return std::make_shared<MetricConnection>(viscous_connection(c, k, components));
+        });
+  m.def("mechanical_connection",
+        [](const Chain& c, double mass, double base_mass, double base_inertia, unsigned components) -> ModelPtr {
+          return std::make_shared<MetricConnection>(mechanical_connection(c, mass, base_mass, base_inertia, components));
+        });
+  m.def("callback_connection", [](const Chain& c, py::function f, unsigned components) -> ModelPtr {
+    // The callable may be reached from threads that released the GIL.
+    auto call = [f = std::move(f)](const Eigen::VectorXd& theta, Eigen::Matrix3Xd& p) {
+      py::gil_scoped_acquire gil;
+      p = f(theta).cast<Eigen::Matrix3Xd>();
+    };
+    return std::make_shared<CallbackConnection>(c, std::move(call), components);
+  });
+
+  m.def("integrate_base",
+        [](const Model& model, const Eigen::Ref<const RowMatrix>& path, const Eigen::Vector3d& start,
+           double max_step) { return integrate_base(model, path, start, max_step); },
+        py::call_guard<py::gil_scoped_release>());
+
+  py::class_<CollisionWorld, std::shared_ptr<CollisionWorld>>(m, "CollisionWorld")
+      .def(py::init<const Chain&, const Eigen::Ref<const RowMatrix>&, double, const Eigen::Ref<const RowMatrix>&,
+                    const Eigen::Vector3d&>())
+      .def_property_readonly("obstacles_in_base", &CollisionWorld::obstacles_in_base)
+      .def("is_valid",
+           [](const CollisionWorld& w, const Eigen::VectorXd& theta) {
+             CollisionWorld::Query q(w);
+             return w.is_valid(theta, q);
+           })
+      .def("clearance", [](const CollisionWorld& w, const Eigen::VectorXd& theta) {
+        CollisionWorld::Query q(w);
+        return w.clearance(theta, q);
+      });
+}

@@ -1,0 +1,20 @@
+// Base reconstruction: the world pose of the base along a joint path.
+#pragma once
+
+#include "zpm/connection.hpp"
+#include "zpm/se2.hpp"
+#include "zpm/types.hpp"
+
+namespace zpm {
+
+// Integrates g_dot = g hat(xi), xi = P(theta) theta_dot, along the
+// piecewise-linear joint path whose rows are shapes (k x n). Each segment is
+// cut into ceil(|delta theta| / max_step) equal substeps (max_step in rad,
+// Euclidean norm in joint space); each substep takes the fourth-order Magnus
+// step with two Gauss points, exact SE(2) exponential, so the global error
+// falls as max_step^4. Returns k x 3 world poses (x, y, psi) of the base, psi
+// unwrapped, row 0 equal to start.
+RowMatrix integrate_base(const PerturbationModel& model, const Eigen::Ref<const RowMatrix>& path,
+                         const Pose2& start, double max_step);
+
+}  // namespace zpm

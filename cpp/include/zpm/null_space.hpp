@@ -1,0 +1,46 @@
+// The zero-perturbation manifold at a shape: the null space of the selected
+// rows S (r x n, r <= 3) of P(theta).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+
+namespace zpm {
+
+// Singular values below rank_tolerance times the largest count as zero.
+constexpr double kDefaultRankTolerance = 1e-9;
+
+// The paper's method: the right singular vectors of S past its numerical
+// rank, from Eigen::JacobiSVD. Writes an orthonormal n x (n - rank) basis and
+// returns the rank (0 if S is zero).
+int null_space_basis(const Eigen::Ref<const Eigen::MatrixXd>& s, double rank_tolerance, Eigen::MatrixXd& basis);
+
+// Projects vectors onto null(S) as delta - S^T (S S^T)^-1 S delta, at O(r n)
+// instead of a full SVD. The Gram matrix S S^T squares S's condition number,
+// so when S is nearly rank-deficient (condition number above
+// kMaxGramCondition) the projector falls back to the SVD basis with the same
+// rank tolerance: it never inverts a near-singular Gram matrix.
+class NullSpaceProjector {
+ public:
+  static constexpr double kMaxGramCondition = 1e6;
+
+  explicit NullSpaceProjector(int n_joints, double rank_tolerance = kDefaultRankTolerance);
+
+  // out = projection of delta onto null(s); returns rank(s).
+  int project(const Eigen::Ref<const Eigen::MatrixXd>& s, const Eigen::Ref<const Eigen::VectorXd>& delta,
+              Eigen::Ref<Eigen::VectorXd> out);
+
+  // Whether the last call took the SVD fallback.
+  bool used_fallback() const { return used_fallback_; }
+
+ private:
+  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
+  using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
+  double rank_tolerance_;
+  Eigen::SelfAdjointEigenSolver<Small> eigen_;
+  Eigen::MatrixXd basis_;
+  bool used_fallback_ = false;
+};
+
+}  // namespace zpm

@@ -1,0 +1,72 @@
+#include "zpm/chain.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace zpm {
+
+Chain::Chain(int n_links_, int base_link_, double link_length_)
+    : n_links(n_links_), base_link(base_link_), link_length(link_length_) {
+  if (n_links < 2) throw std::invalid_argument("n_links must be at least 2, got " + std::to_string(n_links));
+  if (base_link < 0 || base_link >= n_links)
+    throw std::invalid_argument("base_link must be in [0, n_links), got " + std::to_string(base_link));
+  if (!(link_length > 0.0) || !std::isfinite(link_length))
+    throw std::invalid_argument("link_length must be positive and finite");
+}
+
+ChainState::ChainState(const Chain& chain)
+    : link_poses(3, chain.n_links), joint_points(2, chain.n_joints()) {}
+
+void forward_kinematics(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& theta,
+                        ChainState& state) {
+  const int b = chain.base_link;
+  const double half = 0.5 * chain.link_length;
+  auto& poses = state.link_poses;
+  auto& joints = state.joint_points;
+  poses.col(b).setZero();
+  // Rightwards: joint i-1 is the right end of link i-1, the left end of link i.
+  for (int i = b + 1; i < chain.n_links; ++i) {
+    const double prev = poses(2, i - 1), angle = prev + theta[i - 1];
+    joints(0, i - 1) = poses(0, i - 1) + half * std::cos(prev);
+    joints(1, i - 1) = poses(1, i - 1) + half * std::sin(prev);
+    poses(0, i) = joints(0, i - 1) + half * std::cos(angle);
+    poses(1, i) = joints(1, i - 1) + half * std::sin(angle);
+    poses(2, i) = angle;
+  }
+  // Leftwards: joint i is the left end of link i+1, the right end of link i.
+  for (int i = b - 1; i >= 0; --i) {
+    const double next = poses(2, i + 1), angle = next - theta[i];
+    joints(0, i) = poses(0, i + 1) - half * std::cos(next);
+    joints(1, i) = poses(1, i + 1) - half * std::sin(next);
+    poses(0, i) = joints(0, i) - half * std::cos(angle);
+    poses(1, i) = joints(1, i) - half * std::sin(angle);
+    poses(2, i) = angle;
+  }
+}
+
+Eigen::Matrix2d hand_positions(const Chain& chain, const ChainState& state) {
+  const double half = 0.5 * chain.link_length;
+  const auto& p = state.link_poses;
+  const int last = chain.n_links - 1;
+  Eigen::Matrix2d hands;
+  hands.col(0) << p(0, 0) - half * std::cos(p(2, 0)), p(1, 0) - half * std::sin(p(2, 0));
+  hands.col(1) << p(0, last) + half * std::cos(p(2, last)), p(1, last) + half * std::sin(p(2, last));
+  return hands;
+}
+
+void hand_jacobian(const Chain& chain, const ChainState& state,
+                   Eigen::Ref<Eigen::Matrix<double, 4, Eigen::Dynamic>> jacobian) {
+  const Eigen::Matrix2d hands = hand_positions(chain, state);
+  jacobian.setZero();
+  for (int j = 0; j < chain.n_joints(); ++j) {
+    // A joint turns only the hand on its distal side: d h = s * z x (h - q).
+    const int hand = j >= chain.base_link ? 1 : 0;
+    const double s = chain.joint_sign(j);
+    const Eigen::Vector2d r = hands.col(hand) - state.joint_points.col(j);
+    jacobian(2 * hand, j) = -s * r.y();
+    jacobian(2 * hand + 1, j) = s * r.x();
+  }
+}
+
+}  // namespace zpm

@@ -1,0 +1,116 @@
+#include "zpm/collision_world.hpp"
+
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace zpm {
+
+namespace {
+
+// A capsule's axis is its local z; the link runs along its local x.
+fcl::Transform3d link_transform(double x, double y, double angle) {
+  fcl::Transform3d t = fcl::Transform3d::Identity();
+  t.translation() << x, y, 0.0;
+  t.linear() = (Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(0.5 * M_PI, Eigen::Vector3d::UnitY()))
+                   .toRotationMatrix();
+  return t;
+}
+
+}  // namespace
+
+CollisionWorld::CollisionWorld(const Chain& chain, const Eigen::Ref<const RowMatrix>& obstacles,
+                               double link_radius, const Eigen::Ref<const RowMatrix>& joint_limits,
+                               const Pose2& base_pose)
+    : chain_(chain), obstacles_(obstacles.rows(), 3), limits_(joint_limits), link_radius_(link_radius) {
+  if (obstacles.cols() != 3) throw std::invalid_argument("obstacles must have 3 columns (x, y, r)");
+  if (!obstacles.allFinite() || (obstacles.rows() > 0 && obstacles.col(2).minCoeff() < 0.0))
+    throw std::invalid_argument("obstacles must be finite with radius >= 0");
+  if (!(link_radius >= 0.0) || !std::isfinite(link_radius))
+    throw std::invalid_argument("link_radius must be finite and >= 0");
+  if (joint_limits.rows() != chain.n_joints() || joint_limits.cols() != 2)
+    throw std::invalid_argument("joint_limits must be (n_joints, 2)");
+  if (joint_limits.hasNaN() || (joint_limits.col(0).array() > joint_limits.col(1).array()).any())
+    throw std::invalid_argument("joint_limits must have lower <= upper");
+  if (!base_pose.allFinite()) throw std::invalid_argument("base_pose must be finite");
+
+  const Pose2 to_base = inverse(base_pose);
+  link_shape_ = std::make_shared<fcl::Capsuled>(link_radius, chain.link_length);
+  for (Eigen::Index k = 0; k < obstacles.rows(); ++k) {
+    const Pose2 centre = compose(to_base, Pose2(obstacles(k, 0), obstacles(k, 1), 0.0));
+    obstacles_.row(k) << centre.x(), centre.y(), obstacles(k, 2);
+    obstacle_shapes_.push_back(std::make_shared<fcl::Sphered>(obstacles(k, 2)));
+    fcl::Transform3d t = fcl::Transform3d::Identity();
+    t.translation() << centre.x(), centre.y(), 0.0;
+    obstacle_transforms_.push_back(t);
+  }
+}
+
+CollisionWorld::Query::Query(const CollisionWorld& world)
+    : state(world.chain_), link_transforms(world.chain_.n_links, fcl::Transform3d::Identity()) {}
+
+bool CollisionWorld::within_limits(const Eigen::Ref<const Eigen::VectorXd>& theta) const {
+  return (theta.array() >= limits_.col(0).array()).all() && (theta.array() <= limits_.col(1).array()).all();
+}
+
+void CollisionWorld::place_links(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const {
+  forward_kinematics(chain_, theta, query.state);
+  const auto& p = query.state.link_poses;
+  for (int i = 0; i < chain_.n_links; ++i) query.link_transforms[i] = link_transform(p(0, i), p(1, i), p(2, i));
+}
+
+bool CollisionWorld::touches(const fcl::CollisionGeometryd& a, const fcl::Transform3d& ta,
+                             const fcl::CollisionGeometryd& b, const fcl::Transform3d& tb, Query& query) const {
+  static const fcl::CollisionRequestd request;  // one contact, no contact details
+  query.result.clear();
+  return fcl::collide(&a, ta, &b, tb, request, query.result) > 0;
+}
+
+bool CollisionWorld::is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const {
+  if (theta.size() != chain_.n_joints() || !theta.allFinite() || !within_limits(theta)) return false;
+  place_links(theta, query);
+  const auto& p = query.state.link_poses;
+  // Broad phase: a link lies inside the circle of radius l/2 + link_radius
+  // about its centre, so pairs whose circles are apart cannot touch.
+  const double reach = 0.5 * chain_.link_length + link_radius_;
+  for (int i = 0; i < chain_.n_links; ++i) {
+    for (Eigen::Index k = 0; k < obstacles_.rows(); ++k) {
+      const double gap = std::hypot(p(0, i) - obstacles_(k, 0), p(1, i) - obstacles_(k, 1));
+      if (gap > reach + obstacles_(k, 2)) continue;
+      if (touches(*link_shape_, query.link_transforms[i], *obstacle_shapes_[k], obstacle_transforms_[k], query))
+        return false;
+    }
+    for (int j = i + 2; j < chain_.n_links; ++j) {
+      if (std::hypot(p(0, i) - p(0, j), p(1, i) - p(1, j)) > 2.0 * reach) continue;
+      if (touches(*link_shape_, query.link_transforms[i], *link_shape_, query.link_transforms[j], query))
+        return false;
+    }
+  }
+  return true;
+}
+
+double CollisionWorld::clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const {
+  if (theta.size() != chain_.n_joints() || !theta.allFinite())
+    throw std::invalid_argument("theta must be a finite vector of n_joints values");
+  place_links(theta, query);
+  const fcl::DistanceRequestd request(false, true);
+  double least = std::numeric_limits<double>::infinity();
+  auto measure = [&](const fcl::CollisionGeometryd& a, const fcl::Transform3d& ta,
+                     const fcl::CollisionGeometryd& b, const fcl::Transform3d& tb) {
+    fcl::DistanceResultd result;
+    least = std::min(least, fcl::distance(&a, ta, &b, tb, request, result));
+  };
+  for (int i = 0; i < chain_.n_links; ++i) {
+    for (Eigen::Index k = 0; k < obstacles_.rows(); ++k)
+      measure(*link_shape_, query.link_transforms[i], *obstacle_shapes_[k], obstacle_transforms_[k]);
+    for (int j = i + 2; j < chain_.n_links; ++j)
+      measure(*link_shape_, query.link_transforms[i], *link_shape_, query.link_transforms[j]);
+  }
+  return least;
+}
+
+}  // namespace zpm

@@ -1,0 +1,52 @@
+#include "zpm/null_space.hpp"
+
+#include <stdexcept>
+
+namespace zpm {
+
+int null_space_basis(const Eigen::Ref<const Eigen::MatrixXd>& s, double rank_tolerance, Eigen::MatrixXd& basis) {
+  const Eigen::Index n = s.cols();
+  if (s.rows() == 0) {
+    basis.setIdentity(n, n);
+    return 0;
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(s, Eigen::ComputeFullV);
+  const auto& sigma = svd.singularValues();  // sorted, largest first
+  int rank = 0;
+  if (sigma.size() > 0 && sigma[0] > 0.0)
+    while (rank < sigma.size() && sigma[rank] > rank_tolerance * sigma[0]) ++rank;
+  basis = svd.matrixV().rightCols(n - rank);
+  return rank;
+}
+
+NullSpaceProjector::NullSpaceProjector(int n_joints, double rank_tolerance)
+    : rank_tolerance_(rank_tolerance), eigen_(3), basis_(n_joints, n_joints) {
+  if (!(rank_tolerance > 0.0 && rank_tolerance < 1.0))
+    throw std::invalid_argument("rank_tolerance must be in (0, 1)");
+}
+
+int NullSpaceProjector::project(const Eigen::Ref<const Eigen::MatrixXd>& s,
+                                const Eigen::Ref<const Eigen::VectorXd>& delta, Eigen::Ref<Eigen::VectorXd> out) {
+  const Eigen::Index r = s.rows();
+  Small gram(r, r);
+  gram.noalias() = s * s.transpose();
+  eigen_.compute(gram);
+  const auto& lambda = eigen_.eigenvalues();  // ascending
+  used_fallback_ = !(r > 0 && lambda[0] > 0.0 && lambda[r - 1] <= kMaxGramCondition * lambda[0]);
+  if (!used_fallback_) {
+    const auto& v = eigen_.eigenvectors();
+    SmallVector sd(r), w(r);
+    sd.noalias() = s * delta;
+    w.noalias() = v.transpose() * sd;
+    w.array() /= lambda.array();
+    const SmallVector y = v * w;
+    out = delta;
+    out.noalias() -= s.transpose() * y;
+    return static_cast<int>(r);
+  }
+  const int rank = null_space_basis(s, rank_tolerance_, basis_);
+  out.noalias() = basis_ * (basis_.transpose() * delta);
+  return rank;
+}
+
+}  // namespace zpm

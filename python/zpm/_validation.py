@@ -1,0 +1,60 @@
+"""Argument checks shared by the public API.
+
+Every public function converts its inputs here, so that bad input raises a
+``ValueError`` or ``TypeError`` naming the argument before it reaches the
+compiled core.
+"""
+
+from __future__ import annotations
+
+import numbers
+from typing import Sequence
+
+import numpy as np
+
+
+def as_array(value, name: str, shape: Sequence[int | None]) -> np.ndarray:
+    """Return ``value`` as a finite C-contiguous float64 array of ``shape``.
+
+    ``None`` in ``shape`` accepts any length along that axis.
+    """
+    try:
+        array = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as error:
+        raise TypeError(f"{name} must be an array of real numbers, got {type(value).__name__}") from error
+    expected = "(" + ", ".join("k" if s is None else str(s) for s in shape) + ")"
+    if array.ndim != len(shape) or any(s is not None and a != s for a, s in zip(array.shape, shape)):
+        raise ValueError(f"{name} must have shape {expected}, got {array.shape}")
+    if not np.all(np.isfinite(array)):
+        raise ValueError(f"{name} must be finite (no NaN or inf)")
+    return np.ascontiguousarray(array)
+
+
+def as_int(value, name: str, minimum: int | None = None, maximum: int | None = None) -> int:
+    """Return ``value`` as an int within [minimum, maximum]."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name} must be an integer, got {type(value).__name__}")
+    value = int(value)
+    if minimum is not None and value < minimum:
+        raise ValueError(f"{name} must be at least {minimum}, got {value}")
+    if maximum is not None and value > maximum:
+        raise ValueError(f"{name} must be at most {maximum}, got {value}")
+    return value
+
+
+def as_positive(value, name: str) -> float:
+    """Return ``value`` as a finite float > 0."""
+    number = as_real(value, name)
+    if not number > 0.0:
+        raise ValueError(f"{name} must be positive, got {number}")
+    return number
+
+
+def as_real(value, name: str) -> float:
+    """Return ``value`` as a finite float."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
+    number = float(value)
+    if not np.isfinite(number):
+        raise ValueError(f"{name} must be finite, got {number}")
+    return number

@@ -1,0 +1,69 @@
+"""Collision checking of shapes with the base held static."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import _core
+from ._validation import as_array, as_real
+from .models import ChainModel
+
+
+class CollisionWorld:
+    """Circular obstacles, capsule links, self-collision and joint limits (FCL).
+
+    The base is held static at ``base_pose`` while checking, the paper's
+    definition of a collision-free path. Links are capsules of radius
+    ``link_radius`` around their segments; links that are not neighbours must
+    not touch; obstacles are circles. Immutable after construction and safe to
+    share between threads.
+
+    Parameters
+    ----------
+    model : ChainModel
+        The chain (its geometry is used; the perturbation map is not).
+    obstacles : array_like, shape (k, 3)
+        Circles ``(x, y, r)`` in the world frame, ``r >= 0``; k may be 0.
+    link_radius : float
+        Capsule radius of every link, ``>= 0``.
+    joint_limits : array_like, shape (n_joints, 2)
+        ``(lower, upper)`` per joint in rad, ``lower <= upper``.
+    base_pose : array_like, shape (3,)
+        World pose ``(x, y, psi)`` of the base.
+    """
+
+    def __init__(self, model: ChainModel, obstacles, link_radius: float, joint_limits, base_pose=(0.0, 0.0, 0.0)):
+        if not isinstance(model, ChainModel):
+            raise TypeError(f"model must be a zpm chain model, got {type(model).__name__}")
+        obstacles = np.asarray(obstacles, dtype=np.float64) if np.size(obstacles) else np.zeros((0, 3))
+        obstacles = as_array(obstacles, "obstacles", (None, 3))
+        if np.any(obstacles[:, 2] < 0):
+            raise ValueError("obstacles must have radius r >= 0 in column 2")
+        link_radius = as_real(link_radius, "link_radius")
+        if link_radius < 0:
+            raise ValueError(f"link_radius must be >= 0, got {link_radius}")
+        joint_limits = as_array(joint_limits, "joint_limits", (model.n_joints, 2))
+        if np.any(joint_limits[:, 0] > joint_limits[:, 1]):
+            raise ValueError("joint_limits must have lower <= upper in every row")
+        base_pose = as_array(base_pose, "base_pose", (3,))
+        self.model = model
+        self.obstacles = obstacles
+        self.link_radius = link_radius
+        self.joint_limits = joint_limits
+        self.base_pose = base_pose
+        self._core = _core.CollisionWorld(model._chain, obstacles, link_radius, joint_limits, base_pose)
+
+    def _theta(self, theta) -> np.ndarray:
+        return as_array(theta, "theta", (self.model.n_joints,))
+
+    def is_valid(self, theta) -> bool:
+        """True if ``theta`` is inside the joint limits and nothing touches."""
+        return self._core.is_valid(self._theta(theta))
+
+    def clearance(self, theta) -> float:
+        """Signed distance to the nearest contact (obstacle or non-adjacent link).
+
+        Negative when geometry overlaps (penetration depth, approximate). Joint
+        limits are not part of it; ``inf`` when there is nothing to touch.
+        """
+        return self._core.clearance(self._theta(theta))

@@ -1,0 +1,231 @@
+"""Planar floating-base chains and their perturbation maps.
+
+Conventions (see the README): links ``0..n_links-1`` left to right; joint ``j``
+joins link ``j`` and link ``j+1`` and ``theta[j]`` is the orientation of link
+``j+1`` minus that of link ``j`` (rad, counter-clockwise positive). Every pose,
+Jacobian and velocity is in the base frame, which sits at the centre of the
+base link with its x-axis towards link ``base_link + 1``. Lengths are in body
+lengths when ``link_length`` is left at its default ``1 / n_links``.
+
+A perturbation map ``P(theta)`` (3 x n) gives the base body velocity
+``(v_x, v_y, omega) = P(theta) @ theta_dot`` in the base frame.
+"""
+
+from __future__ import annotations
+
+from typing import Callable, Sequence
+
+import numpy as np
+
+from . import _core
+from ._validation import as_array, as_int, as_positive
+
+COMPONENTS = ("x", "y", "psi")
+DEFAULT_RANK_TOLERANCE: float = _core.DEFAULT_RANK_TOLERANCE
+
+
+def _component_mask(components: Sequence[str]) -> tuple[tuple[str, ...], int]:
+    if isinstance(components, str):
+        components = (components,)
+    try:
+        names = tuple(components)
+    except TypeError as error:
+        raise TypeError("components must be a sequence of names from ('x', 'y', 'psi')") from error
+    unknown = [c for c in names if c not in COMPONENTS]
+    if unknown or not names or len(set(names)) != len(names):
+        raise ValueError(f"components must be distinct names from {COMPONENTS}, got {names!r}")
+    ordered = tuple(c for c in COMPONENTS if c in names)
+    return ordered, sum(1 << COMPONENTS.index(c) for c in ordered)
+
+
+def _chain(n_links, base_link, link_length) -> _core.Chain:
+    n_links = as_int(n_links, "n_links", minimum=2)
+    base_link = (n_links - 1) // 2 if base_link is None else as_int(base_link, "base_link", 0, n_links - 1)
+    link_length = 1.0 / n_links if link_length is None else as_positive(link_length, "link_length")
+    return _core.Chain(n_links, base_link, link_length)
+
+
+class ChainModel:
+    """A planar chain with a perturbation map; the common API of every model.
+
+    Not constructed directly: use :class:`ViscousChain`,
+    :class:`FreeFloatingChain` or :class:`CustomChain`. Models are immutable
+    and may be shared between threads.
+    """
+
+    def __init__(self, core: _core.PerturbationModel, components: tuple[str, ...]):
+        self._core = core
+        self._chain = core.chain
+        self.components = components
+
+    @property
+    def n_links(self) -> int:
+        """Number of links."""
+        return self._chain.n_links
+
+    @property
+    def n_joints(self) -> int:
+        """Number of joints, ``n_links - 1``."""
+        return self._chain.n_joints
+
+    @property
+    def base_link(self) -> int:
+        """Index of the link that carries the base frame."""
+        return self._chain.base_link
+
+    @property
+    def link_length(self) -> float:
+        """Length of every link."""
+        return self._chain.link_length
+
+    def _theta(self, theta) -> np.ndarray:
+        return as_array(theta, "theta", (self.n_joints,))
+
+    def perturbation_map(self, theta) -> np.ndarray:
+        """P(theta), shape (3, n_joints): joint rates to base body velocity (v_x, v_y, omega)."""
+        return self._core.perturbation_map(self._theta(theta))
+
+    def perturbation_map_derivative(self, theta) -> np.ndarray:
+        """dP/dtheta, shape (n_joints, 3, n_joints): entry ``[j]`` is dP/dtheta_j.
+
+        A fourth-order central difference with step 1e-3 rad (relative error
+        about 1e-10 for the built-in models).
+        """
+        n = self.n_joints
+        blocks = self._core.perturbation_map_derivative(self._theta(theta))
+        return np.ascontiguousarray(blocks.reshape(3, n, n).transpose(1, 0, 2))
+
+    def zpm_basis(self, theta, rank_tolerance: float = DEFAULT_RANK_TOLERANCE) -> np.ndarray:
+        """Orthonormal basis of the zero-perturbation manifold at ``theta``.
+
+        The null space of the rows of P(theta) named by ``components``, from a
+        full SVD (Eigen's JacobiSVD). Singular values at or below
+        ``rank_tolerance`` times the largest count as zero. Shape
+        ``(n_joints, n_joints - r)`` with ``r`` the rank (see :meth:`zpm_rank`);
+        ``(n, 0)`` where no motion is free of perturbation.
+        """
+        return self._core.zpm_basis(self._theta(theta), self._tolerance(rank_tolerance))[0]
+
+    def zpm_rank(self, theta, rank_tolerance: float = DEFAULT_RANK_TOLERANCE) -> int:
+        """Numerical rank of the selected rows of P(theta); below their count at singular shapes."""
+        return self._core.zpm_basis(self._theta(theta), self._tolerance(rank_tolerance))[1]
+
+    def project_onto_zpm(self, theta, delta, rank_tolerance: float = DEFAULT_RANK_TOLERANCE) -> np.ndarray:
+        """Orthogonal projection of the joint displacement ``delta`` onto the ZPM at ``theta``.
+
+        Uses ``delta - S^T (S S^T)^-1 S delta`` (S the selected rows of P), and
+        the SVD basis where S is close to losing rank.
+        """
+        delta = as_array(delta, "delta", (self.n_joints,))
+        return self._core.project(self._theta(theta), delta, self._tolerance(rank_tolerance))[0]
+
+    def link_poses(self, theta) -> np.ndarray:
+        """Link centres and orientations ``(x, y, angle)`` in the base frame, shape (n_links, 3)."""
+        return self._chain.link_poses(self._theta(theta))
+
+    def hand_positions(self, theta) -> np.ndarray:
+        """Free ends of link 0 (row 0, left hand) and of the last link (row 1), base frame, (2, 2)."""
+        return self._chain.hand_positions(self._theta(theta))
+
+    def hand_jacobian(self, theta) -> np.ndarray:
+        """d(hands)/d(theta) with the base fixed, base frame, shape (4, n_joints).
+
+        Rows are (left x, left y, right x, right y).
+        """
+        return self._chain.hand_jacobian(self._theta(theta))
+
+    @staticmethod
+    def _tolerance(rank_tolerance) -> float:
+        value = as_positive(rank_tolerance, "rank_tolerance")
+        if value >= 1.0:
+            raise ValueError(f"rank_tolerance must be below 1, got {value}")
+        return value
+
+    def __repr__(self) -> str:
+        return (
+            f"{type(self).__name__}(n_links={self.n_links}, base_link={self.base_link}, "
+            f"link_length={self.link_length:g}, components={self.components})"
+        )
+
+
+class ViscousChain(ChainModel):
+    """A chain in a viscous fluid (low Reynolds number), by resistive-force theory.
+
+    Each link of length ``l`` has the drag metric ``c * diag(l, k l, k l^3/12)``
+    about its centre, ``k = drag_ratio`` the ratio of across-body to
+    along-body drag. Slender-body theory gives ``k = 2``; the paper's swimmer
+    uses ``k = 10`` (the default). The drag coefficient ``c`` cancels from P.
+    """
+
+    def __init__(
+        self,
+        n_links: int = 13,
+        base_link: int | None = None,
+        link_length: float | None = None,
+        drag_ratio: float = 10.0,
+        components: Sequence[str] = COMPONENTS,
+    ):
+        chain = _chain(n_links, base_link, link_length)
+        names, mask = _component_mask(components)
+        self.drag_ratio = as_positive(drag_ratio, "drag_ratio")
+        super().__init__(_core.viscous_connection(chain, self.drag_ratio, mask), names)
+
+
+class FreeFloatingChain(ChainModel):
+    """A free-floating chain with zero total momentum (orbital; the mechanical connection).
+
+    Links are uniform rods of mass ``link_mass`` (inertia ``m l^2 / 12`` about
+    the centre). The base link may carry its own ``base_mass`` and
+    ``base_inertia`` (default: a rod like the others), like a spacecraft hub.
+    """
+
+    def __init__(
+        self,
+        n_links: int,
+        base_link: int | None = None,
+        link_length: float | None = None,
+        link_mass: float = 1.0,
+        base_mass: float | None = None,
+        base_inertia: float | None = None,
+        components: Sequence[str] = COMPONENTS,
+    ):
+        chain = _chain(n_links, base_link, link_length)
+        names, mask = _component_mask(components)
+        self.link_mass = as_positive(link_mass, "link_mass")
+        self.base_mass = self.link_mass if base_mass is None else as_positive(base_mass, "base_mass")
+        l = chain.link_length
+        self.base_inertia = (
+            self.base_mass * l * l / 12.0 if base_inertia is None else as_positive(base_inertia, "base_inertia")
+        )
+        core = _core.mechanical_connection(chain, self.link_mass, self.base_mass, self.base_inertia, mask)
+        super().__init__(core, names)
+
+
+class CustomChain(ChainModel):
+    """A chain whose perturbation map is a Python callable ``theta -> (3, n_joints) array``.
+
+    For systems zpm does not model. Every evaluation calls back into Python
+    (with the GIL), so it is much slower than the built-in models and serial
+    across threads. The callable must return finite values; anything else
+    raises ``ValueError`` naming ``perturbation_map``.
+    """
+
+    def __init__(
+        self,
+        n_links: int,
+        perturbation_map: Callable[[np.ndarray], np.ndarray],
+        base_link: int | None = None,
+        link_length: float | None = None,
+        components: Sequence[str] = COMPONENTS,
+    ):
+        if not callable(perturbation_map):
+            raise TypeError(f"perturbation_map must be callable, got {type(perturbation_map).__name__}")
+        chain = _chain(n_links, base_link, link_length)
+        names, mask = _component_mask(components)
+        shape = (3, chain.n_joints)
+
+        def checked(theta: np.ndarray) -> np.ndarray:
+            return as_array(perturbation_map(theta.copy()), "perturbation_map(theta)", shape)
+
+        self.user_map = perturbation_map
+        super().__init__(_core.callback_connection(chain, checked, mask), names)
