@@ -97,12 +97,20 @@ double CollisionWorld::clearance(const Eigen::Ref<const Eigen::VectorXd>& theta,
   if (theta.size() != chain_.n_joints() || !theta.allFinite())
     throw std::invalid_argument("theta must be a finite vector of n_joints values");
   place_links(theta, query);
-  const fcl::DistanceRequestd request(false, true);
+  // FCL's unsigned query takes its closed forms for sphere-capsule and
+  // capsule-capsule (exact); its signed query goes through GJK/EPA (errors of
+  // 1e-6 seen), so it is asked only for pairs that overlap (unsigned < 0).
+  const fcl::DistanceRequestd unsigned_request, signed_request(false, true);
   double least = std::numeric_limits<double>::infinity();
   auto measure = [&](const fcl::CollisionGeometryd& a, const fcl::Transform3d& ta,
                      const fcl::CollisionGeometryd& b, const fcl::Transform3d& tb) {
     fcl::DistanceResultd result;
-    least = std::min(least, fcl::distance(&a, ta, &b, tb, request, result));
+    double d = fcl::distance(&a, ta, &b, tb, unsigned_request, result);
+    if (d < 0.0) {
+      result.clear();
+      d = fcl::distance(&a, ta, &b, tb, signed_request, result);
+    }
+    least = std::min(least, d);
   };
   for (int i = 0; i < chain_.n_links; ++i) {
     for (Eigen::Index k = 0; k < obstacles_.rows(); ++k)
