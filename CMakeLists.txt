@@ -30,6 +30,11 @@ add_library(zpm_core STATIC
   cpp/src/null_space.cpp
   cpp/src/base_integration.cpp
   cpp/src/collision_world.cpp
+  cpp/src/ompl_space.cpp
+  cpp/src/zpm_steering.cpp
+  cpp/src/zpm_smoothing.cpp
+  cpp/src/zpm_rrt.cpp
+  cpp/src/planning.cpp
 )
 target_include_directories(zpm_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include

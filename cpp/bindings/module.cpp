@@ -15,6 +15,10 @@
 #include "zpm/collision_world.hpp"
 #include "zpm/connection.hpp"
 #include "zpm/null_space.hpp"
+#include "zpm/planning.hpp"
+#include "zpm/zpm_steering.hpp"
+
+#include <ompl/util/Console.h>
 
 namespace py = pybind11;
 using namespace zpm;
@@ -47,6 +51,7 @@ ChainState kinematics(const Chain& chain, const Eigen::VectorXd& theta) {
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "zpm compiled core (use the zpm package, not this module)";
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);  // OMPL's per-solve INFO lines would flood experiments
   m.attr("DEFAULT_RANK_TOLERANCE") = kDefaultRankTolerance;
 
   py::class_<Chain>(m, "Chain")
@@ -126,8 +131,44 @@ PYBIND11_MODULE(_core, m) {
              CollisionWorld::Query q(w);
              return w.is_valid(theta, q);
            })
-      .def("clearance", [](const CollisionWorld& w, const Eigen::VectorXd& theta) {
+      .def("clearance",
+           [](const CollisionWorld& w, const Eigen::VectorXd& theta) {
+             CollisionWorld::Query q(w);
+             return w.clearance(theta, q);
+           })
+      .def("is_motion_valid", [](const CollisionWorld& w, const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
         CollisionWorld::Query q(w);
-        return w.clearance(theta, q);
+        return w.is_motion_valid(a, b, q);
       });
+
+  py::class_<PlanOutcome>(m, "PlanOutcome")
+      .def_readonly("solved", &PlanOutcome::solved)
+      .def_readonly("status", &PlanOutcome::status)
+      .def_readonly("path", &PlanOutcome::path)
+      .def_readonly("start_index", &PlanOutcome::start_index)
+      .def_readonly("zpm_entry", &PlanOutcome::zpm_entry)
+      .def_readonly("planning_time", &PlanOutcome::planning_time)
+      .def_readonly("tree_size", &PlanOutcome::tree_size)
+      .def_readonly("params", &PlanOutcome::params);
+  m.attr("PLANNERS") = planner_names();
+  m.def(
+      "plan_once",
+      [](ModelPtr model, std::shared_ptr<CollisionWorld> world, const Eigen::VectorXd& goal, const RowMatrix& starts,
+         const std::string& planner, const std::map<std::string, std::string>& params, std::uint32_t seed,
+         double time_limit, double resolution) {
+        PlanRequest request{model, world, goal, starts, planner, params, seed, time_limit, resolution, {}};
+        py::gil_scoped_release release;
+        return plan_once(request);
+      });
+  m.def("steer", [](ModelPtr model, std::shared_ptr<CollisionWorld> world, const Eigen::VectorXd& from,
+                    const Eigen::VectorXd& target, double dt, double max_arc, double tolerance) {
+    SteeringSettings settings;
+    settings.dt = dt;
+    settings.max_arc = max_arc;
+    const SteeredPath steered = [&] {
+      py::gil_scoped_release release;
+      return steer(model, world.get(), from, target, settings, tolerance);
+    }();
+    return py::make_tuple(steered.states, to_string(steered.result.stop), steered.result.arc_length);
+  });
 }

@@ -11,6 +11,9 @@ namespace zpm {
 
 namespace {
 
+// std::hypot guards against overflow at a cost we do not need for lengths of order 1.
+inline double planar_norm(double dx, double dy) { return std::sqrt(dx * dx + dy * dy); }
+
 // A capsule's axis is its local z; the link runs along its local x.
 fcl::Transform3d link_transform(double x, double y, double angle) {
   fcl::Transform3d t = fcl::Transform3d::Identity();
@@ -51,7 +54,10 @@ CollisionWorld::CollisionWorld(const Chain& chain, const Eigen::Ref<const RowMat
 }
 
 CollisionWorld::Query::Query(const CollisionWorld& world)
-    : state(world.chain_), link_transforms(world.chain_.n_links, fcl::Transform3d::Identity()) {}
+    : state(world.chain_),
+      shape(world.chain_.n_joints()),
+      turned(world.chain_.n_joints() + 1),
+      link_transforms(world.chain_.n_links, fcl::Transform3d::Identity()) {}
 
 bool CollisionWorld::within_limits(const Eigen::Ref<const Eigen::VectorXd>& theta) const {
   return (theta.array() >= limits_.col(0).array()).all() && (theta.array() <= limits_.col(1).array()).all();
@@ -79,13 +85,13 @@ bool CollisionWorld::is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, Qu
   const double reach = 0.5 * chain_.link_length + link_radius_;
   for (int i = 0; i < chain_.n_links; ++i) {
     for (Eigen::Index k = 0; k < obstacles_.rows(); ++k) {
-      const double gap = std::hypot(p(0, i) - obstacles_(k, 0), p(1, i) - obstacles_(k, 1));
+      const double gap = planar_norm(p(0, i) - obstacles_(k, 0), p(1, i) - obstacles_(k, 1));
       if (gap > reach + obstacles_(k, 2)) continue;
       if (touches(*link_shape_, query.link_transforms[i], *obstacle_shapes_[k], obstacle_transforms_[k], query))
         return false;
     }
     for (int j = i + 2; j < chain_.n_links; ++j) {
-      if (std::hypot(p(0, i) - p(0, j), p(1, i) - p(1, j)) > 2.0 * reach) continue;
+      if (planar_norm(p(0, i) - p(0, j), p(1, i) - p(1, j)) > 2.0 * reach) continue;
       if (touches(*link_shape_, query.link_transforms[i], *link_shape_, query.link_transforms[j], query))
         return false;
     }
@@ -93,32 +99,109 @@ bool CollisionWorld::is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, Qu
   return true;
 }
 
+namespace {
+
+// FCL's unsigned query takes its closed forms for sphere-capsule and
+// capsule-capsule (exact); its signed query goes through GJK/EPA (errors of
+// 1e-6 seen), so it is asked only for pairs that overlap (unsigned < 0).
+double signed_distance(const fcl::CollisionGeometryd& a, const fcl::Transform3d& ta,
+                       const fcl::CollisionGeometryd& b, const fcl::Transform3d& tb) {
+  static const fcl::DistanceRequestd unsigned_request, signed_request(false, true);
+  fcl::DistanceResultd result;
+  const double d = fcl::distance(&a, ta, &b, tb, unsigned_request, result);
+  if (d >= 0.0) return d;
+  result.clear();
+  return fcl::distance(&a, ta, &b, tb, signed_request, result);
+}
+
+}  // namespace
+
+double CollisionWorld::pair_distance(int i, int k, Query& query) const {
+  return signed_distance(*link_shape_, query.link_transforms[i], *link_shape_, query.link_transforms[k]);
+}
+
+double CollisionWorld::obstacle_distance(int i, Eigen::Index k, Query& query) const {
+  return signed_distance(*link_shape_, query.link_transforms[i], *obstacle_shapes_[k], obstacle_transforms_[k]);
+}
+
 double CollisionWorld::clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const {
   if (theta.size() != chain_.n_joints() || !theta.allFinite())
     throw std::invalid_argument("theta must be a finite vector of n_joints values");
   place_links(theta, query);
-  // FCL's unsigned query takes its closed forms for sphere-capsule and
-  // capsule-capsule (exact); its signed query goes through GJK/EPA (errors of
-  // 1e-6 seen), so it is asked only for pairs that overlap (unsigned < 0).
-  const fcl::DistanceRequestd unsigned_request, signed_request(false, true);
   double least = std::numeric_limits<double>::infinity();
-  auto measure = [&](const fcl::CollisionGeometryd& a, const fcl::Transform3d& ta,
-                     const fcl::CollisionGeometryd& b, const fcl::Transform3d& tb) {
-    fcl::DistanceResultd result;
-    double d = fcl::distance(&a, ta, &b, tb, unsigned_request, result);
-    if (d < 0.0) {
-      result.clear();
-      d = fcl::distance(&a, ta, &b, tb, signed_request, result);
-    }
-    least = std::min(least, d);
-  };
+  // Pairs whose bounding circles are farther apart than the least gap so far
+  // cannot hold the minimum; skipping them keeps the result exact.
+  const auto& p = query.state.link_poses;
+  const double reach = 0.5 * chain_.link_length + link_radius_;
   for (int i = 0; i < chain_.n_links; ++i) {
-    for (Eigen::Index k = 0; k < obstacles_.rows(); ++k)
-      measure(*link_shape_, query.link_transforms[i], *obstacle_shapes_[k], obstacle_transforms_[k]);
-    for (int j = i + 2; j < chain_.n_links; ++j)
-      measure(*link_shape_, query.link_transforms[i], *link_shape_, query.link_transforms[j]);
+    for (Eigen::Index k = 0; k < obstacles_.rows(); ++k) {
+      const double bound = planar_norm(p(0, i) - obstacles_(k, 0), p(1, i) - obstacles_(k, 1)) - reach - obstacles_(k, 2);
+      if (bound < least) least = std::min(least, obstacle_distance(i, k, query));
+    }
+    for (int j = i + 2; j < chain_.n_links; ++j) {
+      if (planar_norm(p(0, i) - p(0, j), p(1, i) - p(1, j)) - 2.0 * reach < least)
+        least = std::min(least, pair_distance(i, j, query));
+    }
   }
   return least;
+}
+
+int CollisionWorld::certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, Query& query) const {
+  const int n = chain_.n_joints(), base = chain_.base_link;
+  const double l = chain_.link_length;
+  auto& turned = query.turned;  // turned[j] = sum of |delta theta| over joints < j
+  turned[0] = 0.0;
+  for (int j = 0; j < n; ++j) turned[j + 1] = turned[j] + std::abs(b[j] - a[j]);
+  place_links(a, query);
+  const auto& p = query.state.link_poses;
+  const double reach = 0.5 * l + link_radius_;
+  int verdict = 1;
+  auto check = [&](double bounding_gap, double bound, auto&& exact) {
+    if (bounding_gap > bound) return true;
+    const double d = exact();
+    if (d < kContactTolerance) return false;
+    if (d <= bound) verdict = -1;
+    return true;
+  };
+  for (int i = 0; i < chain_.n_links; ++i) {
+    // Joints between the base and link i, levers up to the chain length |i - base| l.
+    const double turn = i > base ? turned[i] - turned[base] : turned[base] - turned[i];
+    const double link_bound = std::abs(i - base) * l * turn;
+    for (Eigen::Index k = 0; k < obstacles_.rows(); ++k) {
+      const double gap = planar_norm(p(0, i) - obstacles_(k, 0), p(1, i) - obstacles_(k, 1)) - reach - obstacles_(k, 2);
+      if (!check(gap, link_bound, [&] { return obstacle_distance(i, k, query); })) return 0;
+    }
+    for (int j = i + 2; j < chain_.n_links; ++j) {
+      // Joints i..j-1, levers up to (j - i) l.
+      const double pair_bound = (j - i) * l * (turned[j] - turned[i]);
+      const double gap = planar_norm(p(0, i) - p(0, j), p(1, i) - p(1, j)) - 2.0 * reach;
+      if (!check(gap, pair_bound, [&] { return pair_distance(i, j, query); })) return 0;
+    }
+  }
+  return verdict;
+}
+
+bool CollisionWorld::certify_recursive(const Eigen::VectorXd& a, const Eigen::VectorXd& b, int depth, Query& query,
+                                       double from, double to, double* last_valid) const {
+  const int verdict = certify(a, b, query);
+  if (verdict == 1) {
+    if (last_valid) *last_valid = to;
+    return true;
+  }
+  if (verdict == 0 || depth == kMaxBisections) return false;
+  const Eigen::VectorXd mid = 0.5 * (a + b);
+  const double middle = 0.5 * (from + to);
+  return certify_recursive(a, mid, depth + 1, query, from, middle, last_valid) &&
+         certify_recursive(mid, b, depth + 1, query, middle, to, last_valid);
+}
+
+bool CollisionWorld::is_motion_valid(const Eigen::Ref<const Eigen::VectorXd>& a,
+                                     const Eigen::Ref<const Eigen::VectorXd>& b, Query& query,
+                                     double* last_valid) const {
+  if (last_valid) *last_valid = 0.0;
+  // Joint limits: the box is convex, so valid ends bound the whole motion.
+  if (!is_valid(a, query) || !is_valid(b, query)) return false;
+  return certify_recursive(a, b, 0, query, 0.0, 1.0, last_valid);
 }
 
 }  // namespace zpm

@@ -4,7 +4,9 @@ from importlib.metadata import PackageNotFoundError, version
 
 from .collision import CollisionWorld
 from .integration import DEFAULT_MAX_STEP, integrate_base
+from . import scenarios
 from .models import COMPONENTS, ChainModel, CustomChain, FreeFloatingChain, ViscousChain
+from .planning import PLANNERS, PlanResult, plan, steer_along_zpm
 
 try:
     __version__ = version("zpm")
@@ -20,5 +22,10 @@ __all__ = [
     "FreeFloatingChain",
     "ViscousChain",
     "integrate_base",
+    "PLANNERS",
+    "PlanResult",
+    "plan",
+    "scenarios",
+    "steer_along_zpm",
     "__version__",
 ]

@@ -60,6 +60,17 @@ class CollisionWorld:
         """True if ``theta`` is inside the joint limits and nothing touches."""
         return self._core.is_valid(self._theta(theta))
 
+    def is_motion_valid(self, start, end) -> bool:
+        """True if the straight joint motion from ``start`` to ``end`` is valid throughout.
+
+        Certified, not sampled: each pair of links (or link and obstacle) is
+        cleared for the whole motion when its gap exceeds a bound on how far
+        the joints between them can move it; otherwise the motion is bisected.
+        Both ends must be valid; a gap below 1e-9 counts as contact.
+        """
+        return self._core.is_motion_valid(as_array(start, "start", (self.model.n_joints,)),
+                                          as_array(end, "end", (self.model.n_joints,)))
+
     def clearance(self, theta) -> float:
         """Signed distance to the nearest contact (obstacle or non-adjacent link).
 

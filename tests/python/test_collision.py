@@ -65,3 +65,23 @@ def test_self_collision_and_joint_limits():
     assert narrow.is_valid(np.array([0, 0, 1.0, 0, 0]))
     with pytest.raises(ValueError, match="theta"):
         narrow.is_valid(np.array([0, 0, np.nan, 0, 0]))
+
+
+def test_certified_motion_check_agrees_with_dense_sampling(rng):
+    model = zpm.ViscousChain(9, base_link=4)
+    obstacles = np.array([[0.2, 0.25, 0.12], [-0.3, 0.15, 0.1], [0.0, -0.3, 0.1]])
+    world = zpm.CollisionWorld(model, obstacles, 0.01, np.tile([-2.0, 2.0], (8, 1)))
+    starts = rng.uniform(-1.2, 1.2, size=(300, 8))
+    ends = starts + rng.normal(scale=0.5, size=(300, 8))
+    verdicts = {True: 0, False: 0}
+    for a, b in zip(starts, ends):
+        if not (world.is_valid(a) and world.is_valid(b)):
+            continue
+        certified = world.is_motion_valid(a, b)
+        dense = min(hand_clearance(model, a + t * (b - a), obstacles, 0.01) for t in np.linspace(0, 1, 101))
+        if certified:
+            assert dense > 0, "certified motion collides"
+        elif dense > 1e-3:
+            pytest.fail(f"free motion (clearance {dense:.2g} everywhere) refused")
+        verdicts[certified] += 1
+    assert verdicts[True] >= 20 and verdicts[False] >= 5, verdicts

@@ -40,6 +40,8 @@ class CollisionWorld {
    private:
     friend class CollisionWorld;
     ChainState state;
+    Eigen::VectorXd shape;
+    Eigen::VectorXd turned;  // prefix sums of |delta theta| of the motion being certified
     std::vector<fcl::Transform3d> link_transforms;
     fcl::CollisionResultd result;
   };
@@ -58,8 +60,29 @@ class CollisionWorld {
   // measure against.
   double clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const;
 
+  // Whether the straight joint motion a -> b is valid throughout, not only at
+  // samples. Along the motion the gap between two links changes only through
+  // the joints between them, each moving one link relative to the other by at
+  // most |delta theta_j| times the chain length between them; a link's gap to
+  // an obstacle, through the joints between it and the base. A pair whose gap
+  // at a exceeds its bound is certified for the whole motion (the bounding
+  // circles of most pairs certify it without a narrow-phase query); otherwise
+  // the motion is bisected. A gap below kContactTolerance counts as contact,
+  // as does a motion still uncertified after kMaxBisections levels.
+  // If last_valid is given, it receives the fraction certified from a.
+  static constexpr double kContactTolerance = 1e-9;
+  static constexpr int kMaxBisections = 30;
+  bool is_motion_valid(const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b,
+                       Query& query, double* last_valid = nullptr) const;
+
  private:
   void place_links(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const;
+  // Certifies a -> b (see is_motion_valid); 1 certified, 0 contact, -1 split needed.
+  int certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, Query& query) const;
+  bool certify_recursive(const Eigen::VectorXd& a, const Eigen::VectorXd& b, int depth, Query& query,
+                         double from, double to, double* last_valid) const;
+  double pair_distance(int i, int k, Query& query) const;      // link i, link k (narrow phase)
+  double obstacle_distance(int i, Eigen::Index k, Query& query) const;
   bool touches(const fcl::CollisionGeometryd& a, const fcl::Transform3d& ta, const fcl::CollisionGeometryd& b,
                const fcl::Transform3d& tb, Query& query) const;
 

@@ -1,0 +1,49 @@
+// One planning attempt on a scene: the entry point the Python API, the
+// examples and the benchmarks share. It builds the OMPL problem (start state:
+// the goal shape; goal: GoalStates of the acceptable start shapes), runs
+// ZPM-RRT or OMPL's RRT, and returns the path in execution order.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "zpm/collision_world.hpp"
+#include "zpm/connection.hpp"
+#include "zpm/types.hpp"
+
+namespace zpm {
+
+struct PlanRequest {
+  std::shared_ptr<const PerturbationModel> model;
+  std::shared_ptr<const CollisionWorld> world;
+  Eigen::VectorXd goal;                       // the shape to reach precisely (the tree's root)
+  RowMatrix starts;                           // acceptable start shapes, one per row
+  std::string planner = "zpm-rrt";            // "zpm-rrt" or "rrt"
+  std::map<std::string, std::string> params;  // OMPL planner parameters by name
+  std::uint32_t seed = 0;
+  double time_limit = 10.0;                   // seconds
+  double resolution = 0.05;                   // rad; straight segments are cut to this length
+  std::function<bool()> interrupt;            // polled by the planner; true stops it
+};
+
+struct PlanOutcome {
+  bool solved = false;
+  std::string status;       // OMPL's status, e.g. "Exact solution" or "Timeout"
+  RowMatrix path;           // k x n, from starts.row(start_index) to goal
+  int start_index = -1;
+  int zpm_entry = 0;        // path.row(zpm_entry) onwards lies on the ZPM (0 for RRT)
+  double planning_time = 0.0;
+  std::size_t tree_size = 0;
+  std::map<std::string, std::string> params;  // every parameter of the planner as used
+};
+
+// Names accepted by PlanRequest::planner.
+const std::vector<std::string>& planner_names();
+
+// Throws std::invalid_argument for an unknown planner or parameter.
+PlanOutcome plan_once(const PlanRequest& request);
+
+}  // namespace zpm

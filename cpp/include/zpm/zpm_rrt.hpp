@@ -1,0 +1,117 @@
+// ZPM-RRT: an RRT whose every edge lies on the zero-perturbation manifold
+// (the paper's Algorithms 1 and 2).
+#pragma once
+
+#include <ompl/base/Planner.h>
+#include <ompl/datastructures/NearestNeighbors.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "zpm/connection.hpp"
+#include "zpm/zpm_steering.hpp"
+
+namespace zpm {
+
+/**
+   @anchor gZPMRRT
+   @par Short description
+   ZPM-RRT grows a tree from OMPL's start state (the shape where precision
+   matters, e.g. the emplacement shape) towards the states of a
+   ompl::base::GoalStates (the acceptable shapes the robot may come from).
+   Extensions follow the null space of the robot's perturbation map, so the
+   base does not move along any tree edge. A sample is one of the goal states
+   with probability start_bias, else uniform. Each extension steers from the
+   nearest vertex towards the sample by zero-perturbation steps of length dt
+   (ZpmSteering), adding a vertex every vertex_spacing of arc, until it
+   collides, leaves the joint limits, reaches the sample, stops making
+   progress or travels max_extension. The search succeeds when a vertex lies
+   within alpha of a goal state and the straight hop from that vertex to the
+   goal state is valid: that hop is off the ZPM, the one place the plan
+   perturbs the base (the paper's "access to the ZPM"). The solution path is
+   dense: its consecutive states are single steering steps, so the straight
+   motion between them is what the robot executes; its last segment is the
+   hop. Reverse it for execution. The ZPM part is then shortened by ZPM
+   smoothing (smoothing_passes passes).
+
+   Implements the evident intent of the paper's pseudo-code, whose slips
+   DESIGN.md lists: delta = sample - current (not current - sample), the
+   extension runs while neither timeout nor collision, and failure is
+   returned after the main loop, not inside it.
+
+   @par External documentation
+   B. A. Bittner, J. Reid, K. C. Wolfe, Floating-base manipulation on
+   zero-perturbation manifolds.
+*/
+class ZPMRRT : public ompl::base::Planner {
+ public:
+  ZPMRRT(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const PerturbationModel> model);
+  ~ZPMRRT() override;
+
+  ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
+  void clear() override;
+  void setup() override;
+  void getPlannerData(ompl::base::PlannerData& data) const override;
+
+  /** Steering step length (rad). Default 0.05. */
+  void setStepSize(double dt) { steering_settings_.dt = dt; }
+  double getStepSize() const { return steering_settings_.dt; }
+  /** Arc length between tree vertices (rad). Default 0.2. */
+  void setVertexSpacing(double spacing) { vertex_spacing_ = spacing; }
+  double getVertexSpacing() const { return vertex_spacing_; }
+  /** Probability of sampling one of the goal states. Default 0.5. */
+  void setStartBias(double bias) { start_bias_ = bias; }
+  double getStartBias() const { return start_bias_; }
+  /** Distance (rad) from a vertex to a goal state at which the search hops over. Default 0.5. */
+  void setAlpha(double alpha) { alpha_ = alpha; }
+  double getAlpha() const { return alpha_; }
+  /** Cap on one extension's arc length (rad). Default 10. */
+  void setMaxExtension(double arc) { steering_settings_.max_arc = arc; }
+  double getMaxExtension() const { return steering_settings_.max_arc; }
+  /** Passes of ZPM smoothing on a solution (0 disables it). Default 3. */
+  void setSmoothingPasses(int passes) { smoothing_passes_ = passes; }
+  int getSmoothingPasses() const { return smoothing_passes_; }
+
+  /** Seeds the planner's own random choices (sampling and smoothing). */
+  void setLocalSeed(std::uint_fast32_t seed) { rng_.setLocalSeed(seed); }
+
+  /** Index of the last ZPM state of the last solution path (the hop follows it). */
+  std::size_t getZpmEnd() const { return zpm_end_; }
+
+ protected:
+  class Motion {
+   public:
+    explicit Motion(const ompl::base::SpaceInformationPtr& si) : state(si->allocState()) {}
+    ompl::base::State* state;
+    Motion* parent{nullptr};
+    // Steering states strictly between the parent and this vertex, in order.
+    std::vector<Eigen::VectorXd> arc;
+  };
+
+  void freeMemory();
+  double distanceFunction(const Motion* a, const Motion* b) const { return si_->distance(a->state, b->state); }
+  Motion* addVertex(Motion* parent, std::vector<Eigen::VectorXd>& arc, const Eigen::VectorXd& shape);
+  // The goal state within alpha of shape whose hop is valid, or -1.
+  int reachableGoal(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals) const;
+  bool motionValid(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const;
+
+  std::shared_ptr<const PerturbationModel> model_;
+  SteeringSettings steering_settings_;
+  std::unique_ptr<ZpmSteering> steering_;
+  double vertex_spacing_{0.2};
+  double start_bias_{0.5};
+  double alpha_{0.5};
+  int smoothing_passes_{3};
+
+  ompl::base::StateSamplerPtr sampler_;
+  std::shared_ptr<ompl::NearestNeighbors<Motion*>> nn_;
+  ompl::RNG rng_;
+  Motion* lastGoalMotion_{nullptr};
+  std::size_t zpm_end_{0};
+  mutable ompl::base::State* scratch_from_{nullptr};
+  mutable ompl::base::State* scratch_to_{nullptr};
+};
+
+}  // namespace zpm

@@ -1,0 +1,100 @@
+// Steering along the zero-perturbation manifold (the paper's ExtendAlongZPM,
+// without the tree bookkeeping).
+//
+// Each step d (|d| = dt) is a straight joint segment c -> c + d whose executed
+// base motion is zero to fourth order: d is chosen in the null space of
+// (P(c + g1 d) + P(c + g2 d)) / 2 at the two Gauss points g1,2 = 1/2 -+ sqrt(3)/6,
+// by fixed-point iteration from the projection at c. Zero mean twist over the
+// two Gauss points kills the fourth-order Magnus step entirely (the bracket
+// term [xi_1, -xi_1] vanishes too), so the drift of a step is O(dt^5) plus the
+// iteration's residual |S_mean d|, which must fall below residual_tolerance *
+// |d|: a step whose iteration does not converge (the gap nearly perpendicular
+// to the ZPM, where the projected direction is ill-conditioned) is refused,
+// never taken imprecisely. DESIGN.md's midpoint step (second order) is the
+// one-point version of this rule.
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+
+#include "zpm/collision_world.hpp"
+#include "zpm/connection.hpp"
+#include "zpm/null_space.hpp"
+#include "zpm/types.hpp"
+
+namespace zpm {
+
+struct SteeringSettings {
+  double dt = 0.05;                  // step length in joint space (rad)
+  double max_arc = 10.0;             // cap on one extension's arc length (rad)
+  int max_iterations = 12;           // fixed-point iterations allowed per step
+  double residual_tolerance = 1e-10; // |S_mean d| / |d| at which a step is accepted
+  double rank_tolerance = kDefaultRankTolerance;
+};
+
+// Why an extension stopped.
+enum class SteeringStop {
+  kReached,      // within the target tolerance of the target
+  kNoProgress,   // a step no longer approaches the target (delta is perpendicular to the ZPM)
+  kInvalid,      // the next step would collide or leave the joint limits
+  kArcLimit,     // max_arc travelled
+  kInterrupted,  // the caller asked to stop
+};
+
+struct SteeringResult {
+  SteeringStop stop;
+  double arc_length;
+  int steps;
+};
+
+class ZpmSteering {
+ public:
+  // Validity of the straight motion between two shapes (collision and limits).
+  using MotionCheck = std::function<bool(const Eigen::VectorXd& from, const Eigen::VectorXd& to)>;
+  // Called after each accepted step with the new shape; return false to stop.
+  using StepCallback = std::function<bool(const Eigen::VectorXd& shape)>;
+
+  ZpmSteering(std::shared_ptr<const PerturbationModel> model, const SteeringSettings& settings);
+
+  const SteeringSettings& settings() const { return settings_; }
+  const PerturbationModel& model() const { return *model_; }
+
+  // One zero-perturbation step from current towards target, written to step
+  // (length dt, or |target - current| if shorter). Returns false if the ZPM
+  // offers no direction towards the target or the step does not converge.
+  bool step(const Eigen::VectorXd& current, const Eigen::VectorXd& target, Eigen::VectorXd& step_out);
+
+  // Steers current towards target until one of SteeringStop happens; current
+  // is updated in place. The last step ends within target_tolerance of target
+  // when the projection of the remaining gap onto the ZPM is the whole gap.
+  SteeringResult extend(Eigen::VectorXd& current, const Eigen::VectorXd& target, double target_tolerance,
+                        const MotionCheck& motion_valid, const StepCallback& on_step);
+
+ private:
+  // Direction (unit, in null(S)) of delta projected at the shape, or false.
+  bool zpm_direction(const Eigen::VectorXd& shape, const Eigen::VectorXd& delta, Eigen::VectorXd& out);
+
+  std::shared_ptr<const PerturbationModel> model_;
+  SteeringSettings settings_;
+  ChainState state_;
+  NullSpaceProjector projector_;
+  Eigen::Matrix3Xd p_, p_mean_;
+  Eigen::MatrixXd rows_;
+  Eigen::VectorXd delta_, direction_, probe_, next_, gap_, from_;
+};
+
+const char* to_string(SteeringStop stop);
+
+struct SteeredPath {
+  RowMatrix states;  // from the start shape (row 0) to where steering stopped
+  SteeringResult result;
+};
+
+// One extension from `from` towards `target`, every state recorded; motions
+// are checked against world unless it is null.
+SteeredPath steer(std::shared_ptr<const PerturbationModel> model, const CollisionWorld* world,
+                  const Eigen::VectorXd& from, const Eigen::VectorXd& target, const SteeringSettings& settings,
+                  double target_tolerance);
+
+}  // namespace zpm

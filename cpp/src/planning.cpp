@@ -1,0 +1,131 @@
+#include "zpm/planning.hpp"
+
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/goals/GoalStates.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/rrt/RRT.h>
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "zpm/ompl_space.hpp"
+#include "zpm/zpm_rrt.hpp"
+
+namespace zpm {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace {
+
+// OMPL's RRT with its own goal-bias RNG seeded (the state sampler is seeded by
+// the space), so that a baseline plan is reproducible too.
+class SeededRRT : public og::RRT {
+ public:
+  SeededRRT(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed) : og::RRT(si) { rng_.setLocalSeed(seed); }
+};
+
+ob::PlannerPtr make_planner(const PlanRequest& request, const ob::SpaceInformationPtr& si) {
+  if (request.planner == "zpm-rrt") {
+    auto planner = std::make_shared<ZPMRRT>(si, request.model);
+    planner->setLocalSeed(request.seed);
+    return planner;
+  }
+  if (request.planner == "rrt") return std::make_shared<SeededRRT>(si, request.seed);
+  throw std::invalid_argument("unknown planner '" + request.planner + "'");
+}
+
+// Rows of the path with every straight segment cut into pieces of at most
+// resolution; entry (an index into states) is mapped to the dense index.
+RowMatrix densify(const std::vector<Eigen::VectorXd>& states, double resolution, std::size_t& entry) {
+  std::vector<Eigen::VectorXd> rows{states.front()};
+  std::size_t dense_entry = 0;
+  for (std::size_t k = 1; k < states.size(); ++k) {
+    const Eigen::VectorXd delta = states[k] - states[k - 1];
+    const int pieces = std::max(1, static_cast<int>(std::ceil(delta.norm() / resolution - 1e-9)));
+    for (int p = 1; p <= pieces; ++p) rows.push_back(states[k - 1] + (static_cast<double>(p) / pieces) * delta);
+    if (k == entry) dense_entry = rows.size() - 1;
+  }
+  entry = dense_entry;
+  RowMatrix out(rows.size(), states.front().size());
+  for (std::size_t r = 0; r < rows.size(); ++r) out.row(r) = rows[r].transpose();
+  return out;
+}
+
+}  // namespace
+
+const std::vector<std::string>& planner_names() {
+  static const std::vector<std::string> names{"zpm-rrt", "rrt"};
+  return names;
+}
+
+PlanOutcome plan_once(const PlanRequest& request) {
+  const int n = request.world->chain().n_joints();
+  if (request.goal.size() != n || request.starts.cols() != n || request.starts.rows() == 0)
+    throw std::invalid_argument("goal and starts must have n_joints entries, and starts at least one row");
+  if (!(request.time_limit > 0.0)) throw std::invalid_argument("time_limit must be positive");
+  if (!(request.resolution > 0.0)) throw std::invalid_argument("resolution must be positive");
+
+  const ob::SpaceInformationPtr si = make_space_information(request.world, request.seed);
+  const ob::PlannerPtr planner = make_planner(request, si);
+  for (const auto& [name, value] : request.params) {
+    if (!planner->params().hasParam(name))
+      throw std::invalid_argument("planner '" + request.planner + "' has no parameter '" + name + "'");
+    if (!planner->params().setParam(name, value))
+      throw std::invalid_argument("parameter '" + name + "' cannot take the value '" + value + "'");
+  }
+
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::State* state = si->allocState();
+  as_vector(state, n) = request.goal;
+  pdef->addStartState(state);
+  auto goals = std::make_shared<ob::GoalStates>(si);
+  for (Eigen::Index r = 0; r < request.starts.rows(); ++r) {
+    as_vector(state, n) = request.starts.row(r).transpose();
+    goals->addState(state);
+  }
+  si->freeState(state);
+  pdef->setGoal(goals);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+
+  ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(request.time_limit);
+  if (request.interrupt) ptc = ob::plannerOrTerminationCondition(ptc, ob::PlannerTerminationCondition(request.interrupt));
+  const auto begin = std::chrono::steady_clock::now();
+  const ob::PlannerStatus status = planner->solve(ptc);
+  PlanOutcome outcome;
+  outcome.planning_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  outcome.status = status.asString();
+  planner->params().getParams(outcome.params);
+  ob::PlannerData data(si);
+  planner->getPlannerData(data);
+  outcome.tree_size = data.numVertices();
+  if (status != ob::PlannerStatus::EXACT_SOLUTION) return outcome;
+
+  // OMPL order: goal shape -> ... -> a start shape. Executed in reverse.
+  const auto& geometric = *pdef->getSolutionPath()->as<og::PathGeometric>();
+  std::vector<Eigen::VectorXd> states;
+  for (std::size_t k = geometric.getStateCount(); k-- > 0;) states.emplace_back(as_vector(geometric.getState(k), n));
+  const auto* zpm = dynamic_cast<const ZPMRRT*>(planner.get());
+  std::size_t entry = zpm ? states.size() - 1 - zpm->getZpmEnd() : 0;
+  // The path ends on a start shape to within the goal threshold; snap to the
+  // nearest one so that the path begins exactly there.
+  Eigen::Index nearest = 0;
+  (request.starts.rowwise() - states.front().transpose()).rowwise().norm().minCoeff(&nearest);
+  const Eigen::VectorXd start = request.starts.row(nearest).transpose();
+  if ((start - states.front()).norm() > 0.0) {
+    CollisionWorld::Query query(*request.world);
+    if (!request.world->is_motion_valid(start, states.front(), query)) return outcome;
+    states.insert(states.begin(), start);
+    if (zpm) ++entry;
+  }
+  outcome.path = densify(states, request.resolution, entry);
+  outcome.zpm_entry = static_cast<int>(entry);
+  outcome.start_index = static_cast<int>(nearest);
+  outcome.solved = true;
+  return outcome;
+}
+
+}  // namespace zpm

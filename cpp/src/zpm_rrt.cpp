@@ -1,0 +1,218 @@
+#include "zpm/zpm_rrt.hpp"
+
+#include <ompl/base/goals/GoalStates.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/tools/config/SelfConfig.h>
+
+#include <algorithm>
+#include <numeric>
+
+#include "zpm/ompl_space.hpp"
+#include "zpm/zpm_smoothing.hpp"
+
+namespace zpm {
+
+namespace ob = ompl::base;
+
+ZPMRRT::ZPMRRT(const ob::SpaceInformationPtr& si, std::shared_ptr<const PerturbationModel> model)
+    : ob::Planner(si, "ZPMRRT"), model_(std::move(model)) {
+  specs_.approximateSolutions = false;
+  specs_.directed = true;
+  specs_.multithreaded = false;
+  // The defaults were chosen by measurement on the paper's emplacement scenes
+  // (bench/); DESIGN.md records the numpy study that preceded them.
+  declareParam<double>("dt", this, &ZPMRRT::setStepSize, &ZPMRRT::getStepSize, "0.005:0.005:0.5");
+  declareParam<double>("vertex_spacing", this, &ZPMRRT::setVertexSpacing, &ZPMRRT::getVertexSpacing, "0.01:0.01:2.");
+  declareParam<double>("start_bias", this, &ZPMRRT::setStartBias, &ZPMRRT::getStartBias, "0.:.05:1.");
+  declareParam<double>("alpha", this, &ZPMRRT::setAlpha, &ZPMRRT::getAlpha, "0.01:0.01:3.");
+  declareParam<double>("max_extension", this, &ZPMRRT::setMaxExtension, &ZPMRRT::getMaxExtension, "0.1:0.1:100.");
+  declareParam<int>("smoothing_passes", this, &ZPMRRT::setSmoothingPasses, &ZPMRRT::getSmoothingPasses, "0:1:10");
+}
+
+ZPMRRT::~ZPMRRT() {
+  freeMemory();
+  if (scratch_from_) si_->freeState(scratch_from_);
+  if (scratch_to_) si_->freeState(scratch_to_);
+}
+
+void ZPMRRT::setup() {
+  Planner::setup();
+  if (static_cast<int>(si_->getStateDimension()) != model_->chain().n_joints())
+    throw ompl::Exception(getName(), "the state space dimension differs from the model's joint count");
+  if (!nn_) nn_.reset(ompl::tools::SelfConfig::getDefaultNearestNeighbors<Motion*>(this));
+  nn_->setDistanceFunction([this](const Motion* a, const Motion* b) { return distanceFunction(a, b); });
+  if (!scratch_from_) scratch_from_ = si_->allocState();
+  if (!scratch_to_) scratch_to_ = si_->allocState();
+}
+
+void ZPMRRT::clear() {
+  Planner::clear();
+  sampler_.reset();
+  freeMemory();
+  if (nn_) nn_->clear();
+  lastGoalMotion_ = nullptr;
+  zpm_end_ = 0;
+}
+
+void ZPMRRT::freeMemory() {
+  if (!nn_) return;
+  std::vector<Motion*> motions;
+  nn_->list(motions);
+  for (Motion* motion : motions) {
+    si_->freeState(motion->state);
+    delete motion;
+  }
+}
+
+bool ZPMRRT::motionValid(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const {
+  const int n = model_->chain().n_joints();
+  as_vector(scratch_from_, n) = from;
+  as_vector(scratch_to_, n) = to;
+  return si_->checkMotion(scratch_from_, scratch_to_);
+}
+
+ZPMRRT::Motion* ZPMRRT::addVertex(Motion* parent, std::vector<Eigen::VectorXd>& arc, const Eigen::VectorXd& shape) {
+  auto* motion = new Motion(si_);
+  as_vector(motion->state, model_->chain().n_joints()) = shape;
+  motion->parent = parent;
+  motion->arc = std::move(arc);
+  arc.clear();
+  nn_->add(motion);
+  return motion;
+}
+
+int ZPMRRT::reachableGoal(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals) const {
+  std::vector<std::pair<double, int>> near;
+  for (std::size_t i = 0; i < goals.size(); ++i) {
+    const double d = (goals[i] - shape).norm();
+    if (d < alpha_) near.emplace_back(d, static_cast<int>(i));
+  }
+  std::sort(near.begin(), near.end());
+  for (const auto& [distance, index] : near)
+    if (motionValid(shape, goals[index])) return index;
+  return -1;
+}
+
+ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
+  checkValidity();
+  const auto* goal = dynamic_cast<const ob::GoalStates*>(pdef_->getGoal().get());
+  if (goal == nullptr || goal->getStateCount() == 0) {
+    OMPL_ERROR("%s: the goal must be an ompl::base::GoalStates with at least one state", getName().c_str());
+    return ob::PlannerStatus::INVALID_GOAL;
+  }
+  const int n = model_->chain().n_joints();
+  std::vector<Eigen::VectorXd> goals;
+  for (std::size_t i = 0; i < goal->getStateCount(); ++i) goals.emplace_back(as_vector(goal->getState(i), n));
+
+  while (const ob::State* st = pis_.nextStart()) {
+    auto* motion = new Motion(si_);
+    si_->copyState(motion->state, st);
+    nn_->add(motion);
+  }
+  if (nn_->size() == 0) {
+    OMPL_ERROR("%s: there are no valid initial states", getName().c_str());
+    return ob::PlannerStatus::INVALID_START;
+  }
+  if (!sampler_) sampler_ = si_->allocStateSampler();
+  if (!steering_ || steering_->settings().dt != steering_settings_.dt ||
+      steering_->settings().max_arc != steering_settings_.max_arc)
+    steering_ = std::make_unique<ZpmSteering>(model_, steering_settings_);
+  OMPL_INFORM("%s: starting planning with %u states already in datastructure", getName().c_str(), nn_->size());
+
+  const ZpmSteering::MotionCheck valid = [this](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return motionValid(a, b);
+  };
+  Motion* solution = nullptr;
+  int goal_index = -1;
+  {
+    std::vector<Motion*> roots;
+    nn_->list(roots);
+    for (Motion* root : roots)
+      if (!solution && (goal_index = reachableGoal(as_vector(root->state, n), goals)) >= 0) solution = root;
+  }
+
+  Motion sample_motion(si_);
+  Eigen::VectorXd sample(n), current(n), last(n);
+  std::vector<Eigen::VectorXd> arc;
+  while (!solution && !ptc) {
+    if (rng_.uniform01() < start_bias_)
+      si_->copyState(sample_motion.state, goal->getState(rng_.uniformInt(0, static_cast<int>(goals.size()) - 1)));
+    else
+      sampler_->sampleUniform(sample_motion.state);
+    Motion* parent = nn_->nearest(&sample_motion);
+    sample = as_vector(sample_motion.state, n);
+    current = last = as_vector(parent->state, n);
+    arc.clear();
+    double spacing = 0.0;
+    // ExtendAlongZPM: a vertex every vertex_spacing of arc, and each vertex
+    // tried against the start shapes.
+    const auto on_step = [&](const Eigen::VectorXd& shape) {
+      spacing += (shape - last).norm();
+      last = shape;
+      if (spacing < vertex_spacing_) {
+        arc.push_back(shape);
+        return !ptc;
+      }
+      parent = addVertex(parent, arc, shape);
+      spacing = 0.0;
+      if ((goal_index = reachableGoal(shape, goals)) >= 0) {
+        solution = parent;
+        return false;
+      }
+      return !ptc;
+    };
+    steering_->extend(current, sample, 1e-9, valid, on_step);
+    if (!solution && !arc.empty()) {  // the extension's end becomes a vertex too
+      const Eigen::VectorXd end = arc.back();
+      arc.pop_back();
+      parent = addVertex(parent, arc, end);
+      if ((goal_index = reachableGoal(end, goals)) >= 0) solution = parent;
+    }
+  }
+  si_->freeState(sample_motion.state);
+  if (!solution) {
+    OMPL_INFORM("%s: no start shape reached; created %u states", getName().c_str(), nn_->size());
+    return ob::PlannerStatus::TIMEOUT;
+  }
+
+  ZpmPath zpm_path;
+  std::vector<Motion*> chain;
+  for (Motion* m = solution; m != nullptr; m = m->parent) chain.push_back(m);
+  std::reverse(chain.begin(), chain.end());
+  for (std::size_t k = 0; k < chain.size(); ++k) {
+    zpm_path.vertices.emplace_back(as_vector(chain[k]->state, n));
+    if (k > 0) zpm_path.arcs.push_back(chain[k]->arc);
+  }
+  smooth_zpm_path(zpm_path, *steering_, valid, rng_, smoothing_passes_);
+
+  std::vector<Eigen::VectorXd> dense = zpm_path.dense();
+  zpm_end_ = dense.size() - 1;
+  if ((goals[goal_index] - dense.back()).norm() > 0.0) dense.push_back(goals[goal_index]);
+  auto path = std::make_shared<ompl::geometric::PathGeometric>(si_);
+  ob::State* state = si_->allocState();
+  for (const auto& shape : dense) {
+    as_vector(state, n) = shape;
+    path->append(state);
+  }
+  si_->freeState(state);
+  pdef_->addSolutionPath(path, false, 0.0, getName());
+  lastGoalMotion_ = solution;
+  OMPL_INFORM("%s: created %u states; path of %zu states, ZPM part %zu", getName().c_str(), nn_->size(),
+              dense.size(), zpm_end_ + 1);
+  return ob::PlannerStatus::EXACT_SOLUTION;
+}
+
+void ZPMRRT::getPlannerData(ob::PlannerData& data) const {
+  Planner::getPlannerData(data);
+  std::vector<Motion*> motions;
+  if (nn_) nn_->list(motions);
+  if (lastGoalMotion_) data.addGoalVertex(ob::PlannerDataVertex(lastGoalMotion_->state));
+  for (const Motion* motion : motions) {
+    if (motion->parent == nullptr)
+      data.addStartVertex(ob::PlannerDataVertex(motion->state));
+    else
+      data.addEdge(ob::PlannerDataVertex(motion->parent->state), ob::PlannerDataVertex(motion->state));
+  }
+}
+
+}  // namespace zpm

@@ -1,0 +1,126 @@
+#include "zpm/zpm_steering.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace zpm {
+
+namespace {
+const double kGaussOffset = std::sqrt(3.0) / 6.0;
+}
+
+ZpmSteering::ZpmSteering(std::shared_ptr<const PerturbationModel> model, const SteeringSettings& settings)
+    : model_(std::move(model)),
+      settings_(settings),
+      state_(model_->chain()),
+      projector_(model_->chain().n_joints(), settings.rank_tolerance) {
+  if (!(settings.dt > 0.0) || !std::isfinite(settings.dt)) throw std::invalid_argument("dt must be positive");
+  if (!(settings.max_arc > 0.0)) throw std::invalid_argument("max_arc must be positive");
+  if (settings.max_iterations < 0) throw std::invalid_argument("max_iterations must be >= 0");
+  if (!(settings.residual_tolerance > 0.0)) throw std::invalid_argument("residual_tolerance must be positive");
+  const int n = model_->chain().n_joints();
+  p_.resize(3, n);
+  p_mean_.resize(3, n);
+  rows_.resize(model_->n_selected(), n);
+  delta_.resize(n);
+  direction_.resize(n);
+  probe_.resize(n);
+  next_.resize(n);
+  gap_.resize(n);
+  from_.resize(n);
+}
+
+bool ZpmSteering::zpm_direction(const Eigen::VectorXd& shape, const Eigen::VectorXd& delta, Eigen::VectorXd& out) {
+  model_->perturbation_map(shape, state_, p_);
+  model_->select_rows(p_, rows_);
+  projector_.project(rows_, delta, out);
+  const double norm = out.norm();
+  // A projection at rounding level of delta is "perpendicular to the ZPM".
+  if (!(norm > 1e-12 * delta.norm())) return false;
+  out /= norm;
+  return true;
+}
+
+bool ZpmSteering::step(const Eigen::VectorXd& current, const Eigen::VectorXd& target, Eigen::VectorXd& step_out) {
+  delta_ = target - current;
+  const double length = std::min(settings_.dt, delta_.norm());
+  if (!(length > 0.0) || !zpm_direction(current, delta_, direction_)) return false;
+  step_out = length * direction_;
+  for (int it = 0;; ++it) {
+    // The selected rows of P averaged over the step's two Gauss points.
+    probe_ = current + (0.5 - kGaussOffset) * step_out;
+    model_->perturbation_map(probe_, state_, p_mean_);
+    probe_ = current + (0.5 + kGaussOffset) * step_out;
+    model_->perturbation_map(probe_, state_, p_);
+    p_mean_ = 0.5 * (p_mean_ + p_);
+    model_->select_rows(p_mean_, rows_);
+    if ((rows_ * step_out).norm() <= settings_.residual_tolerance * length) return step_out.allFinite();
+    if (it == settings_.max_iterations) return false;
+    projector_.project(rows_, delta_, direction_);
+    const double norm = direction_.norm();
+    if (!(norm > 1e-12 * delta_.norm())) return false;
+    step_out = (length / norm) * direction_;
+  }
+}
+
+SteeringResult ZpmSteering::extend(Eigen::VectorXd& current, const Eigen::VectorXd& target, double target_tolerance,
+                                   const MotionCheck& motion_valid, const StepCallback& on_step) {
+  SteeringResult result{SteeringStop::kReached, 0.0, 0};
+  Eigen::VectorXd& d = next_;
+  Eigen::VectorXd& gap = gap_;
+  while (true) {
+    gap = target - current;
+    if (gap.norm() <= target_tolerance) return result.stop = SteeringStop::kReached, result;
+    if (result.arc_length >= settings_.max_arc) return result.stop = SteeringStop::kArcLimit, result;
+    // A step that does not shorten the gap (|gap - d| >= |gap|) is no progress:
+    // the literal "delta perpendicular to the ZPM" test almost never fires.
+    if (!step(current, target, d) || d.dot(gap) <= 0.5 * d.squaredNorm())
+      return result.stop = SteeringStop::kNoProgress, result;
+    from_ = current;
+    current += d;
+    if (!motion_valid(from_, current)) {
+      current = from_;
+      return result.stop = SteeringStop::kInvalid, result;
+    }
+    result.arc_length += d.norm();
+    ++result.steps;
+    if (on_step && !on_step(current)) return result.stop = SteeringStop::kInterrupted, result;
+  }
+}
+
+const char* to_string(SteeringStop stop) {
+  switch (stop) {
+    case SteeringStop::kReached: return "reached";
+    case SteeringStop::kNoProgress: return "no progress";
+    case SteeringStop::kInvalid: return "invalid";
+    case SteeringStop::kArcLimit: return "arc limit";
+    case SteeringStop::kInterrupted: return "interrupted";
+  }
+  return "unknown";
+}
+
+SteeredPath steer(std::shared_ptr<const PerturbationModel> model, const CollisionWorld* world,
+                  const Eigen::VectorXd& from, const Eigen::VectorXd& target, const SteeringSettings& settings,
+                  double target_tolerance) {
+  const int n = model->chain().n_joints();
+  if (from.size() != n || target.size() != n) throw std::invalid_argument("from and target need n_joints entries");
+  ZpmSteering steering(std::move(model), settings);
+  std::unique_ptr<CollisionWorld::Query> query;
+  if (world) query = std::make_unique<CollisionWorld::Query>(*world);
+  const ZpmSteering::MotionCheck valid = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return world == nullptr || world->is_motion_valid(a, b, *query);
+  };
+  std::vector<Eigen::VectorXd> states{from};
+  Eigen::VectorXd current = from;
+  SteeredPath out;
+  out.result = steering.extend(current, target, target_tolerance, valid, [&](const Eigen::VectorXd& shape) {
+    states.push_back(shape);
+    return true;
+  });
+  out.states.resize(static_cast<Eigen::Index>(states.size()), n);
+  for (std::size_t k = 0; k < states.size(); ++k) out.states.row(static_cast<Eigen::Index>(k)) = states[k].transpose();
+  return out;
+}
+
+}  // namespace zpm

@@ -1,0 +1,122 @@
+"""The paper's scenarios, read from documented data files in ``zpm/data``.
+
+:func:`emplacement` builds the emplacement task of the paper's Section VI: the
+13-link swimmer (drag ratio 10, base link 6) must reach a goal shape that puts
+both hands at two targets, among 1, 2 or 3 circular obstacles, coming from any
+of the generalized U-shapes. The numbers live in ``data/emplacement.json``,
+which says how they were chosen.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from importlib import resources
+
+import numpy as np
+
+from ._validation import as_array, as_int
+from .collision import CollisionWorld
+from .models import ChainModel, ViscousChain
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A planning problem: a model, a goal shape, start shapes and a scene.
+
+    Attributes
+    ----------
+    name : str
+        Identifier, e.g. ``"emplacement-3"``.
+    model : ChainModel
+        The robot.
+    goal : numpy.ndarray, shape (n,)
+        The shape to reach precisely (rad).
+    starts : numpy.ndarray, shape (m, n)
+        Acceptable start shapes, all collision-free.
+    targets : numpy.ndarray, shape (2, 2)
+        World positions the hands must reach (left hand first); the goal's
+        hands with the base at the origin.
+    obstacles : numpy.ndarray, shape (k, 3)
+        Circles ``(x, y, r)`` in the world frame (body lengths).
+    link_radius : float
+        Capsule radius of the links.
+    joint_limits : numpy.ndarray, shape (n, 2)
+        Lower and upper limit of each joint (rad).
+    base_pose : numpy.ndarray, shape (3,)
+        World pose of the base at the start (and while collision checking).
+    world : CollisionWorld
+        The scene, built from the fields above.
+    """
+
+    name: str
+    model: ChainModel
+    goal: np.ndarray
+    starts: np.ndarray
+    targets: np.ndarray
+    obstacles: np.ndarray
+    link_radius: float
+    joint_limits: np.ndarray
+    base_pose: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    world: CollisionWorld = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        world = CollisionWorld(self.model, self.obstacles, self.link_radius, self.joint_limits, self.base_pose)
+        object.__setattr__(self, "world", world)
+
+
+def u_shapes(n_links: int, base_link: int) -> np.ndarray:
+    """The generalized U-shapes: one joint left of the base and one right of it at +pi/2.
+
+    In zpm's convention (every joint measured left to right) a U is
+    ``theta[i] = theta[j] = +pi/2`` for ``i < base_link <= j``: both arms fold
+    towards +y. (The paper's footnote measures left joints outwards from the
+    base, hence its "negative left, positive right".) Rows are ordered by
+    ``i``, then ``j``; ``base_link * (n_links - 1 - base_link)`` rows.
+    """
+    n_links = as_int(n_links, "n_links", minimum=2)
+    base_link = as_int(base_link, "base_link", 0, n_links - 1)
+    rows = []
+    for i in range(base_link):
+        for j in range(base_link, n_links - 1):
+            theta = np.zeros(n_links - 1)
+            theta[i] = theta[j] = np.pi / 2
+            rows.append(theta)
+    return np.array(rows).reshape(-1, n_links - 1)
+
+
+def _load(name: str) -> dict:
+    return json.loads(resources.files("zpm").joinpath("data", name).read_text())
+
+
+EMPLACEMENT_LAYOUTS = (1, 2, 3)
+"""Obstacle counts of the named emplacement layouts."""
+
+
+def emplacement(n_obstacles: int = 3) -> Scenario:
+    """The emplacement scenario with ``n_obstacles`` (1, 2 or 3) obstacles.
+
+    Start shapes are the 36 U-shapes of the 13-link swimmer minus those that
+    collide with the obstacles. Layout ``k + 1`` is layout ``k`` plus one
+    obstacle, as in the paper. See ``zpm/data/emplacement.json``.
+    """
+    if isinstance(n_obstacles, bool) or n_obstacles not in EMPLACEMENT_LAYOUTS:
+        raise ValueError(f"n_obstacles must be one of {EMPLACEMENT_LAYOUTS}, got {n_obstacles!r}")
+    data = _load("emplacement.json")
+    robot = data["robot"]
+    model = ViscousChain(robot["n_links"], base_link=robot["base_link"], drag_ratio=robot["drag_ratio"])
+    goal = as_array(data["goal"], "goal", (model.n_joints,))
+    limits = np.tile(data["joint_limits"], (model.n_joints, 1))
+    obstacles = as_array(data["layouts"][str(n_obstacles)], "obstacles", (n_obstacles, 3))
+    probe = CollisionWorld(model, obstacles, data["link_radius"], limits)
+    starts = np.array([s for s in u_shapes(model.n_links, model.base_link) if probe.is_valid(s)])
+    return Scenario(
+        name=f"emplacement-{n_obstacles}",
+        model=model,
+        goal=goal,
+        starts=starts,
+        targets=model.hand_positions(goal),
+        obstacles=obstacles,
+        link_radius=float(data["link_radius"]),
+        joint_limits=limits,
+    )
