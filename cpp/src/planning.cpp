@@ -45,7 +45,8 @@ RowMatrix densify(const std::vector<Eigen::VectorXd>& states, double resolution,
   for (std::size_t k = 1; k < states.size(); ++k) {
     const Eigen::VectorXd delta = states[k] - states[k - 1];
     const int pieces = std::max(1, static_cast<int>(std::ceil(delta.norm() / resolution - 1e-9)));
-    for (int p = 1; p <= pieces; ++p) rows.push_back(states[k - 1] + (static_cast<double>(p) / pieces) * delta);
+    for (int p = 1; p < pieces; ++p) rows.push_back(states[k - 1] + (static_cast<double>(p) / pieces) * delta);
+    rows.push_back(states[k]);  // exactly, so that the path ends on the goal shape
     if (k == entry) dense_entry = rows.size() - 1;
   }
   entry = dense_entry;

@@ -19,8 +19,11 @@ ZPMRRT::ZPMRRT(const ob::SpaceInformationPtr& si, std::shared_ptr<const Perturba
   specs_.approximateSolutions = false;
   specs_.directed = true;
   specs_.multithreaded = false;
-  // The defaults were chosen by measurement on the paper's emplacement scenes
-  // (bench/); DESIGN.md records the numpy study that preceded them.
+  // Defaults chosen by measurement on the three emplacement scenes, 30 seeds
+  // each (bench/sweep_parameters.py): dt 0.1 and vertex spacing 0.5 beat
+  // DESIGN.md's starting point (0.05, 0.2) by 2-8x in median and 90th
+  // percentile planning time; the fourth-order step keeps the drift of a
+  // 0.1 rad step near 1e-9.
   declareParam<double>("dt", this, &ZPMRRT::setStepSize, &ZPMRRT::getStepSize, "0.005:0.005:0.5");
   declareParam<double>("vertex_spacing", this, &ZPMRRT::setVertexSpacing, &ZPMRRT::getVertexSpacing, "0.01:0.01:2.");
   declareParam<double>("start_bias", this, &ZPMRRT::setStartBias, &ZPMRRT::getStartBias, "0.:.05:1.");
@@ -71,8 +74,19 @@ bool ZPMRRT::motionValid(const Eigen::VectorXd& from, const Eigen::VectorXd& to)
   return si_->checkMotion(scratch_from_, scratch_to_);
 }
 
+ZPMRRT::Motion* ZPMRRT::nearestFresh(const Motion* sample, std::size_t goal) {
+  std::vector<Motion*> near;
+  for (std::size_t k = 8;; k *= 2) {
+    nn_->nearestK(const_cast<Motion*>(sample), k, near);
+    for (Motion* motion : near)
+      if (!motion->exhausted[goal]) return motion;
+    if (near.size() < k) return nullptr;  // every vertex tried
+  }
+}
+
 ZPMRRT::Motion* ZPMRRT::addVertex(Motion* parent, std::vector<Eigen::VectorXd>& arc, const Eigen::VectorXd& shape) {
   auto* motion = new Motion(si_);
+  motion->exhausted.assign(parent->exhausted.size(), false);
   as_vector(motion->state, model_->chain().n_joints()) = shape;
   motion->parent = parent;
   motion->arc = std::move(arc);
@@ -107,6 +121,7 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
   while (const ob::State* st = pis_.nextStart()) {
     auto* motion = new Motion(si_);
     si_->copyState(motion->state, st);
+    motion->exhausted.assign(goals.size(), false);
     nn_->add(motion);
   }
   if (nn_->size() == 0) {
@@ -135,11 +150,16 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
   Eigen::VectorXd sample(n), current(n), last(n);
   std::vector<Eigen::VectorXd> arc;
   while (!solution && !ptc) {
-    if (rng_.uniform01() < start_bias_)
-      si_->copyState(sample_motion.state, goal->getState(rng_.uniformInt(0, static_cast<int>(goals.size()) - 1)));
-    else
+    int towards = -1;  // the goal state sampled, if any
+    if (rng_.uniform01() < start_bias_) {
+      towards = rng_.uniformInt(0, static_cast<int>(goals.size()) - 1);
+      si_->copyState(sample_motion.state, goal->getState(towards));
+    } else {
       sampler_->sampleUniform(sample_motion.state);
-    Motion* parent = nn_->nearest(&sample_motion);
+    }
+    Motion* parent = towards < 0 ? nn_->nearest(&sample_motion) : nearestFresh(&sample_motion, towards);
+    if (parent == nullptr) continue;
+    if (towards >= 0) parent->exhausted[towards] = true;
     sample = as_vector(sample_motion.state, n);
     current = last = as_vector(parent->state, n);
     arc.clear();
@@ -154,6 +174,7 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
         return !ptc;
       }
       parent = addVertex(parent, arc, shape);
+      if (towards >= 0) parent->exhausted[towards] = true;
       spacing = 0.0;
       if ((goal_index = reachableGoal(shape, goals)) >= 0) {
         solution = parent;
@@ -166,6 +187,7 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
       const Eigen::VectorXd end = arc.back();
       arc.pop_back();
       parent = addVertex(parent, arc, end);
+      if (towards >= 0) parent->exhausted[towards] = true;
       if ((goal_index = reachableGoal(end, goals)) >= 0) solution = parent;
     }
   }

@@ -16,7 +16,7 @@ from .models import ChainModel
 PLANNERS: tuple[str, ...] = tuple(_core.PLANNERS)
 """Planner names accepted by :func:`plan`."""
 
-DEFAULT_DT = 0.05
+DEFAULT_DT = 0.1
 """ZPM-RRT's default steering step (rad), also the resolution of returned paths."""
 
 
@@ -132,8 +132,8 @@ def plan(
     attempts : int
         Attempts in all, at least 1.
     **params
-        Planner parameters by their OMPL names. ZPM-RRT: ``dt`` (0.05),
-        ``vertex_spacing`` (0.2), ``start_bias`` (0.5), ``alpha`` (0.5),
+        Planner parameters by their OMPL names. ZPM-RRT: ``dt`` (0.1),
+        ``vertex_spacing`` (0.5), ``start_bias`` (0.5), ``alpha`` (0.5),
         ``max_extension`` (10), ``smoothing_passes`` (3). RRT: ``range``,
         ``goal_bias``.
 

@@ -100,7 +100,7 @@ def emplacement(n_obstacles: int = 3) -> Scenario:
     collide with the obstacles. Layout ``k + 1`` is layout ``k`` plus one
     obstacle, as in the paper. See ``zpm/data/emplacement.json``.
     """
-    if isinstance(n_obstacles, bool) or n_obstacles not in EMPLACEMENT_LAYOUTS:
+    if not isinstance(n_obstacles, int) or isinstance(n_obstacles, bool) or n_obstacles not in EMPLACEMENT_LAYOUTS:
         raise ValueError(f"n_obstacles must be one of {EMPLACEMENT_LAYOUTS}, got {n_obstacles!r}")
     data = _load("emplacement.json")
     robot = data["robot"]

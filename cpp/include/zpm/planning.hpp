@@ -25,7 +25,7 @@ struct PlanRequest {
   std::map<std::string, std::string> params;  // OMPL planner parameters by name
   std::uint32_t seed = 0;
   double time_limit = 10.0;                   // seconds
-  double resolution = 0.05;                   // rad; straight segments are cut to this length
+  double resolution = 0.1;                    // rad; straight segments are cut to this length
   std::function<bool()> interrupt;            // polled by the planner; true stops it
 };
 

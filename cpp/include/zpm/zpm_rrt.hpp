@@ -27,7 +27,11 @@ namespace zpm {
    nearest vertex towards the sample by zero-perturbation steps of length dt
    (ZpmSteering), adding a vertex every vertex_spacing of arc, until it
    collides, leaves the joint limits, reaches the sample, stops making
-   progress or travels max_extension. The search succeeds when a vertex lies
+   progress or travels max_extension. Steering is deterministic, so a start
+   sample is steered from the nearest vertex that has not yet been tried
+   towards that start and does not lie on a curve already steered towards it
+   (a departure from the paper's plain nearest vertex, which retraces the
+   same stuck curve again and again). The search succeeds when a vertex lies
    within alpha of a goal state and the straight hop from that vertex to the
    goal state is valid: that hop is off the ZPM, the one place the plan
    perturbs the base (the paper's "access to the ZPM"). The solution path is
@@ -55,10 +59,10 @@ class ZPMRRT : public ompl::base::Planner {
   void setup() override;
   void getPlannerData(ompl::base::PlannerData& data) const override;
 
-  /** Steering step length (rad). Default 0.05. */
+  /** Steering step length (rad). Default 0.1. */
   void setStepSize(double dt) { steering_settings_.dt = dt; }
   double getStepSize() const { return steering_settings_.dt; }
-  /** Arc length between tree vertices (rad). Default 0.2. */
+  /** Arc length between tree vertices (rad). Default 0.5. */
   void setVertexSpacing(double spacing) { vertex_spacing_ = spacing; }
   double getVertexSpacing() const { return vertex_spacing_; }
   /** Probability of sampling one of the goal states. Default 0.5. */
@@ -88,11 +92,17 @@ class ZPMRRT : public ompl::base::Planner {
     Motion* parent{nullptr};
     // Steering states strictly between the parent and this vertex, in order.
     std::vector<Eigen::VectorXd> arc;
+    // exhausted[i]: steering from here towards goal state i was tried, or this
+    // vertex lies on such a steering curve. Steering is deterministic, so
+    // trying again would retrace the same curve.
+    std::vector<bool> exhausted;
   };
 
   void freeMemory();
   double distanceFunction(const Motion* a, const Motion* b) const { return si_->distance(a->state, b->state); }
   Motion* addVertex(Motion* parent, std::vector<Eigen::VectorXd>& arc, const Eigen::VectorXd& shape);
+  // The nearest vertex to goal state `goal` (held in sample) not yet exhausted for it.
+  Motion* nearestFresh(const Motion* sample, std::size_t goal);
   // The goal state within alpha of shape whose hop is valid, or -1.
   int reachableGoal(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals) const;
   bool motionValid(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const;
@@ -100,7 +110,7 @@ class ZPMRRT : public ompl::base::Planner {
   std::shared_ptr<const PerturbationModel> model_;
   SteeringSettings steering_settings_;
   std::unique_ptr<ZpmSteering> steering_;
-  double vertex_spacing_{0.2};
+  double vertex_spacing_{0.5};
   double start_bias_{0.5};
   double alpha_{0.5};
   int smoothing_passes_{3};

@@ -26,7 +26,7 @@
 namespace zpm {
 
 struct SteeringSettings {
-  double dt = 0.05;                  // step length in joint space (rad)
+  double dt = 0.1;                   // step length in joint space (rad)
   double max_arc = 10.0;             // cap on one extension's arc length (rad)
   int max_iterations = 12;           // fixed-point iterations allowed per step
   double residual_tolerance = 1e-10; // |S_mean d| / |d| at which a step is accepted

@@ -1,0 +1,175 @@
+"""ZPM-RRT and the RRT baseline: validity by independent checks, drift, reproducibility, bad input."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+import zpm
+import oracle
+from zpm.scenarios import Scenario, emplacement
+
+DRIFT_BOUND = 1e-4  # body lengths and rad, the issue's bound on the ZPM part
+
+
+@pytest.fixture(scope="module")
+def scene3():
+    return emplacement(3)
+
+
+@pytest.fixture(scope="module")
+def plans(scene3):
+    return {
+        planner: [zpm.plan(scene3, planner=planner, seed=seed, time_limit=10.0) for seed in range(3)]
+        for planner in zpm.PLANNERS
+    }
+
+
+def densely_collision_free(scene, path, substeps=8):
+    """Independent check: link segments against circles and each other along the interpolated path."""
+    model = scene.model
+    for a, b in zip(path[:-1], path[1:]):
+        for t in np.linspace(0.0, 1.0, substeps + 1):
+            theta = a + t * (b - a)
+            _, ends, _ = oracle.joint_points(theta, model.base_link, model.link_length)
+            segs = [(ends[i], ends[i + 1]) for i in range(model.n_links)]
+            for s0, s1 in segs:
+                for x, y, r in scene.obstacles:
+                    if oracle.point_segment_distance(np.array([x, y]), s0, s1) <= r + scene.link_radius:
+                        return False
+            for i in range(model.n_links):
+                for j in range(i + 2, model.n_links):
+                    if oracle.segment_segment_distance(*segs[i], *segs[j]) <= 2 * scene.link_radius:
+                        return False
+            if np.any(theta < scene.joint_limits[:, 0]) or np.any(theta > scene.joint_limits[:, 1]):
+                return False
+    return True
+
+
+@pytest.mark.parametrize("planner", zpm.PLANNERS)
+def test_paths_join_a_start_to_the_goal_without_collision(scene3, plans, planner):
+    for result in plans[planner]:
+        assert result.solved, result.message
+        np.testing.assert_array_equal(result.path[0], scene3.starts[result.start_index])
+        np.testing.assert_array_equal(result.path[-1], scene3.goal)
+        assert np.linalg.norm(np.diff(result.path, axis=0), axis=1).max() <= zpm.planning.DEFAULT_DT + 1e-12
+        assert densely_collision_free(scene3, result.path)
+
+
+def test_zpm_part_does_not_move_the_base(scene3, plans):
+    for result in plans["zpm-rrt"]:
+        assert result.zpm_entry >= 1  # the start shapes are off the goal's ZPM
+        poses = zpm.integrate_base(scene3.model, result.path[result.zpm_entry :], max_step=1e-3)
+        drift = poses - poses[0]
+        assert np.abs(drift[:, :2]).max() < DRIFT_BOUND and np.abs(drift[:, 2]).max() < DRIFT_BOUND
+    # RRT, knowing nothing of the ZPM, moves the base on the same stretch.
+    rrt = plans["rrt"][0]
+    poses = zpm.integrate_base(scene3.model, rrt.path, max_step=1e-3)
+    assert rrt.zpm_entry == 0 and np.abs(poses[-1] - poses[len(poses) // 2]).max() > 100 * DRIFT_BOUND
+
+
+def test_steering_drift_falls_at_fourth_order():
+    model = zpm.ViscousChain()
+    start = np.zeros(12)
+    start[[3, 9]] = np.pi / 2
+    target = start + np.sin(np.arange(12.0))
+    drifts = []
+    for dt in (0.2, 0.1, 0.05):
+        states, stop = zpm.steer_along_zpm(model, start, target, dt=dt, max_arc=1.2)
+        assert stop == "arc limit"
+        assert 1.2 - 1e-9 <= np.linalg.norm(np.diff(states, axis=0), axis=1).sum() <= 1.2 + dt
+        pose = zpm.integrate_base(model, states, max_step=1e-3)[-1]
+        drifts.append(np.linalg.norm(pose))
+    orders = np.log2(np.array(drifts[:-1]) / np.array(drifts[1:]))
+    assert np.all(orders > 3.5), (drifts, orders)
+
+
+def test_same_seed_same_path(scene3, plans):
+    again = zpm.plan(scene3, seed=1, time_limit=10.0)
+    np.testing.assert_array_equal(again.path, plans["zpm-rrt"][1].path)
+    other = plans["zpm-rrt"][2]
+    assert other.path.shape != again.path.shape or not np.array_equal(other.path, again.path)
+
+
+def test_smoothing_shortens_where_the_zpm_admits_shortcuts():
+    # With a constant perturbation map the ZPM is a fixed linear subspace: the
+    # straight line between two points of the same leaf stays on it, so ZPM
+    # steering can shortcut the RRT's detours exactly. The start is put on the
+    # goal's leaf so that the whole plan can lie on the ZPM.
+    rng = np.random.default_rng(4)
+    n = 6
+    goal = rng.uniform(-0.5, 0.5, n)
+    start = goal + np.array([1.2, -0.8, 0.6, 0.9, -0.7, 0.5])
+    rows = rng.normal(size=(3, n))
+    rows -= np.outer(rows @ (start - goal), start - goal) / np.dot(start - goal, start - goal)
+    model = zpm.CustomChain(7, lambda theta: rows)
+    scene = Scenario(
+        name="flat",
+        model=model,
+        goal=goal,
+        starts=start[None, :],
+        targets=np.zeros((2, 2)),
+        obstacles=np.zeros((0, 3)),
+        link_radius=0.0,
+        joint_limits=np.tile([-3.0, 3.0], (n, 1)),
+    )
+    lengths = {}
+    for passes in (0, 3):
+        result = zpm.plan(scene, seed=3, time_limit=10.0, smoothing_passes=passes, alpha=0.05, start_bias=0.1)
+        assert result.solved
+        zpm_part = result.path[result.zpm_entry :]
+        lengths[passes] = np.linalg.norm(np.diff(zpm_part, axis=0), axis=1).sum()
+        np.testing.assert_allclose(zpm_part @ rows.T - goal @ rows.T, 0.0, atol=1e-9)  # still on the leaf
+    assert lengths[3] < 0.9 * lengths[0], lengths
+
+
+def test_failure_is_reported_not_raised(scene3):
+    result = zpm.plan(scene3, seed=0, time_limit=0.05, attempts=2, alpha=1e-3)
+    assert not result.solved and result.attempts == 2
+    assert result.path.shape == (0, 12) and result.start_index == -1
+    assert "no start shape reached" in result.message
+
+
+def test_result_records_parameters(scene3, plans):
+    result = plans["zpm-rrt"][0]
+    assert {"dt", "vertex_spacing", "start_bias", "alpha", "smoothing_passes"} <= set(result.params)
+    assert float(result.params["alpha"]) == 0.5
+    assert result.planning_time > 0 and result.tree_size > 1 and result.attempts >= 1
+
+
+@pytest.mark.parametrize(
+    "change, kwargs, name",
+    [
+        (dict(goal=np.full(12, 2.5)), {}, "goal"),
+        (dict(goal=np.zeros(11)), {}, "goal"),
+        (dict(goal=np.full(12, np.nan)), {}, "goal"),
+        (dict(starts=np.zeros((0, 12))), {}, "starts"),
+        (dict(starts=np.zeros((3, 11))), {}, "starts"),
+        ({}, dict(planner="prm"), "planner"),
+        ({}, dict(time_limit=0.0), "time_limit"),
+        ({}, dict(time_limit=float("nan")), "time_limit"),
+        ({}, dict(attempts=0), "attempts"),
+        ({}, dict(seed=-1), "seed"),
+        ({}, dict(step=0.1), "step"),
+        ({}, dict(dt=-0.1), "dt"),
+        ({}, dict(start_bias=1.5), "start_bias"),
+    ],
+)
+def test_bad_input_raises_before_planning(scene3, change, kwargs, name):
+    fields = {f.name: getattr(scene3, f.name) for f in dataclasses.fields(scene3) if f.init}
+    fields.update(change)
+    with pytest.raises((ValueError, TypeError), match=name):
+        scene = Scenario(**fields)
+        zpm.plan(scene, **kwargs)
+
+
+def test_goal_in_collision_and_all_colliding_starts(scene3):
+    fields = {f.name: getattr(scene3, f.name) for f in dataclasses.fields(scene3) if f.init}
+    blocked_goal = Scenario(**{**fields, "obstacles": np.vstack([scene3.obstacles, [[0.0, 0.3, 0.05]]])})
+    assert not blocked_goal.world.is_valid(scene3.goal)
+    with pytest.raises(ValueError, match="goal"):
+        zpm.plan(blocked_goal)
+    folded = np.zeros((2, 12))
+    folded[:, 5] = folded[:, 6] = 1.99  # links fold onto each other
+    with pytest.raises(ValueError, match="starts"):
+        zpm.plan(Scenario(**{**fields, "starts": folded}))
