@@ -23,6 +23,7 @@ option(ZPM_BUILD_TESTS "Build the GoogleTest suite (ctest)" ${_zpm_default_tests
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl REQUIRED)
 find_package(ompl REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 add_library(zpm_core STATIC
   cpp/src/chain.cpp
@@ -35,11 +36,12 @@ add_library(zpm_core STATIC
   cpp/src/zpm_smoothing.cpp
   cpp/src/zpm_rrt.cpp
   cpp/src/planning.cpp
+  cpp/src/scenario.cpp
 )
 target_include_directories(zpm_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include
   ${OMPL_INCLUDE_DIRS})
-target_link_libraries(zpm_core PUBLIC Eigen3::Eigen fcl ${OMPL_LIBRARIES})
+target_link_libraries(zpm_core PUBLIC Eigen3::Eigen fcl ${OMPL_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(zpm_core PRIVATE -Wall -Wextra)
 
 if(ZPM_BUILD_PYTHON)
@@ -49,6 +51,8 @@ if(ZPM_BUILD_PYTHON)
   target_link_libraries(_core PRIVATE zpm_core)
   install(TARGETS _core LIBRARY DESTINATION zpm)
 endif()
+
+set(ZPM_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/python/zpm/data)
 
 if(ZPM_BUILD_TESTS)
   enable_testing()
@@ -60,8 +64,19 @@ if(ZPM_BUILD_TESTS)
     tests/cpp/test_null_space.cpp
     tests/cpp/test_base_integration.cpp
     tests/cpp/test_collision_world.cpp
+    tests/cpp/test_zpm_rrt.cpp
   )
   target_link_libraries(zpm_tests PRIVATE zpm_core GTest::gtest_main)
+  target_compile_definitions(zpm_tests PRIVATE ZPM_DATA_DIR="${ZPM_DATA_DIR}")
   include(GoogleTest)
   gtest_discover_tests(zpm_tests)
+
+  foreach(example plan_emplacement benchmark_emplacement)
+    add_executable(${example} cpp/examples/${example}.cpp)
+    target_link_libraries(${example} PRIVATE zpm_core)
+    target_compile_definitions(${example} PRIVATE ZPM_DATA_DIR="${ZPM_DATA_DIR}")
+  endforeach()
+  add_test(NAME example.plan_emplacement COMMAND plan_emplacement ${ZPM_DATA_DIR}/emplacement.json 3 20)
+  add_test(NAME example.benchmark_emplacement
+           COMMAND benchmark_emplacement ${ZPM_DATA_DIR}/emplacement.json 1 2 5 ${CMAKE_CURRENT_BINARY_DIR}/benchmark.log)
 endif()

@@ -16,6 +16,7 @@
 #include "zpm/connection.hpp"
 #include "zpm/null_space.hpp"
 #include "zpm/planning.hpp"
+#include "zpm/scenario.hpp"
 #include "zpm/zpm_steering.hpp"
 
 #include <ompl/util/Console.h>
@@ -170,5 +171,21 @@ PYBIND11_MODULE(_core, m) {
       return steer(model, world.get(), from, target, settings, tolerance);
     }();
     return py::make_tuple(steered.states, to_string(steered.result.stop), steered.result.arc_length);
+  });
+  m.def("u_shapes", &u_shapes);
+  m.def("load_emplacement", [](const std::string& path, int n_obstacles) {
+    const Scenario scene = load_emplacement(path, n_obstacles);
+    const Chain& chain = scene.model->chain();
+    py::dict out;
+    out["name"] = scene.name;
+    out["n_links"] = chain.n_links;
+    out["base_link"] = chain.base_link;
+    out["drag_ratio"] = scene.drag_ratio;
+    out["goal"] = scene.goal;
+    out["starts"] = scene.starts;
+    out["obstacles"] = scene.obstacles;
+    out["link_radius"] = scene.link_radius;
+    out["joint_limits"] = scene.joint_limits;
+    return out;
   });
 }

@@ -9,13 +9,13 @@ which says how they were chosen.
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from importlib import resources
 
 import numpy as np
 
-from ._validation import as_array, as_int
+from . import _core
+from ._validation import as_int
 from .collision import CollisionWorld
 from .models import ChainModel, ViscousChain
 
@@ -76,18 +76,11 @@ def u_shapes(n_links: int, base_link: int) -> np.ndarray:
     """
     n_links = as_int(n_links, "n_links", minimum=2)
     base_link = as_int(base_link, "base_link", 0, n_links - 1)
-    rows = []
-    for i in range(base_link):
-        for j in range(base_link, n_links - 1):
-            theta = np.zeros(n_links - 1)
-            theta[i] = theta[j] = np.pi / 2
-            rows.append(theta)
-    return np.array(rows).reshape(-1, n_links - 1)
+    return np.asarray(_core.u_shapes(_core.Chain(n_links, base_link, 1.0)))
 
 
-def _load(name: str) -> dict:
-    return json.loads(resources.files("zpm").joinpath("data", name).read_text())
-
+DATA = resources.files("zpm").joinpath("data")
+"""Folder of the scenario data files."""
 
 EMPLACEMENT_LAYOUTS = (1, 2, 3)
 """Obstacle counts of the named emplacement layouts."""
@@ -102,21 +95,17 @@ def emplacement(n_obstacles: int = 3) -> Scenario:
     """
     if not isinstance(n_obstacles, int) or isinstance(n_obstacles, bool) or n_obstacles not in EMPLACEMENT_LAYOUTS:
         raise ValueError(f"n_obstacles must be one of {EMPLACEMENT_LAYOUTS}, got {n_obstacles!r}")
-    data = _load("emplacement.json")
-    robot = data["robot"]
-    model = ViscousChain(robot["n_links"], base_link=robot["base_link"], drag_ratio=robot["drag_ratio"])
-    goal = as_array(data["goal"], "goal", (model.n_joints,))
-    limits = np.tile(data["joint_limits"], (model.n_joints, 1))
-    obstacles = as_array(data["layouts"][str(n_obstacles)], "obstacles", (n_obstacles, 3))
-    probe = CollisionWorld(model, obstacles, data["link_radius"], limits)
-    starts = np.array([s for s in u_shapes(model.n_links, model.base_link) if probe.is_valid(s)])
+    with resources.as_file(DATA.joinpath("emplacement.json")) as path:
+        data = _core.load_emplacement(str(path), n_obstacles)
+    model = ViscousChain(data["n_links"], base_link=data["base_link"], drag_ratio=data["drag_ratio"])
+    goal = np.asarray(data["goal"])
     return Scenario(
-        name=f"emplacement-{n_obstacles}",
+        name=data["name"],
         model=model,
         goal=goal,
-        starts=starts,
+        starts=np.asarray(data["starts"]),
         targets=model.hand_positions(goal),
-        obstacles=obstacles,
+        obstacles=np.asarray(data["obstacles"]),
         link_radius=float(data["link_radius"]),
-        joint_limits=limits,
+        joint_limits=np.asarray(data["joint_limits"]),
     )

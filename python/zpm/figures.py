@@ -1,0 +1,134 @@
+"""Figures: swimmer snapshots in the world frame and displacement curves."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Mapping, Sequence
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.patches import Circle  # noqa: E402
+
+from .collision import CollisionWorld  # noqa: E402
+from .metrics import Execution, resample, to_world  # noqa: E402
+from .models import ChainModel  # noqa: E402
+
+COLOURS = {"zpm-rrt": "tab:blue", "rrt": "tab:red", "tvlqr": "tab:orange"}
+LABELS = {"zpm-rrt": "ZPM-RRT", "rrt": "RRT", "tvlqr": "iterative TVLQR"}
+
+
+def chain_points(model: ChainModel, theta, base_pose) -> np.ndarray:
+    """World positions of the left hand, every joint and the right hand, (n_links + 1, 2)."""
+    poses = model.link_poses(theta)
+    half = 0.5 * model.link_length * np.column_stack([np.cos(poses[:, 2]), np.sin(poses[:, 2])])
+    points = np.vstack([poses[:1, :2] - half[:1], poses[:, :2] + half])
+    return to_world(base_pose, points)
+
+
+def draw_robot(ax, model: ChainModel, theta, base_pose, colour: str, alpha: float = 1.0, collides: bool = False):
+    """The chain as a polyline, its base link thick, a red ring if it collides."""
+    points = chain_points(model, theta, base_pose)
+    ax.plot(points[:, 0], points[:, 1], "-", color=colour, lw=2, alpha=alpha, solid_capstyle="round")
+    b = model.base_link
+    ax.plot(points[b : b + 2, 0], points[b : b + 2, 1], "-", color="k", lw=4, alpha=alpha)
+    if collides:
+        centre = points.mean(axis=0)
+        ax.add_patch(Circle(centre, 0.55, fill=False, ec="red", lw=1.5, ls="--"))
+        ax.text(centre[0], centre[1] + 0.57, "collision", color="red", ha="center", fontsize=8)
+
+
+def draw_scene(ax, obstacles, targets):
+    for x, y, r in np.asarray(obstacles).reshape(-1, 3):
+        ax.add_patch(Circle((x, y), r, color="0.6", zorder=0))
+    targets = np.asarray(targets)
+    ax.plot(targets[:, 0], targets[:, 1], "x", color="green", ms=9, mew=2, label="hand targets")
+
+
+def snapshot_figure(
+    scenario, executions: Mapping[str, Execution], path: Path, title: str = ""
+) -> list[Path]:
+    """Figure 2 of the paper: start, middle (ZPM entry for ZPM-RRT) and end of each plan.
+
+    One row per planner; the base drifts as the simulation says (regulated
+    back to its start pose at ZPM entry, as in the paper's protocol), and a
+    frame where the drifting robot overlaps an obstacle is marked. Writes PNG and
+    PDF; returns their paths.
+    """
+    model = scenario.model
+    rows = list(executions)
+    fig, axes = plt.subplots(len(rows), 3, figsize=(10.5, 3.6 * len(rows)), squeeze=False)
+    for r, name in enumerate(rows):
+        execution = executions[name]
+        k = len(execution.path)
+        middle = execution.zpm_entry if execution.zpm_entry > 0 else k // 2
+        columns = [(0, "start"), (middle, "ZPM entry" if execution.zpm_entry > 0 else "middle"), (k - 1, "end")]
+        for c, (index, label) in enumerate(columns):
+            ax = axes[r, c]
+            draw_scene(ax, scenario.obstacles, scenario.targets)
+            base = execution.regulated
+            ax.plot(base[: index + 1, 0], base[: index + 1, 1], "k:", lw=1, label="base path")
+            drifted = CollisionWorld(model, scenario.obstacles, scenario.link_radius, scenario.joint_limits,
+                                     base_pose=base[index])
+            theta = execution.path[index]
+            draw_robot(ax, model, theta, base[index], COLOURS.get(name, "tab:purple"),
+                       collides=not drifted.is_valid(theta))
+            ax.set_title(f"{LABELS.get(name, name)}: {label} (s = {execution.fraction[index]:.2f})", fontsize=9)
+            ax.set_aspect("equal")
+            ax.set_xlim(-0.65, 0.65)
+            ax.set_ylim(-0.35, 0.75)
+            ax.set_xlabel("x (body lengths)")
+            ax.set_ylabel("y (body lengths)")
+    axes[0, 0].legend(loc="lower left", fontsize=7)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def displacement_figure(
+    rows: Sequence[tuple[str, Mapping[str, Sequence[Execution]]]], path: Path, samples: int = 201
+) -> list[Path]:
+    """Figure 3 of the paper: Delta d and Delta psi against path fraction, mean and min-max band.
+
+    ``rows`` holds, per row (e.g. per obstacle count), a label and for each
+    method the executions of its trials.
+    """
+    fractions = np.linspace(0.0, 1.0, samples)
+    fig, axes = plt.subplots(len(rows), 2, figsize=(9, 2.8 * len(rows)), squeeze=False)
+    for r, (label, methods) in enumerate(rows):
+        for name, executions in methods.items():
+            if not executions:
+                continue
+            curves = np.array([resample(e, fractions) for e in executions])  # trials x 2 x samples
+            colour = COLOURS.get(name, "tab:purple")
+            for c in range(2):
+                ax = axes[r, c]
+                ax.fill_between(fractions, curves[:, c].min(axis=0), curves[:, c].max(axis=0), color=colour, alpha=0.25)
+                ax.plot(fractions, curves[:, c].mean(axis=0), color=colour,
+                        label=f"{LABELS.get(name, name)} ({len(executions)} trials)")
+        axes[r, 0].set_ylabel(f"{label}\nΔd (body lengths)")
+        axes[r, 1].set_ylabel("Δψ (rad)")
+        for ax in axes[r]:
+            ax.set_xlim(0, 1)
+            ax.set_ylim(bottom=0)
+            ax.grid(alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("fraction of joint-path length")
+    axes[0, 0].legend(fontsize=8)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def _save(fig, path: Path) -> list[Path]:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    written = []
+    for suffix in (".png", ".pdf"):
+        target = path.with_suffix(suffix)
+        fig.savefig(target, dpi=150)
+        written.append(target)
+    plt.close(fig)
+    return written
