@@ -79,4 +79,11 @@ if(ZPM_BUILD_TESTS)
   add_test(NAME example.plan_emplacement COMMAND plan_emplacement ${ZPM_DATA_DIR}/emplacement.json 3 20)
   add_test(NAME example.benchmark_emplacement
            COMMAND benchmark_emplacement ${ZPM_DATA_DIR}/emplacement.json 1 2 5 ${CMAKE_CURRENT_BINARY_DIR}/benchmark.log)
+
+  # The benchmark binary, run once at a tiny size so that it cannot rot.
+  find_package(benchmark REQUIRED)
+  add_executable(zpm_bench bench/zpm_bench.cpp)
+  target_link_libraries(zpm_bench PRIVATE zpm_core benchmark::benchmark)
+  target_compile_definitions(zpm_bench PRIVATE ZPM_DATA_DIR="${ZPM_DATA_DIR}")
+  add_test(NAME bench.smoke COMMAND zpm_bench --benchmark_min_time=0.001 --planning_seeds=1 --planning_time_limit=5)
 endif()

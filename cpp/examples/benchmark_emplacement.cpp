@@ -7,6 +7,8 @@
 #include <ompl/geometric/planners/rrt/RRT.h>
 #include <ompl/tools/benchmark/Benchmark.h>
 
+#include <ompl/util/Console.h>
+
 #include <cstdio>
 #include <string>
 
@@ -18,6 +20,7 @@ namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
 int main(int argc, char** argv) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const std::string path = argc > 1 ? argv[1] : ZPM_DATA_DIR "/emplacement.json";
   const int n_obstacles = argc > 2 ? std::stoi(argv[2]) : 3;
   const unsigned runs = argc > 3 ? std::stoul(argv[3]) : 30;

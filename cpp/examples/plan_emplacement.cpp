@@ -8,6 +8,8 @@
 #include <ompl/base/goals/GoalStates.h>
 #include <ompl/geometric/SimpleSetup.h>
 
+#include <ompl/util/Console.h>
+
 #include <cstdio>
 #include <string>
 
@@ -20,6 +22,7 @@ namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
 int main(int argc, char** argv) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const std::string path = argc > 1 ? argv[1] : ZPM_DATA_DIR "/emplacement.json";
   const int n_obstacles = argc > 2 ? std::stoi(argv[2]) : 3;
   const double seconds = argc > 3 ? std::stod(argv[3]) : 10.0;

@@ -16,31 +16,31 @@ Chain::Chain(int n_links_, int base_link_, double link_length_)
 }
 
 ChainState::ChainState(const Chain& chain)
-    : link_poses(3, chain.n_links), joint_points(2, chain.n_joints()) {}
+    : link_poses(3, chain.n_links), directions(2, chain.n_links), joint_points(2, chain.n_joints()) {}
 
 void forward_kinematics(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& theta,
                         ChainState& state) {
   const int b = chain.base_link;
   const double half = 0.5 * chain.link_length;
   auto& poses = state.link_poses;
+  auto& dirs = state.directions;
   auto& joints = state.joint_points;
   poses.col(b).setZero();
+  dirs.col(b) << 1.0, 0.0;
   // Rightwards: joint i-1 is the right end of link i-1, the left end of link i.
   for (int i = b + 1; i < chain.n_links; ++i) {
-    const double prev = poses(2, i - 1), angle = prev + theta[i - 1];
-    joints(0, i - 1) = poses(0, i - 1) + half * std::cos(prev);
-    joints(1, i - 1) = poses(1, i - 1) + half * std::sin(prev);
-    poses(0, i) = joints(0, i - 1) + half * std::cos(angle);
-    poses(1, i) = joints(1, i - 1) + half * std::sin(angle);
+    const double angle = poses(2, i - 1) + theta[i - 1];
+    dirs.col(i) << std::cos(angle), std::sin(angle);
+    joints.col(i - 1) = poses.block<2, 1>(0, i - 1) + half * dirs.col(i - 1);
+    poses.block<2, 1>(0, i) = joints.col(i - 1) + half * dirs.col(i);
     poses(2, i) = angle;
   }
   // Leftwards: joint i is the left end of link i+1, the right end of link i.
   for (int i = b - 1; i >= 0; --i) {
-    const double next = poses(2, i + 1), angle = next - theta[i];
-    joints(0, i) = poses(0, i + 1) - half * std::cos(next);
-    joints(1, i) = poses(1, i + 1) - half * std::sin(next);
-    poses(0, i) = joints(0, i) - half * std::cos(angle);
-    poses(1, i) = joints(1, i) - half * std::sin(angle);
+    const double angle = poses(2, i + 1) - theta[i];
+    dirs.col(i) << std::cos(angle), std::sin(angle);
+    joints.col(i) = poses.block<2, 1>(0, i + 1) - half * dirs.col(i + 1);
+    poses.block<2, 1>(0, i) = joints.col(i) - half * dirs.col(i);
     poses(2, i) = angle;
   }
 }
@@ -48,10 +48,11 @@ void forward_kinematics(const Chain& chain, const Eigen::Ref<const Eigen::Vector
 Eigen::Matrix2d hand_positions(const Chain& chain, const ChainState& state) {
   const double half = 0.5 * chain.link_length;
   const auto& p = state.link_poses;
+  const auto& d = state.directions;
   const int last = chain.n_links - 1;
   Eigen::Matrix2d hands;
-  hands.col(0) << p(0, 0) - half * std::cos(p(2, 0)), p(1, 0) - half * std::sin(p(2, 0));
-  hands.col(1) << p(0, last) + half * std::cos(p(2, last)), p(1, last) + half * std::sin(p(2, last));
+  hands.col(0) = p.block<2, 1>(0, 0) - half * d.col(0);
+  hands.col(1) = p.block<2, 1>(0, last) + half * d.col(last);
   return hands;
 }
 

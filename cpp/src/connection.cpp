@@ -35,8 +35,23 @@ void MetricConnection::perturbation_map(const Eigen::Ref<const Eigen::VectorXd>&
   const Chain& c = chain();
   forward_kinematics(c, theta, state);
   auto base_frame_metric = [&](int i) {
-    const Eigen::Matrix3d a = adjoint(inverse(state.link_poses.col(i)));
-    return Eigen::Matrix3d(a.transpose() * metrics_[i] * a);
+    // W = A^T M A with A = Ad(g^-1) = [[Q, u], [0, 1]], Q = R^T, built from
+    // the cached (cos, sin); with M = [[M11, m], [m^T, mz]] the blocks are
+    // Q^T M11 Q, Q^T (M11 u + m) and u^T (M11 u + 2 m) + mz: no trigonometry,
+    // a third of the flops of two dense 3x3 products.
+    const double c = state.directions(0, i), s = state.directions(1, i);
+    const double x = state.link_poses(0, i), y = state.link_poses(1, i);
+    const Eigen::Matrix2d q = (Eigen::Matrix2d() << c, s, -s, c).finished();
+    const Eigen::Vector2d u(s * x - c * y, c * x + s * y);
+    const Eigen::Matrix3d& m = metrics_[i];
+    const Eigen::Matrix2d m11 = m.topLeftCorner<2, 2>();
+    const Eigen::Vector2d mu = m11 * u + m.topRightCorner<2, 1>();
+    Eigen::Matrix3d w;
+    w.topLeftCorner<2, 2>().noalias() = q.transpose() * m11 * q;
+    w.topRightCorner<2, 1>().noalias() = q.transpose() * mu;
+    w.bottomLeftCorner<1, 2>() = w.topRightCorner<2, 1>().transpose();
+    w(2, 2) = u.dot(mu) + m.topRightCorner<2, 1>().dot(u) + m(2, 2);
+    return w;
   };
   auto joint_twist = [&](int j) {
     return Twist2(c.joint_sign(j) * rotation_twist(state.joint_points(0, j), state.joint_points(1, j)));
@@ -55,9 +70,10 @@ void MetricConnection::perturbation_map(const Eigen::Ref<const Eigen::VectorXd>&
     p.col(i).noalias() = distal * joint_twist(i);
   }
   total += distal;
-  const Eigen::LLT<Eigen::Matrix3d> llt(total);
-  llt.solveInPlace(p);
-  p = -p;
+  // total is symmetric positive definite (a sum of metrics); one 3x3 inverse
+  // by Cholesky, then a single product, is cheaper than n triangular solves.
+  const Eigen::Matrix3d inverse_total = -Eigen::LLT<Eigen::Matrix3d>(total).solve(Eigen::Matrix3d::Identity());
+  for (Eigen::Index j = 0; j < p.cols(); ++j) p.col(j) = inverse_total * Eigen::Vector3d(p.col(j));
 }
 
 namespace {

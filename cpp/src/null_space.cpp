@@ -1,5 +1,6 @@
 #include "zpm/null_space.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace zpm {
@@ -20,7 +21,7 @@ int null_space_basis(const Eigen::Ref<const Eigen::MatrixXd>& s, double rank_tol
 }
 
 NullSpaceProjector::NullSpaceProjector(int n_joints, double rank_tolerance)
-    : rank_tolerance_(rank_tolerance), eigen_(3), basis_(n_joints, n_joints) {
+    : rank_tolerance_(rank_tolerance), basis_(n_joints, n_joints) {
   if (!(rank_tolerance > 0.0 && rank_tolerance < 1.0))
     throw std::invalid_argument("rank_tolerance must be in (0, 1)");
 }
@@ -29,19 +30,19 @@ int NullSpaceProjector::project(const Eigen::Ref<const Eigen::MatrixXd>& s,
                                 const Eigen::Ref<const Eigen::VectorXd>& delta, Eigen::Ref<Eigen::VectorXd> out) {
   const Eigen::Index r = s.rows();
   Small gram(r, r);
-  gram.noalias() = s * s.transpose();
-  eigen_.compute(gram);
-  const auto& lambda = eigen_.eigenvalues();  // ascending
-  used_fallback_ = !(r > 0 && lambda[0] > 0.0 && lambda[r - 1] <= kMaxGramCondition * lambda[0]);
+  gram.noalias() = s.lazyProduct(s.transpose());
+  const Eigen::LLT<Small> llt(gram);
+  Small inverse_gram = Small::Identity(r, r);
+  if (r > 0 && llt.info() == Eigen::Success) llt.solveInPlace(inverse_gram);
+  const double condition_bound = gram.norm() * inverse_gram.norm();
+  used_fallback_ = !(r > 0 && llt.info() == Eigen::Success && std::isfinite(condition_bound) &&
+                     condition_bound <= kMaxGramCondition);
   if (!used_fallback_) {
-    const auto& v = eigen_.eigenvectors();
     SmallVector sd(r), w(r);
     sd.noalias() = s * delta;
-    w.noalias() = v.transpose() * sd;
-    w.array() /= lambda.array();
-    const SmallVector y = v * w;
+    w.noalias() = inverse_gram * sd;
     out = delta;
-    out.noalias() -= s.transpose() * y;
+    out.noalias() -= s.transpose() * w;
     return static_cast<int>(r);
   }
   const int rank = null_space_basis(s, rank_tolerance_, basis_);

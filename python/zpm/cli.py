@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__, scenarios
-from .figures import displacement_figure, snapshot_figure
+from .figures import displacement_figure, layouts_figure, snapshot_figure
 from .metrics import execute, hand_error
 from .planning import PLANNERS, plan
 
@@ -152,6 +152,14 @@ def run_demo(args) -> int:
     return 0 if all(r["solved"] for r in records if r["planner"] == "zpm-rrt") else 1
 
 
+def run_layouts(args) -> int:
+    out = output_dir(args.out)
+    scenes = [scenarios.emplacement(k) for k in scenarios.EMPLACEMENT_LAYOUTS]
+    written = layouts_figure(scenes, out / "emplacement_layouts")
+    print("wrote " + ", ".join(str(p) for p in written))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="zpm", description="Motion planning on zero-perturbation manifolds.")
     parser.add_argument("--version", action="version", version=f"zpm {__version__}")
@@ -164,6 +172,10 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--time-limit", type=positive_float, default=10.0, help="seconds per attempt (default 10)")
     demo.add_argument("--attempts", type=positive_int, default=5, help="attempts per trial (default 5)")
     demo.set_defaults(run=run_demo)
+
+    layouts = commands.add_parser("layouts", help="picture of the emplacement layouts (goal, starts, obstacles)")
+    layouts.add_argument("--out", default="zpm-out", help="output directory (default: zpm-out)")
+    layouts.set_defaults(run=run_layouts)
     return parser
 
 

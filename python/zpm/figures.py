@@ -88,6 +88,24 @@ def snapshot_figure(
     return _save(fig, path)
 
 
+def layouts_figure(scenes: Sequence, path: Path) -> list[Path]:
+    """One panel per scenario: obstacles, hand targets, the goal shape and the start U-shapes (faint)."""
+    fig, axes = plt.subplots(1, len(scenes), figsize=(3.6 * len(scenes), 3.6), squeeze=False)
+    for ax, scene in zip(axes[0], scenes):
+        draw_scene(ax, scene.obstacles, scene.targets)
+        for start in scene.starts:
+            draw_robot(ax, scene.model, start, np.zeros(3), "0.75", alpha=0.6)
+        draw_robot(ax, scene.model, scene.goal, np.zeros(3), "tab:blue")
+        ax.set_title(f"{scene.name}: {len(scene.starts)} start shapes", fontsize=9)
+        ax.set_aspect("equal")
+        ax.set_xlim(-0.55, 0.55)
+        ax.set_ylim(-0.1, 0.65)
+        ax.set_xlabel("x (body lengths)")
+    axes[0, 0].set_ylabel("y (body lengths)")
+    fig.tight_layout()
+    return _save(fig, path)
+
+
 def displacement_figure(
     rows: Sequence[tuple[str, Mapping[str, Sequence[Execution]]]], path: Path, samples: int = 201
 ) -> list[Path]:

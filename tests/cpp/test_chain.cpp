@@ -48,3 +48,13 @@ TEST(Chain, HandJacobianMatchesFiniteDifferences) {
   }
   EXPECT_LT((jacobian - numeric).cwiseAbs().maxCoeff(), 1e-8);
 }
+
+TEST(Chain, CachedDirectionsMatchTheAngles) {
+  const Chain chain(7, 2, 0.3);
+  ChainState state(chain);
+  forward_kinematics(chain, Eigen::VectorXd::LinSpaced(6, -2.0, 1.5), state);
+  for (int i = 0; i < chain.n_links; ++i) {
+    EXPECT_NEAR(state.directions(0, i), std::cos(state.link_poses(2, i)), 1e-15);
+    EXPECT_NEAR(state.directions(1, i), std::sin(state.link_poses(2, i)), 1e-15);
+  }
+}

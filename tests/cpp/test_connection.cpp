@@ -4,6 +4,7 @@
 #include <Eigen/Dense>
 
 #include "zpm/connection.hpp"
+#include "zpm/se2.hpp"
 
 using namespace zpm;
 
@@ -68,4 +69,27 @@ TEST(Connection, RejectsBadParameters) {
   EXPECT_THROW(viscous_connection(chain, 2.0, 0u), std::invalid_argument);
   const CallbackConnection wrong(chain, [](const Eigen::VectorXd&, Eigen::Matrix3Xd& p) { p.resize(3, 2); }, 7u);
   EXPECT_THROW(evaluate(wrong, Eigen::VectorXd::Zero(4)), std::invalid_argument);
+}
+
+TEST(Connection, LinkAdjointFromCachedDirectionsIsAdOfTheInverse) {
+  // The connection builds Ad(g_i^-1) from the cached (cos, sin); the metric it
+  // produces must equal the one from the SE(2) functions.
+  const Chain chain(5, 1, 0.2);
+  const auto model = mechanical_connection(chain, 1.0, 3.0, 0.05, kAllComponents);
+  const Eigen::VectorXd theta = Eigen::VectorXd::LinSpaced(4, 0.7, -1.2);
+  ChainState state(chain);
+  Eigen::Matrix3Xd p(3, 4);
+  model.perturbation_map(theta, state, p);
+  Eigen::Matrix3d total = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3Xd coupling = Eigen::Matrix3Xd::Zero(3, 4);
+  for (int i = 0; i < chain.n_links; ++i) {
+    const Eigen::Matrix3d a = zpm::adjoint(zpm::inverse(state.link_poses.col(i)));
+    const Eigen::Matrix3d w = a.transpose() * model.metrics()[i] * a;
+    total += w;
+    for (int j = 0; j < 4; ++j)
+      if (chain.moves_with(j, i))
+        coupling.col(j) += w * (chain.joint_sign(j) * zpm::rotation_twist(state.joint_points(0, j), state.joint_points(1, j)));
+  }
+  const Eigen::Matrix3Xd expected = -total.inverse() * coupling;
+  EXPECT_LT((p - expected).cwiseAbs().maxCoeff(), 1e-13);
 }

@@ -31,6 +31,7 @@ struct Chain {
 struct ChainState {
   explicit ChainState(const Chain& chain);
   Eigen::Matrix3Xd link_poses;    // column i: (x, y, angle) of link i's centre
+  Eigen::Matrix2Xd directions;    // column i: (cos, sin) of link i's angle
   Eigen::Matrix2Xd joint_points;  // column j: position of joint j
 };
 

@@ -3,7 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
+#include <Eigen/Cholesky>
 #include <Eigen/SVD>
 
 namespace zpm {
@@ -17,10 +17,10 @@ constexpr double kDefaultRankTolerance = 1e-9;
 int null_space_basis(const Eigen::Ref<const Eigen::MatrixXd>& s, double rank_tolerance, Eigen::MatrixXd& basis);
 
 // Projects vectors onto null(S) as delta - S^T (S S^T)^-1 S delta, at O(r n)
-// instead of a full SVD. The Gram matrix S S^T squares S's condition number,
-// so when S is nearly rank-deficient (condition number above
-// kMaxGramCondition) the projector falls back to the SVD basis with the same
-// rank tolerance: it never inverts a near-singular Gram matrix.
+// instead of a full SVD. The Gram matrix G = S S^T squares S's condition
+// number, so when the bound |G|_F |G^-1|_F (at most 3 cond(G)) exceeds
+// kMaxGramCondition the projector falls back to the SVD basis with the same
+// rank tolerance: it never trusts the inverse of a near-singular Gram matrix.
 class NullSpaceProjector {
  public:
   static constexpr double kMaxGramCondition = 1e6;
@@ -38,7 +38,6 @@ class NullSpaceProjector {
   using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
   using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
   double rank_tolerance_;
-  Eigen::SelfAdjointEigenSolver<Small> eigen_;
   Eigen::MatrixXd basis_;
   bool used_fallback_ = false;
 };

@@ -1,0 +1,276 @@
+// zpm_bench: the compiled core's speed, measured with Google Benchmark
+// (warm-up, repetitions, medians), plus planning trials on the emplacement
+// scenes.
+//
+//   zpm_bench [--data FILE] [--planning_out FILE] [--planning_seeds N]
+//             [--planning_time_limit S] [Google Benchmark flags]
+//
+// --planning_seeds 0 skips the planning trials. Kernel timings go where
+// --benchmark_out says (JSON with --benchmark_out_format=json).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <ompl/util/Console.h>
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "zpm/collision_world.hpp"
+#include "zpm/connection.hpp"
+#include "zpm/null_space.hpp"
+#include "zpm/planning.hpp"
+#include "zpm/scenario.hpp"
+#include "zpm/zpm_steering.hpp"
+
+namespace {
+
+using namespace zpm;
+
+std::string g_data = ZPM_DATA_DIR "/emplacement.json";
+
+// A generic shape of the chain: smooth, away from the straight singularity.
+Eigen::VectorXd test_shape(int n_joints) {
+  Eigen::VectorXd theta(n_joints);
+  for (int j = 0; j < n_joints; ++j) theta[j] = 0.6 * std::sin(1.3 * j + 0.4) * 13.0 / (n_joints + 1);
+  return theta;
+}
+
+std::shared_ptr<const PerturbationModel> viscous(int n_links) {
+  return std::make_shared<MetricConnection>(
+      viscous_connection(Chain(n_links, (n_links - 1) / 2, 1.0 / n_links), 10.0, kAllComponents));
+}
+
+void BM_PerturbationMapViscous(benchmark::State& state) {
+  const auto model = viscous(static_cast<int>(state.range(0)));
+  const Eigen::VectorXd theta = test_shape(model->chain().n_joints());
+  ChainState scratch(model->chain());
+  Eigen::Matrix3Xd p(3, theta.size());
+  for (auto _ : state) {
+    model->perturbation_map(theta, scratch, p);
+    benchmark::DoNotOptimize(p.data());
+  }
+}
+
+void BM_PerturbationMapFreeFloating(benchmark::State& state) {
+  const int n_links = static_cast<int>(state.range(0));
+  const auto model = mechanical_connection(Chain(n_links, (n_links - 1) / 2, 1.0 / n_links), 1.0, 5.0, 0.1,
+                                           kAllComponents);
+  const Eigen::VectorXd theta = test_shape(n_links - 1);
+  ChainState scratch(model.chain());
+  Eigen::Matrix3Xd p(3, theta.size());
+  for (auto _ : state) {
+    model.perturbation_map(theta, scratch, p);
+    benchmark::DoNotOptimize(p.data());
+  }
+}
+
+void BM_PerturbationMapDerivative(benchmark::State& state) {
+  const auto model = viscous(static_cast<int>(state.range(0)));
+  const Eigen::VectorXd theta = test_shape(model->chain().n_joints());
+  const int n = static_cast<int>(theta.size());
+  Eigen::MatrixXd d(3, n * n);
+  for (auto _ : state) {
+    perturbation_map_derivative(*model, theta, d);
+    benchmark::DoNotOptimize(d.data());
+  }
+}
+
+// A second generic shape, the target of the benchmarked steps; the walk from
+// test_shape towards it stays away from the straight chain (where P loses
+// rank and the projector falls back to the SVD).
+Eigen::VectorXd target_shape(int n_joints) {
+  Eigen::VectorXd theta(n_joints);
+  for (int j = 0; j < n_joints; ++j) theta[j] = 0.6 * std::cos(0.9 * j + 1.1) * 13.0 / (n_joints + 1) + 0.5 * 13.0 / (n_joints + 1);
+  return theta;
+}
+
+// One first-order ZPM step as the paper writes it: P, the projection of the
+// remaining gap onto null(P), and theta += dt * unit(projection). The state
+// walks (reset every 200 steps), so the step sees a new shape each iteration.
+template <bool kUseSvd>
+void BM_ZpmStep(benchmark::State& state) {
+  const auto model = viscous(static_cast<int>(state.range(0)));
+  const int n = model->chain().n_joints();
+  const Eigen::VectorXd start = test_shape(n);
+  const Eigen::VectorXd target = target_shape(n);
+  Eigen::VectorXd theta = start, delta(n), projected(n);
+  ChainState scratch(model->chain());
+  Eigen::Matrix3Xd p(3, n);
+  Eigen::MatrixXd rows(3, n), basis;
+  NullSpaceProjector projector(n);
+  const double dt = 1e-3;
+  long steps = 0;
+  for (auto _ : state) {
+    model->perturbation_map(theta, scratch, p);
+    model->select_rows(p, rows);
+    delta = target - theta;
+    if constexpr (kUseSvd) {
+      null_space_basis(rows, kDefaultRankTolerance, basis);
+      projected.noalias() = basis * (basis.transpose() * delta);
+    } else {
+      projector.project(rows, delta, projected);
+    }
+    theta.noalias() += (dt / projected.norm()) * projected;
+    if (++steps % 200 == 0) theta = start;  // stay in the same region of shapes
+    benchmark::DoNotOptimize(theta.data());
+  }
+}
+
+// zpm's own step: fourth order, null space of P averaged over two Gauss points
+// by fixed-point iteration (several P evaluations per step).
+void BM_SteeringStep(benchmark::State& state) {
+  const auto model = viscous(static_cast<int>(state.range(0)));
+  const int n = model->chain().n_joints();
+  SteeringSettings settings;
+  settings.dt = 0.05;
+  ZpmSteering steering(model, settings);
+  const Eigen::VectorXd start = test_shape(n);
+  const Eigen::VectorXd target = target_shape(n);
+  Eigen::VectorXd theta = start, step(n);
+  long steps = 0;
+  for (auto _ : state) {
+    if (!steering.step(theta, target, step) || ++steps % 20 == 0) theta = start;
+    theta += step;
+    benchmark::DoNotOptimize(theta.data());
+  }
+}
+
+struct Scene {
+  Scenario scenario = load_emplacement(g_data, 3);
+};
+
+void BM_CollisionCheck(benchmark::State& state) {
+  static const Scene scene;
+  const CollisionWorld& world = *scene.scenario.world;
+  CollisionWorld::Query query(world);
+  const Eigen::VectorXd goal = scene.scenario.goal;
+  for (auto _ : state) benchmark::DoNotOptimize(world.is_valid(goal, query));
+}
+
+void BM_MotionCheck(benchmark::State& state) {
+  static const Scene scene;
+  const CollisionWorld& world = *scene.scenario.world;
+  CollisionWorld::Query query(world);
+  const Eigen::VectorXd goal = scene.scenario.goal;
+  const Eigen::VectorXd next = goal + 0.1 * Eigen::VectorXd::LinSpaced(goal.size(), -1.0, 1.0).normalized();
+  for (auto _ : state) benchmark::DoNotOptimize(world.is_motion_valid(goal, next, query));
+}
+
+// ExtendAlongZPM of a fixed arc (2 rad at dt 0.1) from the goal shape of
+// emplacement-3 towards a far shape, every step motion-checked.
+void BM_ExtendAlongZpm(benchmark::State& state) {
+  static const Scene scene;
+  const CollisionWorld& world = *scene.scenario.world;
+  CollisionWorld::Query query(world);
+  SteeringSettings settings;
+  settings.max_arc = 2.0;
+  ZpmSteering steering(scene.scenario.model, settings);
+  const Eigen::VectorXd target = scene.scenario.goal + Eigen::VectorXd::Constant(scene.scenario.goal.size(), -0.6);
+  const ZpmSteering::MotionCheck valid = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return world.is_motion_valid(a, b, query);
+  };
+  const ZpmSteering::StepCallback none;
+  Eigen::VectorXd current;
+  int steps = 0;
+  for (auto _ : state) {
+    current = scene.scenario.goal;
+    steps = steering.extend(current, target, 1e-9, valid, none).steps;
+    benchmark::DoNotOptimize(current.data());
+  }
+  state.counters["steps"] = steps;
+}
+
+const std::vector<int64_t> kLinkCounts{5, 13, 25, 51, 101};
+
+BENCHMARK(BM_PerturbationMapViscous)->ArgName("links")->ArgsProduct({kLinkCounts});
+BENCHMARK(BM_PerturbationMapFreeFloating)->ArgName("links")->ArgsProduct({kLinkCounts});
+BENCHMARK(BM_PerturbationMapDerivative)->ArgName("links")->ArgsProduct({kLinkCounts});
+BENCHMARK(BM_ZpmStep<false>)->Name("BM_ZpmStepProjector")->ArgName("links")->ArgsProduct({kLinkCounts});
+BENCHMARK(BM_ZpmStep<true>)->Name("BM_ZpmStepJacobiSVD")->ArgName("links")->ArgsProduct({kLinkCounts});
+BENCHMARK(BM_SteeringStep)->ArgName("links")->ArgsProduct({kLinkCounts});
+BENCHMARK(BM_CollisionCheck);
+BENCHMARK(BM_MotionCheck);
+BENCHMARK(BM_ExtendAlongZpm)->Unit(benchmark::kMicrosecond);
+
+double percentile(std::vector<double> values, double q) {
+  std::sort(values.begin(), values.end());
+  const double position = q * (values.size() - 1);
+  const std::size_t low = static_cast<std::size_t>(std::floor(position));
+  const std::size_t high = std::min(low + 1, values.size() - 1);
+  return values[low] + (position - low) * (values[high] - values[low]);
+}
+
+// Planning trials: each emplacement scene, both planners, seeds 0..seeds-1,
+// one attempt of time_limit seconds each (success means first attempt).
+void run_planning(int seeds, double time_limit, const std::string& out) {
+  std::string json = "[\n";
+  bool first = true;
+  for (int layout : {1, 2, 3}) {
+    const Scenario scene = load_emplacement(g_data, layout);
+    for (const std::string planner : {"zpm-rrt", "rrt"}) {
+      std::vector<double> times;
+      int solved = 0;
+      for (int seed = 0; seed < seeds; ++seed) {
+        PlanRequest request;
+        request.model = scene.model;
+        request.world = scene.world;
+        request.goal = scene.goal;
+        request.starts = scene.starts;
+        request.planner = planner;
+        request.seed = static_cast<std::uint32_t>(seed);
+        request.time_limit = time_limit;
+        const PlanOutcome outcome = plan_once(request);
+        solved += outcome.solved;
+        times.push_back(outcome.planning_time);
+      }
+      const double median = percentile(times, 0.5), p90 = percentile(times, 0.9);
+      std::printf("planning %-14s %-8s solved %2d/%d  median %.4f s  p90 %.4f s  max %.4f s\n", scene.name.c_str(),
+                  planner.c_str(), solved, seeds, median, p90, *std::max_element(times.begin(), times.end()));
+      char row[512];
+      std::snprintf(row, sizeof row,
+                    "%s  {\"scenario\": \"%s\", \"planner\": \"%s\", \"seeds\": %d, \"time_limit\": %g, "
+                    "\"solved\": %d, \"median_s\": %.6f, \"p90_s\": %.6f, \"max_s\": %.6f}",
+                    first ? "" : ",\n", scene.name.c_str(), planner.c_str(), seeds, time_limit, solved, median, p90,
+                    *std::max_element(times.begin(), times.end()));
+      json += row;
+      first = false;
+    }
+  }
+  json += "\n]\n";
+  if (!out.empty()) std::ofstream(out) << json;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  int seeds = 30;
+  double time_limit = 10.0;
+  std::string planning_out;
+  std::vector<char*> rest{argv[0]};
+  for (int i = 1; i < argc; ++i) {
+    auto value = [&](const char* flag) -> const char* {
+      const std::size_t len = std::strlen(flag);
+      if (std::strncmp(argv[i], flag, len) == 0 && argv[i][len] == '=') return argv[i] + len + 1;
+      return nullptr;
+    };
+    if (const char* v = value("--data")) g_data = v;
+    else if (const char* v = value("--planning_seeds")) seeds = std::stoi(v);
+    else if (const char* v = value("--planning_time_limit")) time_limit = std::stod(v);
+    else if (const char* v = value("--planning_out")) planning_out = v;
+    else rest.push_back(argv[i]);
+  }
+  int rest_argc = static_cast<int>(rest.size());
+  benchmark::Initialize(&rest_argc, rest.data());
+  if (benchmark::ReportUnrecognizedArguments(rest_argc, rest.data())) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  if (seeds > 0) run_planning(seeds, time_limit, planning_out);
+  return 0;
+}
