@@ -13,7 +13,7 @@ DEBIAN_PACKAGES := g++ make cmake pkg-config python3-venv python3-dev \
 SOURCES := $(shell find cpp python -type f -not -name '*.pyc') CMakeLists.txt pyproject.toml
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps install ctest pytest test demo clean
+.PHONY: all deps install ctest pytest test demo bench clean
 
 all: install
 
@@ -47,6 +47,9 @@ test: ctest pytest
 
 demo: install
 	$(PY) -m zpm demo
+
+bench: install ctest
+	$(PY) -m zpm bench --binary build/ctest/zpm_bench --out bench/results
 
 clean:
 	rm -rf build $(VENV) zpm-out

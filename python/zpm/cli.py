@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
-import os
 import subprocess
 import sys
 import tempfile
@@ -12,7 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__, scenarios
+from . import __version__, benchmark, scenarios
+from ._io import write_json, write_text
 from .figures import displacement_figure, layouts_figure, snapshot_figure
 from .metrics import execute, hand_error
 from .planning import PLANNERS, plan
@@ -31,16 +30,6 @@ def git_revision() -> str:
         return out.stdout.strip() or "unknown"
     except (OSError, subprocess.SubprocessError):
         return "unknown"
-
-
-def write_json(path: Path, data) -> Path:
-    """Write ``data`` as JSON atomically: a crash never leaves a truncated file."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
-    with os.fdopen(fd, "w") as stream:
-        json.dump(data, stream, indent=1)
-    os.replace(tmp, path)
-    return path
 
 
 def output_dir(value: str) -> Path:
@@ -160,6 +149,26 @@ def run_layouts(args) -> int:
     return 0
 
 
+def run_bench(args) -> int:
+    out = output_dir(args.out)
+    try:
+        results = benchmark.run(out, args.binary, args.seeds, args.time_limit, args.min_time, args.repetitions,
+                                benchmark.default_command(args.argv), git_revision())
+    except FileNotFoundError as error:
+        raise CommandError(str(error)) from error
+    table = benchmark.markdown(results)
+    print(table)
+    readme = out.parent / "README.md"
+    if readme.exists():
+        text = readme.read_text()
+        begin, end = "<!-- latest results -->", "<!-- end of latest results -->"
+        if begin in text and end in text:
+            head, rest = text.split(begin, 1)
+            write_text(readme, head + begin + "\n" + table + end + rest.split(end, 1)[1])
+    print(f"wrote {out / 'latest.json'}, {out / 'latest.md'}")
+    return 0 if all(t["met"] for t in results["targets"]) else 1
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="zpm", description="Motion planning on zero-perturbation manifolds.")
     parser.add_argument("--version", action="version", version=f"zpm {__version__}")
@@ -176,12 +185,23 @@ def build_parser() -> argparse.ArgumentParser:
     layouts = commands.add_parser("layouts", help="picture of the emplacement layouts (goal, starts, obstacles)")
     layouts.add_argument("--out", default="zpm-out", help="output directory (default: zpm-out)")
     layouts.set_defaults(run=run_layouts)
+
+    bench = commands.add_parser("bench", help="zpm_bench kernels, numpy comparison, planning trials; writes latest.json")
+    bench.add_argument("--out", default="bench/results", help="output directory (default: bench/results)")
+    bench.add_argument("--binary", help="path of zpm_bench (default: the installed copy, else build/ctest/zpm_bench)")
+    bench.add_argument("--seeds", type=int, default=30, help="planning seeds per scenario and planner (default 30; 0 skips)")
+    bench.add_argument("--time-limit", type=positive_float, default=10.0, help="seconds per planning attempt (default 10)")
+    bench.add_argument("--min-time", type=positive_float, default=0.5, help="seconds per kernel repetition (default 0.5)")
+    bench.add_argument("--repetitions", type=positive_int, default=5, help="repetitions per kernel (default 5)")
+    bench.set_defaults(run=run_bench)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
+    argv = sys.argv[1:] if argv is None else argv
     args = parser.parse_args(argv)
+    args.argv = argv
     try:
         return args.run(args)
     except CommandError as error:

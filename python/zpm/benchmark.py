@@ -1,0 +1,210 @@
+"""``zpm bench``: the compiled core against its targets and against numpy, in one run.
+
+Runs ``zpm_bench`` (Google Benchmark kernels, then planning trials on the
+emplacement scenes), times the pure-numpy reference (:mod:`zpm.numpy_reference`)
+and zpm's Python API on the same inputs, and writes ``latest.json`` and
+``latest.md`` (a markdown table with the machine and the command).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import platform
+import shlex
+import subprocess
+import sys
+import tempfile
+import timeit
+from datetime import datetime, timezone
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__, numpy_reference
+from .models import ViscousChain
+from .scenarios import DATA
+
+LINK_COUNTS = (5, 13, 25, 51, 101)
+
+
+def test_shape(n_joints: int) -> np.ndarray:
+    """The shape zpm_bench starts its kernels from (same formula as bench/zpm_bench.cpp)."""
+    j = np.arange(n_joints)
+    return 0.6 * np.sin(1.3 * j + 0.4) * 13.0 / (n_joints + 1)
+
+
+def target_shape(n_joints: int) -> np.ndarray:
+    """The target of zpm_bench's ZPM steps (same formula as bench/zpm_bench.cpp)."""
+    j = np.arange(n_joints)
+    return (0.6 * np.cos(0.9 * j + 1.1) + 0.5) * 13.0 / (n_joints + 1)
+
+
+def find_binary(explicit: str | None) -> Path:
+    """zpm_bench: the given path, the copy installed with the package, or a source-tree build."""
+    candidates = [Path(explicit)] if explicit else [Path(__file__).with_name("zpm_bench"), Path("build/ctest/zpm_bench")]
+    for path in candidates:
+        if path.is_file() and os.access(path, os.X_OK):
+            return path
+    raise FileNotFoundError(
+        "zpm_bench not found (looked at " + ", ".join(map(str, candidates)) + "); build it with `make ctest` "
+        "or install Google Benchmark (libbenchmark-dev) before `pip install .`"
+    )
+
+
+def run_zpm_bench(binary: Path, seeds: int, time_limit: float, min_time: float, repetitions: int) -> tuple[list, list]:
+    with tempfile.TemporaryDirectory() as tmp:
+        kernels, planning = Path(tmp) / "kernels.json", Path(tmp) / "planning.json"
+        command = [
+            str(binary),
+            f"--data={DATA.joinpath('emplacement.json')}",
+            f"--benchmark_min_time={min_time}",
+            f"--benchmark_repetitions={repetitions}",
+            "--benchmark_report_aggregates_only=true",
+            f"--benchmark_out={kernels}",
+            "--benchmark_out_format=json",
+            f"--planning_seeds={seeds}",
+            f"--planning_time_limit={time_limit}",
+            f"--planning_out={planning}",
+        ]
+        subprocess.run(command, check=True, stdout=sys.stderr)
+        rows = json.loads(kernels.read_text())["benchmarks"]
+        medians = [
+            {"name": r["run_name"], "median_ns": r["real_time"] * {"ns": 1, "us": 1e3, "ms": 1e6}[r["time_unit"]]}
+            for r in rows
+            if r.get("aggregate_name") == "median"
+        ]
+        return medians, (json.loads(planning.read_text()) if seeds > 0 else [])
+
+
+def median_time(function, repeat: int = 7) -> float:
+    """Median seconds per call over ``repeat`` timed batches."""
+    timer = timeit.Timer(function)
+    number, _ = timer.autorange()
+    return float(np.median(timer.repeat(repeat=repeat, number=number))) / number
+
+
+def python_timings() -> dict:
+    """numpy reference and zpm's Python API on zpm_bench's inputs, seconds per call."""
+    out = {}
+    for n_links in LINK_COUNTS:
+        model = ViscousChain(n_links)
+        theta, target = test_shape(n_links - 1), target_shape(n_links - 1)
+        b, l = model.base_link, model.link_length
+        out[n_links] = {
+            "numpy_p_s": median_time(lambda: numpy_reference.perturbation_map(theta, b, l)),
+            "numpy_step_s": median_time(lambda: numpy_reference.zpm_step(theta, target, b, l, 1e-3)),
+            "zpm_python_step_s": median_time(lambda: model.project_onto_zpm(theta, target - theta)),
+        }
+    return out
+
+
+def machine() -> dict:
+    model = "unknown"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    debian = Path("/etc/debian_version")
+    return {
+        "cpu": model,
+        "cores": os.cpu_count(),
+        "system": platform.platform(),
+        "debian": debian.read_text().strip() if debian.exists() else None,
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+    }
+
+
+def kernel(kernels: list, name: str) -> float:
+    for row in kernels:
+        if row["name"] == name:
+            return row["median_ns"]
+    raise KeyError(name)
+
+
+def targets(kernels: list, planning: list, python: dict) -> list[dict]:
+    """Each performance target of the benchmark issue, measured."""
+    step13 = kernel(kernels, "BM_ZpmStepProjector/links:13")
+    step101 = kernel(kernels, "BM_ZpmStepProjector/links:101")
+    growth = step101 / step13
+    out = [
+        {"target": "ZPM step (projector) at 13 links >= 1,000,000 per second",
+         "measured": f"{1e9 / step13:,.0f} per second", "met": 1e9 / step13 >= 1e6},
+        {"target": "compiled ZPM step >= 100x the numpy reference (13 links)",
+         "measured": f"{python[13]['numpy_step_s'] * 1e9 / step13:,.0f}x", "met": python[13]["numpy_step_s"] * 1e9 / step13 >= 100},
+        {"target": "ZPM step at 101 links <= 10x the one at 13 links",
+         "measured": f"{growth:.1f}x (exponent {math.log(growth) / math.log(101 / 13):.2f} in the link count)",
+         "met": growth <= 10},
+    ]
+    for row in planning:
+        if row["planner"] != "zpm-rrt":
+            continue
+        met = row["solved"] == row["seeds"] and row["median_s"] <= 0.1 and row["p90_s"] < 0.5
+        out.append({
+            "target": f"ZPM-RRT on {row['scenario']}: {row['seeds']}/{row['seeds']} in the first attempt, median <= 0.1 s, p90 < 0.5 s",
+            "measured": f"{row['solved']}/{row['seeds']}, median {row['median_s']:.3f} s, p90 {row['p90_s']:.3f} s",
+            "met": met,
+        })
+    return out
+
+
+def markdown(results: dict) -> str:
+    m = results["machine"]
+    lines = [
+        f"Measured {results['date']} on {m['cpu']} ({m['cores']} cores), Debian {m['debian']}, "
+        f"zpm {results['zpm_version']} ({results['git_revision']}), with `{results['command']}`.",
+        "",
+        "| target | measured | met |",
+        "|---|---|---|",
+    ]
+    lines += [f"| {t['target']} | {t['measured']} | {'yes' if t['met'] else '**no**'} |" for t in results["targets"]]
+    lines += ["", "| kernel (median of repetitions) | time |", "|---|---|"]
+    for row in results["kernels"]:
+        value = row["median_ns"]
+        lines.append(f"| {row['name']} | {value / 1e3:,.2f} µs |" if value >= 1e4 else f"| {row['name']} | {value:,.0f} ns |")
+    lines += ["", "| links | numpy P | numpy ZPM step | zpm step via Python | compiled step (zpm_bench) | numpy / compiled |",
+              "|---|---|---|---|---|---|"]
+    for n, row in results["python"].items():
+        compiled = kernel(results["kernels"], f"BM_ZpmStepProjector/links:{n}")
+        lines.append(
+            f"| {n} | {row['numpy_p_s'] * 1e6:,.1f} µs | {row['numpy_step_s'] * 1e6:,.1f} µs | "
+            f"{row['zpm_python_step_s'] * 1e6:,.1f} µs | {compiled / 1e3:,.2f} µs | {row['numpy_step_s'] * 1e9 / compiled:,.0f}x |"
+        )
+    if results["planning"]:
+        lines += ["", "| scenario | planner | solved (first attempt) | median | p90 | max |", "|---|---|---|---|---|---|"]
+        for row in results["planning"]:
+            lines.append(f"| {row['scenario']} | {row['planner']} | {row['solved']}/{row['seeds']} | "
+                         f"{row['median_s']:.3f} s | {row['p90_s']:.3f} s | {row['max_s']:.3f} s |")
+    return "\n".join(lines) + "\n"
+
+
+def run(out: Path, binary: str | None, seeds: int, time_limit: float, min_time: float, repetitions: int,
+        command: str, git_revision: str) -> dict:
+    kernels, planning = run_zpm_bench(find_binary(binary), seeds, time_limit, min_time, repetitions)
+    python = python_timings()
+    results = {
+        "date": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+        "command": command,
+        "zpm_version": __version__,
+        "git_revision": git_revision,
+        "machine": machine(),
+        "settings": {"planning_seeds": seeds, "planning_time_limit": time_limit, "min_time": min_time,
+                     "repetitions": repetitions},
+        "kernels": kernels,
+        "python": {str(n): row for n, row in python.items()},
+        "planning": planning,
+    }
+    results["targets"] = targets(kernels, planning, python)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "latest.json").write_text(json.dumps(results, indent=1))
+    (out / "latest.md").write_text(markdown(results))
+    return results
+
+
+def default_command(argv: list[str]) -> str:
+    return "zpm " + " ".join(shlex.quote(a) for a in argv)

@@ -1,0 +1,90 @@
+// The hot loops allocate nothing: a counting global operator new (this test
+// is its own executable so that the counter sees only these loops).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "zpm/collision_world.hpp"
+#include "zpm/connection.hpp"
+#include "zpm/null_space.hpp"
+#include "zpm/scenario.hpp"
+#include "zpm/zpm_steering.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+long allocations_during(const std::function<void()>& work) {
+  const long before = g_allocations.load();
+  work();
+  return g_allocations.load() - before;
+}
+
+const zpm::Scenario& scene() {
+  static const zpm::Scenario s = zpm::load_emplacement(ZPM_DATA_DIR "/emplacement.json", 3);
+  return s;
+}
+
+}  // namespace
+
+TEST(Allocation, ZpmStepWithTheProjector) {
+  const auto& model = *scene().model;
+  const int n = model.chain().n_joints();
+  zpm::ChainState state(model.chain());
+  zpm::NullSpaceProjector projector(n);
+  Eigen::Matrix3Xd p(3, n);
+  Eigen::MatrixXd rows(3, n);
+  Eigen::VectorXd theta = scene().goal, delta(n), projected(n);
+  const Eigen::VectorXd target = scene().starts.row(0).transpose();
+  const long count = allocations_during([&] {
+    for (int k = 0; k < 1000; ++k) {
+      model.perturbation_map(theta, state, p);
+      model.select_rows(p, rows);
+      delta = target - theta;
+      projector.project(rows, delta, projected);
+      theta.noalias() += (1e-4 / projected.norm()) * projected;
+    }
+  });
+  EXPECT_FALSE(projector.used_fallback());
+  EXPECT_EQ(count, 0);
+}
+
+TEST(Allocation, SteeringStep) {
+  zpm::ZpmSteering steering(scene().model, zpm::SteeringSettings{});
+  Eigen::VectorXd theta = scene().goal, step(theta.size());
+  const Eigen::VectorXd target = scene().starts.row(2).transpose();  // steers 20-odd steps from the goal
+  int steps = 0;
+  const long count = allocations_during([&] {
+    while (steps < 15 && steering.step(theta, target, step)) {
+      theta += step;
+      ++steps;
+    }
+  });
+  EXPECT_EQ(steps, 15);
+  EXPECT_EQ(count, 0);
+}
+
+TEST(Allocation, CollisionAndMotionChecks) {
+  const auto& world = *scene().world;
+  zpm::CollisionWorld::Query query(world);
+  const Eigen::VectorXd a = scene().goal;
+  const Eigen::VectorXd b = a + Eigen::VectorXd::Constant(a.size(), 0.01);
+  bool valid = true;
+  const long count = allocations_during([&] {
+    for (int k = 0; k < 1000; ++k) valid &= world.is_valid(a, query) && world.is_motion_valid(a, b, query);
+  });
+  EXPECT_TRUE(valid);
+  EXPECT_EQ(count, 0);
+}
