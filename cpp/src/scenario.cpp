@@ -29,7 +29,7 @@ Scenario load_emplacement(const std::string& path, int n_obstacles) {
   const int n_links = robot.at("n_links");
   const Chain chain(n_links, robot.at("base_link"), 1.0 / n_links);
   Scenario scene;
-  scene.name = "emplacement-" + key;
+  scene.name = n_obstacles == 0 ? "obstacle-free" : "emplacement-" + key;
   scene.drag_ratio = robot.at("drag_ratio");
   scene.model = std::make_shared<MetricConnection>(viscous_connection(chain, scene.drag_ratio, kAllComponents));
   const int n = chain.n_joints();

@@ -106,36 +106,72 @@ def layouts_figure(scenes: Sequence, path: Path) -> list[Path]:
     return _save(fig, path)
 
 
-def displacement_figure(
-    rows: Sequence[tuple[str, Mapping[str, Sequence[Execution]]]], path: Path, samples: int = 201
-) -> list[Path]:
-    """Figure 3 of the paper: Delta d and Delta psi against path fraction, mean and min-max band.
+def displacement_figure(rows: Sequence[tuple[str, Mapping[str, np.ndarray]]], path: Path) -> list[Path]:
+    """Figures 3 and 5 of the paper: Delta d and Delta psi against path fraction, mean and min-max band.
 
     ``rows`` holds, per row (e.g. per obstacle count), a label and for each
-    method the executions of its trials.
+    method an array (trials, 2, samples) of Delta d and Delta psi at evenly
+    spaced path fractions from 0 to 1.
     """
-    fractions = np.linspace(0.0, 1.0, samples)
     fig, axes = plt.subplots(len(rows), 2, figsize=(9, 2.8 * len(rows)), squeeze=False)
     for r, (label, methods) in enumerate(rows):
-        for name, executions in methods.items():
-            if not executions:
+        for name, curves in methods.items():
+            curves = np.asarray(curves)
+            if curves.size == 0:
                 continue
-            curves = np.array([resample(e, fractions) for e in executions])  # trials x 2 x samples
+            fractions = np.linspace(0.0, 1.0, curves.shape[-1])
             colour = COLOURS.get(name, "tab:purple")
             for c in range(2):
                 ax = axes[r, c]
                 ax.fill_between(fractions, curves[:, c].min(axis=0), curves[:, c].max(axis=0), color=colour, alpha=0.25)
                 ax.plot(fractions, curves[:, c].mean(axis=0), color=colour,
-                        label=f"{LABELS.get(name, name)} ({len(executions)} trials)")
+                        label=f"{LABELS.get(name, name)} ({len(curves)} trials)")
         axes[r, 0].set_ylabel(f"{label}\nΔd (body lengths)")
         axes[r, 1].set_ylabel("Δψ (rad)")
         for ax in axes[r]:
             ax.set_xlim(0, 1)
             ax.set_ylim(bottom=0)
             ax.grid(alpha=0.3)
+        axes[r, 0].legend(fontsize=8)
     for ax in axes[-1]:
         ax.set_xlabel("fraction of joint-path length")
-    axes[0, 0].legend(fontsize=8)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def curves_of(executions: Sequence[Execution], samples: int = 101) -> np.ndarray:
+    """(trials, 2, samples) Delta d and Delta psi of executions, for :func:`displacement_figure`."""
+    fractions = np.linspace(0.0, 1.0, samples)
+    return np.array([resample(e, fractions) for e in executions]).reshape(-1, 2, samples)
+
+
+def tracking_figure(task, runs: Mapping[str, object], path: Path) -> list[Path]:
+    """Figure 1 of the paper: each controller in the world frame, then tracking error and base drift."""
+    model = task.model
+    fig = plt.figure(figsize=(10, 7.5))
+    grid = fig.add_gridspec(2, 2, height_ratios=[1.6, 1])
+    for c, (name, run) in enumerate(runs.items()):
+        ax = fig.add_subplot(grid[0, c])
+        for outline in task.shapes:
+            ax.plot(outline[:, 0], outline[:, 1], "-", color="tab:blue", lw=2, alpha=0.5)
+        ax.plot(run.hand[:, 0], run.hand[:, 1], "-", color="tab:red", lw=1, label="hand (traced)")
+        ax.plot(run.base[:, 0], run.base[:, 1], "k-", lw=1.5, label="base path")
+        draw_robot(ax, model, run.path[-1], run.base[-1], "0.4", alpha=0.8)
+        ax.set_title(f"{name}: max error {run.max_error:.1e}, base drift {run.final_drift:.1e}", fontsize=9)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (body lengths)")
+        ax.set_ylabel("y (body lengths)")
+        ax.plot([], [], "-", color="tab:blue", alpha=0.5, label="desired shapes")
+        ax.legend(fontsize=7, loc="lower left")
+    colours = {"kinematic": "tab:red", "dynamics-aware": "tab:blue"}
+    for c, (key, label) in enumerate((("error", "hand tracking error"), ("base_drift", "base drift"))):
+        ax = fig.add_subplot(grid[1, c])
+        for name, run in runs.items():
+            ax.semilogy(run.time, np.maximum(getattr(run, key), 1e-12), color=colours.get(name, "k"), label=name)
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel(f"{label} (body lengths)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
     fig.tight_layout()
     return _save(fig, path)
 

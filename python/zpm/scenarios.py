@@ -95,6 +95,15 @@ def emplacement(n_obstacles: int = 3) -> Scenario:
     """
     if not isinstance(n_obstacles, int) or isinstance(n_obstacles, bool) or n_obstacles not in EMPLACEMENT_LAYOUTS:
         raise ValueError(f"n_obstacles must be one of {EMPLACEMENT_LAYOUTS}, got {n_obstacles!r}")
+    return _emplacement_layout(n_obstacles)
+
+
+def obstacle_free() -> Scenario:
+    """The emplacement task without obstacles (the TVLQR comparison): all 36 U-shapes as starts."""
+    return _emplacement_layout(0)
+
+
+def _emplacement_layout(n_obstacles: int) -> Scenario:
     with resources.as_file(DATA.joinpath("emplacement.json")) as path:
         data = _core.load_emplacement(str(path), n_obstacles)
     model = ViscousChain(data["n_links"], base_link=data["base_link"], drag_ratio=data["drag_ratio"])

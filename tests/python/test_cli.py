@@ -12,14 +12,14 @@ from zpm.cli import main
 
 
 def test_demo_writes_data_and_figures(tmp_path, capsys):
-    assert main(["demo", "--out", str(tmp_path), "--trials", "1", "--time-limit", "5"]) == 0
+    assert main(["demo", "--out", str(tmp_path), "--trials", "1", "--time-limit", "5", "--jobs", "1"]) == 0
     out = capsys.readouterr().out
     assert "zpm-rrt" in out and "rrt" in out
-    data = json.loads((tmp_path / "demo.json").read_text())
-    assert {"zpm_version", "git_revision", "seeds", "trials"} <= set(data)
+    data = json.loads((tmp_path / "emplacement.json").read_text())
+    assert {"zpm_version", "git_revision", "parameters", "trials"} <= set(data)
     for trial in data["trials"]:
         assert trial["solved"] and np.isfinite(trial["hand_error"]) and np.isfinite(trial["final_drift"])
-    for name in ("demo_snapshots", "demo_displacement"):
+    for name in ("fig2_emplacement_snapshots", "fig3_emplacement_displacement"):
         for suffix in (".png", ".pdf"):
             assert (tmp_path / (name + suffix)).stat().st_size > 1000
 
@@ -29,7 +29,16 @@ def run_cli(*args):
 
 
 @pytest.mark.parametrize(
-    "args", [["nonsense"], ["demo", "--trials", "0"], ["demo", "--time-limit", "-1"], ["demo", "--bogus"]]
+    "args",
+    [
+        ["nonsense"],
+        ["demo", "--trials", "0"],
+        ["demo", "--time-limit", "-1"],
+        ["demo", "--bogus"],
+        ["emplacement", "--obstacles", "4"],
+        ["tvlqr", "--trials", "-3"],
+        ["emplacement", "--jobs", "zero"],
+    ],
 )
 def test_bad_arguments_exit_nonzero_without_traceback(args):
     result = run_cli(*args)

@@ -28,7 +28,7 @@ struct Scenario {
   RowMatrix joint_limits;
 };
 
-// Layout n_obstacles (1, 2 or 3) of the emplacement data file at path.
+// Layout n_obstacles (0 for none, 1, 2 or 3) of the emplacement data file at path.
 Scenario load_emplacement(const std::string& path, int n_obstacles);
 
 }  // namespace zpm

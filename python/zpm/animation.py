@@ -1,0 +1,81 @@
+"""Animated GIFs: the swimmer moving, its base drifting as simulated."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Mapping
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
+
+from .figures import COLOURS, LABELS, chain_points, draw_scene  # noqa: E402
+from .metrics import Execution  # noqa: E402
+
+
+def animate_plans(scenario, executions: Mapping[str, Execution], path: Path, frames: int = 60, fps: int = 12) -> Path:
+    """One panel per plan, side by side; the base regulated at ZPM entry as in the snapshots."""
+    names = list(executions)
+    fig, axes = plt.subplots(1, len(names), figsize=(4.2 * len(names), 4.0), squeeze=False)
+    lines, traces = [], []
+    for ax, name in zip(axes[0], names):
+        draw_scene(ax, scenario.obstacles, scenario.targets)
+        ax.set_xlim(-0.65, 0.65)
+        ax.set_ylim(-0.35, 0.75)
+        ax.set_aspect("equal")
+        ax.set_title(LABELS.get(name, name), fontsize=10)
+        lines.append(ax.plot([], [], "-", color=COLOURS.get(name, "tab:purple"), lw=2)[0])
+        traces.append(ax.plot([], [], "k:", lw=1)[0])
+    indices = {name: np.linspace(0, len(e.path) - 1, frames).round().astype(int) for name, e in executions.items()}
+
+    def update(frame):
+        for line, trace, name in zip(lines, traces, names):
+            e, k = executions[name], indices[name][frame]
+            points = chain_points(scenario.model, e.path[k], e.regulated[k])
+            line.set_data(points[:, 0], points[:, 1])
+            trace.set_data(e.regulated[: k + 1, 0], e.regulated[: k + 1, 1])
+        return lines + traces
+
+    animation = FuncAnimation(fig, update, frames=frames, blit=True)
+    path = Path(path).with_suffix(".gif")
+    animation.save(path, writer=PillowWriter(fps=fps))
+    plt.close(fig)
+    return path
+
+
+def animate_tracking(task, runs: Mapping[str, object], path: Path, frames: int = 80, fps: int = 12) -> Path:
+    """Both tracking controllers side by side in the world frame."""
+    names = list(runs)
+    fig, axes = plt.subplots(1, len(names), figsize=(4.5 * len(names), 4.2), squeeze=False)
+    artists = []
+    for ax, name in zip(axes[0], names):
+        run = runs[name]
+        for outline in task.shapes:
+            ax.plot(outline[:, 0], outline[:, 1], "-", color="tab:blue", lw=2, alpha=0.4)
+        everything = np.vstack([run.hand, run.base[:, :2], *task.shapes])
+        low, high = everything.min(axis=0) - 0.3, everything.max(axis=0) + 0.3
+        ax.set_xlim(low[0], high[0])
+        ax.set_ylim(low[1], high[1])
+        ax.set_aspect("equal")
+        ax.set_title(name, fontsize=10)
+        artists.append((ax.plot([], [], "-", color="0.4", lw=2)[0], ax.plot([], [], "r-", lw=1)[0]))
+    indices = {name: np.linspace(0, len(r.path) - 1, frames).round().astype(int) for name, r in runs.items()}
+
+    def update(frame):
+        out = []
+        for (chain, hand), name in zip(artists, names):
+            run, k = runs[name], indices[name][frame]
+            points = chain_points(task.model, run.path[k], run.base[k])
+            chain.set_data(points[:, 0], points[:, 1])
+            hand.set_data(run.hand[: k + 1, 0], run.hand[: k + 1, 1])
+            out += [chain, hand]
+        return out
+
+    animation = FuncAnimation(fig, update, frames=frames, blit=True)
+    path = Path(path).with_suffix(".gif")
+    animation.save(path, writer=PillowWriter(fps=fps))
+    plt.close(fig)
+    return path
