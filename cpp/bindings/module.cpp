@@ -8,6 +8,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <chrono>
 #include <memory>
 
 #include "zpm/base_integration.hpp"
@@ -157,9 +158,27 @@ PYBIND11_MODULE(_core, m) {
       [](ModelPtr model, std::shared_ptr<CollisionWorld> world, const Eigen::VectorXd& goal, const RowMatrix& starts,
          const std::string& planner, const std::map<std::string, std::string>& params, std::uint32_t seed,
          double time_limit, double resolution) {
-        PlanRequest request{model, world, goal, starts, planner, params, seed, time_limit, resolution, {}};
-        py::gil_scoped_release release;
-        return plan_once(request);
+        // Ctrl-C: the planner polls this; every 20 ms it takes the GIL and lets
+        // Python run its signal handlers. A KeyboardInterrupt stops the planner
+        // and is re-raised once the GIL is back.
+        bool interrupted = false;
+        auto last_check = std::chrono::steady_clock::now();
+        const auto interrupt = [&] {
+          const auto now = std::chrono::steady_clock::now();
+          if (interrupted || now - last_check < std::chrono::milliseconds(20)) return interrupted;
+          last_check = now;
+          py::gil_scoped_acquire gil;
+          interrupted = PyErr_CheckSignals() != 0;
+          return interrupted;
+        };
+        PlanRequest request{model, world, goal, starts, planner, params, seed, time_limit, resolution, interrupt};
+        PlanOutcome outcome;
+        {
+          py::gil_scoped_release release;
+          outcome = plan_once(request);
+        }
+        if (interrupted) throw py::error_already_set();
+        return outcome;
       });
   m.def("steer", [](ModelPtr model, std::shared_ptr<CollisionWorld> world, const Eigen::VectorXd& from,
                     const Eigen::VectorXd& target, double dt, double max_arc, double tolerance) {

@@ -5,6 +5,10 @@
 
 namespace zpm {
 
+namespace {
+constexpr double kMaxSubsteps = 1e8;
+}
+
 RowMatrix integrate_base(const PerturbationModel& model, const Eigen::Ref<const RowMatrix>& path,
                          const Pose2& start, double max_step) {
   const int n = model.chain().n_joints();
@@ -26,7 +30,9 @@ RowMatrix integrate_base(const PerturbationModel& model, const Eigen::Ref<const 
   for (Eigen::Index k = 1; k < path.rows(); ++k) {
     const Eigen::VectorXd from = path.row(k - 1).transpose();
     const Eigen::VectorXd delta = path.row(k).transpose() - from;
-    const long substeps = std::max(1L, static_cast<long>(std::ceil(delta.norm() / max_step)));
+    const double pieces = std::ceil(delta.norm() / max_step);
+    if (!(pieces <= kMaxSubsteps)) throw std::invalid_argument("path segment too long for max_step (over 1e8 substeps)");
+    const long substeps = std::max(1L, static_cast<long>(pieces));
     step = delta / static_cast<double>(substeps);
     for (long m = 0; m < substeps; ++m) {
       shape = from + (m + 0.5 - node) * step;

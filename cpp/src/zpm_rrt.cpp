@@ -205,7 +205,7 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     zpm_path.vertices.emplace_back(as_vector(chain[k]->state, n));
     if (k > 0) zpm_path.arcs.push_back(chain[k]->arc);
   }
-  smooth_zpm_path(zpm_path, *steering_, valid, rng_, smoothing_passes_);
+  smooth_zpm_path(zpm_path, *steering_, valid, rng_, smoothing_passes_, [&ptc] { return ptc.eval(); });
 
   std::vector<Eigen::VectorXd> dense = zpm_path.dense();
   zpm_end_ = dense.size() - 1;

@@ -17,12 +17,13 @@ double polyline_length(const Eigen::VectorXd& from, const std::vector<Eigen::Vec
 
 class Smoother {
  public:
-  Smoother(ZpmSteering& steering, const ZpmSteering::MotionCheck& motion_valid, ompl::RNG& rng, double tolerance)
-      : steering_(steering), motion_valid_(motion_valid), rng_(rng), tolerance_(tolerance) {}
+  Smoother(ZpmSteering& steering, const ZpmSteering::MotionCheck& motion_valid, ompl::RNG& rng,
+           const std::function<bool()>& stop, double tolerance)
+      : steering_(steering), motion_valid_(motion_valid), rng_(rng), stop_(stop), tolerance_(tolerance) {}
 
   // Smooths vertices [i, j] of path into out (which already ends with vertex i).
   void smooth(const ZpmPath& path, std::size_t i, std::size_t j, ZpmPath& out) {
-    if (j - i >= 2) {
+    if (j - i >= 2 && !stop_()) {
       std::vector<Eigen::VectorXd> arc;
       if (shortcut(path, i, j, arc)) {
         out.arcs.push_back(std::move(arc));
@@ -51,7 +52,7 @@ class Smoother {
     Eigen::VectorXd current = path.vertices[i];
     auto record = [&](const Eigen::VectorXd& state) {
       arc.push_back(state);
-      return true;
+      return !stop_();
     };
     const SteeringResult result = steering_.extend(current, target, tolerance_, motion_valid_, record);
     if (result.stop != SteeringStop::kReached) return false;
@@ -64,6 +65,7 @@ class Smoother {
   ZpmSteering& steering_;
   const ZpmSteering::MotionCheck& motion_valid_;
   ompl::RNG& rng_;
+  const std::function<bool()>& stop_;
   double tolerance_;
   int kept_ = 0;
 };
@@ -86,8 +88,8 @@ std::vector<Eigen::VectorXd> ZpmPath::dense() const {
 }
 
 int smooth_zpm_path(ZpmPath& path, ZpmSteering& steering, const ZpmSteering::MotionCheck& motion_valid,
-                    ompl::RNG& rng, int passes, double tolerance) {
-  Smoother smoother(steering, motion_valid, rng, tolerance);
+                    ompl::RNG& rng, int passes, const std::function<bool()>& stop, double tolerance) {
+  Smoother smoother(steering, motion_valid, rng, stop, tolerance);
   for (int pass = 0; pass < passes && path.vertices.size() > 2; ++pass) {
     ZpmPath out;
     out.vertices.push_back(path.vertices.front());

@@ -42,11 +42,13 @@ def as_int(value, name: str, minimum: int | None = None, maximum: int | None = N
     return value
 
 
-def as_positive(value, name: str) -> float:
-    """Return ``value`` as a finite float > 0."""
+def as_positive(value, name: str, maximum: float | None = None) -> float:
+    """Return ``value`` as a finite float > 0 (and <= ``maximum`` if given)."""
     number = as_real(value, name)
     if not number > 0.0:
         raise ValueError(f"{name} must be positive, got {number}")
+    if maximum is not None and number > maximum:
+        raise ValueError(f"{name} must be at most {maximum:g}, got {number:g}")
     return number
 
 

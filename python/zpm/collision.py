@@ -6,7 +6,7 @@ import numpy as np
 
 from . import _core
 from ._validation import as_array, as_real
-from .models import ChainModel
+from .models import MAX_LENGTH, ChainModel
 
 
 class CollisionWorld:
@@ -39,13 +39,17 @@ class CollisionWorld:
         obstacles = as_array(obstacles, "obstacles", (None, 3))
         if np.any(obstacles[:, 2] < 0):
             raise ValueError("obstacles must have radius r >= 0 in column 2")
+        if np.any(np.abs(obstacles) > MAX_LENGTH):
+            raise ValueError(f"obstacles must lie within {MAX_LENGTH:g} of the origin, with radius at most that")
         link_radius = as_real(link_radius, "link_radius")
-        if link_radius < 0:
-            raise ValueError(f"link_radius must be >= 0, got {link_radius}")
+        if not 0 <= link_radius <= MAX_LENGTH:
+            raise ValueError(f"link_radius must be in [0, {MAX_LENGTH:g}], got {link_radius}")
         joint_limits = as_array(joint_limits, "joint_limits", (model.n_joints, 2))
         if np.any(joint_limits[:, 0] > joint_limits[:, 1]):
             raise ValueError("joint_limits must have lower <= upper in every row")
         base_pose = as_array(base_pose, "base_pose", (3,))
+        if np.any(np.abs(base_pose) > MAX_LENGTH):
+            raise ValueError(f"base_pose must lie within {MAX_LENGTH:g} of the origin")
         self.model = model
         self.obstacles = obstacles
         self.link_radius = link_radius

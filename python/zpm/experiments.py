@@ -62,6 +62,16 @@ def metadata(experiment: str, **parameters) -> dict:
     }
 
 
+def begin(out: Path, data: dict) -> dict:
+    """Mark ``out/<experiment>.json`` incomplete until the run writes its results.
+
+    A run that crashes or is interrupted leaves this marker, not a stale or
+    truncated file, so ``zpm figures`` refuses it instead of drawing old data.
+    """
+    write_json(out / f"{data['experiment']}.json", {**data, "complete": False, "trials": []})
+    return data
+
+
 def trial_row(scenario, method: str, seed: int, solved: bool, execution: Execution | None, **extra) -> dict:
     """One trial as data: what happened, how the base moved, and the curves."""
     row = {"method": method, "seed": seed, "solved": solved, **extra}
@@ -106,6 +116,8 @@ def write_rows(out: Path, name: str, data: dict) -> list[Path]:
 def run_emplacement(out: Path, obstacles=(1, 2, 3), trials: int = 30, seed: int = 0, time_limit: float = 10.0,
                     attempts: int = 5, jobs: int = 1) -> dict:
     """ZPM-RRT and RRT, ``trials`` seeds from ``seed``, on each obstacle layout."""
+    data = begin(out, metadata("emplacement", obstacles=list(obstacles), trials=trials, seed=seed,
+                               time_limit=time_limit, attempts=attempts, planners=list(PLANNERS)))
     jobs_list = [(k, method, s) for k in obstacles for method in PLANNERS for s in range(seed, seed + trials)]
     scenes = {k: scenarios.emplacement(k) for k in obstacles}
 
@@ -121,10 +133,7 @@ def run_emplacement(out: Path, obstacles=(1, 2, 3), trials: int = 30, seed: int 
             row["path"] = result.path.tolist()  # the snapshot and animation trial
         return row
 
-    rows = progress(jobs_list, "emplacement", work, jobs)
-    data = metadata("emplacement", obstacles=list(obstacles), trials=trials, seed=seed, time_limit=time_limit,
-                    attempts=attempts, planners=list(PLANNERS))
-    data["trials"] = rows
+    data["trials"] = progress(jobs_list, "emplacement", work, jobs)
     write_rows(out, "emplacement", data)
     return data
 
@@ -135,6 +144,9 @@ def run_emplacement(out: Path, obstacles=(1, 2, 3), trials: int = 30, seed: int 
 def run_tvlqr(out: Path, trials: int = 30, seed: int = 0, time_limit: float = 10.0, attempts: int = 5,
               iterations: int = 20, samples: int = 50, jobs: int = 1) -> dict:
     """Obstacle-free: iterative TVLQR and ZPM-RRT from the same random U-shape, per seed."""
+    data = begin(out, metadata("tvlqr", trials=trials, seed=seed, time_limit=time_limit, attempts=attempts,
+                               iterations=iterations, samples=samples, Q="diag(I_3, 0)", Q_f="diag(I_3, I_n)",
+                               R="1e-2 I"))
     scene = scenarios.obstacle_free()
 
     def work(s):
@@ -154,10 +166,7 @@ def run_tvlqr(out: Path, trials: int = 30, seed: int = 0, time_limit: float = 10
             rows[1]["path"] = result.path.tolist()
         return rows
 
-    rows = [row for pair in progress(list(range(seed, seed + trials)), "tvlqr", work, jobs) for row in pair]
-    data = metadata("tvlqr", trials=trials, seed=seed, time_limit=time_limit, attempts=attempts,
-                    iterations=iterations, samples=samples, Q="diag(I_3, 0)", Q_f="diag(I_3, I_n)", R="1e-2 I")
-    data["trials"] = rows
+    data["trials"] = [row for pair in progress(list(range(seed, seed + trials)), "tvlqr", work, jobs) for row in pair]
     write_rows(out, "tvlqr", data)
     return data
 
@@ -167,6 +176,8 @@ def run_tvlqr(out: Path, trials: int = 30, seed: int = 0, time_limit: float = 10
 
 def run_tracking(out: Path, max_joint_step: float = 5e-3) -> dict:
     """Both controllers on the paper's tracking task."""
+    data = begin(out, metadata("tracking", max_joint_step=max_joint_step, hand="right", speed=0.05,
+                               shapes=["square", "triangle", "circle"]))
     task = paper_task()
     rows = []
     for controller in CONTROLLERS:
@@ -184,7 +195,6 @@ def run_tracking(out: Path, max_joint_step: float = 5e-3) -> dict:
             "drift": run.base_drift.tolist(),
             "path": run.path[:: max(1, len(run.path) // 600)].tolist(),
         })
-    data = metadata("tracking", max_joint_step=max_joint_step, hand="right", speed=0.05, shapes=["square", "triangle", "circle"])
     data["trials"] = rows
     write_rows(out, "tracking", data)
     return data

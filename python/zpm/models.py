@@ -21,6 +21,9 @@ from . import _core
 from ._validation import as_array, as_int, as_positive
 
 COMPONENTS = ("x", "y", "psi")
+MAX_LINKS = 100_000
+MAX_LENGTH = 1e6  # link lengths, far past any robot; keeps l^3 and l^4 terms finite
+MAX_PARAMETER = 1e100  # masses, inertias, drag ratios
 DEFAULT_RANK_TOLERANCE: float = _core.DEFAULT_RANK_TOLERANCE
 
 
@@ -39,9 +42,9 @@ def _component_mask(components: Sequence[str]) -> tuple[tuple[str, ...], int]:
 
 
 def _chain(n_links, base_link, link_length) -> _core.Chain:
-    n_links = as_int(n_links, "n_links", minimum=2)
+    n_links = as_int(n_links, "n_links", minimum=2, maximum=MAX_LINKS)
     base_link = (n_links - 1) // 2 if base_link is None else as_int(base_link, "base_link", 0, n_links - 1)
-    link_length = 1.0 / n_links if link_length is None else as_positive(link_length, "link_length")
+    link_length = 1.0 / n_links if link_length is None else as_positive(link_length, "link_length", MAX_LENGTH)
     return _core.Chain(n_links, base_link, link_length)
 
 
@@ -167,7 +170,7 @@ class ViscousChain(ChainModel):
     ):
         chain = _chain(n_links, base_link, link_length)
         names, mask = _component_mask(components)
-        self.drag_ratio = as_positive(drag_ratio, "drag_ratio")
+        self.drag_ratio = as_positive(drag_ratio, "drag_ratio", MAX_PARAMETER)
         super().__init__(_core.viscous_connection(chain, self.drag_ratio, mask), names)
 
 
@@ -191,11 +194,11 @@ class FreeFloatingChain(ChainModel):
     ):
         chain = _chain(n_links, base_link, link_length)
         names, mask = _component_mask(components)
-        self.link_mass = as_positive(link_mass, "link_mass")
-        self.base_mass = self.link_mass if base_mass is None else as_positive(base_mass, "base_mass")
+        self.link_mass = as_positive(link_mass, "link_mass", MAX_PARAMETER)
+        self.base_mass = self.link_mass if base_mass is None else as_positive(base_mass, "base_mass", MAX_PARAMETER)
         l = chain.link_length
         self.base_inertia = (
-            self.base_mass * l * l / 12.0 if base_inertia is None else as_positive(base_inertia, "base_inertia")
+            self.base_mass * l * l / 12.0 if base_inertia is None else as_positive(base_inertia, "base_inertia", MAX_PARAMETER)
         )
         core = _core.mechanical_connection(chain, self.link_mass, self.base_mass, self.base_inertia, mask)
         super().__init__(core, names)

@@ -16,12 +16,22 @@ from .models import ChainModel
 PLANNERS: tuple[str, ...] = tuple(_core.PLANNERS)
 """Planner names accepted by :func:`plan`."""
 
+MAX_TIME_LIMIT = 1e6
+"""Seconds; a longer limit is a mistake, not a plan (OMPL's clock would overflow near 1e300)."""
+
 DEFAULT_DT = 0.1
 """ZPM-RRT's default steering step (rad), also the resolution of returned paths."""
 
 
 def _positive(name: str) -> Callable[[object], float]:
     return lambda value: as_positive(value, name)
+
+
+def _within(value, name: str, low: float, high: float) -> float:
+    number = as_real(value, name)
+    if not low <= number <= high:
+        raise ValueError(f"{name} must be in [{low:g}, {high:g}], got {number}")
+    return number
 
 
 def _fraction(name: str) -> Callable[[object], float]:
@@ -42,7 +52,7 @@ def _count(name: str) -> Callable[[object], int]:
 # OMPL planners' own; the C++ side rejects any other name).
 _PARAMETER_CHECKS: dict[str, dict[str, Callable[[object], object]]] = {
     "zpm-rrt": {
-        "dt": _positive("dt"),
+        "dt": lambda value: _within(value, "dt", 1e-3, 1.0),
         "vertex_spacing": _positive("vertex_spacing"),
         "start_bias": _fraction("start_bias"),
         "alpha": _positive("alpha"),
@@ -146,8 +156,8 @@ def plan(
         raise ValueError(f"planner must be one of {PLANNERS}, got {planner!r}")
     model, world = _scenario_parts(scenario)
     seed = as_int(seed, "seed", minimum=0, maximum=2**32 - 1)
-    time_limit = as_positive(time_limit, "time_limit")
-    attempts = as_int(attempts, "attempts", minimum=1)
+    time_limit = as_positive(time_limit, "time_limit", MAX_TIME_LIMIT)
+    attempts = as_int(attempts, "attempts", minimum=1, maximum=10_000)
     checks = _PARAMETER_CHECKS[planner]
     unknown = sorted(set(params) - set(checks))
     if unknown:
@@ -243,8 +253,8 @@ def steer_along_zpm(
         None if world is None else world._core,
         start,
         target,
-        as_positive(dt, "dt"),
-        as_positive(max_arc, "max_arc"),
+        _within(dt, "dt", 1e-4, 1.0),
+        _within(max_arc, "max_arc", 1e-9, 1e4),
         as_positive(tolerance, "tolerance"),
     )
     return np.asarray(states), stop

@@ -98,3 +98,16 @@ def test_dynamics_aware_tracking_drifts_100_times_less(short_task):
 def test_tracking_drift_falls_with_the_integration_step(short_task):
     drifts = [track(short_task, "dynamics-aware", max_joint_step=h).final_drift for h in (1e-2, 5e-3, 2.5e-3)]
     assert drifts[0] > 2.5 * drifts[1] > 6 * drifts[2], drifts
+
+
+def test_an_interrupted_run_leaves_an_incomplete_marker(tmp_path, monkeypatch):
+    from zpm import experiments
+
+    def crash(*args, **kwargs):
+        raise RuntimeError("simulated crash")
+
+    monkeypatch.setattr(experiments, "paper_task", crash)
+    with pytest.raises(RuntimeError):
+        experiments.run_tracking(tmp_path)
+    assert json.loads((tmp_path / "tracking.json").read_text())["complete"] is False
+    assert main(["figures", "--out", str(tmp_path)]) == 2

@@ -7,6 +7,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include <Eigen/Core>
+#include <functional>
 #include <vector>
 
 #include "zpm/zpm_steering.hpp"
@@ -31,7 +32,11 @@ struct ZpmPath {
 constexpr double kDefaultSmoothingTolerance = 1e-6;
 
 // passes rounds of recursive shortcutting; returns how many shortcuts were kept.
+// Once stop() returns true no further shortcut is tried (and one under way is
+// abandoned), so the path stays as valid as it was: a planner's time limit
+// bounds smoothing too.
 int smooth_zpm_path(ZpmPath& path, ZpmSteering& steering, const ZpmSteering::MotionCheck& motion_valid,
-                    ompl::RNG& rng, int passes, double tolerance = kDefaultSmoothingTolerance);
+                    ompl::RNG& rng, int passes, const std::function<bool()>& stop,
+                    double tolerance = kDefaultSmoothingTolerance);
 
 }  // namespace zpm
