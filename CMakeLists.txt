@@ -19,6 +19,15 @@ else()
 endif()
 option(ZPM_BUILD_PYTHON "Build the pybind11 module zpm._core" ${_zpm_default_python})
 option(ZPM_BUILD_TESTS "Build the GoogleTest suite (ctest)" ${_zpm_default_tests})
+option(ZPM_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(ZPM_SANITIZE)
+  # Eigen switches to its own offset-pointer aligned malloc under ASan; OMPL
+  # from Debian (not instrumented) frees Eigen storage with plain free(). Both
+  # mallocs align to 16 bytes, so keep Eigen on malloc as OMPL's build does.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl REQUIRED)

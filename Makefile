@@ -13,7 +13,7 @@ DEBIAN_PACKAGES := g++ make cmake pkg-config python3-venv python3-dev \
 SOURCES := $(shell find cpp python -type f -not -name '*.pyc') CMakeLists.txt pyproject.toml
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps install ctest pytest test demo bench clean
+.PHONY: all deps install ctest pytest test sanitize demo bench clean
 
 all: install
 
@@ -43,7 +43,25 @@ ctest: $(VENV)/.deps
 pytest: install
 	$(PY) -m pytest -q
 
-test: ctest pytest
+test: ctest pytest sanitize
+
+# AddressSanitizer + UndefinedBehaviorSanitizer: the C++ tests, then a Python
+# smoke run against a sanitized zpm._core. Python itself is not instrumented,
+# so libasan is preloaded, with libstdc++ (ASan's __cxa_throw interceptor
+# needs it loaded first); leak checking is off there, CPython keeps objects at
+# exit.
+SAN_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+sanitize: $(VENV)/.deps
+	cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DZPM_SANITIZE=ON -DZPM_BUILD_TESTS=ON \
+	  -DZPM_BUILD_PYTHON=ON -DPython_EXECUTABLE=$(abspath $(PY)) \
+	  -Dpybind11_DIR=$$($(PY) -m pybind11 --cmakedir)
+	cmake --build build/sanitize -j $(JOBS)
+	cd build/sanitize && $(SAN_ENV) ctest --output-on-failure -j $(JOBS) -E 'bench|example'
+	rm -rf build/sanitize/python && mkdir -p build/sanitize/python && cp -r python/zpm build/sanitize/python/ && \
+	  cp build/sanitize/_core*.so build/sanitize/python/zpm/
+	ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  LD_PRELOAD="$$(g++ -print-file-name=libasan.so) $$(g++ -print-file-name=libstdc++.so)" \
+	  PYTHONPATH=build/sanitize/python $(PY) tests/sanitize_smoke.py
 
 demo: install
 	$(PY) -m zpm demo

@@ -18,6 +18,8 @@ def as_array(value, name: str, shape: Sequence[int | None]) -> np.ndarray:
 
     ``None`` in ``shape`` accepts any length along that axis.
     """
+    if np.iscomplexobj(value):
+        raise TypeError(f"{name} must be real, got complex values")
     try:
         array = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError) as error:

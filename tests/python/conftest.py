@@ -3,6 +3,12 @@ import pathlib
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, settings
+
+# Property tests: a CI-sized default; `pytest --hypothesis-profile=long` runs thousands.
+settings.register_profile("ci", max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+settings.register_profile("long", max_examples=2000, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+settings.load_profile("ci")
 
 GOLDEN = pathlib.Path(__file__).resolve().parents[3] / "shared" / "data" / "golden_chain.json"
 

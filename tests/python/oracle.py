@@ -167,3 +167,23 @@ def segment_segment_distance(a, b, c, d):
         point_segment_distance(c, a, b),
         point_segment_distance(d, a, b),
     )
+
+
+def path_collision_free(model, obstacles, link_radius, joint_limits, path, substeps=8):
+    """Link segments against circles and each other, and joint limits, along the interpolated path."""
+    for a, b in zip(path[:-1], path[1:]):
+        for t in np.linspace(0.0, 1.0, substeps + 1):
+            theta = a + t * (b - a)
+            if np.any(theta < joint_limits[:, 0]) or np.any(theta > joint_limits[:, 1]):
+                return False
+            _, ends, _ = joint_points(theta, model.base_link, model.link_length)
+            segs = [(ends[i], ends[i + 1]) for i in range(model.n_links)]
+            for s0, s1 in segs:
+                for x, y, r in obstacles:
+                    if point_segment_distance(np.array([x, y]), s0, s1) <= r + link_radius:
+                        return False
+            for i in range(model.n_links):
+                for j in range(i + 2, model.n_links):
+                    if segment_segment_distance(*segs[i], *segs[j]) <= 2 * link_radius:
+                        return False
+    return True

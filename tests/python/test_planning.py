@@ -25,25 +25,8 @@ def plans(scene3):
     }
 
 
-def densely_collision_free(scene, path, substeps=8):
-    """Independent check: link segments against circles and each other along the interpolated path."""
-    model = scene.model
-    for a, b in zip(path[:-1], path[1:]):
-        for t in np.linspace(0.0, 1.0, substeps + 1):
-            theta = a + t * (b - a)
-            _, ends, _ = oracle.joint_points(theta, model.base_link, model.link_length)
-            segs = [(ends[i], ends[i + 1]) for i in range(model.n_links)]
-            for s0, s1 in segs:
-                for x, y, r in scene.obstacles:
-                    if oracle.point_segment_distance(np.array([x, y]), s0, s1) <= r + scene.link_radius:
-                        return False
-            for i in range(model.n_links):
-                for j in range(i + 2, model.n_links):
-                    if oracle.segment_segment_distance(*segs[i], *segs[j]) <= 2 * scene.link_radius:
-                        return False
-            if np.any(theta < scene.joint_limits[:, 0]) or np.any(theta > scene.joint_limits[:, 1]):
-                return False
-    return True
+def densely_collision_free(scene, path):
+    return oracle.path_collision_free(scene.model, scene.obstacles, scene.link_radius, scene.joint_limits, path)
 
 
 @pytest.mark.parametrize("planner", zpm.PLANNERS)

@@ -1,0 +1,128 @@
+"""Time limits, Ctrl-C, threads, singular shapes and memory under repetition."""
+
+import dataclasses
+import os
+import subprocess
+import sys
+import textwrap
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pytest
+
+import zpm
+from zpm.scenarios import Scenario, emplacement, obstacle_free, u_shapes
+
+
+@pytest.mark.parametrize("planner", zpm.PLANNERS)
+@pytest.mark.parametrize("limit", [0.005, 0.05, 0.3])
+def test_time_limit_is_honoured(planner, limit):
+    # ZPM-RRT with a tiny alpha never connects, so it runs to the limit; RRT
+    # (median 0.04 s here) is cut off by the shorter limits.
+    scene = emplacement(3)
+    params = {"alpha": 1e-6} if planner == "zpm-rrt" else {}
+    begin = time.monotonic()
+    result = zpm.plan(scene, planner=planner, time_limit=limit, attempts=1, **params)
+    elapsed = time.monotonic() - begin
+    if planner == "zpm-rrt":
+        assert not result.solved
+    assert elapsed <= 1.05 * limit + 0.02, elapsed
+
+
+def test_ctrl_c_interrupts_planning_quickly_and_the_process_stays_usable():
+    script = textwrap.dedent(
+        """
+        import os, signal, threading, time
+        import zpm
+        scene = zpm.scenarios.emplacement(3)
+        sent = []
+        def interrupt():
+            time.sleep(0.5)
+            sent.append(time.monotonic())
+            os.kill(os.getpid(), signal.SIGINT)
+        threading.Thread(target=interrupt).start()
+        try:
+            zpm.plan(scene, time_limit=30.0, attempts=1, alpha=1e-6)
+            print("not interrupted")
+        except KeyboardInterrupt:
+            print(f"latency {time.monotonic() - sent[0]:.4f}")
+        result = zpm.plan(scene, seed=0)
+        print("after", result.solved)
+        """
+    )
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
+    lines = out.stdout.split()
+    assert "latency" in lines, out.stdout + out.stderr
+    assert float(lines[lines.index("latency") + 1]) < 0.2
+    assert out.stdout.strip().endswith("after True")
+
+
+def test_threads_reproduce_single_thread_results():
+    scene = emplacement(2)
+    seeds = [0, 1, 2, 3]
+
+    def digest(seed):
+        return zpm.plan(scene, seed=seed).path
+
+    alone = [digest(s) for s in seeds]
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        together = list(pool.map(digest, seeds))
+    for a, b in zip(alone, together):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_straight_chain_goal_is_planned_with_its_rank_reported():
+    # The straight chain is singular: P loses its x row, the rank drops to 2
+    # and the ZPM grows by one. Steering refuses a step whose zero-perturbation
+    # condition does not converge (the null space jumps there), so from this
+    # shape only some directions are taken, and those stay on the ZPM; the
+    # planner grows its tree from them.
+    scene = obstacle_free()
+    straight = dataclasses.replace(scene, goal=np.zeros(12))
+    assert straight.model.zpm_rank(straight.goal) == 2
+    rng = np.random.default_rng(0)
+    moved = 0
+    for target in rng.uniform(-2.0, 2.0, size=(20, 12)):
+        states, _ = zpm.steer_along_zpm(straight.model, straight.goal, target, dt=0.1, max_arc=1.0)
+        assert np.all(np.isfinite(states))
+        if len(states) > 1:
+            moved += 1
+            assert np.abs(zpm.integrate_base(straight.model, states, max_step=1e-3)).max() < 1e-6
+    assert moved >= 1
+    result = zpm.plan(straight, seed=0, time_limit=10.0)
+    assert result.solved and np.all(np.isfinite(result.path))
+
+
+def test_coincident_links_and_near_singular_steering_never_give_nan():
+    model = zpm.ViscousChain(7)
+    folded = np.array([np.pi, -np.pi, np.pi, 0.0, 0.0, 0.0])  # links folded onto each other
+    for theta in (folded, np.full(6, 1e-12), np.zeros(6)):
+        basis = model.zpm_basis(theta)
+        assert np.all(np.isfinite(basis)) and np.all(np.isfinite(model.project_onto_zpm(theta, np.ones(6))))
+        states, stop = zpm.steer_along_zpm(model, theta, theta + 0.5, dt=0.05, max_arc=0.5)
+        assert np.all(np.isfinite(states)), stop
+
+
+def small_scene():
+    """A 7-link swimmer, no obstacles, its 9 U-shapes: plans in a few milliseconds."""
+    model = zpm.ViscousChain(7)
+    goal = np.full(6, 0.5)
+    return Scenario(name="small", model=model, goal=goal, starts=u_shapes(7, 3), targets=model.hand_positions(goal),
+                    obstacles=np.zeros((0, 3)), link_radius=0.01, joint_limits=np.tile([-2.0, 2.0], (6, 1)))
+
+
+def resident_kib() -> int:
+    with open(f"/proc/{os.getpid()}/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") // 1024
+
+
+@pytest.mark.skipif(not os.path.exists("/proc/self/statm"), reason="needs /proc")
+def test_repeated_small_plans_do_not_grow_memory():
+    scene = small_scene()
+    for seed in range(50):  # warm-up
+        zpm.plan(scene, seed=seed, time_limit=2.0)
+    before = resident_kib()
+    for seed in range(50, 350):
+        zpm.plan(scene, seed=seed, time_limit=2.0)
+    assert resident_kib() <= before * 1.05 + 1024
