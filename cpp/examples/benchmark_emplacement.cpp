@@ -2,7 +2,6 @@
 // writes OMPL's benchmark log (readable by ompl_benchmark_statistics.py).
 //
 //   benchmark_emplacement [data.json] [n_obstacles] [runs] [seconds] [log file]
-#include <ompl/base/goals/GoalStates.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/rrt/RRT.h>
 #include <ompl/tools/benchmark/Benchmark.h>
@@ -27,18 +26,9 @@ int main(int argc, char** argv) {
   const double seconds = argc > 4 ? std::stod(argv[4]) : 10.0;
   const std::string log = argc > 5 ? argv[5] : "emplacement-benchmark.log";
   const zpm::Scenario scene = zpm::load_emplacement(path, n_obstacles);
-  const int n = scene.model->chain().n_joints();
 
   og::SimpleSetup setup(zpm::make_space_information(scene.world, 0));
-  ob::ScopedState<> state(setup.getStateSpace());
-  zpm::as_vector(state.get(), n) = scene.goal;
-  setup.setStartState(state);
-  auto goals = std::make_shared<ob::GoalStates>(setup.getSpaceInformation());
-  for (Eigen::Index r = 0; r < scene.starts.rows(); ++r) {
-    zpm::as_vector(state.get(), n) = scene.starts.row(r).transpose();
-    goals->addState(state);
-  }
-  setup.setGoal(goals);
+  zpm::define_problem(*setup.getProblemDefinition(), scene.goal, scene.starts);
 
   ompl::tools::Benchmark benchmark(setup, scene.name);
   benchmark.addPlanner(std::make_shared<zpm::ZPMRRT>(setup.getSpaceInformation(), scene.model));

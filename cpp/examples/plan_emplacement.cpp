@@ -5,7 +5,6 @@
 // The tree grows from the goal shape (OMPL's start state) towards the U-shapes
 // (OMPL's GoalStates); the path is printed in execution order, with the base
 // drift after ZPM entry.
-#include <ompl/base/goals/GoalStates.h>
 #include <ompl/geometric/SimpleSetup.h>
 
 #include <ompl/util/Console.h>
@@ -33,15 +32,7 @@ int main(int argc, char** argv) {
   auto planner = std::make_shared<zpm::ZPMRRT>(setup.getSpaceInformation(), scene.model);
   planner->setLocalSeed(1);
   setup.setPlanner(planner);
-  ob::ScopedState<> state(setup.getStateSpace());
-  zpm::as_vector(state.get(), n) = scene.goal;
-  setup.setStartState(state);
-  auto goals = std::make_shared<ob::GoalStates>(setup.getSpaceInformation());
-  for (Eigen::Index r = 0; r < scene.starts.rows(); ++r) {
-    zpm::as_vector(state.get(), n) = scene.starts.row(r).transpose();
-    goals->addState(state);
-  }
-  setup.setGoal(goals);
+  zpm::define_problem(*setup.getProblemDefinition(), scene.goal, scene.starts);
 
   const ob::PlannerStatus status = setup.solve(seconds);
   std::printf("%s: %s in %.3f s\n", scene.name.c_str(), status.asString().c_str(), setup.getLastPlanComputationTime());

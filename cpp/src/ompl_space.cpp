@@ -1,5 +1,8 @@
 #include "zpm/ompl_space.hpp"
 
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/goals/GoalStates.h>
+
 #include <utility>
 
 namespace zpm {
@@ -71,6 +74,21 @@ ob::SpaceInformationPtr make_space_information(std::shared_ptr<const CollisionWo
   si->setMotionValidator(std::make_shared<CertifiedMotionValidator>(si, world));
   si->setup();
   return si;
+}
+
+void define_problem(ob::ProblemDefinition& problem, const Eigen::VectorXd& goal_shape, const RowMatrix& starts) {
+  const auto& si = problem.getSpaceInformation();
+  const int n = static_cast<int>(si->getStateDimension());
+  ob::ScopedState<> state(si);
+  as_vector(state.get(), n) = goal_shape;
+  problem.clearStartStates();
+  problem.addStartState(state);
+  auto goals = std::make_shared<ob::GoalStates>(si);
+  for (Eigen::Index r = 0; r < starts.rows(); ++r) {
+    as_vector(state.get(), n) = starts.row(r).transpose();
+    goals->addState(state);
+  }
+  problem.setGoal(goals);
 }
 
 }  // namespace zpm

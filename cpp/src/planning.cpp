@@ -79,16 +79,7 @@ PlanOutcome plan_once(const PlanRequest& request) {
   }
 
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  ob::State* state = si->allocState();
-  as_vector(state, n) = request.goal;
-  pdef->addStartState(state);
-  auto goals = std::make_shared<ob::GoalStates>(si);
-  for (Eigen::Index r = 0; r < request.starts.rows(); ++r) {
-    as_vector(state, n) = request.starts.row(r).transpose();
-    goals->addState(state);
-  }
-  si->freeState(state);
-  pdef->setGoal(goals);
+  define_problem(*pdef, request.goal, request.starts);
   planner->setProblemDefinition(pdef);
   planner->setup();
 

@@ -35,13 +35,7 @@ def _within(value, name: str, low: float, high: float) -> float:
 
 
 def _fraction(name: str) -> Callable[[object], float]:
-    def check(value):
-        number = as_real(value, name)
-        if not 0.0 <= number <= 1.0:
-            raise ValueError(f"{name} must be in [0, 1], got {number}")
-        return number
-
-    return check
+    return lambda value: _within(value, name, 0.0, 1.0)
 
 
 def _count(name: str) -> Callable[[object], int]:

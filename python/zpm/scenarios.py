@@ -103,6 +103,17 @@ def obstacle_free() -> Scenario:
     return _emplacement_layout(0)
 
 
+def small() -> Scenario:
+    """A 7-link swimmer (drag ratio 10) without obstacles, goal 0.5 rad per joint, its 9 U-shapes.
+
+    It plans in milliseconds: for tests, soak runs and quick experiments.
+    """
+    model = ViscousChain(7)
+    goal = np.full(model.n_joints, 0.5)
+    return Scenario(name="small", model=model, goal=goal, starts=u_shapes(7, 3), targets=model.hand_positions(goal),
+                    obstacles=np.zeros((0, 3)), link_radius=0.01, joint_limits=np.tile([-2.0, 2.0], (model.n_joints, 1)))
+
+
 def _emplacement_layout(n_obstacles: int) -> Scenario:
     with resources.as_file(DATA.joinpath("emplacement.json")) as path:
         data = _core.load_emplacement(str(path), n_obstacles)

@@ -3,21 +3,13 @@
 
 #include <Eigen/Dense>
 
+#include "helpers.hpp"
 #include "zpm/connection.hpp"
 #include "zpm/se2.hpp"
 
 using namespace zpm;
 
-namespace {
-
-Eigen::Matrix3Xd evaluate(const PerturbationModel& model, const Eigen::VectorXd& theta) {
-  ChainState state(model.chain());
-  Eigen::Matrix3Xd p(3, model.chain().n_joints());
-  model.perturbation_map(theta, state, p);
-  return p;
-}
-
-}  // namespace
+using zpm::testing::evaluate;
 
 TEST(Connection, DragCoefficientAndMassScaleCancel) {
   const Chain chain(11, 4, 0.1);

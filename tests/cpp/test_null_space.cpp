@@ -3,23 +3,15 @@
 
 #include <Eigen/Dense>
 
+#include "helpers.hpp"
 #include "zpm/connection.hpp"
 #include "zpm/null_space.hpp"
 
 using namespace zpm;
 
 namespace {
-
-Eigen::MatrixXd rows_at(const PerturbationModel& model, const Eigen::VectorXd& theta) {
-  ChainState state(model.chain());
-  Eigen::Matrix3Xd p(3, model.chain().n_joints());
-  model.perturbation_map(theta, state, p);
-  Eigen::MatrixXd rows(model.n_selected(), p.cols());
-  model.select_rows(p, rows);
-  return rows;
+const auto rows_at = zpm::testing::selected_rows;
 }
-
-}  // namespace
 
 TEST(NullSpace, BasisIsOrthonormalAndAnnihilatesP) {
   const Chain chain(13, 6, 1.0 / 13);

@@ -21,18 +21,9 @@ struct Problem {
   std::shared_ptr<zpm::ZPMRRT> planner = std::make_shared<zpm::ZPMRRT>(setup.getSpaceInformation(), scene.model);
 
   Problem() {
-    const int n = scene.model->chain().n_joints();
     planner->setLocalSeed(7);
     setup.setPlanner(planner);
-    ob::ScopedState<> state(setup.getStateSpace());
-    zpm::as_vector(state.get(), n) = scene.goal;
-    setup.setStartState(state);
-    auto goals = std::make_shared<ob::GoalStates>(setup.getSpaceInformation());
-    for (Eigen::Index r = 0; r < scene.starts.rows(); ++r) {
-      zpm::as_vector(state.get(), n) = scene.starts.row(r).transpose();
-      goals->addState(state);
-    }
-    setup.setGoal(goals);
+    zpm::define_problem(*setup.getProblemDefinition(), scene.goal, scene.starts);
   }
 };
 

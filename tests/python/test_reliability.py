@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import zpm
-from zpm.scenarios import Scenario, emplacement, obstacle_free, u_shapes
+from zpm.scenarios import emplacement, obstacle_free, small
 
 
 @pytest.mark.parametrize("planner", zpm.PLANNERS)
@@ -104,14 +104,6 @@ def test_coincident_links_and_near_singular_steering_never_give_nan():
         assert np.all(np.isfinite(states)), stop
 
 
-def small_scene():
-    """A 7-link swimmer, no obstacles, its 9 U-shapes: plans in a few milliseconds."""
-    model = zpm.ViscousChain(7)
-    goal = np.full(6, 0.5)
-    return Scenario(name="small", model=model, goal=goal, starts=u_shapes(7, 3), targets=model.hand_positions(goal),
-                    obstacles=np.zeros((0, 3)), link_radius=0.01, joint_limits=np.tile([-2.0, 2.0], (6, 1)))
-
-
 def resident_kib() -> int:
     with open(f"/proc/{os.getpid()}/statm") as f:
         return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") // 1024
@@ -119,7 +111,7 @@ def resident_kib() -> int:
 
 @pytest.mark.skipif(not os.path.exists("/proc/self/statm"), reason="needs /proc")
 def test_repeated_small_plans_do_not_grow_memory():
-    scene = small_scene()
+    scene = small()
     for seed in range(50):  # warm-up
         zpm.plan(scene, seed=seed, time_limit=2.0)
     before = resident_kib()

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <ompl/base/MotionValidator.h>
+#include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateValidityChecker.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -14,6 +15,7 @@
 #include <memory>
 
 #include "zpm/collision_world.hpp"
+#include "zpm/types.hpp"
 
 namespace zpm {
 
@@ -54,5 +56,10 @@ class CertifiedMotionValidator : public ompl::base::MotionValidator {
 // from an RNG seeded with seed.
 ompl::base::SpaceInformationPtr make_space_information(std::shared_ptr<const CollisionWorld> world,
                                                        std::uint_fast32_t seed);
+
+// zpm's problem in OMPL's terms: the tree's root, OMPL's start state, is the
+// goal shape; the acceptable start shapes (rows of starts) are a GoalStates.
+void define_problem(ompl::base::ProblemDefinition& problem, const Eigen::VectorXd& goal_shape,
+                    const RowMatrix& starts);
 
 }  // namespace zpm

@@ -1,0 +1,24 @@
+// Small helpers shared by the C++ tests.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "zpm/connection.hpp"
+
+namespace zpm::testing {
+
+inline Eigen::Matrix3Xd evaluate(const PerturbationModel& model, const Eigen::VectorXd& theta) {
+  ChainState state(model.chain());
+  Eigen::Matrix3Xd p(3, model.chain().n_joints());
+  model.perturbation_map(theta, state, p);
+  return p;
+}
+
+// The rows of P(theta) that count as perturbation.
+inline Eigen::MatrixXd selected_rows(const PerturbationModel& model, const Eigen::VectorXd& theta) {
+  Eigen::MatrixXd rows(model.n_selected(), model.chain().n_joints());
+  model.select_rows(evaluate(model, theta), rows);
+  return rows;
+}
+
+}  // namespace zpm::testing
