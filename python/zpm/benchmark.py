@@ -23,19 +23,20 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__, numpy_reference
+from ._revision import git_revision
 from .models import ViscousChain
 from .scenarios import DATA
 
 LINK_COUNTS = (5, 13, 25, 51, 101)
 
 
-def test_shape(n_joints: int) -> np.ndarray:
+def bench_shape(n_joints: int) -> np.ndarray:
     """The shape zpm_bench starts its kernels from (same formula as bench/zpm_bench.cpp)."""
     j = np.arange(n_joints)
     return 0.6 * np.sin(1.3 * j + 0.4) * 13.0 / (n_joints + 1)
 
 
-def target_shape(n_joints: int) -> np.ndarray:
+def bench_target(n_joints: int) -> np.ndarray:
     """The target of zpm_bench's ZPM steps (same formula as bench/zpm_bench.cpp)."""
     j = np.arange(n_joints)
     return (0.6 * np.cos(0.9 * j + 1.1) + 0.5) * 13.0 / (n_joints + 1)
@@ -70,10 +71,13 @@ def run_zpm_bench(binary: Path, seeds: int, time_limit: float, min_time: float, 
         ]
         subprocess.run(command, check=True, stdout=sys.stderr)
         rows = json.loads(kernels.read_text())["benchmarks"]
+        # The median aggregate of each kernel; with one repetition Google
+        # Benchmark reports no aggregates, and the single run is the median.
+        wanted = "median" if repetitions > 1 else None
         medians = [
             {"name": r["run_name"], "median_ns": r["real_time"] * {"ns": 1, "us": 1e3, "ms": 1e6}[r["time_unit"]]}
             for r in rows
-            if r.get("aggregate_name") == "median"
+            if r.get("aggregate_name") == wanted
         ]
         return medians, (json.loads(planning.read_text()) if seeds > 0 else [])
 
@@ -90,7 +94,7 @@ def python_timings() -> dict:
     out = {}
     for n_links in LINK_COUNTS:
         model = ViscousChain(n_links)
-        theta, target = test_shape(n_links - 1), target_shape(n_links - 1)
+        theta, target = bench_shape(n_links - 1), bench_target(n_links - 1)
         b, l = model.base_link, model.link_length
         out[n_links] = {
             "numpy_p_s": median_time(lambda: numpy_reference.perturbation_map(theta, b, l)),
@@ -184,14 +188,14 @@ def markdown(results: dict) -> str:
 
 
 def run(out: Path, binary: str | None, seeds: int, time_limit: float, min_time: float, repetitions: int,
-        command: str, git_revision: str) -> dict:
+        command: str) -> dict:
     kernels, planning = run_zpm_bench(find_binary(binary), seeds, time_limit, min_time, repetitions)
     python = python_timings()
     results = {
         "date": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
         "command": command,
         "zpm_version": __version__,
-        "git_revision": git_revision,
+        "git_revision": git_revision(),
         "machine": machine(),
         "settings": {"planning_seeds": seeds, "planning_time_limit": time_limit, "min_time": min_time,
                      "repetitions": repetitions},

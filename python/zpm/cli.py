@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import subprocess
 import sys
 import tempfile
 import time
@@ -18,17 +17,6 @@ from ._io import write_text
 
 class CommandError(Exception):
     """A failure reported to the user in one line, without a traceback."""
-
-
-def git_revision() -> str:
-    """The source tree's git revision, or "unknown" outside a checkout."""
-    try:
-        out = subprocess.run(
-            ["git", "rev-parse", "--short", "HEAD"], cwd=Path(__file__).parent, capture_output=True, text=True, timeout=5
-        )
-        return out.stdout.strip() or "unknown"
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
 
 
 def output_dir(value: str) -> Path:
@@ -170,7 +158,7 @@ def run_bench(args) -> int:
     out = output_dir(args.out)
     try:
         results = benchmark.run(out, args.binary, args.planning_seeds, args.time_limit, args.min_time,
-                                args.repetitions, benchmark.default_command(args.argv), git_revision())
+                                args.repetitions, benchmark.default_command(args.argv))
     except FileNotFoundError as error:
         raise CommandError(str(error)) from error
     table = benchmark.markdown(results)

@@ -23,6 +23,7 @@ import numpy as np
 
 from . import __version__, scenarios
 from ._io import write_json, write_text
+from ._revision import git_revision
 from .metrics import Execution, execute, hand_error, resample
 from .planning import PLANNERS, plan
 from .tracking import CONTROLLERS, paper_task, track
@@ -50,8 +51,6 @@ def progress(items: list, label: str, work: Callable, jobs: int) -> list:
 
 
 def metadata(experiment: str, **parameters) -> dict:
-    from .cli import git_revision
-
     return {
         "experiment": experiment,
         "zpm_version": __version__,

@@ -111,3 +111,31 @@ def test_an_interrupted_run_leaves_an_incomplete_marker(tmp_path, monkeypatch):
         experiments.run_tracking(tmp_path)
     assert json.loads((tmp_path / "tracking.json").read_text())["complete"] is False
     assert main(["figures", "--out", str(tmp_path)]) == 2
+
+
+def test_all_command_at_a_tiny_size(tmp_path):
+    assert main(["all", "--out", str(tmp_path), "--trials", "1", "--time-limit", "5", "--attempts", "2"]) == 0
+    for name in ("tracking.json", "emplacement.json", "tvlqr.json", "summary.md", "fig1_tracking.png",
+                 "fig3_emplacement_displacement.png", "fig5_tvlqr_displacement.png"):
+        assert (tmp_path / name).exists(), name
+
+
+def test_bench_command_at_a_tiny_size(tmp_path):
+    from zpm.benchmark import find_binary
+
+    try:
+        find_binary(None)
+    except FileNotFoundError:
+        pytest.skip("zpm_bench is not built here")
+    code = main(["bench", "--out", str(tmp_path), "--planning-seeds", "1", "--min-time", "0.001",
+                 "--repetitions", "1", "--time-limit", "5"])
+    assert code in (0, 1)  # 1: a target missed, which a run this short may well do
+    results = json.loads((tmp_path / "latest.json").read_text())
+    assert {"kernels", "python", "planning", "targets", "machine"} <= set(results)
+    assert all(np.isfinite(k["median_ns"]) and k["median_ns"] > 0 for k in results["kernels"])
+    assert "| target | measured | met |" in (tmp_path / "latest.md").read_text()
+
+
+def test_layouts_command(tmp_path):
+    assert main(["layouts", "--out", str(tmp_path)]) == 0
+    assert (tmp_path / "emplacement_layouts.png").stat().st_size > 1000
