@@ -183,32 +183,15 @@ def plan(
         )
         total_time += outcome.planning_time
         if outcome.solved:
-            return PlanResult(
-                solved=True,
-                path=np.asarray(outcome.path),
-                start_index=int(usable[outcome.start_index]),
-                zpm_entry=outcome.zpm_entry,
-                planning_time=total_time,
-                attempts=attempt + 1,
-                tree_size=outcome.tree_size,
-                params=dict(outcome.params),
-                planner=planner,
-                seed=seed,
-                message=f"solved on attempt {attempt + 1}",
-            )
-    return PlanResult(
-        solved=False,
-        path=np.zeros((0, n)),
-        start_index=-1,
-        zpm_entry=0,
-        planning_time=total_time,
-        attempts=attempts,
-        tree_size=outcome.tree_size,
-        params=dict(outcome.params),
-        planner=planner,
-        seed=seed,
-        message=f"no start shape reached in {attempts} attempt(s) of {time_limit:g} s ({outcome.status})",
-    )
+            break
+    common = dict(planning_time=total_time, attempts=attempt + 1, tree_size=outcome.tree_size,
+                  params=dict(outcome.params), planner=planner, seed=seed)
+    if outcome.solved:
+        return PlanResult(solved=True, path=np.asarray(outcome.path), start_index=int(usable[outcome.start_index]),
+                          zpm_entry=outcome.zpm_entry, message=f"solved on attempt {attempt + 1}", **common)
+    return PlanResult(solved=False, path=np.zeros((0, n)), start_index=-1, zpm_entry=0,
+                      message=f"no start shape reached in {attempts} attempt(s) of {time_limit:g} s ({outcome.status})",
+                      **common)
 
 
 def steer_along_zpm(

@@ -1,10 +1,9 @@
 """Time limits, Ctrl-C, threads, singular shapes and memory under repetition."""
 
 import dataclasses
+import importlib.util
 import os
-import subprocess
-import sys
-import textwrap
+import pathlib
 import time
 from concurrent.futures import ThreadPoolExecutor
 
@@ -13,6 +12,8 @@ import pytest
 
 import zpm
 from zpm.scenarios import emplacement, obstacle_free, small
+
+BENCH = pathlib.Path(__file__).resolve().parents[2] / "bench"
 
 
 @pytest.mark.parametrize("planner", zpm.PLANNERS)
@@ -31,31 +32,13 @@ def test_time_limit_is_honoured(planner, limit):
 
 
 def test_ctrl_c_interrupts_planning_quickly_and_the_process_stays_usable():
-    script = textwrap.dedent(
-        """
-        import os, signal, threading, time
-        import zpm
-        scene = zpm.scenarios.emplacement(3)
-        sent = []
-        def interrupt():
-            time.sleep(0.5)
-            sent.append(time.monotonic())
-            os.kill(os.getpid(), signal.SIGINT)
-        threading.Thread(target=interrupt).start()
-        try:
-            zpm.plan(scene, time_limit=30.0, attempts=1, alpha=1e-6)
-            print("not interrupted")
-        except KeyboardInterrupt:
-            print(f"latency {time.monotonic() - sent[0]:.4f}")
-        result = zpm.plan(scene, seed=0)
-        print("after", result.solved)
-        """
-    )
-    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
-    lines = out.stdout.split()
-    assert "latency" in lines, out.stdout + out.stderr
-    assert float(lines[lines.index("latency") + 1]) < 0.2
-    assert out.stdout.strip().endswith("after True")
+    # The measurement of docs/reliability.md, once: a SIGINT 0.3 s into a 30 s
+    # plan, in a subprocess, then a plan in the same process.
+    spec = importlib.util.spec_from_file_location("reliability", BENCH / "reliability.py")
+    reliability = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(reliability)
+    result = reliability.interrupt_latency(repeats=1)
+    assert result["latency_max_ms"] < 200 and result["usable_after"], result
 
 
 def test_threads_reproduce_single_thread_results():
