@@ -72,12 +72,6 @@ class Smoother {
 
 }  // namespace
 
-double ZpmPath::length() const {
-  double total = 0.0;
-  for (std::size_t k = 0; k + 1 < vertices.size(); ++k) total += polyline_length(vertices[k], arcs[k], vertices[k + 1]);
-  return total;
-}
-
 std::vector<Eigen::VectorXd> ZpmPath::dense() const {
   std::vector<Eigen::VectorXd> states;
   for (std::size_t k = 0; k < vertices.size(); ++k) {

@@ -13,7 +13,7 @@ import numpy as np  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 
 from .collision import CollisionWorld  # noqa: E402
-from .metrics import Execution, resample, to_world  # noqa: E402
+from .metrics import Execution, to_world  # noqa: E402
 from .models import ChainModel  # noqa: E402
 
 COLOURS = {"zpm-rrt": "tab:blue", "rrt": "tab:red", "tvlqr": "tab:orange"}
@@ -137,12 +137,6 @@ def displacement_figure(rows: Sequence[tuple[str, Mapping[str, np.ndarray]]], pa
         ax.set_xlabel("fraction of joint-path length")
     fig.tight_layout()
     return _save(fig, path)
-
-
-def curves_of(executions: Sequence[Execution], samples: int = 101) -> np.ndarray:
-    """(trials, 2, samples) Delta d and Delta psi of executions, for :func:`displacement_figure`."""
-    fractions = np.linspace(0.0, 1.0, samples)
-    return np.array([resample(e, fractions) for e in executions]).reshape(-1, 2, samples)
 
 
 def tracking_figure(task, runs: Mapping[str, object], path: Path) -> list[Path]:

@@ -53,7 +53,7 @@ def perturbation_map(theta: np.ndarray, base_link: int, l: float, drag_ratio: fl
         joints = range(base_link, i) if i > base_link else range(i, base_link)
         for j in joints:
             # Joint j sits between links j and j+1; it turns link i about itself.
-            left, right = poses[j], poses[j + 1]
+            left = poses[j]
             q = left[:2] + 0.5 * l * np.array([np.cos(left[2]), np.sin(left[2])])
             sign = 1.0 if j >= base_link else -1.0
             J[:, j] = A @ (sign * np.array([q[1], -q[0], 1.0]))

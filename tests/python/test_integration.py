@@ -1,7 +1,6 @@
 """Base reconstruction against an independent ODE solver, its order and geometric phase."""
 
 import numpy as np
-import pytest
 from scipy.integrate import solve_ivp
 
 import zpm

@@ -20,7 +20,6 @@ struct ZpmPath {
   std::vector<Eigen::VectorXd> vertices;
   std::vector<std::vector<Eigen::VectorXd>> arcs;
 
-  double length() const;
   // Every state in order: vertices with their arcs between them.
   std::vector<Eigen::VectorXd> dense() const;
 };
