@@ -19,6 +19,13 @@ class CommandError(Exception):
     """A failure reported to the user in one line, without a traceback."""
 
 
+class Parser(argparse.ArgumentParser):
+    """argparse, reporting bad usage in one line (``zpm demo: error: ...``) and exit status 2."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def output_dir(value: str) -> Path:
     path = Path(value)
     try:
@@ -173,7 +180,7 @@ def run_bench(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="zpm", description="Motion planning on zero-perturbation manifolds.")
+    parser = Parser(prog="zpm", description="Motion planning on zero-perturbation manifolds.")
     parser.add_argument("--version", action="version", version=f"zpm {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
 

@@ -43,7 +43,8 @@ def run_cli(*args):
 def test_bad_arguments_exit_nonzero_without_traceback(args):
     result = run_cli(*args)
     assert result.returncode != 0
-    assert "Traceback" not in result.stderr and result.stderr.strip()
+    assert "Traceback" not in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1 and "error" in result.stderr
 
 
 @pytest.mark.skipif(os.geteuid() == 0, reason="root can write anywhere")
