@@ -78,23 +78,21 @@ def _base_velocity_basis(points):
     return basis
 
 
-def _balance(points, jac, density):
-    """Solve sum over points of the wrench (force, z-torque about the base) = 0.
+def _totals(points, jac, density):
+    """Summed force and z-torque about the base (or linear and angular momentum).
 
-    density(points) returns the 2x2 map from point velocity to force per unit
-    length (or momentum per unit length), shape (N, q, 2, 2), already weighted.
+    ``density`` (N, q, 2, 2), already weighted for quadrature, maps a point's
+    velocity to its force (or momentum) per unit length. Returns the 3x3 map
+    from the base velocity and the 3xn map from the joint rates to the totals.
     """
+    def totals(f):
+        linear = f.sum(axis=(0, 1))
+        angular = (points[..., 0, None] * f[..., 1, :] - points[..., 1, None] * f[..., 0, :]).sum(axis=(0, 1))
+        return np.vstack([linear, angular])
+
     base = _base_velocity_basis(points)
-    d = density
-    force_xi = np.einsum("iqab,iqbk->iqak", d, base)
-    force_th = np.einsum("iqab,iqbk->iqak", d, jac)
-
-    def wrench(f):
-        force = f.sum(axis=(0, 1))
-        torque = (points[..., 0, None] * f[..., 1, :] - points[..., 1, None] * f[..., 0, :]).sum(axis=(0, 1))
-        return np.vstack([force, torque])
-
-    return -np.linalg.solve(wrench(force_xi), wrench(force_th))
+    return (totals(np.einsum("iqab,iqbk->iqak", density, base)),
+            totals(np.einsum("iqab,iqbk->iqak", density, jac)))
 
 
 def viscous_p(theta, base_link, l, drag_ratio):
@@ -108,7 +106,8 @@ def viscous_p(theta, base_link, l, drag_ratio):
     normals = _cross_z(t)
     drag = np.einsum("ia,ib->iab", t, t) + drag_ratio * np.einsum("ia,ib->iab", normals, normals)
     density = drag[:, None, :, :] * weights[None, :, None, None]
-    return _balance(points, jac, density)
+    of_base, of_joints = _totals(points, jac, density)
+    return -np.linalg.solve(of_base, of_joints)
 
 
 def free_floating_p(theta, base_link, l, link_mass=1.0, base_mass=None, base_inertia=None):
@@ -124,16 +123,7 @@ def free_floating_p(theta, base_link, l, link_mass=1.0, base_mass=None, base_ine
     if base_mass is not None:
         masses[base_link] = base_mass
     density = (masses[:, None] / l * weights[None, :])[..., None, None] * np.eye(2)
-    base = _base_velocity_basis(points)
-    f_xi = np.einsum("iqab,iqbk->iqak", density, base)
-    f_th = np.einsum("iqab,iqbk->iqak", density, jac)
-
-    def momentum(f):
-        linear = f.sum(axis=(0, 1))
-        angular = (points[..., 0, None] * f[..., 1, :] - points[..., 1, None] * f[..., 0, :]).sum(axis=(0, 1))
-        return np.vstack([linear, angular])
-
-    m_xi, m_th = momentum(f_xi), momentum(f_th)
+    m_xi, m_th = _totals(points, jac, density)
     if base_inertia is not None:
         rod = masses[base_link] * l * l / 12.0
         m_xi[2, 2] += base_inertia - rod  # spins with the base; the base link has no joint rate of its own
