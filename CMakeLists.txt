@@ -41,7 +41,9 @@ add_library(zpm_core STATIC
   cpp/src/base_integration.cpp
   cpp/src/collision_world.cpp
   cpp/src/ompl_space.cpp
+  cpp/src/zero_perturbation_step.cpp
   cpp/src/zpm_steering.cpp
+  cpp/src/zpm_connector.cpp
   cpp/src/zpm_smoothing.cpp
   cpp/src/zpm_rrt.cpp
   cpp/src/planning.cpp
@@ -90,6 +92,7 @@ if(ZPM_BUILD_TESTS)
     tests/cpp/test_base_integration.cpp
     tests/cpp/test_collision_world.cpp
     tests/cpp/test_zpm_rrt.cpp
+    tests/cpp/test_zpm_connector.cpp
   )
   target_link_libraries(zpm_tests PRIVATE zpm_core GTest::gtest_main)
   target_compile_definitions(zpm_tests PRIVATE ZPM_DATA_DIR="${ZPM_DATA_DIR}")
@@ -111,5 +114,6 @@ if(ZPM_BUILD_TESTS)
            COMMAND benchmark_emplacement ${ZPM_DATA_DIR}/emplacement.json 1 2 5 ${CMAKE_CURRENT_BINARY_DIR}/benchmark.log)
 
   # The benchmark binary, run once at a tiny size so that it cannot rot.
-  add_test(NAME bench.smoke COMMAND zpm_bench --benchmark_min_time=0.001 --planning_seeds=1 --planning_time_limit=5)
+  add_test(NAME bench.smoke COMMAND zpm_bench --benchmark_min_time=0.001 --planning_seeds=1 --planning_time_limit=5
+                                 --connection_pairs=5)
 endif()

@@ -5,12 +5,17 @@
 //   zpm_bench [--data FILE] [--planning_out FILE] [--planning_seeds N]
 //             [--planning_time_limit S] [Google Benchmark flags]
 //
-// --planning_seeds 0 skips the planning trials. Kernel timings go where
+//             [--connection_pairs N]
+//
+// --planning_seeds 0 skips the planning trials, --connection_pairs 0 the
+// connector trials. Kernel timings go where
 // --benchmark_out says (JSON with --benchmark_out_format=json).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <map>
 #include <ompl/util/Console.h>
 
 #include <cstdio>
@@ -26,6 +31,8 @@
 #include "zpm/null_space.hpp"
 #include "zpm/planning.hpp"
 #include "zpm/scenario.hpp"
+#include "zpm/base_integration.hpp"
+#include "zpm/zpm_connector.hpp"
 #include "zpm/zpm_steering.hpp"
 
 namespace {
@@ -186,6 +193,21 @@ void BM_ExtendAlongZpm(benchmark::State& state) {
   state.counters["steps"] = steps;
 }
 
+// One integration of a connection curve (32 steps, 4 modes) on the 13-link
+// swimmer, with and without the variational equation: the ratio is what a
+// finite-difference Jacobian (modes * n = 48 extra passes) would cost against it.
+void BM_ConnectorShoot(benchmark::State& state) {
+  const auto model = viscous(13);
+  const int n = model->chain().n_joints();
+  ZpmConnector connector(model, ConnectorSettings{});
+  const Eigen::VectorXd a = test_shape(n);
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(4 * n);
+  c.head(n) = target_shape(n) - a;
+  c.segment(n, n).setConstant(0.3);
+  const bool jacobian = state.range(0) != 0;
+  for (auto _ : state) benchmark::DoNotOptimize(connector.shoot(a, c, jacobian));
+}
+
 const std::vector<int64_t> kLinkCounts{5, 13, 25, 51, 101};
 
 BENCHMARK(BM_PerturbationMapViscous)->ArgName("links")->ArgsProduct({kLinkCounts});
@@ -197,6 +219,7 @@ BENCHMARK(BM_SteeringStep)->ArgName("links")->ArgsProduct({kLinkCounts});
 BENCHMARK(BM_CollisionCheck);
 BENCHMARK(BM_MotionCheck);
 BENCHMARK(BM_ExtendAlongZpm)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ConnectorShoot)->ArgName("jacobian")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 double percentile(std::vector<double> values, double q) {
   std::sort(values.begin(), values.end());
@@ -206,15 +229,61 @@ double percentile(std::vector<double> values, double q) {
   return values[low] + (position - low) * (values[high] - values[low]);
 }
 
-// Planning trials: each emplacement scene, both planners, seeds 0..seeds-1,
-// one attempt of time_limit seconds each (success means first attempt).
+// Connections between random pairs of shapes a fixed distance apart
+// (obstacle-free 13-link swimmer, shapes uniform in +-1.5 rad, default
+// settings): success rate and time per connection.
+void run_connections(int pairs, double distance) {
+  const auto model = viscous(13);
+  const int n = model->chain().n_joints();
+  ZpmConnector connector(model, ConnectorSettings{}, 1);
+  std::mt19937 generator(1);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> uniform(-1.5, 1.5);
+  std::vector<double> times, arcs;
+  int connected = 0;
+  Eigen::VectorXd a(n), direction(n);
+  for (int k = 0; k < pairs; ++k) {
+    for (int j = 0; j < n; ++j) a[j] = uniform(generator), direction[j] = normal(generator);
+    const Eigen::VectorXd b = a + distance * direction.normalized();
+    const auto begin = std::chrono::steady_clock::now();
+    const Connection connection = connector.connect(a, b, {});
+    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
+    if (connection.connected()) ++connected, arcs.push_back(connection.arc_length);
+  }
+  std::printf("connections %d pairs at %.2f rad: connected %d/%d  median %.2f ms  p90 %.2f ms  median arc %.2f rad\n",
+              pairs, distance, connected, pairs, 1e3 * percentile(times, 0.5), 1e3 * percentile(times, 0.9),
+              arcs.empty() ? 0.0 : percentile(arcs, 0.5));
+}
+
+struct Method {
+  std::string label, planner;
+  std::map<std::string, std::string> params;
+};
+
+// Planning trials: each emplacement scene with the U set, and the obstacle-free
+// scene from the single U-shape of the TVLQR comparison's seed 0; ZPM-RRT
+// exact, ZPM-RRT hop and RRT; seeds 0..seeds-1, one attempt of time_limit
+// seconds each (success means first attempt). Whole-path base displacement
+// (the largest of |(x, y)| in body lengths and |psi| along the executed
+// path, integrated at 1e-3 rad substeps) and arc length of solved plans.
 void run_planning(int seeds, double time_limit, const std::string& out) {
+  const std::vector<Method> methods{
+      {"zpm-rrt", "zpm-rrt", {{"connection", "exact"}}}, {"zpm-rrt-hop", "zpm-rrt", {{"connection", "hop"}}},
+      {"rrt", "rrt", {}}};
   std::string json = "[\n";
   bool first = true;
-  for (int layout : {1, 2, 3}) {
-    const Scenario scene = load_emplacement(g_data, layout);
-    for (const std::string planner : {"zpm-rrt", "rrt"}) {
-      std::vector<double> times;
+  for (int layout : {1, 2, 3, 0}) {
+    Scenario scene = load_emplacement(g_data, layout);
+    if (layout == 0) {
+      // zpm.experiments' TVLQR comparison draws its U-shape with numpy's
+      // default_rng(seed); seed 0 draws index 30 of the 36.
+      const RowMatrix single = scene.starts.row(30);
+      scene.starts = single;
+      scene.name += " single-U";
+    }
+    const double body = scene.model->chain().n_links * scene.model->chain().link_length;
+    for (const Method& method : methods) {
+      std::vector<double> times, displacements, arcs;
       int solved = 0;
       for (int seed = 0; seed < seeds; ++seed) {
         PlanRequest request;
@@ -222,27 +291,43 @@ void run_planning(int seeds, double time_limit, const std::string& out) {
         request.world = scene.world;
         request.goal = scene.goal;
         request.starts = scene.starts;
-        request.planner = planner;
+        request.planner = method.planner;
+        request.params = method.params;
         request.seed = static_cast<std::uint32_t>(seed);
         request.time_limit = time_limit;
         const PlanOutcome outcome = plan_once(request);
         solved += outcome.solved;
         times.push_back(outcome.planning_time);
+        if (!outcome.solved) continue;
+        const RowMatrix poses = integrate_base(*scene.model, outcome.path, Pose2::Zero(), 1e-3);
+        double largest = 0.0, arc = 0.0;
+        for (Eigen::Index r = 0; r < poses.rows(); ++r)
+          largest = std::max({largest, poses.row(r).head<2>().norm() / body, std::abs(poses(r, 2))});
+        for (Eigen::Index r = 1; r < outcome.path.rows(); ++r) arc += (outcome.path.row(r) - outcome.path.row(r - 1)).norm();
+        displacements.push_back(largest);
+        arcs.push_back(arc);
       }
       const double median = percentile(times, 0.5), p90 = percentile(times, 0.9);
-      std::printf("planning %-14s %-8s solved %2d/%d  median %.4f s  p90 %.4f s  max %.4f s\n", scene.name.c_str(),
-                  planner.c_str(), solved, seeds, median, p90, *std::max_element(times.begin(), times.end()));
-      char row[512];
+      const double d_median = displacements.empty() ? NAN : percentile(displacements, 0.5);
+      const double d_max = displacements.empty() ? NAN : percentile(displacements, 1.0);
+      const double arc_median = arcs.empty() ? NAN : percentile(arcs, 0.5);
+      std::printf("planning %-24s %-12s solved %2d/%d  median %.4f s  p90 %.4f s  displacement median %.1e max %.1e  "
+                  "arc median %.1f rad\n",
+                  scene.name.c_str(), method.label.c_str(), solved, seeds, median, p90, d_median, d_max, arc_median);
+      char row[768];
       std::snprintf(row, sizeof row,
                     "%s  {\"scenario\": \"%s\", \"planner\": \"%s\", \"seeds\": %d, \"time_limit\": %g, "
-                    "\"solved\": %d, \"median_s\": %.6f, \"p90_s\": %.6f, \"max_s\": %.6f}",
-                    first ? "" : ",\n", scene.name.c_str(), planner.c_str(), seeds, time_limit, solved, median, p90,
-                    *std::max_element(times.begin(), times.end()));
+                    "\"solved\": %d, \"median_s\": %.6f, \"p90_s\": %.6f, \"max_s\": %.6f, "
+                    "\"displacement_median\": %.3e, \"displacement_max\": %.3e, \"arc_median\": %.4f}",
+                    first ? "" : ",\n", scene.name.c_str(), method.label.c_str(), seeds, time_limit, solved, median,
+                    p90, *std::max_element(times.begin(), times.end()), d_median, d_max, arc_median);
       json += row;
       first = false;
     }
   }
   json += "\n]\n";
+  // JSON has no NaN: a method that solved nothing reports null.
+  for (std::size_t at; (at = json.find("nan")) != std::string::npos;) json.replace(at, 3, "null");
   if (!out.empty()) std::ofstream(out) << json;
 }
 
@@ -250,7 +335,7 @@ void run_planning(int seeds, double time_limit, const std::string& out) {
 
 int main(int argc, char** argv) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  int seeds = 30;
+  int seeds = 30, connection_pairs = 1000;
   double time_limit = 10.0;
   std::string planning_out;
   std::vector<char*> rest{argv[0]};
@@ -264,6 +349,7 @@ int main(int argc, char** argv) {
     else if (const char* v = value("--planning_seeds")) seeds = std::stoi(v);
     else if (const char* v = value("--planning_time_limit")) time_limit = std::stod(v);
     else if (const char* v = value("--planning_out")) planning_out = v;
+    else if (const char* v = value("--connection_pairs")) connection_pairs = std::stoi(v);
     else rest.push_back(argv[i]);
   }
   int rest_argc = static_cast<int>(rest.size());
@@ -271,6 +357,7 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(rest_argc, rest.data())) return 1;
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
+  if (connection_pairs > 0) run_connections(connection_pairs, 0.3);
   if (seeds > 0) run_planning(seeds, time_limit, planning_out);
   return 0;
 }

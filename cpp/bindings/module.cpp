@@ -149,6 +149,8 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("path", &PlanOutcome::path)
       .def_readonly("start_index", &PlanOutcome::start_index)
       .def_readonly("zpm_entry", &PlanOutcome::zpm_entry)
+      .def_readonly("exact", &PlanOutcome::exact)
+      .def_readonly("smoothing_reduction", &PlanOutcome::smoothing_reduction)
       .def_readonly("planning_time", &PlanOutcome::planning_time)
       .def_readonly("tree_size", &PlanOutcome::tree_size)
       .def_readonly("params", &PlanOutcome::params);

@@ -115,6 +115,8 @@ PlanOutcome plan_once(const PlanRequest& request) {
   }
   outcome.path = densify(states, request.resolution, entry);
   outcome.zpm_entry = static_cast<int>(entry);
+  outcome.exact = zpm != nullptr && entry == 0;
+  if (zpm) outcome.smoothing_reduction = zpm->getSmoothingReduction();
   outcome.start_index = static_cast<int>(nearest);
   outcome.solved = true;
   return outcome;

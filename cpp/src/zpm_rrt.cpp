@@ -5,8 +5,11 @@
 #include <ompl/tools/config/SelfConfig.h>
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
+#include <stdexcept>
 
+#include "zpm/base_integration.hpp"
 #include "zpm/ompl_space.hpp"
 #include "zpm/zpm_smoothing.hpp"
 
@@ -20,16 +23,24 @@ ZPMRRT::ZPMRRT(const ob::SpaceInformationPtr& si, std::shared_ptr<const Perturba
   specs_.directed = true;
   specs_.multithreaded = false;
   // Defaults chosen by measurement on the three emplacement scenes, 30 seeds
-  // each (bench/sweep_parameters.py): dt 0.1 and vertex spacing 0.5 beat
+  // each: dt 0.1 and vertex spacing 0.5 beat
   // DESIGN.md's starting point (0.05, 0.2) by 2-8x in median and 90th
   // percentile planning time; the fourth-order step keeps the drift of a
   // 0.1 rad step near 1e-9.
   declareParam<double>("dt", this, &ZPMRRT::setStepSize, &ZPMRRT::getStepSize, "0.005:0.005:0.5");
   declareParam<double>("vertex_spacing", this, &ZPMRRT::setVertexSpacing, &ZPMRRT::getVertexSpacing, "0.01:0.01:2.");
   declareParam<double>("start_bias", this, &ZPMRRT::setStartBias, &ZPMRRT::getStartBias, "0.:.05:1.");
+  declareParam<std::string>("connection", this, &ZPMRRT::setConnection, &ZPMRRT::getConnection, "exact,hop");
+  declareParam<double>("connect_radius", this, &ZPMRRT::setConnectRadius, &ZPMRRT::getConnectRadius, "0.01:0.01:3.");
   declareParam<double>("alpha", this, &ZPMRRT::setAlpha, &ZPMRRT::getAlpha, "0.01:0.01:3.");
   declareParam<double>("max_extension", this, &ZPMRRT::setMaxExtension, &ZPMRRT::getMaxExtension, "0.1:0.1:100.");
   declareParam<int>("smoothing_passes", this, &ZPMRRT::setSmoothingPasses, &ZPMRRT::getSmoothingPasses, "0:1:10");
+}
+
+void ZPMRRT::setConnection(const std::string& connection) {
+  if (connection != "exact" && connection != "hop")
+    throw std::invalid_argument("connection must be \"exact\" or \"hop\", got \"" + connection + "\"");
+  connection_ = connection;
 }
 
 ZPMRRT::~ZPMRRT() {
@@ -55,6 +66,8 @@ void ZPMRRT::clear() {
   if (nn_) nn_->clear();
   lastGoalMotion_ = nullptr;
   zpm_end_ = 0;
+  smoothing_reduction_ = 0.0;
+  connection_path_.resize(0, 0);
 }
 
 void ZPMRRT::freeMemory() {
@@ -95,16 +108,57 @@ ZPMRRT::Motion* ZPMRRT::addVertex(Motion* parent, std::vector<Eigen::VectorXd>& 
   return motion;
 }
 
-int ZPMRRT::reachableGoal(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals) const {
+int ZPMRRT::reachableGoal(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals,
+                          const ob::PlannerTerminationCondition& ptc) {
+  return connection_ == "exact" ? connectExactly(shape, goals, ptc) : hopWithLeastDisplacement(shape, goals);
+}
+
+namespace {
+// Goal states within radius of shape, nearest first.
+std::vector<std::pair<double, int>> goals_within(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals,
+                                                 double radius) {
   std::vector<std::pair<double, int>> near;
   for (std::size_t i = 0; i < goals.size(); ++i) {
     const double d = (goals[i] - shape).norm();
-    if (d < alpha_) near.emplace_back(d, static_cast<int>(i));
+    if (d < radius) near.emplace_back(d, static_cast<int>(i));
   }
   std::sort(near.begin(), near.end());
-  for (const auto& [distance, index] : near)
-    if (motionValid(shape, goals[index])) return index;
+  return near;
+}
+}  // namespace
+
+int ZPMRRT::connectExactly(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals,
+                           const ob::PlannerTerminationCondition& ptc) {
+  const ZpmConnector::MotionCheck valid = [this](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return motionValid(a, b);
+  };
+  for (const auto& [distance, index] : goals_within(shape, goals, connect_radius_)) {
+    if (ptc) return -1;
+    Connection connection = connector_->connect(shape, goals[index], valid, [&ptc] { return ptc.eval(); });
+    if (connection.connected()) {
+      connection_path_ = std::move(connection.path);
+      return index;
+    }
+  }
   return -1;
+}
+
+int ZPMRRT::hopWithLeastDisplacement(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals) const {
+  const Chain& chain = model_->chain();
+  const double body_length = chain.n_links * chain.link_length;
+  RowMatrix hop(2, chain.n_joints());
+  int best = -1;
+  double least = std::numeric_limits<double>::infinity();
+  for (const auto& [distance, index] : goals_within(shape, goals, alpha_)) {
+    if (!motionValid(shape, goals[index])) continue;
+    hop.row(0) = shape.transpose();
+    hop.row(1) = goals[index].transpose();
+    // 1e-3 rad substeps of the fourth-order integrator: far below the hops' 1e-2 displacements.
+    const Pose2 moved = integrate_base(*model_, hop, Pose2::Zero(), 1e-3).row(1).transpose();
+    const double displacement = moved.head<2>().norm() / body_length + std::abs(moved.z());
+    if (displacement < least) least = displacement, best = index;
+  }
+  return best;
 }
 
 ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
@@ -132,6 +186,14 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
   if (!steering_ || steering_->settings().dt != steering_settings_.dt ||
       steering_->settings().max_arc != steering_settings_.max_arc)
     steering_ = std::make_unique<ZpmSteering>(model_, steering_settings_);
+  // One initial guess per attempt: a failed attempt costs one solve, and the
+  // tree soon offers another vertex near the goal state, a different curve.
+  // Seeded from the planner's generator, so that a seed fixes the connections too.
+  ConnectorSettings connector_settings;
+  connector_settings.guesses = 1;
+  connector_ = std::make_unique<ZpmConnector>(model_, connector_settings,
+                                              static_cast<std::uint_fast32_t>(rng_.uniformInt(0, 1 << 30)));
+  connection_path_.resize(0, 0);
   OMPL_INFORM("%s: starting planning with %u states already in datastructure", getName().c_str(), nn_->size());
 
   const ZpmSteering::MotionCheck valid = [this](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
@@ -143,7 +205,7 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     std::vector<Motion*> roots;
     nn_->list(roots);
     for (Motion* root : roots)
-      if (!solution && (goal_index = reachableGoal(as_vector(root->state, n), goals)) >= 0) solution = root;
+      if (!solution && (goal_index = reachableGoal(as_vector(root->state, n), goals, ptc)) >= 0) solution = root;
   }
 
   Motion sample_motion(si_);
@@ -176,7 +238,7 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
       parent = addVertex(parent, arc, shape);
       if (towards >= 0) parent->exhausted[towards] = true;
       spacing = 0.0;
-      if ((goal_index = reachableGoal(shape, goals)) >= 0) {
+      if ((goal_index = reachableGoal(shape, goals, ptc)) >= 0) {
         solution = parent;
         return false;
       }
@@ -188,7 +250,7 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
       arc.pop_back();
       parent = addVertex(parent, arc, end);
       if (towards >= 0) parent->exhausted[towards] = true;
-      if ((goal_index = reachableGoal(end, goals)) >= 0) solution = parent;
+      if ((goal_index = reachableGoal(end, goals, ptc)) >= 0) solution = parent;
     }
   }
   si_->freeState(sample_motion.state);
@@ -205,7 +267,16 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     zpm_path.vertices.emplace_back(as_vector(chain[k]->state, n));
     if (k > 0) zpm_path.arcs.push_back(chain[k]->arc);
   }
-  smooth_zpm_path(zpm_path, *steering_, valid, rng_, smoothing_passes_, [&ptc] { return ptc.eval(); });
+  if (connection_path_.rows() > 0) {
+    // The connection ends within 1e-10 rad of the goal state: end on the state itself.
+    std::vector<Eigen::VectorXd> arc;
+    for (Eigen::Index r = 1; r + 1 < connection_path_.rows(); ++r) arc.emplace_back(connection_path_.row(r).transpose());
+    zpm_path.arcs.push_back(std::move(arc));
+    zpm_path.vertices.push_back(goals[goal_index]);
+  }
+  const double unsmoothed = zpm_path.arc_length();
+  smooth_zpm_path(zpm_path, *connector_, valid, rng_, smoothing_passes_, [&ptc] { return ptc.eval(); });
+  smoothing_reduction_ = unsmoothed - zpm_path.arc_length();
 
   std::vector<Eigen::VectorXd> dense = zpm_path.dense();
   zpm_end_ = dense.size() - 1;

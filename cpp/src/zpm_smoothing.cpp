@@ -17,9 +17,9 @@ double polyline_length(const Eigen::VectorXd& from, const std::vector<Eigen::Vec
 
 class Smoother {
  public:
-  Smoother(ZpmSteering& steering, const ZpmSteering::MotionCheck& motion_valid, ompl::RNG& rng,
-           const std::function<bool()>& stop, double tolerance)
-      : steering_(steering), motion_valid_(motion_valid), rng_(rng), stop_(stop), tolerance_(tolerance) {}
+  Smoother(ZpmConnector& connector, const ZpmConnector::MotionCheck& motion_valid, ompl::RNG& rng,
+           const std::function<bool()>& stop)
+      : connector_(connector), motion_valid_(motion_valid), rng_(rng), stop_(stop) {}
 
   // Smooths vertices [i, j] of path into out (which already ends with vertex i).
   void smooth(const ZpmPath& path, std::size_t i, std::size_t j, ZpmPath& out) {
@@ -46,27 +46,20 @@ class Smoother {
 
  private:
   bool shortcut(const ZpmPath& path, std::size_t i, std::size_t j, std::vector<Eigen::VectorXd>& arc) {
-    const Eigen::VectorXd& target = path.vertices[j];
     double old_length = 0.0;
     for (std::size_t k = i; k < j; ++k) old_length += polyline_length(path.vertices[k], path.arcs[k], path.vertices[k + 1]);
-    Eigen::VectorXd current = path.vertices[i];
-    auto record = [&](const Eigen::VectorXd& state) {
-      arc.push_back(state);
-      return !stop_();
-    };
-    const SteeringResult result = steering_.extend(current, target, tolerance_, motion_valid_, record);
-    if (result.stop != SteeringStop::kReached) return false;
-    // The chord from the last steering state to the vertex must be valid too.
-    if (!arc.empty() && (arc.back() - target).norm() > 0.0 && !motion_valid_(arc.back(), target)) return false;
-    if (!arc.empty() && (arc.back() - target).norm() == 0.0) arc.pop_back();
-    return polyline_length(path.vertices[i], arc, target) < old_length;
+    const Connection connection = connector_.connect(path.vertices[i], path.vertices[j], motion_valid_, stop_);
+    if (!connection.connected() || connection.arc_length >= old_length) return false;
+    // Interior rows only: the ends are the vertices themselves (the last row
+    // is within the connector's tolerance of vertex j).
+    for (Eigen::Index r = 1; r + 1 < connection.path.rows(); ++r) arc.emplace_back(connection.path.row(r).transpose());
+    return true;
   }
 
-  ZpmSteering& steering_;
-  const ZpmSteering::MotionCheck& motion_valid_;
+  ZpmConnector& connector_;
+  const ZpmConnector::MotionCheck& motion_valid_;
   ompl::RNG& rng_;
   const std::function<bool()>& stop_;
-  double tolerance_;
   int kept_ = 0;
 };
 
@@ -81,9 +74,15 @@ std::vector<Eigen::VectorXd> ZpmPath::dense() const {
   return states;
 }
 
-int smooth_zpm_path(ZpmPath& path, ZpmSteering& steering, const ZpmSteering::MotionCheck& motion_valid,
-                    ompl::RNG& rng, int passes, const std::function<bool()>& stop, double tolerance) {
-  Smoother smoother(steering, motion_valid, rng, stop, tolerance);
+double ZpmPath::arc_length() const {
+  double length = 0.0;
+  for (std::size_t k = 0; k + 1 < vertices.size(); ++k) length += polyline_length(vertices[k], arcs[k], vertices[k + 1]);
+  return length;
+}
+
+int smooth_zpm_path(ZpmPath& path, ZpmConnector& connector, const ZpmConnector::MotionCheck& motion_valid,
+                    ompl::RNG& rng, int passes, const std::function<bool()>& stop) {
+  Smoother smoother(connector, motion_valid, rng, stop);
   for (int pass = 0; pass < passes && path.vertices.size() > 2; ++pass) {
     ZpmPath out;
     out.vertices.push_back(path.vertices.front());

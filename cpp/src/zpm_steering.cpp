@@ -6,62 +6,24 @@
 
 namespace zpm {
 
-namespace {
-const double kGaussOffset = std::sqrt(3.0) / 6.0;
-}
-
 ZpmSteering::ZpmSteering(std::shared_ptr<const PerturbationModel> model, const SteeringSettings& settings)
     : model_(std::move(model)),
       settings_(settings),
-      state_(model_->chain()),
-      projector_(model_->chain().n_joints(), settings.rank_tolerance) {
+      zero_step_(model_, settings.max_iterations, settings.residual_tolerance, settings.rank_tolerance) {
   if (!(settings.dt > 0.0) || !std::isfinite(settings.dt)) throw std::invalid_argument("dt must be positive");
   if (!(settings.max_arc > 0.0)) throw std::invalid_argument("max_arc must be positive");
-  if (settings.max_iterations < 0) throw std::invalid_argument("max_iterations must be >= 0");
-  if (!(settings.residual_tolerance > 0.0)) throw std::invalid_argument("residual_tolerance must be positive");
   const int n = model_->chain().n_joints();
-  p_.resize(3, n);
-  p_mean_.resize(3, n);
-  rows_.resize(model_->n_selected(), n);
   delta_.resize(n);
-  direction_.resize(n);
-  probe_.resize(n);
   next_.resize(n);
   gap_.resize(n);
   from_.resize(n);
 }
 
-bool ZpmSteering::zpm_direction(const Eigen::VectorXd& shape, const Eigen::VectorXd& delta, Eigen::VectorXd& out) {
-  model_->perturbation_map(shape, state_, p_);
-  model_->select_rows(p_, rows_);
-  projector_.project(rows_, delta, out);
-  const double norm = out.norm();
-  // A projection at rounding level of delta is "perpendicular to the ZPM".
-  if (!(norm > 1e-12 * delta.norm())) return false;
-  out /= norm;
-  return true;
-}
-
 bool ZpmSteering::step(const Eigen::VectorXd& current, const Eigen::VectorXd& target, Eigen::VectorXd& step_out) {
   delta_ = target - current;
+  step_out.resize(delta_.size());
   const double length = std::min(settings_.dt, delta_.norm());
-  if (!(length > 0.0) || !zpm_direction(current, delta_, direction_)) return false;
-  step_out = length * direction_;
-  for (int it = 0;; ++it) {
-    // The selected rows of P averaged over the step's two Gauss points.
-    probe_ = current + (0.5 - kGaussOffset) * step_out;
-    model_->perturbation_map(probe_, state_, p_mean_);
-    probe_ = current + (0.5 + kGaussOffset) * step_out;
-    model_->perturbation_map(probe_, state_, p_);
-    p_mean_ = 0.5 * (p_mean_ + p_);
-    model_->select_rows(p_mean_, rows_);
-    if ((rows_ * step_out).norm() <= settings_.residual_tolerance * length) return step_out.allFinite();
-    if (it == settings_.max_iterations) return false;
-    projector_.project(rows_, delta_, direction_);
-    const double norm = direction_.norm();
-    if (!(norm > 1e-12 * delta_.norm())) return false;
-    step_out = (length / norm) * direction_;
-  }
+  return length > 0.0 && zero_step_.solve(current, delta_, length, step_out);
 }
 
 SteeringResult ZpmSteering::extend(Eigen::VectorXd& current, const Eigen::VectorXd& target, double target_tolerance,

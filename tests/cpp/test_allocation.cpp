@@ -10,6 +10,7 @@
 #include "zpm/connection.hpp"
 #include "zpm/null_space.hpp"
 #include "zpm/scenario.hpp"
+#include "zpm/zpm_connector.hpp"
 #include "zpm/zpm_steering.hpp"
 
 namespace {
@@ -86,5 +87,21 @@ TEST(Allocation, CollisionAndMotionChecks) {
     for (int k = 0; k < 1000; ++k) valid &= world.is_valid(a, query) && world.is_motion_valid(a, b, query);
   });
   EXPECT_TRUE(valid);
+  EXPECT_EQ(count, 0);
+}
+
+TEST(Allocation, ConnectorIntegrationAndSensitivities) {
+  zpm::ZpmConnector connector(scene().model, zpm::ConnectorSettings{});
+  const Eigen::VectorXd a = scene().goal;
+  const int n = static_cast<int>(a.size());
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(4 * n);
+  c.head(n).setConstant(0.05);
+  c.segment(n, n).setLinSpaced(-0.2, 0.2);
+  ASSERT_TRUE(connector.shoot(a, c, true));  // sizes every buffer once
+  bool shot = true;
+  const long count = allocations_during([&] {
+    for (int k = 0; k < 3; ++k) shot &= connector.shoot(a, c, true) && connector.shoot(a, c, false, true);
+  });
+  EXPECT_TRUE(shot);
   EXPECT_EQ(count, 0);
 }

@@ -34,7 +34,9 @@ struct PlanOutcome {
   std::string status;       // OMPL's status, e.g. "Exact solution" or "Timeout"
   RowMatrix path;           // k x n, from starts.row(start_index) to goal
   int start_index = -1;
-  int zpm_entry = 0;        // path.row(zpm_entry) onwards lies on the ZPM (0 for RRT)
+  int zpm_entry = 0;        // path.row(zpm_entry) onwards lies on the ZPM (0 for RRT, which does not claim it)
+  bool exact = false;       // ZPM-RRT's path lies on the ZPM from the start shape to the goal (zpm_entry 0)
+  double smoothing_reduction = 0.0;  // rad of arc ZPM smoothing removed (ZPM-RRT)
   double planning_time = 0.0;
   std::size_t tree_size = 0;
   std::map<std::string, std::string> params;  // every parameter of the planner as used

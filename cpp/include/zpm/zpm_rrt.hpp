@@ -8,9 +8,11 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "zpm/connection.hpp"
+#include "zpm/zpm_connector.hpp"
 #include "zpm/zpm_steering.hpp"
 
 namespace zpm {
@@ -31,14 +33,26 @@ namespace zpm {
    sample is steered from the nearest vertex that has not yet been tried
    towards that start and does not lie on a curve already steered towards it
    (a departure from the paper's plain nearest vertex, which retraces the
-   same stuck curve again and again). The search succeeds when a vertex lies
-   within alpha of a goal state and the straight hop from that vertex to the
-   goal state is valid: that hop is off the ZPM, the one place the plan
-   perturbs the base (the paper's "access to the ZPM"). The solution path is
-   dense: its consecutive states are single steering steps, so the straight
-   motion between them is what the robot executes; its last segment is the
-   hop. Reverse it for execution. The ZPM part is then shortened by ZPM
-   smoothing (smoothing_passes passes).
+   same stuck curve again and again).
+
+   How the tree reaches a goal state is the parameter connection:
+   - "exact" (default): a new vertex within connect_radius of goal states
+     tries to join them, nearest first, by an exact ZPM connection
+     (ZpmConnector: a shooting solve whose curve is zero-perturbation
+     throughout and ends on the goal state to 1e-10 rad, collision-checked).
+     The tree keeps growing while attempts fail. The whole solution path lies
+     on the ZPM: nothing perturbs the base.
+   - "hop" (the paper's): the search succeeds when a vertex lies within
+     alpha of a goal state and the straight hop to it is valid. The hop is
+     off the ZPM, the one place the plan perturbs the base (the paper's
+     "access to the ZPM"); among the valid hops from that vertex the one of
+     least induced base displacement (|(x, y)| / body length + |psi|,
+     integrated) is taken.
+   The solution path is dense: its consecutive states are single steering
+   (or connection) steps, so the straight motion between them is what the
+   robot executes; in hop mode its last segment is the hop. Reverse it for
+   execution. It is then shortened by ZPM smoothing (smoothing_passes
+   passes), whose shortcuts are exact connections.
 
    Implements the evident intent of the paper's pseudo-code, whose slips
    DESIGN.md lists: delta = sample - current (not current - sample), the
@@ -68,7 +82,13 @@ class ZPMRRT : public ompl::base::Planner {
   /** Probability of sampling one of the goal states. Default 0.5. */
   void setStartBias(double bias) { start_bias_ = bias; }
   double getStartBias() const { return start_bias_; }
-  /** Distance (rad) from a vertex to a goal state at which the search hops over. Default 0.5. */
+  /** How the tree joins a goal state: "exact" (an exact ZPM connection) or "hop" (a straight hop). Default "exact". */
+  void setConnection(const std::string& connection);
+  const std::string& getConnection() const { return connection_; }
+  /** Distance (rad) from a vertex to a goal state at which an exact connection is tried. Default 0.6. */
+  void setConnectRadius(double radius) { connect_radius_ = radius; }
+  double getConnectRadius() const { return connect_radius_; }
+  /** Distance (rad) from a vertex to a goal state at which the search hops over ("hop" mode). Default 0.5. */
   void setAlpha(double alpha) { alpha_ = alpha; }
   double getAlpha() const { return alpha_; }
   /** Cap on one extension's arc length (rad). Default 10. */
@@ -81,8 +101,10 @@ class ZPMRRT : public ompl::base::Planner {
   /** Seeds the planner's own random choices (sampling and smoothing). */
   void setLocalSeed(std::uint_fast32_t seed) { rng_.setLocalSeed(seed); }
 
-  /** Index of the last ZPM state of the last solution path (the hop follows it). */
+  /** Index of the last ZPM state of the last solution path (in hop mode the hop follows it). */
   std::size_t getZpmEnd() const { return zpm_end_; }
+  /** Arc length (rad) that smoothing removed from the last solution path. */
+  double getSmoothingReduction() const { return smoothing_reduction_; }
 
  protected:
   class Motion {
@@ -103,13 +125,23 @@ class ZPMRRT : public ompl::base::Planner {
   Motion* addVertex(Motion* parent, std::vector<Eigen::VectorXd>& arc, const Eigen::VectorXd& shape);
   // The nearest vertex to goal state `goal` (held in sample) not yet exhausted for it.
   Motion* nearestFresh(const Motion* sample, std::size_t goal);
-  // The goal state within alpha of shape whose hop is valid, or -1.
-  int reachableGoal(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals) const;
+  // The goal state that shape joins, or -1: by an exact connection (left in
+  // connection_path_) or by the valid hop of least base displacement.
+  int reachableGoal(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals,
+                    const ompl::base::PlannerTerminationCondition& ptc);
+  int connectExactly(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals,
+                     const ompl::base::PlannerTerminationCondition& ptc);
+  int hopWithLeastDisplacement(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals) const;
   bool motionValid(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const;
 
   std::shared_ptr<const PerturbationModel> model_;
   SteeringSettings steering_settings_;
   std::unique_ptr<ZpmSteering> steering_;
+  std::unique_ptr<ZpmConnector> connector_;
+  std::string connection_{"exact"};
+  double connect_radius_{0.6};
+  RowMatrix connection_path_;  // the exact connection of the solution, from its vertex to the goal state
+  double smoothing_reduction_{0.0};
   double vertex_spacing_{0.5};
   double start_bias_{0.5};
   double alpha_{0.5};

@@ -1,17 +1,10 @@
 // Steering along the zero-perturbation manifold (the paper's ExtendAlongZPM,
 // without the tree bookkeeping).
 //
-// Each step d (|d| = dt) is a straight joint segment c -> c + d whose executed
-// base motion is zero to fourth order: d is chosen in the null space of
-// (P(c + g1 d) + P(c + g2 d)) / 2 at the two Gauss points g1,2 = 1/2 -+ sqrt(3)/6,
-// by fixed-point iteration from the projection at c. Zero mean twist over the
-// two Gauss points kills the fourth-order Magnus step entirely (the bracket
-// term [xi_1, -xi_1] vanishes too), so the drift of a step is O(dt^5) plus the
-// iteration's residual |S_mean d|, which must fall below residual_tolerance *
-// |d|: a step whose iteration does not converge (the gap nearly perpendicular
-// to the ZPM, where the projected direction is ill-conditioned) is refused,
-// never taken imprecisely. DESIGN.md's midpoint step (second order) is the
-// one-point version of this rule.
+// Each step (|d| = dt) is a ZeroPerturbationStep towards the target: a
+// straight joint segment whose executed base motion is zero to fourth order,
+// drift O(dt^5) per step. DESIGN.md's midpoint step (second order) is the
+// one-point version of its rule.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,6 +15,7 @@
 #include "zpm/connection.hpp"
 #include "zpm/null_space.hpp"
 #include "zpm/types.hpp"
+#include "zpm/zero_perturbation_step.hpp"
 
 namespace zpm {
 
@@ -72,16 +66,10 @@ class ZpmSteering {
                         const MotionCheck& motion_valid, const StepCallback& on_step);
 
  private:
-  // Direction (unit, in null(S)) of delta projected at the shape, or false.
-  bool zpm_direction(const Eigen::VectorXd& shape, const Eigen::VectorXd& delta, Eigen::VectorXd& out);
-
   std::shared_ptr<const PerturbationModel> model_;
   SteeringSettings settings_;
-  ChainState state_;
-  NullSpaceProjector projector_;
-  Eigen::Matrix3Xd p_, p_mean_;
-  Eigen::MatrixXd rows_;
-  Eigen::VectorXd delta_, direction_, probe_, next_, gap_, from_;
+  ZeroPerturbationStep zero_step_;
+  Eigen::VectorXd delta_, next_, gap_, from_;
 };
 
 const char* to_string(SteeringStop stop);

@@ -1,0 +1,226 @@
+// The exact ZPM connection: sensitivities against finite differences of the
+// discrete map, endpoints and base drift against the fourth-order integrator,
+// validity against dense sampling, and the planner's exact mode.
+#include <gtest/gtest.h>
+#include <ompl/base/goals/GoalStates.h>
+#include <ompl/geometric/SimpleSetup.h>
+
+#include <random>
+
+#include "helpers.hpp"
+#include "zpm/base_integration.hpp"
+#include "zpm/ompl_space.hpp"
+#include "zpm/scenario.hpp"
+#include "zpm/zpm_connector.hpp"
+#include "zpm/zpm_rrt.hpp"
+
+namespace og = ompl::geometric;
+namespace ob = ompl::base;
+
+namespace {
+
+std::shared_ptr<const zpm::PerturbationModel> swimmer(int n_links) {
+  return std::make_shared<zpm::MetricConnection>(
+      zpm::viscous_connection(zpm::Chain(n_links, (n_links - 1) / 2, 1.0 / n_links), 10.0, zpm::kAllComponents));
+}
+
+// Pairs (a, b) with a uniform in +-1.5 rad and b a random direction `distance` away.
+std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> random_pairs(int n, int count, double distance,
+                                                                      unsigned seed) {
+  std::mt19937 generator(seed);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> uniform(-1.5, 1.5);
+  std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> pairs;
+  for (int k = 0; k < count; ++k) {
+    Eigen::VectorXd a(n), direction(n);
+    for (int j = 0; j < n; ++j) a[j] = uniform(generator), direction[j] = normal(generator);
+    pairs.emplace_back(a, a + distance * direction.normalized());
+  }
+  return pairs;
+}
+
+// Largest |(x, y)| / body length and |psi| of the base along a path (fourth-order integrator, fine substeps).
+double largest_displacement(const zpm::PerturbationModel& model, const zpm::RowMatrix& path) {
+  const zpm::RowMatrix poses = zpm::integrate_base(model, path, zpm::Pose2::Zero(), 1e-3);
+  const double body = model.chain().n_links * model.chain().link_length;
+  double largest = 0.0;
+  for (Eigen::Index r = 0; r < poses.rows(); ++r)
+    largest = std::max({largest, poses.row(r).head<2>().norm() / body, std::abs(poses(r, 2))});
+  return largest;
+}
+
+}  // namespace
+
+TEST(ZpmConnector, SensitivitiesMatchFiniteDifferencesOfTheDiscreteMap) {
+  const auto model = swimmer(13);
+  const int n = model->chain().n_joints();
+  zpm::ZpmConnector connector(model, zpm::ConnectorSettings{});
+  const auto [a, b] = random_pairs(n, 1, 0.3, 4).front();
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(4 * n);
+  c.head(n) = b - a;
+  c.segment(n, n).setLinSpaced(-0.4, 0.4);
+  c.segment(3 * n, n).setConstant(0.2);
+  ASSERT_TRUE(connector.shoot(a, c, true));
+  const Eigen::MatrixXd variational = connector.shot_jacobian();
+  Eigen::MatrixXd differences(n, c.size());
+  const double h = 1e-6;
+  for (Eigen::Index i = 0; i < c.size(); ++i) {
+    Eigen::VectorXd plus = c, minus = c;
+    plus[i] += h;
+    minus[i] -= h;
+    ASSERT_TRUE(connector.shoot(a, plus, false));
+    const Eigen::VectorXd end_plus = connector.shot_states().rightCols(1);
+    ASSERT_TRUE(connector.shoot(a, minus, false));
+    differences.col(i) = (end_plus - connector.shot_states().rightCols(1)) / (2 * h);
+  }
+  // The variational equation is the midpoint rule's; the map's own steps are
+  // the Gauss-mean ones, so they agree to O(step^2) (measured 1.5e-5), not to rounding.
+  const double relative = (variational - differences).norm() / differences.norm();
+  EXPECT_LT(relative, 1e-3) << relative;
+  EXPECT_GT(differences.norm(), 0.1);
+}
+
+TEST(ZpmConnector, ConnectsRandomPairsOnTheManifold) {
+  const auto model = swimmer(13);
+  zpm::ZpmConnector connector(model, zpm::ConnectorSettings{}, 3);
+  int connected = 0;
+  const auto pairs = random_pairs(model->chain().n_joints(), 20, 0.3, 11);
+  for (const auto& [a, b] : pairs) {
+    const zpm::Connection connection = connector.connect(a, b, {});
+    if (!connection.connected()) continue;
+    ++connected;
+    EXPECT_EQ(connection.path.row(0).transpose(), a);
+    EXPECT_LE((connection.path.bottomRows(1).transpose() - b).norm(), 1e-9);
+    EXPECT_LE(connection.endpoint_error, 1e-9);
+    EXPECT_GT(connection.arc_length, 0.3);  // never shorter than the chord
+    EXPECT_LE(largest_displacement(*model, connection.path), 1e-8);
+    // Against the straight chord, which moves the base by about 1e-2.
+    zpm::RowMatrix chord(2, a.size());
+    chord << a.transpose(), b.transpose();
+    EXPECT_GT(largest_displacement(*model, chord), 1e-4);
+  }
+  EXPECT_GE(connected, 18);  // >= 90%
+}
+
+TEST(ZpmConnector, ConnectedCurvesAreValidUnderDenseSampling) {
+  const zpm::Scenario scene = zpm::load_emplacement(ZPM_DATA_DIR "/emplacement.json", 1);
+  zpm::CollisionWorld::Query query(*scene.world);
+  const zpm::ZpmConnector::MotionCheck valid = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return scene.world->is_motion_valid(a, b, query);
+  };
+  zpm::ConnectorSettings settings;
+  settings.guesses = 6;
+  zpm::ZpmConnector connector(scene.model, settings, 5);
+  int connected = 0, refused = 0, tried = 0;
+  for (const auto& [from, to] : random_pairs(scene.goal.size(), 200, 0.3, 2)) {
+    if (tried == 6) break;
+    if (!scene.world->is_valid(from, query) || !scene.world->is_valid(to, query)) continue;
+    ++tried;
+    const zpm::Connection connection = connector.connect(from, to, valid);
+    refused += connection.status == zpm::ConnectionStatus::kInvalid;
+    if (!connection.connected()) continue;
+    ++connected;
+    for (Eigen::Index r = 1; r < connection.path.rows(); ++r)
+      for (int s = 0; s <= 20; ++s) {
+        const Eigen::VectorXd shape =
+            connection.path.row(r - 1).transpose() + (s / 20.0) * (connection.path.row(r) - connection.path.row(r - 1)).transpose();
+        ASSERT_TRUE(scene.world->is_valid(shape, query)) << "row " << r << " sample " << s;
+      }
+  }
+  EXPECT_GE(connected, 1);
+}
+
+TEST(ZpmConnector, HonoursItsTerminationConditionAndChecksSizes) {
+  const auto model = swimmer(13);
+  zpm::ZpmConnector connector(model, zpm::ConnectorSettings{});
+  const auto [a, b] = random_pairs(model->chain().n_joints(), 1, 0.3, 1).front();
+  const zpm::Connection stopped = connector.connect(a, b, {}, [] { return true; });
+  EXPECT_EQ(stopped.status, zpm::ConnectionStatus::kInterrupted);
+  EXPECT_THROW(connector.connect(a.head(3), b, {}), std::invalid_argument);
+  Eigen::VectorXd bad = b;
+  bad[0] = NAN;
+  EXPECT_THROW(connector.connect(a, bad, {}), std::invalid_argument);
+  zpm::ConnectorSettings settings;
+  settings.modes = 0;
+  EXPECT_THROW(zpm::ZpmConnector(model, settings), std::invalid_argument);
+}
+
+namespace {
+
+// A 7-link swimmer without obstacles: goal 0.5 rad per joint, its 9 U-shapes.
+struct SmallProblem {
+  std::shared_ptr<const zpm::PerturbationModel> model = swimmer(7);
+  std::shared_ptr<const zpm::CollisionWorld> world = std::make_shared<zpm::CollisionWorld>(
+      model->chain(), zpm::RowMatrix(0, 3), 0.01, zpm::RowMatrix(Eigen::RowVector2d(-2, 2).replicate(6, 1)),
+      zpm::Pose2::Zero());
+  og::SimpleSetup setup{zpm::make_space_information(world, 3)};
+  std::shared_ptr<zpm::ZPMRRT> planner = std::make_shared<zpm::ZPMRRT>(setup.getSpaceInformation(), model);
+
+  SmallProblem() {
+    planner->setLocalSeed(3);
+    setup.setPlanner(planner);
+    zpm::define_problem(*setup.getProblemDefinition(), Eigen::VectorXd::Constant(6, 0.5), zpm::u_shapes(model->chain()));
+  }
+
+  zpm::RowMatrix solution() {
+    const og::PathGeometric& path = setup.getSolutionPath();
+    zpm::RowMatrix rows(path.getStateCount(), 6);
+    for (std::size_t k = 0; k < path.getStateCount(); ++k) rows.row(k) = zpm::as_vector(path.getState(k), 6);
+    return rows;
+  }
+};
+
+}  // namespace
+
+TEST(ZPMRRT, ExactModeLiesOnTheManifoldFromStartToGoal) {
+  SmallProblem problem;
+  EXPECT_EQ(problem.planner->getConnection(), "exact");
+  ASSERT_EQ(problem.setup.solve(30.0), ob::PlannerStatus::EXACT_SOLUTION);
+  const zpm::RowMatrix path = problem.solution();
+  EXPECT_EQ(problem.planner->getZpmEnd(), static_cast<std::size_t>(path.rows() - 1));
+  EXPECT_TRUE(problem.setup.getSolutionPath().check());
+  EXPECT_LE(largest_displacement(*problem.model, path), 1e-7);
+  EXPECT_GE(problem.planner->getSmoothingReduction(), 0.0);
+}
+
+TEST(ZPMRRT, HopModeTakesTheHopOfLeastDisplacement) {
+  SmallProblem problem;
+  ASSERT_TRUE(problem.planner->params().setParam("connection", "hop"));
+  ASSERT_EQ(problem.setup.solve(30.0), ob::PlannerStatus::EXACT_SOLUTION);
+  const zpm::RowMatrix path = problem.solution();
+  const std::size_t zpm_end = problem.planner->getZpmEnd();
+  ASSERT_LT(zpm_end, static_cast<std::size_t>(path.rows()));
+  // The hop's vertex and every start within alpha of it with a valid hop: none moves the base less.
+  const Eigen::VectorXd vertex = path.row(zpm_end).transpose();
+  const zpm::RowMatrix starts = zpm::u_shapes(problem.model->chain());
+  zpm::CollisionWorld::Query query(*problem.world);
+  // The hop's end pose by a first-order Euler reference (2e5 substeps), not the planner's integrator.
+  const auto hop_displacement = [&](const Eigen::VectorXd& to) {
+    zpm::ChainState state(problem.model->chain());
+    Eigen::Matrix3Xd p(3, 6);
+    zpm::Pose2 g = zpm::Pose2::Zero();
+    const int substeps = 200000;
+    const Eigen::VectorXd step = (to - vertex) / substeps;
+    for (int k = 0; k < substeps; ++k) {
+      problem.model->perturbation_map(vertex + (k + 0.5) * step, state, p);
+      g = zpm::compose(g, zpm::Pose2(p * step));
+    }
+    return g.head<2>().norm() + std::abs(g.z());  // body length 1
+  };
+  const double taken = hop_displacement(path.bottomRows(1).transpose());
+  int candidates = 0;
+  for (Eigen::Index r = 0; r < starts.rows(); ++r) {
+    const Eigen::VectorXd start = starts.row(r).transpose();
+    if ((start - vertex).norm() >= problem.planner->getAlpha() || !problem.world->is_motion_valid(vertex, start, query))
+      continue;
+    ++candidates;
+    EXPECT_GE(hop_displacement(start), taken - 1e-6);
+  }
+  EXPECT_GE(candidates, 1);
+}
+
+TEST(ZPMRRT, RefusesAnUnknownConnection) {
+  SmallProblem problem;
+  EXPECT_THROW(problem.planner->setConnection("straight"), std::invalid_argument);
+  EXPECT_EQ(problem.planner->getConnection(), "exact");
+}
