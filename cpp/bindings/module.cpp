@@ -18,6 +18,7 @@
 #include "zpm/null_space.hpp"
 #include "zpm/planning.hpp"
 #include "zpm/scenario.hpp"
+#include "zpm/zpm_connector.hpp"
 #include "zpm/zpm_steering.hpp"
 
 #include <ompl/util/Console.h>
@@ -193,6 +194,42 @@ PYBIND11_MODULE(_core, m) {
     }();
     return py::make_tuple(steered.states, to_string(steered.result.stop), steered.result.arc_length);
   });
+  py::class_<Connection>(m, "Connection")
+      .def_property_readonly("status", [](const Connection& c) { return std::string(to_string(c.status)); })
+      .def_property_readonly("connected", &Connection::connected)
+      .def_readonly("path", &Connection::path)
+      .def_readonly("arc_length", &Connection::arc_length)
+      .def_readonly("endpoint_error", &Connection::endpoint_error)
+      .def_readonly("iterations", &Connection::iterations)
+      .def_readonly("guesses", &Connection::guesses);
+  m.def(
+      "connect",
+      [](ModelPtr model, std::shared_ptr<CollisionWorld> world, const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+         int modes, int steps, double max_step, int max_iterations, int guesses, double spread, double tolerance,
+         double max_arc, std::uint32_t seed) {
+        ConnectorSettings settings;
+        settings.modes = modes;
+        settings.steps = steps;
+        settings.max_step = max_step;
+        settings.max_iterations = max_iterations;
+        settings.guesses = guesses;
+        settings.spread = spread;
+        settings.tolerance = tolerance;
+        settings.max_arc = max_arc;
+        py::gil_scoped_release release;
+        ZpmConnector connector(model, settings, seed);
+        std::unique_ptr<CollisionWorld::Query> query;
+        if (world) query = std::make_unique<CollisionWorld::Query>(*world);
+        ZpmConnector::MotionCheck valid;
+        if (world)
+          valid = [&](const Eigen::VectorXd& from, const Eigen::VectorXd& to) {
+            return world->is_motion_valid(from, to, *query);
+          };
+        return connector.connect(a, b, valid);
+      },
+      py::arg("model"), py::arg("world"), py::arg("a"), py::arg("b"), py::arg("modes"), py::arg("steps"),
+      py::arg("max_step"), py::arg("max_iterations"), py::arg("guesses"), py::arg("spread"), py::arg("tolerance"),
+      py::arg("max_arc"), py::arg("seed"));
   m.def("u_shapes", &u_shapes);
   m.def("load_emplacement", [](const std::string& path, int n_obstacles) {
     const Scenario scene = load_emplacement(path, n_obstacles);

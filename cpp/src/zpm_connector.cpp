@@ -15,7 +15,7 @@ constexpr double kDifferenceStep = 1e-7;
 constexpr double kInitialDamping = 1e-3, kMinDamping = 1e-14, kMaxDamping = 1e8;
 constexpr double kDampingDown = 3.0, kDampingUp = 4.0;
 // An accepted step with an updated Jacobian that shrinks the error by less than this refreshes it.
-constexpr double kSlowProgress = 0.5;
+constexpr double kSlowProgress = 0.9;
 const double kPi = std::acos(-1.0);
 }  // namespace
 
@@ -215,17 +215,21 @@ Connection ZpmConnector::connect(const Eigen::VectorXd& a, const Eigen::VectorXd
     bool step_failed = false;
     use_steps(settings_.steps);
     double error = solve(a, b, out.iterations, step_failed, stop);
+    // The coarse curve decides first: a refined curve lies within O(step^2)
+    // of it, so one that collides or swings too wide is dropped before the
+    // costlier fine solve.
+    bool keep = !step_failed && error <= settings_.tolerance && arc_length() <= settings_.max_arc &&
+                valid(motion_valid);
     const double longest = step_failed ? 0.0 : longest_step();
-    if (error <= settings_.tolerance && longest > settings_.max_step) {
+    if (keep && longest > settings_.max_step) {
       use_steps(static_cast<int>(std::ceil(steps_ * longest / settings_.max_step)));
       error = solve(a, b, out.iterations, step_failed, stop);
+      keep = !step_failed && error <= settings_.tolerance && arc_length() <= settings_.max_arc && valid(motion_valid);
     }
     ++out.guesses;
     every_step_failed &= step_failed;
     if (step_failed) continue;
-    const bool converged = error <= settings_.tolerance;
     const double arc = arc_length();
-    const bool keep = converged && arc <= settings_.max_arc && valid(motion_valid);
     if (keep || error < out.endpoint_error) {
       out.path = states_.transpose();
       out.arc_length = arc;
@@ -235,7 +239,7 @@ Connection ZpmConnector::connect(const Eigen::VectorXd& a, const Eigen::VectorXd
       out.status = ConnectionStatus::kConnected;
       return out;
     }
-    if (converged) (arc > settings_.max_arc ? too_long : invalid) = true;
+    if (error <= settings_.tolerance) (arc > settings_.max_arc ? too_long : invalid) = true;
     if (stop && stop()) {
       interrupted = true;
       break;

@@ -53,8 +53,10 @@ void ZPMRRT::setup() {
   Planner::setup();
   if (static_cast<int>(si_->getStateDimension()) != model_->chain().n_joints())
     throw ompl::Exception(getName(), "the state space dimension differs from the model's joint count");
-  if (!nn_) nn_.reset(ompl::tools::SelfConfig::getDefaultNearestNeighbors<Motion*>(this));
-  nn_->setDistanceFunction([this](const Motion* a, const Motion* b) { return distanceFunction(a, b); });
+  for (std::shared_ptr<Tree>* tree : {&nn_, &start_nn_}) {
+    if (!*tree) tree->reset(ompl::tools::SelfConfig::getDefaultNearestNeighbors<Motion*>(this));
+    (*tree)->setDistanceFunction([this](const Motion* a, const Motion* b) { return distanceFunction(a, b); });
+  }
   if (!scratch_from_) scratch_from_ = si_->allocState();
   if (!scratch_to_) scratch_to_ = si_->allocState();
 }
@@ -64,20 +66,26 @@ void ZPMRRT::clear() {
   sampler_.reset();
   freeMemory();
   if (nn_) nn_->clear();
+  if (start_nn_) start_nn_->clear();
   lastGoalMotion_ = nullptr;
+  joined_main_ = joined_start_ = nullptr;
   zpm_end_ = 0;
   smoothing_reduction_ = 0.0;
   connection_path_.resize(0, 0);
 }
 
-void ZPMRRT::freeMemory() {
-  if (!nn_) return;
+void ZPMRRT::freeTree(Tree& tree, const ob::SpaceInformationPtr& si) {
   std::vector<Motion*> motions;
-  nn_->list(motions);
+  tree.list(motions);
   for (Motion* motion : motions) {
-    si_->freeState(motion->state);
+    si->freeState(motion->state);
     delete motion;
   }
+}
+
+void ZPMRRT::freeMemory() {
+  if (nn_) freeTree(*nn_, si_);
+  if (start_nn_) freeTree(*start_nn_, si_);
 }
 
 bool ZPMRRT::motionValid(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const {
@@ -97,20 +105,54 @@ ZPMRRT::Motion* ZPMRRT::nearestFresh(const Motion* sample, std::size_t goal) {
   }
 }
 
-ZPMRRT::Motion* ZPMRRT::addVertex(Motion* parent, std::vector<Eigen::VectorXd>& arc, const Eigen::VectorXd& shape) {
+ZPMRRT::Motion* ZPMRRT::addVertex(Tree& tree, Motion* parent, std::vector<Eigen::VectorXd>& arc,
+                                  const Eigen::VectorXd& shape) {
   auto* motion = new Motion(si_);
   motion->exhausted.assign(parent->exhausted.size(), false);
+  motion->root_goal = parent->root_goal;
   as_vector(motion->state, model_->chain().n_joints()) = shape;
   motion->parent = parent;
   motion->arc = std::move(arc);
   arc.clear();
-  nn_->add(motion);
+  tree.add(motion);
   return motion;
 }
 
-int ZPMRRT::reachableGoal(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals,
-                          const ob::PlannerTerminationCondition& ptc) {
-  return connection_ == "exact" ? connectExactly(shape, goals, ptc) : hopWithLeastDisplacement(shape, goals);
+ZPMRRT::Motion* ZPMRRT::extendTree(Tree& tree, Motion* from, const Eigen::VectorXd& target, int towards,
+                                   const std::function<bool(Motion*)>& on_vertex,
+                                   const ob::PlannerTerminationCondition& ptc) {
+  const int n = model_->chain().n_joints();
+  const ZpmSteering::MotionCheck valid = [this](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return motionValid(a, b);
+  };
+  Eigen::VectorXd current = as_vector(from->state, n), last = current;
+  std::vector<Eigen::VectorXd> arc;
+  Motion* parent = from;
+  Motion* added = nullptr;
+  bool done = false;
+  double spacing = 0.0;
+  const auto add = [&](const Eigen::VectorXd& shape) {
+    parent = added = addVertex(tree, parent, arc, shape);
+    if (towards >= 0) parent->exhausted[towards] = true;
+    spacing = 0.0;
+    done = on_vertex(added);
+  };
+  const auto on_step = [&](const Eigen::VectorXd& shape) {
+    spacing += (shape - last).norm();
+    last = shape;
+    if (spacing < vertex_spacing_)
+      arc.push_back(shape);
+    else
+      add(shape);
+    return !done && !ptc;
+  };
+  steering_->extend(current, target, 1e-9, valid, on_step);
+  if (!done && !arc.empty()) {  // the extension's end becomes a vertex too
+    const Eigen::VectorXd end = arc.back();
+    arc.pop_back();
+    add(end);
+  }
+  return added;
 }
 
 namespace {
@@ -125,22 +167,36 @@ std::vector<std::pair<double, int>> goals_within(const Eigen::VectorXd& shape, c
   std::sort(near.begin(), near.end());
   return near;
 }
+
+// Exact connections a new vertex tries: each costs one shooting solve (tens
+// of milliseconds), and the nearest candidates are the likeliest to connect.
+constexpr std::size_t kConnectionsPerVertex = 2;
 }  // namespace
 
-int ZPMRRT::connectExactly(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals,
-                           const ob::PlannerTerminationCondition& ptc) {
+bool ZPMRRT::joinTrees(Motion* motion, bool in_main_tree, const ob::PlannerTerminationCondition& ptc) {
+  const int n = model_->chain().n_joints();
+  Tree& other = in_main_tree ? *start_nn_ : *nn_;
+  std::vector<Motion*> near;
+  other.nearestR(motion, connect_radius_, near);
+  std::sort(near.begin(), near.end(), [&](const Motion* a, const Motion* b) {
+    return distanceFunction(a, motion) < distanceFunction(b, motion);
+  });
   const ZpmConnector::MotionCheck valid = [this](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
     return motionValid(a, b);
   };
-  for (const auto& [distance, index] : goals_within(shape, goals, connect_radius_)) {
-    if (ptc) return -1;
-    Connection connection = connector_->connect(shape, goals[index], valid, [&ptc] { return ptc.eval(); });
+  for (std::size_t k = 0; k < std::min(near.size(), kConnectionsPerVertex) && !ptc; ++k) {
+    Motion* main = in_main_tree ? motion : near[k];
+    Motion* start = in_main_tree ? near[k] : motion;
+    Connection connection =
+        connector_->connect(as_vector(main->state, n), as_vector(start->state, n), valid, [&ptc] { return ptc.eval(); });
     if (connection.connected()) {
       connection_path_ = std::move(connection.path);
-      return index;
+      joined_main_ = main;
+      joined_start_ = start;
+      return true;
     }
   }
-  return -1;
+  return false;
 }
 
 int ZPMRRT::hopWithLeastDisplacement(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals) const {
@@ -169,49 +225,61 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     return ob::PlannerStatus::INVALID_GOAL;
   }
   const int n = model_->chain().n_joints();
+  const bool exact = connection_ == "exact";
   std::vector<Eigen::VectorXd> goals;
   for (std::size_t i = 0; i < goal->getStateCount(); ++i) goals.emplace_back(as_vector(goal->getState(i), n));
 
+  std::vector<Motion*> new_roots;
   while (const ob::State* st = pis_.nextStart()) {
     auto* motion = new Motion(si_);
     si_->copyState(motion->state, st);
     motion->exhausted.assign(goals.size(), false);
     nn_->add(motion);
+    new_roots.push_back(motion);
   }
   if (nn_->size() == 0) {
     OMPL_ERROR("%s: there are no valid initial states", getName().c_str());
     return ob::PlannerStatus::INVALID_START;
   }
+  if (exact && start_nn_->size() == 0)
+    for (std::size_t i = 0; i < goals.size(); ++i) {
+      if (!si_->isValid(goal->getState(i))) continue;
+      auto* root = new Motion(si_);
+      si_->copyState(root->state, goal->getState(i));
+      root->root_goal = static_cast<int>(i);
+      start_nn_->add(root);
+    }
   if (!sampler_) sampler_ = si_->allocStateSampler();
   if (!steering_ || steering_->settings().dt != steering_settings_.dt ||
       steering_->settings().max_arc != steering_settings_.max_arc)
     steering_ = std::make_unique<ZpmSteering>(model_, steering_settings_);
   // One initial guess per attempt: a failed attempt costs one solve, and the
-  // tree soon offers another vertex near the goal state, a different curve.
-  // Seeded from the planner's generator, so that a seed fixes the connections too.
+  // trees soon offer other vertices, other curves. Seeded from the planner's
+  // generator, so that a seed fixes the connections too.
   ConnectorSettings connector_settings;
   connector_settings.guesses = 1;
   connector_ = std::make_unique<ZpmConnector>(model_, connector_settings,
                                               static_cast<std::uint_fast32_t>(rng_.uniformInt(0, 1 << 30)));
   connection_path_.resize(0, 0);
+  joined_main_ = joined_start_ = nullptr;
   OMPL_INFORM("%s: starting planning with %u states already in datastructure", getName().c_str(), nn_->size());
 
-  const ZpmSteering::MotionCheck valid = [this](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-    return motionValid(a, b);
-  };
-  Motion* solution = nullptr;
+  Motion* solution = nullptr;  // hop mode: the vertex that hops to goals[goal_index]
   int goal_index = -1;
-  {
-    std::vector<Motion*> roots;
-    nn_->list(roots);
-    for (Motion* root : roots)
-      if (!solution && (goal_index = reachableGoal(as_vector(root->state, n), goals, ptc)) >= 0) solution = root;
-  }
+  // A new vertex of the main tree: does it reach a goal state?
+  const auto reaches_goal = [&](Motion* vertex) {
+    if (exact) return joinTrees(vertex, true, ptc);
+    if ((goal_index = hopWithLeastDisplacement(as_vector(vertex->state, n), goals)) < 0) return false;
+    solution = vertex;
+    return true;
+  };
+  bool solved = false;
+  for (Motion* root : new_roots)
+    if (!solved && !ptc) solved = reaches_goal(root);
 
-  Motion sample_motion(si_);
-  Eigen::VectorXd sample(n), current(n), last(n);
-  std::vector<Eigen::VectorXd> arc;
-  while (!solution && !ptc) {
+  Motion sample_motion(si_), target_motion(si_);
+  Eigen::VectorXd sample(n);
+  while (!solved && !ptc) {
     int towards = -1;  // the goal state sampled, if any
     if (rng_.uniform01() < start_bias_) {
       towards = rng_.uniformInt(0, static_cast<int>(goals.size()) - 1);
@@ -223,64 +291,57 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     if (parent == nullptr) continue;
     if (towards >= 0) parent->exhausted[towards] = true;
     sample = as_vector(sample_motion.state, n);
-    current = last = as_vector(parent->state, n);
-    arc.clear();
-    double spacing = 0.0;
-    // ExtendAlongZPM: a vertex every vertex_spacing of arc, and each vertex
-    // tried against the start shapes.
-    const auto on_step = [&](const Eigen::VectorXd& shape) {
-      spacing += (shape - last).norm();
-      last = shape;
-      if (spacing < vertex_spacing_) {
-        arc.push_back(shape);
-        return !ptc;
-      }
-      parent = addVertex(parent, arc, shape);
-      if (towards >= 0) parent->exhausted[towards] = true;
-      spacing = 0.0;
-      if ((goal_index = reachableGoal(shape, goals, ptc)) >= 0) {
-        solution = parent;
-        return false;
-      }
-      return !ptc;
-    };
-    steering_->extend(current, sample, 1e-9, valid, on_step);
-    if (!solution && !arc.empty()) {  // the extension's end becomes a vertex too
-      const Eigen::VectorXd end = arc.back();
-      arc.pop_back();
-      parent = addVertex(parent, arc, end);
-      if (towards >= 0) parent->exhausted[towards] = true;
-      if ((goal_index = reachableGoal(end, goals, ptc)) >= 0) solution = parent;
-    }
+    Motion* newest = extendTree(*nn_, parent, sample, towards, [&](Motion* v) { return solved = reaches_goal(v); }, ptc);
+    if (solved || ptc || !exact || start_nn_->size() == 0) continue;
+    // RRT-Connect's second half: the goal-state trees grow towards the main tree's newest vertex.
+    si_->copyState(target_motion.state, newest ? newest->state : sample_motion.state);
+    Motion* from = start_nn_->nearest(&target_motion);
+    extendTree(*start_nn_, from, as_vector(target_motion.state, n), -1,
+               [&](Motion* w) { return solved = joinTrees(w, false, ptc); }, ptc);
   }
   si_->freeState(sample_motion.state);
-  if (!solution) {
-    OMPL_INFORM("%s: no start shape reached; created %u states", getName().c_str(), nn_->size());
+  si_->freeState(target_motion.state);
+  if (!solved) {
+    OMPL_INFORM("%s: no start shape reached; created %u states", getName().c_str(), nn_->size() + start_nn_->size());
     return ob::PlannerStatus::TIMEOUT;
   }
 
+  // The path from OMPL's start state: down the main tree to its joined vertex,
+  // then (exact mode) the connection and up the goal-state tree to its root.
   ZpmPath zpm_path;
   std::vector<Motion*> chain;
-  for (Motion* m = solution; m != nullptr; m = m->parent) chain.push_back(m);
+  for (Motion* m = exact ? joined_main_ : solution; m != nullptr; m = m->parent) chain.push_back(m);
   std::reverse(chain.begin(), chain.end());
   for (std::size_t k = 0; k < chain.size(); ++k) {
     zpm_path.vertices.emplace_back(as_vector(chain[k]->state, n));
     if (k > 0) zpm_path.arcs.push_back(chain[k]->arc);
   }
-  if (connection_path_.rows() > 0) {
-    // The connection ends within 1e-10 rad of the goal state: end on the state itself.
+  if (exact) {
+    // The connection ends within 1e-10 rad of the joined vertex: end on the vertex itself.
     std::vector<Eigen::VectorXd> arc;
     for (Eigen::Index r = 1; r + 1 < connection_path_.rows(); ++r) arc.emplace_back(connection_path_.row(r).transpose());
     zpm_path.arcs.push_back(std::move(arc));
-    zpm_path.vertices.push_back(goals[goal_index]);
+    zpm_path.vertices.emplace_back(as_vector(joined_start_->state, n));
+    for (Motion* m = joined_start_; m->parent != nullptr; m = m->parent) {
+      zpm_path.arcs.emplace_back(m->arc.rbegin(), m->arc.rend());  // travelled from the vertex to its parent
+      zpm_path.vertices.emplace_back(as_vector(m->parent->state, n));
+    }
+    goal_index = [&] {
+      const Motion* root = joined_start_;
+      while (root->parent != nullptr) root = root->parent;
+      return root->root_goal;
+    }();
   }
+  const ZpmSteering::MotionCheck valid = [this](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return motionValid(a, b);
+  };
   const double unsmoothed = zpm_path.arc_length();
   smooth_zpm_path(zpm_path, *connector_, valid, rng_, smoothing_passes_, [&ptc] { return ptc.eval(); });
   smoothing_reduction_ = unsmoothed - zpm_path.arc_length();
 
   std::vector<Eigen::VectorXd> dense = zpm_path.dense();
   zpm_end_ = dense.size() - 1;
-  if ((goals[goal_index] - dense.back()).norm() > 0.0) dense.push_back(goals[goal_index]);
+  if ((goals[goal_index] - dense.back()).norm() > 0.0) dense.push_back(goals[goal_index]);  // the hop
   auto path = std::make_shared<ompl::geometric::PathGeometric>(si_);
   ob::State* state = si_->allocState();
   for (const auto& shape : dense) {
@@ -289,9 +350,9 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
   }
   si_->freeState(state);
   pdef_->addSolutionPath(path, false, 0.0, getName());
-  lastGoalMotion_ = solution;
-  OMPL_INFORM("%s: created %u states; path of %zu states, ZPM part %zu", getName().c_str(), nn_->size(),
-              dense.size(), zpm_end_ + 1);
+  lastGoalMotion_ = exact ? nullptr : solution;  // exact mode: the goal-state trees' roots are the goal vertices
+  OMPL_INFORM("%s: created %u states; path of %zu states, ZPM part %zu", getName().c_str(),
+              nn_->size() + start_nn_->size(), dense.size(), zpm_end_ + 1);
   return ob::PlannerStatus::EXACT_SOLUTION;
 }
 
@@ -303,6 +364,15 @@ void ZPMRRT::getPlannerData(ob::PlannerData& data) const {
   for (const Motion* motion : motions) {
     if (motion->parent == nullptr)
       data.addStartVertex(ob::PlannerDataVertex(motion->state));
+    else
+      data.addEdge(ob::PlannerDataVertex(motion->parent->state), ob::PlannerDataVertex(motion->state));
+  }
+  // The goal-state trees: roots are goal states, edges point away from them.
+  motions.clear();
+  if (start_nn_) start_nn_->list(motions);
+  for (const Motion* motion : motions) {
+    if (motion->parent == nullptr)
+      data.addGoalVertex(ob::PlannerDataVertex(motion->state));
     else
       data.addEdge(ob::PlannerDataVertex(motion->parent->state), ob::PlannerDataVertex(motion->state));
   }

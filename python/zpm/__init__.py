@@ -3,6 +3,7 @@
 from importlib.metadata import PackageNotFoundError, version
 
 from .collision import CollisionWorld
+from .exact_connection import ZpmConnection, connect_on_zpm
 from .integration import DEFAULT_MAX_STEP, integrate_base
 from . import scenarios
 from .models import COMPONENTS, ChainModel, CustomChain, FreeFloatingChain, ViscousChain
@@ -17,6 +18,7 @@ __all__ = [
     "COMPONENTS",
     "ChainModel",
     "CollisionWorld",
+    "connect_on_zpm",
     "CustomChain",
     "DEFAULT_MAX_STEP",
     "FreeFloatingChain",
@@ -27,5 +29,6 @@ __all__ = [
     "plan",
     "scenarios",
     "steer_along_zpm",
+    "ZpmConnection",
     "__version__",
 ]

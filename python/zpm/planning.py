@@ -11,6 +11,8 @@ import numpy as np
 from . import _core
 from ._validation import as_array, as_int, as_positive, as_real
 from .collision import CollisionWorld
+from .integration import integrate_base
+from .metrics import body_length
 from .models import ChainModel
 
 PLANNERS: tuple[str, ...] = tuple(_core.PLANNERS)
@@ -18,6 +20,9 @@ PLANNERS: tuple[str, ...] = tuple(_core.PLANNERS)
 
 MAX_TIME_LIMIT = 1e6
 """Seconds; a longer limit is a mistake, not a plan (OMPL's clock would overflow near 1e300)."""
+
+CONNECTIONS: tuple[str, ...] = ("exact", "hop")
+"""How ZPM-RRT joins a start shape: an exact ZPM connection (default) or the paper's straight hop."""
 
 DEFAULT_DT = 0.1
 """ZPM-RRT's default steering step (rad), also the resolution of returned paths."""
@@ -38,6 +43,12 @@ def _fraction(name: str) -> Callable[[object], float]:
     return lambda value: _within(value, name, 0.0, 1.0)
 
 
+def _choice(value, name: str, choices: tuple[str, ...]) -> str:
+    if value not in choices:
+        raise ValueError(f"{name} must be one of {choices}, got {value!r}")
+    return value
+
+
 def _count(name: str) -> Callable[[object], int]:
     return lambda value: as_int(value, name, minimum=0)
 
@@ -47,6 +58,8 @@ def _count(name: str) -> Callable[[object], int]:
 _PARAMETER_CHECKS: dict[str, dict[str, Callable[[object], object]]] = {
     "zpm-rrt": {
         "dt": lambda value: _within(value, "dt", 1e-3, 1.0),
+        "connection": lambda value: _choice(value, "connection", CONNECTIONS),
+        "connect_radius": lambda value: _within(value, "connect_radius", 0.01, 3.0),
         "vertex_spacing": _positive("vertex_spacing"),
         "start_bias": _fraction("start_bias"),
         "alpha": _positive("alpha"),
@@ -72,9 +85,20 @@ class PlanResult:
     start_index : int
         Row of ``scenario.starts`` the path begins at (-1 if not solved).
     zpm_entry : int
-        ``path[zpm_entry:]`` lies on the zero-perturbation manifold; the
-        segment before it is the one off-ZPM hop. Always 0 for RRT, which
-        knows nothing of the ZPM.
+        ``path[zpm_entry:]`` lies on the zero-perturbation manifold; in hop
+        mode the segment before it is the one off-ZPM hop. 0 in exact mode
+        (the whole path is on the ZPM), and for RRT, which knows nothing of
+        the ZPM (see ``exact``).
+    exact : bool
+        Whether the path lies on the ZPM from the start shape to the goal
+        (ZPM-RRT in exact mode; False for RRT and for hop plans).
+    base_displacement : numpy.ndarray, shape (3,)
+        ``(dx, dy, dpsi)``: the pose of the base at the goal relative to its
+        pose at the start, in the start base frame, unregulated, integrated
+        along the whole path (1e-3 rad substeps, fourth order); dx and dy in
+        body lengths. NaN if not solved.
+    smoothing_reduction : float
+        Arc length (rad) that ZPM smoothing removed (0 for RRT).
     planning_time : float
         Seconds spent in the planner, summed over attempts.
     attempts : int
@@ -91,6 +115,9 @@ class PlanResult:
     path: np.ndarray
     start_index: int
     zpm_entry: int
+    exact: bool
+    base_displacement: np.ndarray
+    smoothing_reduction: float
     planning_time: float
     attempts: int
     tree_size: int
@@ -136,8 +163,11 @@ def plan(
     attempts : int
         Attempts in all, at least 1.
     **params
-        Planner parameters by their OMPL names. ZPM-RRT: ``dt`` (0.1),
-        ``vertex_spacing`` (0.5), ``start_bias`` (0.5), ``alpha`` (0.5),
+        Planner parameters by their OMPL names. ZPM-RRT: ``connection``
+        ("exact", the default: an exact ZPM connection to the start shape, so
+        that nothing perturbs the base; or "hop", the paper's straight hop),
+        ``connect_radius`` (0.6 rad; exact mode), ``alpha`` (0.5 rad; hop
+        mode), ``dt`` (0.1), ``vertex_spacing`` (0.5), ``start_bias`` (0.5),
         ``max_extension`` (10), ``smoothing_passes`` (3). RRT: ``range``,
         ``goal_bias``.
 
@@ -187,9 +217,14 @@ def plan(
     common = dict(planning_time=total_time, attempts=attempt + 1, tree_size=outcome.tree_size,
                   params=dict(outcome.params), planner=planner, seed=seed)
     if outcome.solved:
-        return PlanResult(solved=True, path=np.asarray(outcome.path), start_index=int(usable[outcome.start_index]),
-                          zpm_entry=outcome.zpm_entry, message=f"solved on attempt {attempt + 1}", **common)
-    return PlanResult(solved=False, path=np.zeros((0, n)), start_index=-1, zpm_entry=0,
+        path = np.asarray(outcome.path)
+        return PlanResult(solved=True, path=path, start_index=int(usable[outcome.start_index]),
+                          zpm_entry=outcome.zpm_entry, exact=outcome.exact,
+                          base_displacement=base_displacement(model, path),
+                          smoothing_reduction=outcome.smoothing_reduction,
+                          message=f"solved on attempt {attempt + 1}", **common)
+    return PlanResult(solved=False, path=np.zeros((0, n)), start_index=-1, zpm_entry=0, exact=False,
+                      base_displacement=np.full(3, np.nan), smoothing_reduction=0.0,
                       message=f"no start shape reached in {attempts} attempt(s) of {time_limit:g} s ({outcome.status})",
                       **common)
 
@@ -235,6 +270,20 @@ def steer_along_zpm(
         as_positive(tolerance, "tolerance"),
     )
     return np.asarray(states), stop
+
+
+DISPLACEMENT_STEP = 1e-3
+"""Substep bound (rad) of the integration behind :attr:`PlanResult.base_displacement`."""
+
+
+def base_displacement(model: ChainModel, path) -> np.ndarray:
+    """``(dx, dy, dpsi)`` of the base from ``path[0]`` to ``path[-1]``, in the start base frame.
+
+    dx and dy are in body lengths; the whole path is integrated (nothing is
+    regulated), with substeps of at most :data:`DISPLACEMENT_STEP` rad.
+    """
+    end = integrate_base(model, path, max_step=DISPLACEMENT_STEP)[-1]
+    return np.array([end[0] / body_length(model), end[1] / body_length(model), end[2]])
 
 
 def _scenario_parts(scenario) -> tuple[ChainModel, CollisionWorld]:

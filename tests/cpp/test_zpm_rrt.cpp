@@ -57,12 +57,14 @@ TEST(ZPMRRT, SolvesEmplacementOnTheManifold) {
   for (std::size_t k = 0; k <= zpm_end; ++k) rows.row(k) = zpm::as_vector(path.getState(k), n);
   const zpm::RowMatrix poses = zpm::integrate_base(*problem.scene.model, rows, zpm::Pose2::Zero(), 1e-3);
   EXPECT_LT(poses.cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_EQ(zpm_end, path.getStateCount() - 1);  // exact mode: on the ZPM throughout
 
   ob::PlannerData data(problem.setup.getSpaceInformation());
   problem.planner->getPlannerData(data);
   EXPECT_GT(data.numVertices(), 2u);
   EXPECT_EQ(data.numStartVertices(), 1u);
-  EXPECT_EQ(data.numGoalVertices(), 1u);
+  // Exact mode grows a tree from every (valid) goal state: their roots are the goal vertices.
+  EXPECT_EQ(data.numGoalVertices(), static_cast<unsigned>(problem.scene.starts.rows()));
 
   problem.setup.clear();
   ob::PlannerData empty(problem.setup.getSpaceInformation());

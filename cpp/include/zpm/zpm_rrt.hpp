@@ -7,6 +7,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,9 +40,18 @@ namespace zpm {
    - "exact" (default): a new vertex within connect_radius of goal states
      tries to join them, nearest first, by an exact ZPM connection
      (ZpmConnector: a shooting solve whose curve is zero-perturbation
-     throughout and ends on the goal state to 1e-10 rad, collision-checked).
-     The tree keeps growing while attempts fail. The whole solution path lies
-     on the ZPM: nothing perturbs the base.
+     throughout and ends on its target to 1e-10 rad, collision-checked).
+     The goal states themselves usually sit where the obstacles crowd (an
+     exact connection there almost always collides: about 1 in 200 attempts
+     succeeded on emplacement-3, against 2 in 5 between random free shapes),
+     so, as in RRT-Connect, ZPM trees grow from the goal states too: after
+     each extension of the main tree, the nearest vertex of the goal-state
+     trees is steered along the ZPM towards the main tree's newest vertex,
+     and every new vertex of either tree tries exact connections to the
+     vertices of the other tree within connect_radius (nearest first, at
+     most two). Every edge of every tree lies on the ZPM, so the whole
+     solution path does: nothing perturbs the base. The tree keeps growing
+     while attempts fail.
    - "hop" (the paper's): the search succeeds when a vertex lies within
      alpha of a goal state and the straight hop to it is valid. The hop is
      off the ZPM, the one place the plan perturbs the base (the paper's
@@ -118,19 +128,28 @@ class ZPMRRT : public ompl::base::Planner {
     // vertex lies on such a steering curve. Steering is deterministic, so
     // trying again would retrace the same curve.
     std::vector<bool> exhausted;
+    // In a goal-state tree (exact mode): the index of the goal state at its root; -1 in the main tree.
+    int root_goal{-1};
   };
+  using Tree = ompl::NearestNeighbors<Motion*>;
 
   void freeMemory();
+  static void freeTree(Tree& tree, const ompl::base::SpaceInformationPtr& si);
   double distanceFunction(const Motion* a, const Motion* b) const { return si_->distance(a->state, b->state); }
-  Motion* addVertex(Motion* parent, std::vector<Eigen::VectorXd>& arc, const Eigen::VectorXd& shape);
+  Motion* addVertex(Tree& tree, Motion* parent, std::vector<Eigen::VectorXd>& arc, const Eigen::VectorXd& shape);
+  // ExtendAlongZPM from `from` towards target, adding vertices to tree every
+  // vertex_spacing of arc and at the extension's end (marked exhausted for
+  // goal state `towards` if >= 0); on_vertex is called for each and stops the
+  // extension by returning true. Returns the last vertex added, or nullptr.
+  Motion* extendTree(Tree& tree, Motion* from, const Eigen::VectorXd& target, int towards,
+                     const std::function<bool(Motion*)>& on_vertex, const ompl::base::PlannerTerminationCondition& ptc);
+  // Exact mode: tries exact connections from motion (of the main tree if
+  // in_main_tree, else of a goal-state tree) to the nearest vertices of the
+  // other trees; on success records the pair and the connection.
+  bool joinTrees(Motion* motion, bool in_main_tree, const ompl::base::PlannerTerminationCondition& ptc);
   // The nearest vertex to goal state `goal` (held in sample) not yet exhausted for it.
   Motion* nearestFresh(const Motion* sample, std::size_t goal);
-  // The goal state that shape joins, or -1: by an exact connection (left in
-  // connection_path_) or by the valid hop of least base displacement.
-  int reachableGoal(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals,
-                    const ompl::base::PlannerTerminationCondition& ptc);
-  int connectExactly(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals,
-                     const ompl::base::PlannerTerminationCondition& ptc);
+  // Hop mode: the goal state within alpha of shape whose valid hop moves the base least, or -1.
   int hopWithLeastDisplacement(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals) const;
   bool motionValid(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const;
 
@@ -140,7 +159,10 @@ class ZPMRRT : public ompl::base::Planner {
   std::unique_ptr<ZpmConnector> connector_;
   std::string connection_{"exact"};
   double connect_radius_{0.6};
-  RowMatrix connection_path_;  // the exact connection of the solution, from its vertex to the goal state
+  // Exact mode: the connection found, from joined_main_ (main tree) to joined_start_ (a goal-state tree).
+  RowMatrix connection_path_;
+  Motion* joined_main_{nullptr};
+  Motion* joined_start_{nullptr};
   double smoothing_reduction_{0.0};
   double vertex_spacing_{0.5};
   double start_bias_{0.5};
@@ -148,7 +170,8 @@ class ZPMRRT : public ompl::base::Planner {
   int smoothing_passes_{3};
 
   ompl::base::StateSamplerPtr sampler_;
-  std::shared_ptr<ompl::NearestNeighbors<Motion*>> nn_;
+  std::shared_ptr<Tree> nn_;        // the main tree, rooted at OMPL's start state
+  std::shared_ptr<Tree> start_nn_;  // exact mode: the trees rooted at the goal states
   ompl::RNG rng_;
   Motion* lastGoalMotion_{nullptr};
   std::size_t zpm_end_{0};
