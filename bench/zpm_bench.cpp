@@ -5,7 +5,7 @@
 //   zpm_bench [--data FILE] [--planning_out FILE] [--planning_seeds N]
 //             [--planning_time_limit S] [Google Benchmark flags]
 //
-//             [--connection_pairs N]
+//             [--connection_pairs N] [--connections_out FILE]
 //
 // --planning_seeds 0 skips the planning trials, --connection_pairs 0 the
 // connector trials. Kernel timings go where
@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <ompl/util/Console.h>
 
 #include <cstdio>
@@ -232,7 +233,7 @@ double percentile(std::vector<double> values, double q) {
 // Connections between random pairs of shapes a fixed distance apart
 // (obstacle-free 13-link swimmer, shapes uniform in +-1.5 rad, default
 // settings): success rate and time per connection.
-void run_connections(int pairs, double distance) {
+void run_connections(int pairs, double distance, const std::string& out) {
   const auto model = viscous(13);
   const int n = model->chain().n_joints();
   ZpmConnector connector(model, ConnectorSettings{}, 1);
@@ -250,10 +251,22 @@ void run_connections(int pairs, double distance) {
     times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
     if (connection.connected()) ++connected, arcs.push_back(connection.arc_length);
   }
+  const double median = percentile(times, 0.5), p90 = percentile(times, 0.9);
+  const double arc = arcs.empty() ? 0.0 : percentile(arcs, 0.5);
   std::printf("connections %d pairs at %.2f rad: connected %d/%d  median %.2f ms  p90 %.2f ms  median arc %.2f rad\n",
-              pairs, distance, connected, pairs, 1e3 * percentile(times, 0.5), 1e3 * percentile(times, 0.9),
-              arcs.empty() ? 0.0 : percentile(arcs, 0.5));
+              pairs, distance, connected, pairs, 1e3 * median, 1e3 * p90, arc);
+  if (out.empty()) return;
+  std::ofstream(out) << "{\"pairs\": " << pairs << ", \"distance\": " << distance << ", \"connected\": " << connected
+                     << ", \"median_s\": " << median << ", \"p90_s\": " << p90 << ", \"mean_s\": "
+                     << std::accumulate(times.begin(), times.end(), 0.0) / pairs << ", \"arc_median\": " << arc
+                     << "}\n";
 }
+
+// The U-shape (row of the obstacle-free scene's 36 starts) that
+// zpm.experiments.run_tvlqr draws for seeds 0..29:
+// numpy.random.default_rng(seed).integers(36). A pytest checks this table.
+constexpr int kTvlqrStarts[30] = {30, 17, 30, 29, 26, 24, 16, 34, 25, 15, 27, 4, 22, 32, 5,
+                                  33, 19, 26, 32, 21, 32, 10, 27, 1, 13, 18, 31, 0, 23, 33};
 
 struct Method {
   std::string label, planner;
@@ -261,7 +274,8 @@ struct Method {
 };
 
 // Planning trials: each emplacement scene with the U set, and the obstacle-free
-// scene from the single U-shape of the TVLQR comparison's seed 0; ZPM-RRT
+// scene from the single U-shape the TVLQR comparison draws for the seed
+// (seed mod 30); ZPM-RRT
 // exact, ZPM-RRT hop and RRT; seeds 0..seeds-1, one attempt of time_limit
 // seconds each (success means first attempt). Whole-path base displacement
 // (the largest of |(x, y)| in body lengths and |psi| along the executed
@@ -274,13 +288,8 @@ void run_planning(int seeds, double time_limit, const std::string& out) {
   bool first = true;
   for (int layout : {1, 2, 3, 0}) {
     Scenario scene = load_emplacement(g_data, layout);
-    if (layout == 0) {
-      // zpm.experiments' TVLQR comparison draws its U-shape with numpy's
-      // default_rng(seed); seed 0 draws index 30 of the 36.
-      const RowMatrix single = scene.starts.row(30);
-      scene.starts = single;
-      scene.name += " single-U";
-    }
+    const RowMatrix all_starts = scene.starts;
+    if (layout == 0) scene.name += " single-U";
     const double body = scene.model->chain().n_links * scene.model->chain().link_length;
     for (const Method& method : methods) {
       std::vector<double> times, displacements, arcs;
@@ -290,7 +299,7 @@ void run_planning(int seeds, double time_limit, const std::string& out) {
         request.model = scene.model;
         request.world = scene.world;
         request.goal = scene.goal;
-        request.starts = scene.starts;
+        request.starts = layout == 0 ? RowMatrix(all_starts.row(kTvlqrStarts[seed % 30])) : all_starts;
         request.planner = method.planner;
         request.params = method.params;
         request.seed = static_cast<std::uint32_t>(seed);
@@ -337,7 +346,7 @@ int main(int argc, char** argv) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   int seeds = 30, connection_pairs = 1000;
   double time_limit = 10.0;
-  std::string planning_out;
+  std::string planning_out, connections_out;
   std::vector<char*> rest{argv[0]};
   for (int i = 1; i < argc; ++i) {
     auto value = [&](const char* flag) -> const char* {
@@ -350,6 +359,7 @@ int main(int argc, char** argv) {
     else if (const char* v = value("--planning_time_limit")) time_limit = std::stod(v);
     else if (const char* v = value("--planning_out")) planning_out = v;
     else if (const char* v = value("--connection_pairs")) connection_pairs = std::stoi(v);
+    else if (const char* v = value("--connections_out")) connections_out = v;
     else rest.push_back(argv[i]);
   }
   int rest_argc = static_cast<int>(rest.size());
@@ -357,7 +367,7 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(rest_argc, rest.data())) return 1;
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
-  if (connection_pairs > 0) run_connections(connection_pairs, 0.3);
+  if (connection_pairs > 0) run_connections(connection_pairs, 0.3, connections_out);
   if (seeds > 0) run_planning(seeds, time_limit, planning_out);
   return 0;
 }

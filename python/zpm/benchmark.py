@@ -54,9 +54,11 @@ def find_binary(explicit: str | None) -> Path:
     )
 
 
-def run_zpm_bench(binary: Path, seeds: int, time_limit: float, min_time: float, repetitions: int) -> tuple[list, list]:
+def run_zpm_bench(binary: Path, seeds: int, time_limit: float, min_time: float, repetitions: int,
+                  connection_pairs: int) -> tuple[list, list, dict | None]:
     with tempfile.TemporaryDirectory() as tmp:
         kernels, planning = Path(tmp) / "kernels.json", Path(tmp) / "planning.json"
+        connections = Path(tmp) / "connections.json"
         command = [
             str(binary),
             f"--data={DATA.joinpath('emplacement.json')}",
@@ -68,6 +70,8 @@ def run_zpm_bench(binary: Path, seeds: int, time_limit: float, min_time: float, 
             f"--planning_seeds={seeds}",
             f"--planning_time_limit={time_limit}",
             f"--planning_out={planning}",
+            f"--connection_pairs={connection_pairs}",
+            f"--connections_out={connections}",
         ]
         subprocess.run(command, check=True, stdout=sys.stderr)
         rows = json.loads(kernels.read_text())["benchmarks"]
@@ -79,7 +83,8 @@ def run_zpm_bench(binary: Path, seeds: int, time_limit: float, min_time: float, 
             for r in rows
             if r.get("aggregate_name") == wanted
         ]
-        return medians, (json.loads(planning.read_text()) if seeds > 0 else [])
+        return (medians, json.loads(planning.read_text()) if seeds > 0 else [],
+                json.loads(connections.read_text()) if connection_pairs > 0 else None)
 
 
 def median_time(function, repeat: int = 7) -> float:
@@ -131,7 +136,7 @@ def kernel(kernels: list, name: str) -> float:
     raise KeyError(name)
 
 
-def targets(kernels: list, planning: list, python: dict) -> list[dict]:
+def targets(kernels: list, planning: list, python: dict, connections: dict | None) -> list[dict]:
     """Each performance target of the benchmark issue, measured."""
     step13 = kernel(kernels, "BM_ZpmStepProjector/links:13")
     step101 = kernel(kernels, "BM_ZpmStepProjector/links:101")
@@ -145,16 +150,41 @@ def targets(kernels: list, planning: list, python: dict) -> list[dict]:
          "measured": f"{growth:.1f}x (exponent {math.log(growth) / math.log(101 / 13):.2f} in the link count)",
          "met": growth <= 10},
     ]
-    for row in planning:
-        if row["planner"] != "zpm-rrt":
-            continue
-        met = row["solved"] == row["seeds"] and row["median_s"] <= 0.1 and row["p90_s"] < 0.5
+    if connections is not None:
+        rate = connections["connected"] / connections["pairs"]
         out.append({
-            "target": f"ZPM-RRT on {row['scenario']}: {row['seeds']}/{row['seeds']} in the first attempt, median <= 0.1 s, p90 < 0.5 s",
-            "measured": f"{row['solved']}/{row['seeds']}, median {row['median_s']:.3f} s, p90 {row['p90_s']:.3f} s",
-            "met": met,
+            "target": f"exact connection of random pairs {connections['distance']:g} rad apart (13 links, no obstacles) "
+                      ">= 90% (the issue's test; time reported)",
+            "measured": f"{connections['connected']}/{connections['pairs']}, median {connections['median_s'] * 1e3:.1f} ms "
+                        f"per connection, median arc {connections['arc_median']:.2f} rad",
+            "met": rate >= 0.9,
         })
+    for row in planning:
+        if row["planner"] == "zpm-rrt":  # exact mode
+            met = (row["solved"] >= row["seeds"] - row["seeds"] // 30 and row["median_s"] <= 0.25 and row["p90_s"] <= 2.0
+                   and row["displacement_median"] is not None and row["displacement_median"] <= 1e-7
+                   and row["displacement_max"] <= 1e-6)
+            out.append({
+                "target": f"ZPM-RRT exact on {row['scenario']}: >= {row['seeds'] - row['seeds'] // 30}/{row['seeds']} "
+                          "in one attempt, median <= 0.25 s, p90 <= 2 s, whole-path base displacement median <= 1e-7, "
+                          "max <= 1e-6",
+                "measured": f"{row['solved']}/{row['seeds']}, median {row['median_s']:.3f} s, p90 {row['p90_s']:.3f} s, "
+                            f"displacement median {_number(row['displacement_median'])}, max {_number(row['displacement_max'])}",
+                "met": met,
+            })
+        elif row["planner"] == "zpm-rrt-hop" and "single-U" not in row["scenario"]:
+            met = row["solved"] == row["seeds"] and row["median_s"] <= 0.1 and row["p90_s"] < 0.5
+            out.append({
+                "target": f"ZPM-RRT hop on {row['scenario']}: {row['seeds']}/{row['seeds']} in the first attempt, "
+                          "median <= 0.1 s, p90 < 0.5 s (the previous round's target)",
+                "measured": f"{row['solved']}/{row['seeds']}, median {row['median_s']:.3f} s, p90 {row['p90_s']:.3f} s",
+                "met": met,
+            })
     return out
+
+
+def _number(value) -> str:
+    return "-" if value is None else f"{value:.1e}"
 
 
 def markdown(results: dict) -> str:
@@ -180,16 +210,23 @@ def markdown(results: dict) -> str:
             f"{row['zpm_python_step_s'] * 1e6:,.1f} µs | {compiled / 1e3:,.2f} µs | {row['numpy_step_s'] * 1e9 / compiled:,.0f}x |"
         )
     if results["planning"]:
-        lines += ["", "| scenario | planner | solved (first attempt) | median | p90 | max |", "|---|---|---|---|---|---|"]
+        lines += ["", "| scenario | method | solved (first attempt) | median | p90 | max | whole-path base "
+                  "displacement, median / max | arc length, median |", "|---|---|---|---|---|---|---|---|"]
         for row in results["planning"]:
             lines.append(f"| {row['scenario']} | {row['planner']} | {row['solved']}/{row['seeds']} | "
-                         f"{row['median_s']:.3f} s | {row['p90_s']:.3f} s | {row['max_s']:.3f} s |")
+                         f"{row['median_s']:.3f} s | {row['p90_s']:.3f} s | {row['max_s']:.3f} s | "
+                         f"{_number(row.get('displacement_median'))} / {_number(row.get('displacement_max'))} | "
+                         f"{_number(row.get('arc_median'))} rad |")
+        lines += ["", "Base displacement: the largest of |(x, y)| (body lengths) and |psi| (rad) along the executed "
+                  "path, unregulated, integrated at 1e-3 rad substeps. single-U: the obstacle-free scene from the "
+                  "U-shape the TVLQR comparison draws for the seed."]
     return "\n".join(lines) + "\n"
 
 
 def run(out: Path, binary: str | None, seeds: int, time_limit: float, min_time: float, repetitions: int,
-        command: str) -> dict:
-    kernels, planning = run_zpm_bench(find_binary(binary), seeds, time_limit, min_time, repetitions)
+        command: str, connection_pairs: int = 1000) -> dict:
+    kernels, planning, connections = run_zpm_bench(find_binary(binary), seeds, time_limit, min_time, repetitions,
+                                                   connection_pairs)
     python = python_timings()
     results = {
         "date": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
@@ -198,12 +235,13 @@ def run(out: Path, binary: str | None, seeds: int, time_limit: float, min_time: 
         "git_revision": git_revision(),
         "machine": machine(),
         "settings": {"planning_seeds": seeds, "planning_time_limit": time_limit, "min_time": min_time,
-                     "repetitions": repetitions},
+                     "repetitions": repetitions, "connection_pairs": connection_pairs},
         "kernels": kernels,
         "python": {str(n): row for n, row in python.items()},
         "planning": planning,
+        "connections": connections,
     }
-    results["targets"] = targets(kernels, planning, python)
+    results["targets"] = targets(kernels, planning, python, connections)
     out.mkdir(parents=True, exist_ok=True)
     (out / "latest.json").write_text(json.dumps(results, indent=1))
     (out / "latest.md").write_text(markdown(results))

@@ -71,12 +71,12 @@ def obstacle_count(value: str) -> int:
 
 
 def print_table(rows: list[dict]) -> None:
-    header = (f"{'method':8} {'obst':>4} {'seed':>4} {'solved':>6} {'time s':>7} "
+    header = (f"{'method':11} {'obst':>4} {'seed':>4} {'solved':>6} {'time s':>7} "
               f"{'drift after entry':>19} {'final drift':>17} {'hand err':>9}")
     print(header)
     print("-" * len(header))
     for r in rows:
-        lead = f"{r['method']:8} {r.get('obstacles', '-'):>4} {r['seed']:>4}"
+        lead = f"{r['method']:11} {r.get('obstacles', '-'):>4} {r['seed']:>4}"
         if r["solved"]:
             print(f"{lead} {'yes':>6} {r.get('planning_time', float('nan')):>7.3f} "
                   f"{r['drift_after_entry']:>9.1e} {r['rotation_after_entry']:>9.1e} "
@@ -99,7 +99,7 @@ def run_demo(args) -> int:
     out = output_dir(args.out)
     data = experiments.run_emplacement(out, obstacles=(3,), trials=args.trials, seed=args.seed,
                                        time_limit=args.time_limit, attempts=args.attempts, jobs=args.jobs)
-    print(f"zpm {__version__}: emplacement-3, ZPM-RRT and RRT, seeds {args.seed}..{args.seed + args.trials - 1}")
+    print(f"zpm {__version__}: emplacement-3, ZPM-RRT (exact connection, and the paper's hop) and RRT, seeds {args.seed}..{args.seed + args.trials - 1}")
     print_table(data["trials"])
     finish(out, [experiments.one_line("emplacement", data)])
     return 0 if all(t["solved"] for t in data["trials"] if t["method"] == "zpm-rrt") else 1
@@ -165,7 +165,7 @@ def run_bench(args) -> int:
     out = output_dir(args.out)
     try:
         results = benchmark.run(out, args.binary, args.planning_seeds, args.time_limit, args.min_time,
-                                args.repetitions, benchmark.default_command(args.argv))
+                                args.repetitions, benchmark.default_command(args.argv), args.connection_pairs)
     except FileNotFoundError as error:
         raise CommandError(str(error)) from error
     table = benchmark.markdown(results)
@@ -224,6 +224,8 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--time-limit", type=positive_float, default=10.0, help="seconds per planning attempt (default 10)")
     bench.add_argument("--min-time", type=positive_float, default=0.5, help="seconds per kernel repetition (default 0.5)")
     bench.add_argument("--repetitions", type=positive_int, default=5, help="repetitions per kernel (default 5)")
+    bench.add_argument("--connection-pairs", type=non_negative_int, default=1000,
+                       help="random shape pairs 0.3 rad apart for the connector trials (default 1000; 0 skips)")
     bench.set_defaults(run=run_bench)
     return parser
 

@@ -25,12 +25,20 @@ from . import __version__, scenarios
 from ._io import write_json, write_text
 from ._revision import git_revision
 from .metrics import Execution, execute, hand_error, resample
-from .planning import PLANNERS, plan
+from .planning import plan
 from .tracking import CONTROLLERS, paper_task, track
 from .tvlqr import Tvlqr
 
 CURVE_SAMPLES = 101
 """Path fractions at which displacement curves are stored."""
+
+METHODS: dict[str, dict] = {
+    "zpm-rrt": {"planner": "zpm-rrt", "connection": "exact"},
+    "zpm-rrt-hop": {"planner": "zpm-rrt", "connection": "hop"},
+    "rrt": {"planner": "rrt"},
+}
+"""The planning methods the experiments compare, as :func:`zpm.plan` arguments: ZPM-RRT with the exact
+ZPM connection (zpm's default), ZPM-RRT with the paper's off-ZPM hop, and OMPL's RRT."""
 
 
 def progress(items: list, label: str, work: Callable, jobs: int) -> list:
@@ -114,20 +122,21 @@ def write_rows(out: Path, name: str, data: dict) -> list[Path]:
 
 def run_emplacement(out: Path, obstacles=(1, 2, 3), trials: int = 30, seed: int = 0, time_limit: float = 10.0,
                     attempts: int = 5, jobs: int = 1) -> dict:
-    """ZPM-RRT and RRT, ``trials`` seeds from ``seed``, on each obstacle layout."""
+    """Every method of :data:`METHODS`, ``trials`` seeds from ``seed``, on each obstacle layout."""
     data = begin(out, metadata("emplacement", obstacles=list(obstacles), trials=trials, seed=seed,
-                               time_limit=time_limit, attempts=attempts, planners=list(PLANNERS)))
-    jobs_list = [(k, method, s) for k in obstacles for method in PLANNERS for s in range(seed, seed + trials)]
+                               time_limit=time_limit, attempts=attempts, methods=METHODS))
+    jobs_list = [(k, method, s) for k in obstacles for method in METHODS for s in range(seed, seed + trials)]
     scenes = {k: scenarios.emplacement(k) for k in obstacles}
 
     def work(job):
         k, method, s = job
         scene = scenes[k]
-        result = plan(scene, planner=method, seed=s, time_limit=time_limit, attempts=attempts)
+        result = plan(scene, seed=s, time_limit=time_limit, attempts=attempts, **METHODS[method])
         execution = execute(scene.model, result.path, result.zpm_entry) if result.solved else None
         row = trial_row(scene, method, s, result.solved, execution, obstacles=k, scene=scene.name,
                         planning_time=result.planning_time, attempts=result.attempts, tree_size=result.tree_size,
-                        start_index=result.start_index, message=result.message)
+                        start_index=result.start_index, message=result.message, exact=result.exact,
+                        smoothing_reduction=result.smoothing_reduction)
         if result.solved and s == seed:
             row["path"] = result.path.tolist()  # the snapshot and animation trial
         return row
@@ -142,7 +151,7 @@ def run_emplacement(out: Path, obstacles=(1, 2, 3), trials: int = 30, seed: int 
 
 def run_tvlqr(out: Path, trials: int = 30, seed: int = 0, time_limit: float = 10.0, attempts: int = 5,
               iterations: int = 20, samples: int = 50, jobs: int = 1) -> dict:
-    """Obstacle-free: iterative TVLQR and ZPM-RRT from the same random U-shape, per seed."""
+    """Obstacle-free: iterative TVLQR and ZPM-RRT (exact and hop) from the same random U-shape, per seed."""
     data = begin(out, metadata("tvlqr", trials=trials, seed=seed, time_limit=time_limit, attempts=attempts,
                                iterations=iterations, samples=samples, Q="diag(I_3, 0)", Q_f="diag(I_3, I_n)",
                                R="1e-2 I"))
@@ -157,12 +166,14 @@ def run_tvlqr(out: Path, trials: int = 30, seed: int = 0, time_limit: float = 10
         if s == seed:
             rows[0]["path"] = solution.path.tolist()
         single = dataclasses.replace(scene, starts=scene.starts[index : index + 1])
-        result = plan(single, planner="zpm-rrt", seed=s, time_limit=time_limit, attempts=attempts)
-        execution = execute(scene.model, result.path, result.zpm_entry) if result.solved else None
-        rows.append(trial_row(scene, "zpm-rrt", s, result.solved, execution, start_index=index,
-                              planning_time=result.planning_time, attempts=result.attempts, message=result.message))
-        if result.solved and s == seed:
-            rows[1]["path"] = result.path.tolist()
+        for method in ("zpm-rrt", "zpm-rrt-hop"):
+            result = plan(single, seed=s, time_limit=time_limit, attempts=attempts, **METHODS[method])
+            execution = execute(scene.model, result.path, result.zpm_entry) if result.solved else None
+            rows.append(trial_row(scene, method, s, result.solved, execution, start_index=index,
+                                  planning_time=result.planning_time, attempts=result.attempts,
+                                  message=result.message, exact=result.exact))
+            if result.solved and s == seed:
+                rows[-1]["path"] = result.path.tolist()
         return rows
 
     data["trials"] = [row for pair in progress(list(range(seed, seed + trials)), "tvlqr", work, jobs) for row in pair]
@@ -222,7 +233,7 @@ def _median(values) -> float | None:
 
 def summary_rows(name: str, data: dict) -> list[dict]:
     rows = []
-    methods = sorted({t["method"] for t in data["trials"]}, key=lambda m: (m != "zpm-rrt", m))
+    methods = sorted({t["method"] for t in data["trials"]}, key=lambda m: (not m.startswith("zpm-rrt"), m))
     groups = sorted({t.get("obstacles") for t in data["trials"]}, key=lambda g: (g is None, g))
     for group in groups:
         for method in methods:
@@ -318,12 +329,12 @@ def draw(out: Path) -> list[Path]:
     if data is not None:
         layouts = data["parameters"]["obstacles"]
         rows = [(f"{k} obstacle{'s' if k != 1 else ''}",
-                 {m: _curves([t for t in data["trials"] if t["obstacles"] == k], m) for m in ("zpm-rrt", "rrt")})
+                 {m: _curves([t for t in data["trials"] if t["obstacles"] == k], m) for m in METHODS})
                 for k in layouts]
         written += displacement_figure(rows, out / "fig3_emplacement_displacement")
         k = max(layouts)
         scene = scenarios.emplacement(k)
-        shown = _recorded(scene, [t for t in data["trials"] if t["obstacles"] == k], ("rrt", "zpm-rrt"))
+        shown = _recorded(scene, [t for t in data["trials"] if t["obstacles"] == k], ("rrt", "zpm-rrt-hop", "zpm-rrt"))
         if shown:
             written += snapshot_figure(scene, shown, out / "fig2_emplacement_snapshots",
                                        title=f"{scene.name}, seed {data['parameters']['seed']}")
@@ -332,9 +343,10 @@ def draw(out: Path) -> list[Path]:
     data = load(out, "tvlqr")
     if data is not None:
         scene = scenarios.obstacle_free()
-        written += displacement_figure([("no obstacles", {m: _curves(data["trials"], m) for m in ("zpm-rrt", "tvlqr")})],
+        methods = ("zpm-rrt", "zpm-rrt-hop", "tvlqr")
+        written += displacement_figure([("no obstacles", {m: _curves(data["trials"], m) for m in methods})],
                                        out / "fig5_tvlqr_displacement")
-        shown = _recorded(scene, data["trials"], ("tvlqr", "zpm-rrt"))
+        shown = _recorded(scene, data["trials"], ("tvlqr", "zpm-rrt-hop", "zpm-rrt"))
         if shown:
             written += snapshot_figure(scene, shown, out / "fig4_tvlqr_snapshots",
                                        title=f"obstacle-free, seed {data['parameters']['seed']}")

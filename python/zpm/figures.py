@@ -16,8 +16,8 @@ from .collision import CollisionWorld  # noqa: E402
 from .metrics import Execution, to_world  # noqa: E402
 from .models import ChainModel  # noqa: E402
 
-COLOURS = {"zpm-rrt": "tab:blue", "rrt": "tab:red", "tvlqr": "tab:orange"}
-LABELS = {"zpm-rrt": "ZPM-RRT", "rrt": "RRT", "tvlqr": "iterative TVLQR"}
+COLOURS = {"zpm-rrt": "tab:blue", "zpm-rrt-hop": "tab:green", "rrt": "tab:red", "tvlqr": "tab:orange"}
+LABELS = {"zpm-rrt": "ZPM-RRT (exact)", "zpm-rrt-hop": "ZPM-RRT (hop)", "rrt": "RRT", "tvlqr": "iterative TVLQR"}
 
 
 def chain_points(model: ChainModel, theta, base_pose) -> np.ndarray:

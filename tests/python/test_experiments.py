@@ -7,6 +7,7 @@ import pytest
 from scipy.linalg import solve_discrete_are
 
 import zpm
+from zpm.experiments import METHODS
 from zpm.cli import main
 from zpm.tracking import paper_task, track
 from zpm.tvlqr import Tvlqr, riccati_backward
@@ -19,7 +20,7 @@ def test_emplacement_and_figures_commands(tmp_path):
     assert main(["emplacement", "--out", out, "--obstacles", "1", "--trials", "2", "--time-limit", "5", "--jobs", "2"]) == 0
     data = json.loads((tmp_path / "emplacement.json").read_text())
     assert {"zpm_version", "git_revision", "parameters", "trials"} <= set(data) and data["complete"]
-    assert len(data["trials"]) == 4
+    assert len(data["trials"]) == 2 * len(METHODS)
     for trial in data["trials"]:
         assert TRIAL_FIELDS <= set(trial)
         assert np.all(np.isfinite([trial["final_drift"], trial["hand_error"], trial["planning_time"]]))
@@ -36,7 +37,7 @@ def test_tvlqr_and_tracking_commands(tmp_path):
     out = str(tmp_path)
     assert main(["tvlqr", "--out", out, "--trials", "2", "--iterations", "3", "--time-limit", "5"]) == 0
     data = json.loads((tmp_path / "tvlqr.json").read_text())
-    assert {t["method"] for t in data["trials"]} == {"tvlqr", "zpm-rrt"}
+    assert {t["method"] for t in data["trials"]} == {"tvlqr", "zpm-rrt", "zpm-rrt-hop"}
     assert all(np.isfinite(t["final_drift"]) for t in data["trials"] if t["solved"])
     assert main(["tracking", "--out", out]) == 0
     tracking = json.loads((tmp_path / "tracking.json").read_text())
@@ -127,7 +128,7 @@ def test_bench_command_at_a_tiny_size(tmp_path):
         find_binary(None)
     except FileNotFoundError:
         pytest.skip("zpm_bench is not built here")
-    code = main(["bench", "--out", str(tmp_path), "--planning-seeds", "1", "--min-time", "0.001",
+    code = main(["bench", "--out", str(tmp_path), "--planning-seeds", "1", "--min-time", "0.001", "--connection-pairs", "3",
                  "--repetitions", "1", "--time-limit", "5"])
     assert code in (0, 1)  # 1: a target missed, which a run this short may well do
     results = json.loads((tmp_path / "latest.json").read_text())
@@ -139,3 +140,13 @@ def test_bench_command_at_a_tiny_size(tmp_path):
 def test_layouts_command(tmp_path):
     assert main(["layouts", "--out", str(tmp_path)]) == 0
     assert (tmp_path / "emplacement_layouts.png").stat().st_size > 1000
+
+
+def test_zpm_bench_single_u_table_matches_the_tvlqr_draws():
+    import pathlib
+    import re
+
+    source = (pathlib.Path(__file__).resolve().parents[2] / "bench" / "zpm_bench.cpp").read_text()
+    table = re.search(r"kTvlqrStarts\[30\] = \{([^}]*)\}", source).group(1)
+    drawn = [int(np.random.default_rng(s).integers(36)) for s in range(30)]
+    assert [int(x) for x in table.split(",")] == drawn

@@ -7,6 +7,7 @@ import pytest
 
 import zpm
 import oracle
+from zpm.experiments import METHODS
 from zpm.scenarios import Scenario, emplacement
 
 DRIFT_BOUND = 1e-4  # body lengths and rad, the bound on the ZPM part
@@ -20,8 +21,8 @@ def scene3():
 @pytest.fixture(scope="module")
 def plans(scene3):
     return {
-        planner: [zpm.plan(scene3, planner=planner, seed=seed, time_limit=10.0) for seed in range(3)]
-        for planner in zpm.PLANNERS
+        method: [zpm.plan(scene3, seed=seed, time_limit=10.0, **kwargs) for seed in range(3)]
+        for method, kwargs in METHODS.items()
     }
 
 
@@ -29,9 +30,9 @@ def densely_collision_free(scene, path):
     return oracle.path_collision_free(scene.model, scene.obstacles, scene.link_radius, scene.joint_limits, path)
 
 
-@pytest.mark.parametrize("planner", zpm.PLANNERS)
-def test_paths_join_a_start_to_the_goal_without_collision(scene3, plans, planner):
-    for result in plans[planner]:
+@pytest.mark.parametrize("method", METHODS)
+def test_paths_join_a_start_to_the_goal_without_collision(scene3, plans, method):
+    for result in plans[method]:
         assert result.solved, result.message
         np.testing.assert_array_equal(result.path[0], scene3.starts[result.start_index])
         np.testing.assert_array_equal(result.path[-1], scene3.goal)
@@ -40,11 +41,17 @@ def test_paths_join_a_start_to_the_goal_without_collision(scene3, plans, planner
 
 
 def test_zpm_part_does_not_move_the_base(scene3, plans):
-    for result in plans["zpm-rrt"]:
-        assert result.zpm_entry >= 1  # the start shapes are off the goal's ZPM
+    for result in plans["zpm-rrt-hop"]:
+        assert result.zpm_entry >= 1 and not result.exact  # the start shapes are off the goal's ZPM
         poses = zpm.integrate_base(scene3.model, result.path[result.zpm_entry :], max_step=1e-3)
         drift = poses - poses[0]
         assert np.abs(drift[:, :2]).max() < DRIFT_BOUND and np.abs(drift[:, 2]).max() < DRIFT_BOUND
+    # Exact mode: the whole path, from the start shape on, lies on the ZPM.
+    for result in plans["zpm-rrt"]:
+        assert result.zpm_entry == 0 and result.exact
+        poses = zpm.integrate_base(scene3.model, result.path, max_step=1e-3)
+        assert np.abs(poses).max() < 1e-7
+        np.testing.assert_allclose(result.base_displacement, poses[-1], atol=1e-9)
     # RRT, knowing nothing of the ZPM, moves the base on the same stretch.
     rrt = plans["rrt"][0]
     poses = zpm.integrate_base(scene3.model, rrt.path, max_step=1e-3)
@@ -107,7 +114,7 @@ def test_smoothing_shortens_where_the_zpm_admits_shortcuts():
 
 
 def test_failure_is_reported_not_raised(scene3):
-    result = zpm.plan(scene3, seed=0, time_limit=0.05, attempts=2, alpha=1e-3)
+    result = zpm.plan(scene3, seed=0, time_limit=0.05, attempts=2, connection="hop", alpha=1e-3)
     assert not result.solved and result.attempts == 2
     assert result.path.shape == (0, 12) and result.start_index == -1
     assert "no start shape reached" in result.message
@@ -115,8 +122,9 @@ def test_failure_is_reported_not_raised(scene3):
 
 def test_result_records_parameters(scene3, plans):
     result = plans["zpm-rrt"][0]
-    assert {"dt", "vertex_spacing", "start_bias", "alpha", "smoothing_passes"} <= set(result.params)
-    assert float(result.params["alpha"]) == 0.5
+    assert {"dt", "vertex_spacing", "start_bias", "alpha", "connection", "connect_radius",
+            "smoothing_passes"} <= set(result.params)
+    assert float(result.params["alpha"]) == 0.5 and result.params["connection"] == "exact"
     assert result.planning_time > 0 and result.tree_size > 1 and result.attempts >= 1
 
 

@@ -1,0 +1,113 @@
+"""The exact ZPM connection and exact-mode plans, checked by integrators zpm does not use."""
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import zpm
+
+from oracle import viscous_p
+
+
+def world_frame_poses(p_of, path, start=(0.0, 0.0, 0.0)):
+    """Base poses along a piecewise-linear path by scipy's DOP853 on the world-frame ODE, segment by segment."""
+    state = np.asarray(start, dtype=float)
+    poses = [state]
+    for a, b in zip(path[:-1], path[1:]):
+        def rhs(t, g, a=a, b=b):
+            xi = p_of(a + t * (b - a)) @ (b - a)
+            c, s = np.cos(g[2]), np.sin(g[2])
+            return [c * xi[0] - s * xi[1], s * xi[0] + c * xi[1], xi[2]]
+
+        state = solve_ivp(rhs, (0.0, 1.0), state, method="DOP853", rtol=1e-12, atol=1e-14).y[:, -1]
+        poses.append(state)
+    return np.array(poses)
+
+
+def random_pairs(n, count, distance, seed):
+    rng = np.random.default_rng(seed)
+    a = rng.uniform(-1.5, 1.5, (count, n))
+    d = rng.normal(size=(count, n))
+    return a, a + distance * d / np.linalg.norm(d, axis=1, keepdims=True)
+
+
+def test_connection_lands_on_b_and_leaves_the_base_still():
+    model = zpm.ViscousChain(13)
+    a, b = (x[0] for x in random_pairs(12, 1, 0.3, 8))
+    connection = zpm.connect_on_zpm(model, a, b)
+    assert connection.connected, connection.status
+    assert np.linalg.norm(connection.path[-1] - b) <= 1e-9
+    np.testing.assert_array_equal(connection.path[0], a)
+    assert connection.arc_length > 0.3
+    # zpm's fourth-order integrator, and an ODE solver on the independent resistive-force P of the oracle.
+    fourth = zpm.integrate_base(model, connection.path, max_step=1e-3)
+    reference = world_frame_poses(lambda t: viscous_p(t, model.base_link, model.link_length, 10.0), connection.path)
+    for poses in (fourth, reference):
+        assert np.abs(poses).max() <= 1e-8, np.abs(poses).max()
+    # The straight chord, for scale: it moves the base by about 1e-2.
+    assert np.abs(zpm.integrate_base(model, [a, b], max_step=1e-3)[-1]).max() > 1e-4
+
+
+def test_random_connections_succeed_nine_times_in_ten():
+    model = zpm.ViscousChain(13)
+    starts, ends = random_pairs(12, 10, 0.3, 1)
+    connected = [zpm.connect_on_zpm(model, a, b, seed=1).connected for a, b in zip(starts, ends)]
+    assert sum(connected) >= 9
+
+
+def test_connection_respects_the_world():
+    scene = zpm.scenarios.emplacement(1)
+    starts, ends = random_pairs(12, 60, 0.3, 3)
+    tried = 0
+    for a, b in zip(starts, ends):
+        if not (scene.world.is_valid(a) and scene.world.is_valid(b)):
+            continue
+        tried += 1
+        connection = zpm.connect_on_zpm(scene.model, a, b, scene.world)
+        if connection.connected:
+            fine = np.concatenate([np.linspace(p, q, 9, endpoint=False) for p, q in zip(connection.path[:-1], connection.path[1:])])
+            assert all(scene.world.is_valid(t) for t in fine)
+            return
+        if tried == 5:
+            break
+    pytest.fail("no connection among the first valid pairs")
+
+
+def test_exact_plan_is_on_the_zpm_from_start_to_goal():
+    scene = zpm.scenarios.small()
+    result = zpm.plan(scene, seed=2, connection="exact")
+    assert result.solved and result.exact and result.zpm_entry == 0
+    np.testing.assert_array_equal(result.path[0], scene.starts[result.start_index])
+    np.testing.assert_array_equal(result.path[-1], scene.goal)
+    poses = zpm.integrate_base(scene.model, result.path, max_step=1e-3)
+    assert np.abs(poses).max() <= 1e-7
+    # base_displacement against an independent ODE solve of the whole path.
+    reference = world_frame_poses(scene.model.perturbation_map, result.path)[-1]
+    np.testing.assert_allclose(result.base_displacement, reference, atol=1e-9)
+    assert result.smoothing_reduction >= 0.0
+
+
+def test_hop_plan_pays_its_hop():
+    scene = zpm.scenarios.small()
+    result = zpm.plan(scene, seed=2, connection="hop")
+    assert result.solved and not result.exact and result.zpm_entry > 0
+    hop = zpm.integrate_base(scene.model, result.path[: result.zpm_entry + 1], max_step=1e-3)[-1]
+    assert np.abs(hop).max() > 1e-4
+    reference = world_frame_poses(scene.model.perturbation_map, result.path)[-1]
+    start = np.zeros(3)
+    # base_displacement is in the start base frame with x, y in body lengths (body length 1 here).
+    np.testing.assert_allclose(result.base_displacement, reference - start, atol=1e-8)
+
+
+def test_bad_arguments_name_themselves():
+    model = zpm.ViscousChain(7)
+    with pytest.raises(ValueError, match="a must have shape"):
+        zpm.connect_on_zpm(model, np.zeros(3), np.zeros(6))
+    with pytest.raises(ValueError, match="b must be finite"):
+        zpm.connect_on_zpm(model, np.zeros(6), np.full(6, np.nan))
+    with pytest.raises(ValueError, match="modes"):
+        zpm.connect_on_zpm(model, np.zeros(6), np.ones(6), modes=0)
+    with pytest.raises(ValueError, match="connection"):
+        zpm.plan(zpm.scenarios.small(), connection="straight")
+    with pytest.raises(ValueError, match="connect_radius"):
+        zpm.plan(zpm.scenarios.small(), connect_radius=-1.0)
