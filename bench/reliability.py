@@ -35,7 +35,8 @@ def resident_kib() -> int:
 def time_limits() -> dict:
     scene = emplacement(3)
     rows = []
-    for planner, params in (("zpm-rrt", {"alpha": 1e-6}), ("rrt", {})):
+    # ZPM-RRT in its default exact mode: the limit must hold through connection attempts too.
+    for planner, params in (("zpm-rrt", {}), ("rrt", {})):
         for limit in (0.01, 0.05, 0.2, 1.0):
             for seed in range(5):
                 begin = time.monotonic()
@@ -62,7 +63,7 @@ def interrupt_latency(repeats: int = 5) -> dict:
             os.kill(os.getpid(), signal.SIGINT)
         threading.Thread(target=fire).start()
         try:
-            zpm.plan(scene, time_limit=30.0, attempts=1, alpha=1e-6)
+            zpm.plan(scene, time_limit=30.0, attempts=1, connection="hop", alpha=1e-6)
         except KeyboardInterrupt:
             print(time.monotonic() - sent[0])
         print(zpm.plan(scene, seed=0).solved)

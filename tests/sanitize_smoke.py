@@ -8,6 +8,7 @@ import dataclasses
 import numpy as np
 
 import zpm
+from zpm.experiments import METHODS
 from zpm.tracking import paper_task, track
 from zpm.tvlqr import Tvlqr
 
@@ -35,13 +36,18 @@ def main():
     for k in (1, 3):
         scene = zpm.scenarios.emplacement(k)
         scene.world.clearance(scene.goal), scene.world.is_motion_valid(scene.goal, scene.starts[0])
-        for planner in zpm.PLANNERS:
-            result = zpm.plan(scene, planner=planner, seed=k, time_limit=5.0)
+        for name, method in METHODS.items():
+            if name == "zpm-rrt" and k == 3:
+                continue  # seconds per attempt uninstrumented; emplacement-1 and small() cover exact mode here
+            result = zpm.plan(scene, seed=k, time_limit=20.0 if name == "zpm-rrt" else 5.0, **method)
             assert result.solved, result.message
-        failed = zpm.plan(scene, seed=0, time_limit=0.05, attempts=1, alpha=1e-6)
+        failed = zpm.plan(scene, seed=0, time_limit=0.05, attempts=1, connection="hop", alpha=1e-6)
         assert not failed.solved
         expect_error(zpm.plan, scene, bogus=1)
         expect_error(zpm.plan, dataclasses.replace(scene, goal=np.full(12, 3.0)))
+    assert zpm.plan(zpm.scenarios.small(), seed=1, time_limit=20.0).exact
+    assert zpm.connect_on_zpm(zpm.ViscousChain(), np.full(12, 0.3), np.full(12, 0.3) + 0.1 * np.sin(np.arange(12.0)),
+                              guesses=2).status in ("connected", "not converged")
     states, _ = zpm.steer_along_zpm(zpm.ViscousChain(), np.zeros(12), np.full(12, 0.5))
     Tvlqr(zpm.ViscousChain(7), np.full(6, 0.2), np.full(6, -0.3), samples=10).solve(2)
     track(paper_task(samples_per_shape=10), "dynamics-aware")

@@ -115,7 +115,7 @@ def displacement_figure(rows: Sequence[tuple[str, Mapping[str, np.ndarray]]], pa
     """
     fig, axes = plt.subplots(len(rows), 2, figsize=(9, 2.8 * len(rows)), squeeze=False)
     for r, (label, methods) in enumerate(rows):
-        for name, curves in methods.items():
+        for order, (name, curves) in enumerate(methods.items()):
             curves = np.asarray(curves)
             if curves.size == 0:
                 continue
@@ -123,8 +123,10 @@ def displacement_figure(rows: Sequence[tuple[str, Mapping[str, np.ndarray]]], pa
             colour = COLOURS.get(name, "tab:purple")
             for c in range(2):
                 ax = axes[r, c]
-                ax.fill_between(fractions, curves[:, c].min(axis=0), curves[:, c].max(axis=0), color=colour, alpha=0.25)
-                ax.plot(fractions, curves[:, c].mean(axis=0), color=colour,
+                # The first method listed is drawn on top, so that a curve at zero stays visible.
+                ax.fill_between(fractions, curves[:, c].min(axis=0), curves[:, c].max(axis=0), color=colour, alpha=0.25,
+                                zorder=2 * (len(methods) - order))
+                ax.plot(fractions, curves[:, c].mean(axis=0), color=colour, lw=2, zorder=2 * (len(methods) - order) + 1,
                         label=f"{LABELS.get(name, name)} ({len(curves)} trials)")
         axes[r, 0].set_ylabel(f"{label}\nΔd (body lengths)")
         axes[r, 1].set_ylabel("Δψ (rad)")

@@ -39,7 +39,7 @@ TEST(ZPMRRT, DeclaresItsParameters) {
 
 TEST(ZPMRRT, SolvesEmplacementOnTheManifold) {
   Problem problem;
-  ASSERT_EQ(problem.setup.solve(20.0), ob::PlannerStatus::EXACT_SOLUTION);
+  ASSERT_EQ(problem.setup.solve(60.0), ob::PlannerStatus::EXACT_SOLUTION);  // about 6 s; sanitized builds run 5x slower
   const og::PathGeometric& path = problem.setup.getSolutionPath();
   const int n = problem.scene.model->chain().n_joints();
   // OMPL order: the goal shape first, a start shape last.

@@ -19,10 +19,10 @@ BENCH = pathlib.Path(__file__).resolve().parents[2] / "bench"
 @pytest.mark.parametrize("planner", zpm.PLANNERS)
 @pytest.mark.parametrize("limit", [0.005, 0.05, 0.3])
 def test_time_limit_is_honoured(planner, limit):
-    # ZPM-RRT with a tiny alpha never connects, so it runs to the limit; RRT
+    # ZPM-RRT hopping only within a tiny alpha never connects, so it runs to the limit; RRT
     # (median 0.04 s here) is cut off by the shorter limits.
     scene = emplacement(3)
-    params = {"alpha": 1e-6} if planner == "zpm-rrt" else {}
+    params = {"connection": "hop", "alpha": 1e-6} if planner == "zpm-rrt" else {}
     begin = time.monotonic()
     result = zpm.plan(scene, planner=planner, time_limit=limit, attempts=1, **params)
     elapsed = time.monotonic() - begin
