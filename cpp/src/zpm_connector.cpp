@@ -36,7 +36,9 @@ ZpmConnector::ZpmConnector(std::shared_ptr<const PerturbationModel> model, const
     : model_(std::move(model)),
       settings_(settings),
       zero_step_(model_, settings.step_iterations, settings.step_residual, settings.rank_tolerance),
-      n_(model_->chain().n_joints()) {
+      n_(model_->chain().n_joints()),
+      lu_(n_),
+      ldlt_(n_) {
   const auto& s = settings_;
   if (s.modes < 1) throw std::invalid_argument("modes must be >= 1");
   if (s.steps < 1) throw std::invalid_argument("steps must be >= 1");
@@ -56,9 +58,7 @@ ZpmConnector::ZpmConnector(std::shared_ptr<const PerturbationModel> model, const
   lhs_.resize(n_, n_);
   rate_.resize(n_, unknowns);
   solved_.resize(n_, unknowns);
-  lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(n_);
   normal_.resize(n_, n_);
-  ldlt_ = Eigen::LDLT<Eigen::MatrixXd>(n_);
   for (Eigen::VectorXd* v : {&control_, &step_, &mid_, &probe_, &base_rate_, &probe_rate_, &residual_, &multiplier_,
                              &from_, &to_})
     v->resize(n_);

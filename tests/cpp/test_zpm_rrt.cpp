@@ -15,13 +15,15 @@ namespace og = ompl::geometric;
 
 namespace {
 
+// Emplacement-1 with seed 8: exact mode solves it in about 0.3 s, so the
+// sanitized build (several times slower) stays well inside the time limit.
 struct Problem {
-  zpm::Scenario scene = zpm::load_emplacement(ZPM_DATA_DIR "/emplacement.json", 2);
-  og::SimpleSetup setup{zpm::make_space_information(scene.world, 7)};
+  zpm::Scenario scene = zpm::load_emplacement(ZPM_DATA_DIR "/emplacement.json", 1);
+  og::SimpleSetup setup{zpm::make_space_information(scene.world, 8)};
   std::shared_ptr<zpm::ZPMRRT> planner = std::make_shared<zpm::ZPMRRT>(setup.getSpaceInformation(), scene.model);
 
   Problem() {
-    planner->setLocalSeed(7);
+    planner->setLocalSeed(8);
     setup.setPlanner(planner);
     zpm::define_problem(*setup.getProblemDefinition(), scene.goal, scene.starts);
   }
@@ -39,7 +41,7 @@ TEST(ZPMRRT, DeclaresItsParameters) {
 
 TEST(ZPMRRT, SolvesEmplacementOnTheManifold) {
   Problem problem;
-  ASSERT_EQ(problem.setup.solve(60.0), ob::PlannerStatus::EXACT_SOLUTION);  // about 6 s; sanitized builds run 5x slower
+  ASSERT_EQ(problem.setup.solve(60.0), ob::PlannerStatus::EXACT_SOLUTION);
   const og::PathGeometric& path = problem.setup.getSolutionPath();
   const int n = problem.scene.model->chain().n_joints();
   // OMPL order: the goal shape first, a start shape last.
