@@ -213,18 +213,21 @@ Connection ZpmConnector::connect(const Eigen::VectorXd& a, const Eigen::VectorXd
     if (guess > 0)
       for (Eigen::Index i = n_; i < coefficients_.size(); ++i) coefficients_(i) = rng_.gaussian(0.0, settings_.spread);
     bool step_failed = false;
+    double error = 0.0;
+    const auto acceptable = [&] {
+      return !step_failed && error <= settings_.tolerance && arc_length() <= settings_.max_arc && valid(motion_valid);
+    };
     use_steps(settings_.steps);
-    double error = solve(a, b, out.iterations, step_failed, stop);
+    error = solve(a, b, out.iterations, step_failed, stop);
     // The coarse curve decides first: a refined curve lies within O(step^2)
     // of it, so one that collides or swings too wide is dropped before the
     // costlier fine solve.
-    bool keep = !step_failed && error <= settings_.tolerance && arc_length() <= settings_.max_arc &&
-                valid(motion_valid);
+    bool keep = acceptable();
     const double longest = step_failed ? 0.0 : longest_step();
     if (keep && longest > settings_.max_step) {
       use_steps(static_cast<int>(std::ceil(steps_ * longest / settings_.max_step)));
       error = solve(a, b, out.iterations, step_failed, stop);
-      keep = !step_failed && error <= settings_.tolerance && arc_length() <= settings_.max_arc && valid(motion_valid);
+      keep = acceptable();
     }
     ++out.guesses;
     every_step_failed &= step_failed;

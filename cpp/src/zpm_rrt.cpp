@@ -18,7 +18,9 @@ namespace zpm {
 namespace ob = ompl::base;
 
 ZPMRRT::ZPMRRT(const ob::SpaceInformationPtr& si, std::shared_ptr<const PerturbationModel> model)
-    : ob::Planner(si, "ZPMRRT"), model_(std::move(model)) {
+    : ob::Planner(si, "ZPMRRT"),
+      model_(std::move(model)),
+      motion_valid_([this](const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return motionValid(a, b); }) {
   specs_.approximateSolutions = false;
   specs_.directed = true;
   specs_.multithreaded = false;
@@ -122,9 +124,6 @@ ZPMRRT::Motion* ZPMRRT::extendTree(Tree& tree, Motion* from, const Eigen::Vector
                                    const std::function<bool(Motion*)>& on_vertex,
                                    const ob::PlannerTerminationCondition& ptc) {
   const int n = model_->chain().n_joints();
-  const ZpmSteering::MotionCheck valid = [this](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-    return motionValid(a, b);
-  };
   Eigen::VectorXd current = as_vector(from->state, n), last = current;
   std::vector<Eigen::VectorXd> arc;
   Motion* parent = from;
@@ -146,7 +145,7 @@ ZPMRRT::Motion* ZPMRRT::extendTree(Tree& tree, Motion* from, const Eigen::Vector
       add(shape);
     return !done && !ptc;
   };
-  steering_->extend(current, target, 1e-9, valid, on_step);
+  steering_->extend(current, target, 1e-9, motion_valid_, on_step);
   if (!done && !arc.empty()) {  // the extension's end becomes a vertex too
     const Eigen::VectorXd end = arc.back();
     arc.pop_back();
@@ -181,14 +180,12 @@ bool ZPMRRT::joinTrees(Motion* motion, bool in_main_tree, const ob::PlannerTermi
   std::sort(near.begin(), near.end(), [&](const Motion* a, const Motion* b) {
     return distanceFunction(a, motion) < distanceFunction(b, motion);
   });
-  const ZpmConnector::MotionCheck valid = [this](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-    return motionValid(a, b);
-  };
   for (std::size_t k = 0; k < std::min(near.size(), kConnectionsPerVertex) && !ptc; ++k) {
     Motion* main = in_main_tree ? motion : near[k];
     Motion* start = in_main_tree ? near[k] : motion;
     Connection connection =
-        connector_->connect(as_vector(main->state, n), as_vector(start->state, n), valid, [&ptc] { return ptc.eval(); });
+        connector_->connect(as_vector(main->state, n), as_vector(start->state, n), motion_valid_,
+                            [&ptc] { return ptc.eval(); });
     if (connection.connected()) {
       connection_path_ = std::move(connection.path);
       joined_main_ = main;
@@ -332,11 +329,8 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
       return root->root_goal;
     }();
   }
-  const ZpmSteering::MotionCheck valid = [this](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-    return motionValid(a, b);
-  };
   const double unsmoothed = zpm_path.arc_length();
-  smooth_zpm_path(zpm_path, *connector_, valid, rng_, smoothing_passes_, [&ptc] { return ptc.eval(); });
+  smooth_zpm_path(zpm_path, *connector_, motion_valid_, rng_, smoothing_passes_, [&ptc] { return ptc.eval(); });
   smoothing_reduction_ = unsmoothed - zpm_path.arc_length();
 
   std::vector<Eigen::VectorXd> dense = zpm_path.dense();

@@ -154,6 +154,7 @@ class ZPMRRT : public ompl::base::Planner {
   bool motionValid(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const;
 
   std::shared_ptr<const PerturbationModel> model_;
+  const ZpmSteering::MotionCheck motion_valid_;  // motionValid, for steering, connections and smoothing
   SteeringSettings steering_settings_;
   std::unique_ptr<ZpmSteering> steering_;
   std::unique_ptr<ZpmConnector> connector_;
