@@ -26,8 +26,6 @@ class ZeroPerturbationStep {
   ZeroPerturbationStep(std::shared_ptr<const PerturbationModel> model, int max_iterations,
                        double residual_tolerance, double rank_tolerance);
 
-  const PerturbationModel& model() const { return *model_; }
-
   // out = the projection of u onto the ZPM at shape. Returns false when it is
   // at rounding level of u (u perpendicular to the ZPM).
   bool project(const Eigen::Ref<const Eigen::VectorXd>& shape, const Eigen::Ref<const Eigen::VectorXd>& u,

@@ -95,8 +95,6 @@ class ZpmConnector {
   ZpmConnector(std::shared_ptr<const PerturbationModel> model, const ConnectorSettings& settings,
                std::uint_fast32_t seed = 0);
 
-  const ConnectorSettings& settings() const { return settings_; }
-
   // Joins a to b on the ZPM. motion_valid may be empty (no obstacles, no
   // limits); stop is polled once per iteration and may be empty. Throws
   // std::invalid_argument if a or b do not have n_joints finite entries.
@@ -111,7 +109,6 @@ class ZpmConnector {
   // current iterate's curve (see ZeroPerturbationStep::solve).
   bool shoot(const Eigen::VectorXd& a, const Eigen::VectorXd& c, bool jacobian, bool warm = false);
   const Eigen::MatrixXd& shot_states() const { return shot_states_; }      // n x (steps + 1)
-  int steps() const { return steps_; }
   const Eigen::MatrixXd& shot_jacobian() const { return shot_jacobian_; }  // n x (modes n)
 
  private:
