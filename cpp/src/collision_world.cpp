@@ -3,7 +3,9 @@
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 #include <limits>
 #include <stdexcept>
 
@@ -101,27 +103,62 @@ bool CollisionWorld::is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, Qu
 
 namespace {
 
+// Distance from point p to the segment [a, b] in the plane.
+double point_segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double length2 = ab.squaredNorm();
+  const double t = length2 > 0.0 ? std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+double cross(const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() * v.y() - u.y() * v.x(); }
+
+// Distance between the segments [a, b] and [c, d] in the plane (0 if they cross).
+double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+                        const Eigen::Vector2d& d) {
+  const double s1 = cross(b - a, c - a), s2 = cross(b - a, d - a), s3 = cross(d - c, a - c), s4 = cross(d - c, b - c);
+  if (((s1 > 0.0 && s2 < 0.0) || (s1 < 0.0 && s2 > 0.0)) && ((s3 > 0.0 && s4 < 0.0) || (s3 < 0.0 && s4 > 0.0)))
+    return 0.0;
+  return std::min({point_segment_distance(a, c, d), point_segment_distance(b, c, d), point_segment_distance(c, a, b),
+                   point_segment_distance(d, a, b)});
+}
+
 // FCL's unsigned query takes its closed forms for sphere-capsule and
-// capsule-capsule (exact); its signed query goes through GJK/EPA (errors of
-// 1e-6 seen), so it is asked only for pairs that overlap (unsigned < 0).
-double signed_distance(const fcl::CollisionGeometryd& a, const fcl::Transform3d& ta,
-                       const fcl::CollisionGeometryd& b, const fcl::Transform3d& tb) {
-  static const fcl::DistanceRequestd unsigned_request, signed_request(false, true);
+// capsule-capsule (exact, fast). Its signed query goes through GJK/EPA, which
+// erred by 1e-6 and took up to 90 ms per call on crossing capsules, so pairs
+// that overlap (unsigned < 0) get the planar closed form instead: distance
+// between the axes less the radii. That is the exact penetration depth unless
+// two link axes cross, where it gives -(r_a + r_b), a bound.
+double unsigned_distance(const fcl::CollisionGeometryd& a, const fcl::Transform3d& ta,
+                         const fcl::CollisionGeometryd& b, const fcl::Transform3d& tb) {
+  static const fcl::DistanceRequestd request;
   fcl::DistanceResultd result;
-  const double d = fcl::distance(&a, ta, &b, tb, unsigned_request, result);
-  if (d >= 0.0) return d;
-  result.clear();
-  return fcl::distance(&a, ta, &b, tb, signed_request, result);
+  return fcl::distance(&a, ta, &b, tb, request, result);
 }
 
 }  // namespace
 
+std::pair<Eigen::Vector2d, Eigen::Vector2d> CollisionWorld::link_axis(int i, const Query& query) const {
+  const auto& p = query.state.link_poses;
+  const Eigen::Vector2d centre(p(0, i), p(1, i));
+  const Eigen::Vector2d half = 0.5 * chain_.link_length * Eigen::Vector2d(std::cos(p(2, i)), std::sin(p(2, i)));
+  return {centre - half, centre + half};
+}
+
 double CollisionWorld::pair_distance(int i, int k, Query& query) const {
-  return signed_distance(*link_shape_, query.link_transforms[i], *link_shape_, query.link_transforms[k]);
+  const double d = unsigned_distance(*link_shape_, query.link_transforms[i], *link_shape_, query.link_transforms[k]);
+  if (d >= 0.0) return d;
+  const auto [a, b] = link_axis(i, query);
+  const auto [c, e] = link_axis(k, query);
+  return segment_distance(a, b, c, e) - 2.0 * link_radius_;
 }
 
 double CollisionWorld::obstacle_distance(int i, Eigen::Index k, Query& query) const {
-  return signed_distance(*link_shape_, query.link_transforms[i], *obstacle_shapes_[k], obstacle_transforms_[k]);
+  const double d = unsigned_distance(*link_shape_, query.link_transforms[i], *obstacle_shapes_[k], obstacle_transforms_[k]);
+  if (d >= 0.0) return d;
+  const auto [a, b] = link_axis(i, query);
+  return point_segment_distance(Eigen::Vector2d(obstacles_(k, 0), obstacles_(k, 1)), a, b) - link_radius_ -
+         obstacles_(k, 2);
 }
 
 double CollisionWorld::clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const {

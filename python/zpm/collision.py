@@ -78,7 +78,8 @@ class CollisionWorld:
     def clearance(self, theta) -> float:
         """Signed distance to the nearest contact (obstacle or non-adjacent link).
 
-        Negative when geometry overlaps (penetration depth, approximate). Joint
+        Negative when geometry overlaps: the penetration depth, exact unless two
+        link axes cross, where it is ``-2 link_radius``. Joint
         limits are not part of it; ``inf`` when there is nothing to touch.
         """
         return self._core.clearance(self._theta(theta))

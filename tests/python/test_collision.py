@@ -32,10 +32,8 @@ def test_clearance_matches_hand_computed_distances(rng):
     checked = 0
     for theta in rng.uniform(-2.0, 2.0, size=(300, 6)):
         expected = hand_clearance(model, theta, obstacles, 0.02)
-        if expected > 0:
-            assert world.clearance(theta) == pytest.approx(expected, abs=1e-9)
-        else:
-            assert world.clearance(theta) <= 1e-9
+        # Overlaps too: the penetration depth (-2 r where two link axes cross).
+        assert world.clearance(theta) == pytest.approx(expected, abs=1e-9)
         if abs(expected) > 1e-9:
             assert world.is_valid(theta) == (expected > 0)
             checked += 1

@@ -17,6 +17,7 @@
 
 #include <Eigen/Geometry>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "zpm/chain.hpp"
@@ -55,9 +56,9 @@ class CollisionWorld {
   // Finite, inside the limits, no link touching an obstacle or a non-adjacent link.
   bool is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const;
   // Signed distance: the least gap between a link and an obstacle or between
-  // two non-adjacent links, negative when they overlap (penetration depth from
-  // FCL's EPA, approximate). Joint limits do not enter; +inf with nothing to
-  // measure against.
+  // two non-adjacent links, negative when they overlap (penetration depth, exact
+  // unless two link axes cross, where it is -2 link_radius). Joint limits do
+  // not enter; +inf with nothing to measure against.
   double clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const;
 
   // Whether the straight joint motion a -> b is valid throughout, not only at
@@ -81,6 +82,7 @@ class CollisionWorld {
   int certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, Query& query) const;
   bool certify_recursive(const Eigen::VectorXd& a, const Eigen::VectorXd& b, int depth, Query& query,
                          double from, double to, double* last_valid) const;
+  std::pair<Eigen::Vector2d, Eigen::Vector2d> link_axis(int i, const Query& query) const;  // ends, base frame
   double pair_distance(int i, int k, Query& query) const;      // link i, link k (narrow phase)
   double obstacle_distance(int i, Eigen::Index k, Query& query) const;
   bool touches(const fcl::CollisionGeometryd& a, const fcl::Transform3d& ta, const fcl::CollisionGeometryd& b,
