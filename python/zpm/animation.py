@@ -17,7 +17,7 @@ from .metrics import Execution  # noqa: E402
 
 
 def animate_plans(scenario, executions: Mapping[str, Execution], path: Path, frames: int = 60, fps: int = 12) -> Path:
-    """One panel per plan, side by side; the base regulated at ZPM entry as in the snapshots."""
+    """One panel per plan, side by side; the base drifting as simulated, as in the snapshots."""
     names = list(executions)
     fig, axes = plt.subplots(1, len(names), figsize=(4.2 * len(names), 4.0), squeeze=False)
     lines, traces = [], []
@@ -34,9 +34,9 @@ def animate_plans(scenario, executions: Mapping[str, Execution], path: Path, fra
     def update(frame):
         for line, trace, name in zip(lines, traces, names):
             e, k = executions[name], indices[name][frame]
-            points = chain_points(scenario.model, e.path[k], e.regulated[k])
+            points = chain_points(scenario.model, e.path[k], e.base[k])
             line.set_data(points[:, 0], points[:, 1])
-            trace.set_data(e.regulated[: k + 1, 0], e.regulated[: k + 1, 1])
+            trace.set_data(e.base[: k + 1, 0], e.base[: k + 1, 1])
         return lines + traces
 
     animation = FuncAnimation(fig, update, frames=frames, blit=True)

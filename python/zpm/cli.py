@@ -13,6 +13,9 @@ import numpy as np
 
 from . import __version__, benchmark, experiments, scenarios
 from ._io import write_text
+from .drawing import draw
+from .protocol import SHAPE_TOLERANCE
+from .summary import one_line
 
 
 class CommandError(Exception):
@@ -71,24 +74,26 @@ def obstacle_count(value: str) -> int:
 
 
 def print_table(rows: list[dict]) -> None:
-    header = (f"{'method':11} {'obst':>4} {'seed':>4} {'solved':>6} {'time s':>7} "
-              f"{'drift after entry':>19} {'final drift':>17} {'hand err':>9}")
+    header = (f"{'method':11} {'obst':>4} {'seed':>4} {'success':>7} {'time s':>7} {'arc rad':>7} "
+              f"{'final displ':>11} {'final rot':>9} {'max displ':>9} {'hand err':>9}")
     print(header)
     print("-" * len(header))
     for r in rows:
         lead = f"{r['method']:11} {r.get('obstacles', '-'):>4} {r['seed']:>4}"
-        if r["solved"]:
-            print(f"{lead} {'yes':>6} {r.get('planning_time', float('nan')):>7.3f} "
-                  f"{r['drift_after_entry']:>9.1e} {r['rotation_after_entry']:>9.1e} "
-                  f"{r['final_drift']:>8.1e} {r['final_rotation']:>8.1e} {r['hand_error']:>9.1e}")
+        time_spent = r.get("planning_time") or float("nan")
+        if "final_displacement" in r:
+            print(f"{lead} {'yes' if r['success'] else 'no':>7} {time_spent:>7.3f} {r['arc_length']:>7.2f} "
+                  f"{r['final_displacement']:>11.1e} {r['final_rotation']:>9.1e} {r['max_displacement']:>9.1e} "
+                  f"{r['hand_error']:>9.1e}")
         else:
-            print(f"{lead} {'no':>6} {r.get('planning_time', float('nan')):>7.3f}  {r.get('message', '')}")
-    print("(drift: base displacement in body lengths, then rotation in rad; hand error in body lengths, world frame,"
-          " base regulated at ZPM entry)")
+            print(f"{lead} {'no':>7} {time_spent:>7.3f}  {r.get('message', '')}")
+    print("(base displacement in body lengths and rotation in rad, simulated along the whole path, nothing regulated;"
+          " hand error in body lengths, world frame; success: final shape within "
+          f"{SHAPE_TOLERANCE:g} rad, collision-free)")
 
 
 def finish(out: Path, lines: list[str]) -> int:
-    written = experiments.draw(out)
+    written = draw(out)
     for line in lines:
         print(line)
     print(f"wrote {len(written)} figure, animation and summary files to {out}/")
@@ -101,28 +106,29 @@ def run_demo(args) -> int:
                                        time_limit=args.time_limit, attempts=args.attempts, jobs=args.jobs)
     print(f"zpm {__version__}: emplacement-3, ZPM-RRT (exact connection, and the paper's hop) and RRT, seeds {args.seed}..{args.seed + args.trials - 1}")
     print_table(data["trials"])
-    finish(out, [experiments.one_line("emplacement", data)])
-    return 0 if all(t["solved"] for t in data["trials"] if t["method"] == "zpm-rrt") else 1
+    finish(out, [one_line("emplacement", data)])
+    return 0 if all(t["success"] for t in data["trials"] if t["method"] == "zpm-rrt") else 1
 
 
 def run_emplacement(args) -> int:
     out = output_dir(args.out)
     data = experiments.run_emplacement(out, obstacles=tuple(args.obstacles), trials=args.trials, seed=args.seed,
                                        time_limit=args.time_limit, attempts=args.attempts, jobs=args.jobs)
-    return finish(out, [experiments.one_line("emplacement", data)])
+    return finish(out, [one_line("emplacement", data)])
 
 
 def run_tvlqr(args) -> int:
     out = output_dir(args.out)
     data = experiments.run_tvlqr(out, trials=args.trials, seed=args.seed, time_limit=args.time_limit,
-                                 attempts=args.attempts, iterations=args.iterations, jobs=args.jobs)
-    return finish(out, [experiments.one_line("tvlqr", data)])
+                                 attempts=args.attempts, iterations=args.iterations, samples=args.samples,
+                                 sweep_seeds=args.sweep_seeds, jobs=args.jobs)
+    return finish(out, [one_line("tvlqr", data)])
 
 
 def run_tracking(args) -> int:
     out = output_dir(args.out)
     data = experiments.run_tracking(out)
-    return finish(out, [experiments.one_line("tracking", data)])
+    return finish(out, [one_line("tracking", data)])
 
 
 def run_figures(args) -> int:
@@ -130,7 +136,7 @@ def run_figures(args) -> int:
     if not out.is_dir():
         raise CommandError(f"no results directory {out}")
     try:
-        written = experiments.draw(out)
+        written = draw(out)
     except ValueError as error:
         raise CommandError(str(error)) from error
     if not written:
@@ -142,11 +148,12 @@ def run_figures(args) -> int:
 def run_all(args) -> int:
     out = output_dir(args.out)
     begin = time.monotonic()
-    lines = [experiments.one_line("tracking", experiments.run_tracking(out))]
-    lines.append(experiments.one_line("emplacement", experiments.run_emplacement(
+    lines = [one_line("tracking", experiments.run_tracking(out))]
+    lines.append(one_line("emplacement", experiments.run_emplacement(
         out, trials=args.trials, seed=args.seed, time_limit=args.time_limit, attempts=args.attempts, jobs=args.jobs)))
-    lines.append(experiments.one_line("tvlqr", experiments.run_tvlqr(
-        out, trials=args.trials, seed=args.seed, time_limit=args.time_limit, attempts=args.attempts, jobs=args.jobs)))
+    lines.append(one_line("tvlqr", experiments.run_tvlqr(
+        out, trials=args.trials, seed=args.seed, time_limit=args.time_limit, attempts=args.attempts,
+        iterations=args.iterations, samples=args.samples, sweep_seeds=args.sweep_seeds, jobs=args.jobs)))
     finish(out, lines)
     print(f"all experiments in {time.monotonic() - begin:.0f} s")
     return 0
@@ -179,6 +186,13 @@ def run_bench(args) -> int:
     return 0 if all(t["met"] for t in results["targets"]) else 1
 
 
+def tvlqr_options(sub: argparse.ArgumentParser) -> None:
+    sub.add_argument("--iterations", type=positive_int, default=100, help="TVLQR iterations at most (default 100)")
+    sub.add_argument("--samples", type=positive_int, default=100, help="TVLQR trajectory samples (default 100)")
+    sub.add_argument("--sweep-seeds", type=non_negative_int, default=10,
+                     help="seeds of TVLQR's base-weight sweep (default 10; 0 skips)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = Parser(prog="zpm", description="Motion planning on zero-perturbation manifolds.")
     parser.add_argument("--version", action="version", version=f"zpm {__version__}")
@@ -205,13 +219,13 @@ def build_parser() -> argparse.ArgumentParser:
                           run_emplacement, trials=30, planning=True)
     emplacement.add_argument("--obstacles", type=obstacle_count, nargs="+", default=[1, 2, 3],
                              help="obstacle layouts (default: 1 2 3)")
-    tvlqr = command("tvlqr", "Section VI / Figs. 4-5: iterative TVLQR against ZPM-RRT, no obstacles", run_tvlqr,
-                    trials=30, planning=True)
-    tvlqr.add_argument("--iterations", type=positive_int, default=20, help="TVLQR iterations (default 20)")
+    tvlqr = command("tvlqr", "Section VI / Figs. 4-6: iterative TVLQR against ZPM-RRT, no obstacles, and TVLQR's "
+                    "base-weight sweep", run_tvlqr, trials=30, planning=True)
+    tvlqr_options(tvlqr)
     figures = commands.add_parser("figures", help="redraw every figure and animation from saved results")
     figures.add_argument("--out", default="zpm-out", help="results directory (default: zpm-out)")
     figures.set_defaults(run=run_figures)
-    command("all", "every experiment at the paper's size", run_all, trials=30, planning=True)
+    tvlqr_options(command("all", "every experiment at the paper's size", run_all, trials=30, planning=True))
     layouts = commands.add_parser("layouts", help="picture of the emplacement layouts (goal, starts, obstacles)")
     layouts.add_argument("--out", default="zpm-out", help="output directory (default: zpm-out)")
     layouts.set_defaults(run=run_layouts)

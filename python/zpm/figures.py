@@ -52,9 +52,9 @@ def snapshot_figure(
 ) -> list[Path]:
     """Figure 2 of the paper: start, middle (ZPM entry for ZPM-RRT) and end of each plan.
 
-    One row per planner; the base drifts as the simulation says (regulated
-    back to its start pose at ZPM entry, as in the paper's protocol), and a
-    frame where the drifting robot overlaps an obstacle is marked. Writes PNG and
+    One row per planner; the base drifts as the simulation says along the
+    whole path (nothing regulated), and a frame where the drifting robot
+    overlaps an obstacle is marked. Writes PNG and
     PDF; returns their paths.
     """
     model = scenario.model
@@ -68,7 +68,7 @@ def snapshot_figure(
         for c, (index, label) in enumerate(columns):
             ax = axes[r, c]
             draw_scene(ax, scenario.obstacles, scenario.targets)
-            base = execution.regulated
+            base = execution.base
             ax.plot(base[: index + 1, 0], base[: index + 1, 1], "k:", lw=1, label="base path")
             drifted = CollisionWorld(model, scenario.obstacles, scenario.link_radius, scenario.joint_limits,
                                      base_pose=base[index])
@@ -168,6 +168,42 @@ def tracking_figure(task, runs: Mapping[str, object], path: Path) -> list[Path]:
         ax.set_ylabel(f"{label} (body lengths)")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def pareto_figure(weights: Sequence[Mapping], trials: Sequence[Mapping], planners: Mapping[str, Mapping],
+                  default_weight: float, path: Path) -> list[Path]:
+    """TVLQR's base-weight sweep: final base displacement against final shape error, and against arc length.
+
+    ``weights`` holds per base weight the medians (see :func:`zpm.summary.pareto_rows`), ``trials`` every
+    sweep trial (drawn faint), ``planners`` the medians of other methods on the same scene, drawn as
+    reference points.
+    """
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    floor = 1e-12
+    for ax, key, label in ((axes[0], "shape_error", "final shape error (rad)"),
+                           (axes[1], "arc_length", "arc length (rad)")):
+        ax.scatter([max(t[key], floor) for t in trials], [max(t["final_displacement"], floor) for t in trials],
+                   s=8, color=COLOURS["tvlqr"], alpha=0.25, lw=0)
+        xs = [max(r[key], floor) for r in weights if r[key] is not None]
+        ys = [max(r["final_displacement"], floor) for r in weights if r[key] is not None]
+        ax.plot(xs, ys, "o-", color=COLOURS["tvlqr"], label="TVLQR, median per base weight")
+        for r, x, y in zip(weights, xs, ys):
+            marker = "*" if r["base_weight"] == default_weight else ""
+            ax.annotate(f"w={r['base_weight']:g}{marker}", (x, y), fontsize=7, xytext=(3, 3), textcoords="offset points")
+        for name, row in planners.items():
+            if row.get(key) is not None and row.get("final_displacement") is not None:
+                ax.plot(max(row[key], floor), max(row["final_displacement"], floor), "s", color=COLOURS.get(name, "k"),
+                        label=f"{LABELS.get(name, name)}, median")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(label)
+        ax.set_ylabel("final base displacement (body lengths)")
+        ax.grid(alpha=0.3, which="both")
+    axes[0].axvline(1e-3, color="0.5", ls="--", lw=1)
+    axes[0].legend(fontsize=7)
+    fig.suptitle("TVLQR base-weight sweep (* the comparison's weight); dashed: shape tolerance", fontsize=9)
     fig.tight_layout()
     return _save(fig, path)
 

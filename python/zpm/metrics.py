@@ -24,11 +24,6 @@ class Execution:
         The joint path.
     base : numpy.ndarray, shape (k, 3)
         Simulated world pose (x, y, psi) of the base at each row.
-    regulated : numpy.ndarray, shape (k, 3)
-        The same with the base restored to its start pose at ZPM entry, the
-        paper's protocol: the robot stops once on the ZPM while thrusters undo
-        the entry hop's perturbation, then follows the ZPM. Equal to ``base``
-        when ``zpm_entry`` is 0.
     fraction : numpy.ndarray, shape (k,)
         Joint-path length travelled, as a fraction of the whole (0 to 1).
     displacement : numpy.ndarray, shape (k,)
@@ -36,22 +31,16 @@ class Execution:
     rotation : numpy.ndarray, shape (k,)
         Delta psi: |psi - psi_start| (rad).
     zpm_entry : int
-        Row from which the path lies on the ZPM (0 if it never claims to).
+        Row from which the path lies on the ZPM (0 if it never claims to);
+        used to label the entry in figures, never to correct the base.
     """
 
     path: np.ndarray
     base: np.ndarray
-    regulated: np.ndarray
     fraction: np.ndarray
     displacement: np.ndarray
     rotation: np.ndarray
     zpm_entry: int
-
-    @property
-    def drift_after_entry(self) -> tuple[float, float]:
-        """Largest base displacement (body lengths) and rotation (rad) after ZPM entry, from the entry pose."""
-        after = self.base[self.zpm_entry :] - self.base[self.zpm_entry]
-        return float(np.abs(np.hypot(after[:, 0], after[:, 1])).max()), float(np.abs(after[:, 2]).max())
 
     @property
     def final_drift(self) -> tuple[float, float]:
@@ -74,7 +63,6 @@ def execute(model: ChainModel, path, zpm_entry: int = 0, base_pose=(0.0, 0.0, 0.
     return Execution(
         path=path,
         base=base,
-        regulated=_regulate(base, int(zpm_entry)),
         fraction=fraction,
         displacement=np.hypot(moved[:, 0], moved[:, 1]) / body_length(model),
         rotation=np.abs(moved[:, 2]),
@@ -88,29 +76,6 @@ def to_world(base_pose, points) -> np.ndarray:
     c, s = np.cos(psi), np.sin(psi)
     points = np.asarray(points, dtype=float)
     return np.column_stack([x + c * points[:, 0] - s * points[:, 1], y + s * points[:, 0] + c * points[:, 1]])
-
-
-def _regulate(base: np.ndarray, entry: int) -> np.ndarray:
-    """Poses from ``entry`` on re-expressed as start * entry^-1 * pose (see Execution.regulated)."""
-    out = base.copy()
-    if entry == 0:
-        return out
-    start, at = base[0], base[entry]
-    c, s = np.cos(at[2]), np.sin(at[2])
-    dx, dy = base[entry:, 0] - at[0], base[entry:, 1] - at[1]
-    relative = np.column_stack([c * dx + s * dy, -s * dx + c * dy])
-    out[entry:, :2] = to_world(start, relative)
-    out[entry:, 2] = start[2] + base[entry:, 2] - at[2]
-    return out
-
-
-def hand_error(model: ChainModel, execution: Execution, targets) -> float:
-    """Largest world-frame distance between a hand and its target at the end (body lengths).
-
-    The base is taken as regulated back at ZPM entry (see :attr:`Execution.regulated`).
-    """
-    hands = to_world(execution.regulated[-1], model.hand_positions(execution.path[-1]))
-    return float(np.linalg.norm(hands - np.asarray(targets), axis=1).max() / body_length(model))
 
 
 def resample(execution: Execution, fractions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -9,17 +9,18 @@ frame (the robot assumes its base stays where it started):
 - dynamics-aware: ``theta_dot = pinv([J; P]) [x_dot; 0]``, which also asks for
   zero base velocity, i.e. moves on the zero-perturbation manifold.
 
-Both are evaluated in damped least squares, ``A^T (A A^T + lambda^2 I)^-1``
-(lambda = ``damping``), equal to the pseudo-inverse away from singular shapes
-and bounded near them, where the bare pseudo-inverse's joint rates blow up.
-The dynamics-aware controller is solved on the ZPM itself: ``theta_dot = N z``
-with N an orthonormal basis of null(P) and ``z = dls(J N) x_dot``, the same
-minimum-norm solution as ``pinv([J; P]) [x_dot; 0]`` wherever that has full
-rank, but with ``P theta_dot = 0`` exact even where the hand task is damped.
-Both add the same redundancy resolution, a pull towards the start shape in the
-null space of their task (``(I - A^+ A) k (theta_0 - theta)``), which keeps the
-chain away from singular shapes over a long trace. The paper states only the
-pseudo-inverse.
+Both use the bare pseudo-inverse, as the paper states; ``damping`` > 0
+switches to damped least squares, ``A^T (A A^T + lambda^2 I)^-1``, bounded
+near singular shapes. The dynamics-aware controller is solved on the ZPM
+itself: ``theta_dot = N z`` with N an orthonormal basis of null(P) and
+``z = pinv(J N) x_dot``, the same minimum-norm solution as
+``pinv([J; P]) [x_dot; 0]`` wherever that has full rank, with
+``P theta_dot = 0`` exact even where the hand task is damped. An optional
+redundancy resolution (``posture_gain`` > 0) pulls towards the start shape in
+the null space of the task (``(I - A^+ A) k (theta_0 - theta)``). Measured
+(``zpm tracking``, docs/results/summary.md): neither damping nor the posture
+term is needed on this task, from any of the start curls tried; the bare
+pseudo-inverse tracks best, so both are off by default.
 
 The base is then simulated (:func:`zpm.integrate_base`); errors are measured in
 the world frame, where the shapes really are.
@@ -31,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._validation import as_array, as_positive
+from ._validation import as_array, as_positive, as_real
 from .integration import integrate_base
 from .metrics import body_length, to_world
 from .models import ChainModel, ViscousChain
@@ -81,19 +82,21 @@ def _outline(kind: str, centre, size: float, samples: int) -> np.ndarray:
     return np.column_stack([cx + x, cy + y])
 
 
-def paper_task(model: ChainModel | None = None, samples_per_shape: int = 300, speed: float = 0.05) -> TrackingTask:
+def paper_task(model: ChainModel | None = None, samples_per_shape: int = 300, speed: float = 0.05,
+               curl: float = 0.45) -> TrackingTask:
     """The Figure-1 task: the right hand traces a square, a triangle and a circle, right to left.
 
-    The swimmer starts curled into a ring (every joint at 0.45 rad, arms
-    towards +y), a shape where its right hand can move in every direction on
-    the ZPM (gently curved shapes are nearly singular there: the smallest
-    singular value of J N is 0.004 at 0.15 rad per joint, 0.16 at 0.5). The
-    shapes, 0.05 body lengths across, sit in a row inside the ring, 0.12 below
-    the right hand; the hand moves between and around them at ``speed`` body
-    lengths per second.
+    The swimmer starts curled, every joint at ``curl`` rad (arms towards +y).
+    The shapes, 0.05 body lengths across, sit in a row 0.12 below the right
+    hand; the hand moves between and around them at ``speed`` body lengths per
+    second. The default 0.45 rad is not needed by the dynamics-aware
+    controller (it tracks as well from 0.15 and 0.3, where J N is nearly
+    singular: its smallest singular value is 0.004 at 0.15); it is kept
+    because there the kinematic baseline tracks best, the comparison least
+    favourable to zpm.
     """
     model = ViscousChain() if model is None else model
-    start = np.full(model.n_joints, 0.45)
+    start = np.full(model.n_joints, as_real(curl, "curl"))
     hand = model.hand_positions(start)[1]
     scale = body_length(model)
     size = 0.025 * scale
@@ -134,6 +137,8 @@ class TrackingRun:
 
 
 def _damped_inverse(a: np.ndarray, damping: float) -> np.ndarray:
+    if damping == 0.0:
+        return np.linalg.pinv(a)
     return a.T @ np.linalg.inv(a @ a.T + damping**2 * np.eye(a.shape[0]))
 
 
@@ -159,8 +164,8 @@ def track(
     controller: str,
     max_joint_step: float = 5e-3,
     gain: float = 5.0,
-    posture_gain: float = 1.0,
-    damping: float = 0.01,
+    posture_gain: float = 0.0,
+    damping: float = 0.0,
 ) -> TrackingRun:
     """Run ``controller`` on ``task``.
 
@@ -173,6 +178,10 @@ def track(
     if controller not in CONTROLLERS:
         raise ValueError(f"controller must be one of {CONTROLLERS}, got {controller!r}")
     gain = as_positive(gain, "gain")
+    posture_gain = as_real(posture_gain, "posture_gain")
+    damping = as_real(damping, "damping")
+    if posture_gain < 0 or damping < 0:
+        raise ValueError(f"posture_gain and damping must be >= 0, got {posture_gain} and {damping}")
     max_joint_step = as_positive(max_joint_step, "max_joint_step")
     model, desired = task.model, task.desired
     k = len(desired)

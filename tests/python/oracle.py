@@ -12,6 +12,7 @@ complex shapes, so derivatives can be taken by complex step.
 from __future__ import annotations
 
 import numpy as np
+from scipy.integrate import solve_ivp
 
 GAUSS_NODES, GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(3)
 
@@ -177,3 +178,18 @@ def path_collision_free(model, obstacles, link_radius, joint_limits, path, subst
                     if segment_segment_distance(*segs[i], *segs[j]) <= 2 * link_radius:
                         return False
     return True
+
+
+def world_frame_poses(p_of, path, start=(0.0, 0.0, 0.0), rtol=1e-12):
+    """World poses of the base along a piecewise-linear path by scipy's DOP853 on the world-frame ODE, segment by segment."""
+    state = np.asarray(start, dtype=float)
+    poses = [state]
+    for a, b in zip(path[:-1], path[1:]):
+        def rhs(t, g, a=a, b=b):
+            xi = p_of(a + t * (b - a)) @ (b - a)
+            c, s = np.cos(g[2]), np.sin(g[2])
+            return [c * xi[0] - s * xi[1], s * xi[0] + c * xi[1], xi[2]]
+
+        state = solve_ivp(rhs, (0.0, 1.0), state, method="DOP853", rtol=rtol, atol=1e-2 * rtol).y[:, -1]
+        poses.append(state)
+    return np.array(poses)

@@ -18,7 +18,7 @@ def test_demo_writes_data_and_figures(tmp_path, capsys):
     data = json.loads((tmp_path / "emplacement.json").read_text())
     assert {"zpm_version", "git_revision", "parameters", "trials"} <= set(data)
     for trial in data["trials"]:
-        assert trial["solved"] and np.isfinite(trial["hand_error"]) and np.isfinite(trial["final_drift"])
+        assert trial["claimed"] and np.isfinite(trial["hand_error"]) and np.isfinite(trial["final_displacement"])
     for name in ("fig2_emplacement_snapshots", "fig3_emplacement_displacement"):
         for suffix in (".png", ".pdf"):
             assert (tmp_path / (name + suffix)).stat().st_size > 1000

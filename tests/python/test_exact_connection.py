@@ -2,26 +2,10 @@
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 
 import zpm
 
-from oracle import viscous_p
-
-
-def world_frame_poses(p_of, path, start=(0.0, 0.0, 0.0)):
-    """Base poses along a piecewise-linear path by scipy's DOP853 on the world-frame ODE, segment by segment."""
-    state = np.asarray(start, dtype=float)
-    poses = [state]
-    for a, b in zip(path[:-1], path[1:]):
-        def rhs(t, g, a=a, b=b):
-            xi = p_of(a + t * (b - a)) @ (b - a)
-            c, s = np.cos(g[2]), np.sin(g[2])
-            return [c * xi[0] - s * xi[1], s * xi[0] + c * xi[1], xi[2]]
-
-        state = solve_ivp(rhs, (0.0, 1.0), state, method="DOP853", rtol=1e-12, atol=1e-14).y[:, -1]
-        poses.append(state)
-    return np.array(poses)
+from oracle import viscous_p, world_frame_poses
 
 
 def random_pairs(n, count, distance, seed):

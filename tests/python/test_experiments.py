@@ -8,44 +8,65 @@ from scipy.linalg import solve_discrete_are
 
 import zpm
 from zpm.experiments import METHODS
+from zpm.protocol import COLUMNS, SHAPE_TOLERANCE
 from zpm.cli import main
 from zpm.tracking import paper_task, track
-from zpm.tvlqr import Tvlqr, riccati_backward
+from zpm.tvlqr import BASE_WEIGHTS, Tvlqr, riccati_backward
 
-TRIAL_FIELDS = {"method", "seed", "solved", "drift_after_entry", "final_drift", "hand_error", "curve_displacement"}
+TRIAL_FIELDS = {"method", "seed", "claimed", "curve_displacement"} | set(COLUMNS)
 
 
-def test_emplacement_and_figures_commands(tmp_path):
-    out = str(tmp_path)
-    assert main(["emplacement", "--out", out, "--obstacles", "1", "--trials", "2", "--time-limit", "5", "--jobs", "2"]) == 0
-    data = json.loads((tmp_path / "emplacement.json").read_text())
+def test_emplacement_and_figures_commands(smoke_results, tmp_path):
+    data = json.loads((smoke_results / "emplacement.json").read_text())
     assert {"zpm_version", "git_revision", "parameters", "trials"} <= set(data) and data["complete"]
     assert len(data["trials"]) == 2 * len(METHODS)
     for trial in data["trials"]:
         assert TRIAL_FIELDS <= set(trial)
-        assert np.all(np.isfinite([trial["final_drift"], trial["hand_error"], trial["planning_time"]]))
-    assert (tmp_path / "emplacement.csv").read_text().startswith("method,")
+        assert np.all(np.isfinite([trial[c] for c in COLUMNS if c not in ("success", "valid_with_moving_base")]))
+    assert (smoke_results / "emplacement.csv").read_text().startswith("method,")
     for name in ("fig2_emplacement_snapshots.png", "fig3_emplacement_displacement.pdf", "emplacement_1.gif"):
-        assert (tmp_path / name).stat().st_size > 500
-    assert "| emplacement, 1 obstacle | zpm-rrt | 2/2 |" in (tmp_path / "summary.md").read_text()
-    (tmp_path / "fig3_emplacement_displacement.png").unlink()
-    assert main(["figures", "--out", out]) == 0
+        assert (smoke_results / name).stat().st_size > 500
+    assert "| emplacement, 1 obstacle | zpm-rrt | 2/2 |" in (smoke_results / "summary.md").read_text()
+    # Figures are redrawn from the files alone, in another folder.
+    for name in ("emplacement.json", "emplacement_paths.npz"):
+        (tmp_path / name).write_bytes((smoke_results / name).read_bytes())
+    assert main(["figures", "--out", str(tmp_path)]) == 0
     assert (tmp_path / "fig3_emplacement_displacement.png").exists()
+    assert (tmp_path / "fig2_emplacement_snapshots.png").exists()
 
 
-def test_tvlqr_and_tracking_commands(tmp_path):
-    out = str(tmp_path)
-    assert main(["tvlqr", "--out", out, "--trials", "2", "--iterations", "3", "--time-limit", "5"]) == 0
-    data = json.loads((tmp_path / "tvlqr.json").read_text())
+def test_tvlqr_command_and_its_sweep(smoke_results):
+    data = json.loads((smoke_results / "tvlqr.json").read_text())
     assert {t["method"] for t in data["trials"]} == {"tvlqr", "zpm-rrt", "zpm-rrt-hop"}
-    assert all(np.isfinite(t["final_drift"]) for t in data["trials"] if t["solved"])
-    assert main(["tracking", "--out", out]) == 0
+    assert all(np.isfinite(t["final_displacement"]) for t in data["trials"] if t["success"])
+    assert sorted(t["base_weight"] for t in data["pareto"]) == sorted(BASE_WEIGHTS)
+    for name in ("fig4_tvlqr_snapshots.png", "fig5_tvlqr_displacement.png", "fig6_tvlqr_pareto.png", "tvlqr.gif"):
+        assert (smoke_results / name).stat().st_size > 500
+    summary = (smoke_results / "summary.md").read_text()
+    assert "| tvlqr | tvlqr |" in summary and "TVLQR base-weight sweep" in summary
+
+
+def test_tracking_command_reports_bare_and_damped(tmp_path):
+    assert main(["tracking", "--out", str(tmp_path)]) == 0
     tracking = json.loads((tmp_path / "tracking.json").read_text())
     assert {t["method"] for t in tracking["trials"]} == {"kinematic", "dynamics-aware"}
-    for name in ("fig4_tvlqr_snapshots.png", "fig5_tvlqr_displacement.png", "fig1_tracking.png", "tracking.gif", "tvlqr.gif"):
+    assert {t["inverse"] for t in tracking["trials"]} == {"bare", "damped"}
+    for name in ("fig1_tracking.png", "tracking.gif"):
         assert (tmp_path / name).stat().st_size > 500
-    summary = (tmp_path / "summary.md").read_text()
-    assert "tvlqr" in summary and "tracking" in summary
+    assert "| dynamics-aware | bare | off | 0.45 |" in (tmp_path / "summary.md").read_text()
+
+
+def test_tvlqr_reaches_the_goal_and_a_base_weight_buys_less_drift():
+    scene = zpm.scenarios.obstacle_free()
+    start = scene.starts[24]
+    runs = [Tvlqr(scene.model, start, scene.goal, samples=40, base_weight=w, world=scene.world).solve(40)
+            for w in (0.0, 1e4)]
+    for run in runs:
+        assert np.abs(run.path[-1] - scene.goal).max() <= SHAPE_TOLERANCE
+        assert all(scene.world.is_valid(theta) for theta in run.path)
+    # The simulated base (zpm's fourth-order integrator, not TVLQR's midpoint model).
+    drift = [zpm.integrate_base(scene.model, run.path, max_step=1e-3)[-1] for run in runs]
+    assert np.hypot(*drift[1][:2]) < 0.1 * np.hypot(*drift[0][:2])
 
 
 def test_figures_refuses_a_truncated_results_file(tmp_path):
@@ -116,7 +137,8 @@ def test_an_interrupted_run_leaves_an_incomplete_marker(tmp_path, monkeypatch):
 
 def test_all_command_at_a_tiny_size(tmp_path):
     # Seed 1: seed 0 draws the one U-shape no ZPM curve reaches (README, Measured performance).
-    assert main(["all", "--out", str(tmp_path), "--trials", "1", "--seed", "1", "--time-limit", "5", "--attempts", "2"]) == 0
+    assert main(["all", "--out", str(tmp_path), "--trials", "1", "--seed", "1", "--time-limit", "1", "--attempts", "1",
+                 "--iterations", "3", "--samples", "30", "--sweep-seeds", "1"]) == 0
     for name in ("tracking.json", "emplacement.json", "tvlqr.json", "summary.md", "fig1_tracking.png",
                  "fig3_emplacement_displacement.png", "fig5_tvlqr_displacement.png"):
         assert (tmp_path / name).exists(), name
