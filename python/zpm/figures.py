@@ -203,7 +203,8 @@ def pareto_figure(weights: Sequence[Mapping], trials: Sequence[Mapping], planner
         ax.grid(alpha=0.3, which="both")
     axes[0].axvline(1e-3, color="0.5", ls="--", lw=1)
     axes[0].legend(fontsize=7)
-    fig.suptitle("TVLQR base-weight sweep (* the comparison's weight); dashed: shape tolerance", fontsize=9)
+    fig.suptitle("TVLQR base-weight sweep (* the comparison's weight; dashed: shape tolerance; zeros drawn at 1e-12)",
+                 fontsize=9)
     fig.tight_layout()
     return _save(fig, path)
 

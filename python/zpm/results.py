@@ -1,7 +1,8 @@
 """Results files of the experiments: JSON with everything, CSV of the scalar columns, NPZ of the paths.
 
 Every run writes ``<name>.json`` (its parameters, seeds, versions and one row
-per trial), ``<name>.csv`` (the rows' scalar columns) and ``<name>_paths.npz``
+per trial), ``<name>.csv`` (the rows' scalar columns; other tables of rows,
+such as a sweep, in ``<name>_<table>.csv``) and ``<name>_paths.npz``
 (every returned joint path, keyed ``method/group/seed``), so figures and
 checks can be redrawn and recomputed from the files alone.
 """
@@ -47,12 +48,8 @@ def path_key(method: str, group, seed: int) -> str:
     return f"{method}/{'-' if group is None else group}/{seed}"
 
 
-def write(out: Path, name: str, data: dict, paths: dict[str, np.ndarray]) -> list[Path]:
-    """``name``.json with everything, ``name``.csv with the scalar per-trial columns, ``name``_paths.npz."""
-    buffer = io.BytesIO()
-    np.savez_compressed(buffer, **paths)
-    written = [write_bytes(out / f"{name}_paths.npz", buffer.getvalue())]
-    rows = data["trials"]
+def write_csv(path: Path, rows: list[dict]) -> Path:
+    """The scalar columns of ``rows`` (lists and dicts left out), one line per row, atomically."""
     columns: list[str] = []
     for row in rows:
         columns += [k for k in row if k not in columns and not isinstance(row[k], (list, dict))]
@@ -60,7 +57,22 @@ def write(out: Path, name: str, data: dict, paths: dict[str, np.ndarray]) -> lis
     writer = csv.DictWriter(text, fieldnames=columns, extrasaction="ignore")
     writer.writeheader()
     writer.writerows(rows)
-    written.append(write_text(out / f"{name}.csv", text.getvalue()))
+    return write_text(path, text.getvalue())
+
+
+def write(out: Path, name: str, data: dict, paths: dict[str, np.ndarray]) -> list[Path]:
+    """``name``.json with everything, ``name``.csv with the per-trial scalar columns, ``name``_paths.npz (if any).
+
+    Other lists of rows in ``data`` (a sweep, say) get their own ``name``_<key>.csv.
+    """
+    written = [write_csv(out / f"{name}.csv", data["trials"])]
+    if paths:
+        buffer = io.BytesIO()
+        np.savez_compressed(buffer, **paths)
+        written.append(write_bytes(out / f"{name}_paths.npz", buffer.getvalue()))
+    for key, rows in data.items():
+        if key != "trials" and isinstance(rows, list) and rows and all(isinstance(r, dict) for r in rows):
+            written.append(write_csv(out / f"{name}_{key}.csv", rows))
     written.append(write_json(out / f"{name}.json", data))  # last: it marks the run complete
     return written
 

@@ -40,6 +40,7 @@ def test_tvlqr_command_and_its_sweep(smoke_results):
     assert {t["method"] for t in data["trials"]} == {"tvlqr", "zpm-rrt", "zpm-rrt-hop"}
     assert all(np.isfinite(t["final_displacement"]) for t in data["trials"] if t["success"])
     assert sorted(t["base_weight"] for t in data["pareto"]) == sorted(BASE_WEIGHTS)
+    assert (smoke_results / "tvlqr_pareto.csv").read_text().startswith("method,")
     for name in ("fig4_tvlqr_snapshots.png", "fig5_tvlqr_displacement.png", "fig6_tvlqr_pareto.png", "tvlqr.gif"):
         assert (smoke_results / name).stat().st_size > 500
     summary = (smoke_results / "summary.md").read_text()

@@ -22,3 +22,7 @@ def test_results_files_get_the_umask_permissions_and_round_trip(tmp_path):
     assert load(tmp_path, "demo")["trials"][0]["curve"] == [1.0, 2.0]
     np.testing.assert_array_equal(load_paths(tmp_path, "demo")["rrt/-/0"], path)
     assert (tmp_path / "demo.csv").read_text().splitlines()[0] == "method,seed,success"
+    assert not (tmp_path / "other_paths.npz").exists()
+    write(tmp_path, "other", {**data, "sweep": [{"w": 1.0}]}, {})
+    assert not (tmp_path / "other_paths.npz").exists()
+    assert (tmp_path / "other_sweep.csv").read_text().splitlines() == ["w", "1.0"]
