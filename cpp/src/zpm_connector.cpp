@@ -48,6 +48,8 @@ ZpmConnector::ZpmConnector(std::shared_ptr<const PerturbationModel> model, const
   if (!(s.tolerance > 0.0)) throw std::invalid_argument("tolerance must be positive");
   if (!(s.max_arc > 0.0)) throw std::invalid_argument("max_arc must be positive");
   if (!(s.max_step > 0.0)) throw std::invalid_argument("max_step must be positive");
+  if (s.check_iteration < 0) throw std::invalid_argument("check_iteration must be >= 0");
+  if (!(s.check_error >= 0.0) || !std::isfinite(s.check_error)) throw std::invalid_argument("check_error must be >= 0");
   rng_.setLocalSeed(seed);
   const int unknowns = s.modes * n_;
   use_steps(s.steps);
@@ -117,7 +119,7 @@ bool ZpmConnector::shoot(const Eigen::VectorXd& a, const Eigen::VectorXd& c, boo
 }
 
 double ZpmConnector::solve(const Eigen::VectorXd& a, const Eigen::VectorXd& b, int& iterations, bool& step_failed,
-                           const std::function<bool()>& stop) {
+                           const std::function<bool()>& stop, const MotionCheck* motion_valid, bool* collided) {
   const int last = steps_;
   if (!shoot(a, coefficients_, true)) {
     step_failed = true;
@@ -130,8 +132,18 @@ double ZpmConnector::solve(const Eigen::VectorXd& a, const Eigen::VectorXd& b, i
   residual_ = b - states_.col(last);
   double error = residual_.norm();
   double mu = -1.0;
+  bool checked_error = settings_.check_error <= 0.0;
   for (int it = 0; it < settings_.max_iterations && error > settings_.tolerance; ++it) {
     if (stop && stop()) break;
+    if (motion_valid && *motion_valid) {
+      const bool at_iteration = it == settings_.check_iteration && it > 0;
+      const bool below = !checked_error && error < settings_.check_error;
+      checked_error |= below;
+      if ((at_iteration || below) && !valid(*motion_valid)) {
+        *collided = true;
+        break;
+      }
+    }
     ++iterations;
     // Minimum-norm step of the damped linearisation: dc = J^T (J J^T + mu I)^-1 r.
     normal_.noalias() = jacobian_ * jacobian_.transpose();
@@ -218,7 +230,8 @@ Connection ZpmConnector::connect(const Eigen::VectorXd& a, const Eigen::VectorXd
       return !step_failed && error <= settings_.tolerance && arc_length() <= settings_.max_arc && valid(motion_valid);
     };
     use_steps(settings_.steps);
-    error = solve(a, b, out.iterations, step_failed, stop);
+    bool collided = false;
+    error = solve(a, b, out.iterations, step_failed, stop, &motion_valid, &collided);
     // The coarse curve decides first: a refined curve lies within O(step^2)
     // of it, so one that collides or swings too wide is dropped before the
     // costlier fine solve.
@@ -242,7 +255,10 @@ Connection ZpmConnector::connect(const Eigen::VectorXd& a, const Eigen::VectorXd
       out.status = ConnectionStatus::kConnected;
       return out;
     }
-    if (error <= settings_.tolerance) (arc > settings_.max_arc ? too_long : invalid) = true;
+    if (collided)
+      invalid = true;
+    else if (error <= settings_.tolerance)
+      (arc > settings_.max_arc ? too_long : invalid) = true;
     if (stop && stop()) {
       interrupted = true;
       break;

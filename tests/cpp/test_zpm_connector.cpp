@@ -130,6 +130,44 @@ TEST(ZpmConnector, ConnectedCurvesAreValidUnderDenseSampling) {
   EXPECT_GE(connected, 1);
 }
 
+// A curve that collides while converging is abandoned at the early checks:
+// on the same pairs, with and without them, the colliding ones cost fewer
+// iterations, and on these 40 pairs no abandoned curve would have connected
+// (over planning runs the checks lose about 1 connection in 20; see
+// ConnectorSettings::check_iteration).
+TEST(ZpmConnector, AbandonsCurvesThatCollideWhileConverging) {
+  const zpm::Scenario scene = zpm::load_emplacement(ZPM_DATA_DIR "/emplacement.json", 3);
+  zpm::CollisionWorld::Query query(*scene.world);
+  const zpm::ZpmConnector::MotionCheck valid = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return scene.world->is_motion_valid(a, b, query);
+  };
+  zpm::ConnectorSettings late;
+  late.guesses = 1;
+  late.check_iteration = 0;
+  late.check_error = 0.0;
+  zpm::ConnectorSettings early = late;
+  early.check_iteration = zpm::ConnectorSettings().check_iteration;
+  early.check_error = zpm::ConnectorSettings().check_error;
+  zpm::ZpmConnector with_checks(scene.model, early), without(scene.model, late);
+  int collided = 0, saved = 0, tried = 0;
+  for (const auto& [from, to] : random_pairs(scene.goal.size(), 400, 0.4, 7)) {
+    if (tried == 40) break;
+    if (!scene.world->is_valid(from, query) || !scene.world->is_valid(to, query)) continue;
+    ++tried;
+    const zpm::Connection checked = with_checks.connect(from, to, valid);
+    const zpm::Connection full = without.connect(from, to, valid);
+    if (checked.status == zpm::ConnectionStatus::kInvalid && checked.iterations < full.iterations) {
+      ++saved;
+      // Abandoned early: the full solve found no valid curve either.
+      EXPECT_FALSE(full.connected());
+    }
+    collided += full.status == zpm::ConnectionStatus::kInvalid;
+    if (full.status == zpm::ConnectionStatus::kInvalid) EXPECT_FALSE(checked.connected());
+  }
+  EXPECT_GE(collided, 10);
+  EXPECT_GE(saved, collided / 2);
+}
+
 TEST(ZpmConnector, HonoursItsTerminationConditionAndChecksSizes) {
   const auto model = swimmer(13);
   zpm::ZpmConnector connector(model, zpm::ConnectorSettings{});

@@ -29,7 +29,15 @@
 // control is continuous in s, so the finer solve starts next to its answer.
 //
 // A converged curve is kept only if every segment passes motion_valid
-// (collisions and joint limits) and its arc is at most max_arc. Otherwise,
+// (collisions and joint limits) and its arc is at most max_arc. A curve that
+// still collides while converging is abandoned early: the coarse curve is
+// checked once at iteration check_iteration and once when its endpoint error
+// first falls below check_error. Measured on emplacement-3 (7 plans, 951
+// solves): at an error of 3e-2 every curve that went on to connect was
+// already valid (43 of 43) and 360 of 366 that converged colliding were
+// already colliding; at iteration 8, 41 of 43 were valid. The two checks
+// together skip 55% of all solver iterations for 2 of 43 connections lost,
+// most planning time being spent on curves that end colliding. Otherwise,
 // and when the solve stalls, the next initial guess is tried: the first is
 // the chord (c_0 = b - a), the others add random cosine modes (spread rad per
 // coefficient) from the connector's seeded generator, so that the search
@@ -64,12 +72,14 @@ struct ConnectorSettings {
   int step_iterations = 30;           // fixed-point iterations allowed per step
   double step_residual = 1e-12;       // |S_mean d| / |d| at which a step is accepted
   double rank_tolerance = kDefaultRankTolerance;
+  int check_iteration = 8;            // the coarse curve is checked for validity at this iteration (0: never)
+  double check_error = 3e-2;          // rad; and when its endpoint error first falls below this (0: never)
 };
 
 // Why a connection stopped.
 enum class ConnectionStatus {
   kConnected,     // on b to within tolerance, valid throughout
-  kInvalid,       // converged, but every converged curve collided or left the joint limits
+  kInvalid,       // every curve collided or left the joint limits (converged, or abandoned while converging)
   kTooLong,       // converged, but longer than max_arc
   kNotConverged,  // no initial guess reached b within max_iterations
   kStepFailed,    // the ZPM step failed along every curve tried (singular shapes)
@@ -113,9 +123,11 @@ class ZpmConnector {
 
  private:
   // Levenberg-Marquardt from coefficients_; leaves the best curve in states_
-  // and returns its endpoint error.
+  // and returns its endpoint error. With motion_valid, abandons a curve that
+  // fails it at a check (see check_iteration), setting collided.
   double solve(const Eigen::VectorXd& a, const Eigen::VectorXd& b, int& iterations, bool& step_failed,
-               const std::function<bool()>& stop);
+               const std::function<bool()>& stop, const MotionCheck* motion_valid = nullptr,
+               bool* collided = nullptr);
   double arc_length() const;
   double longest_step() const;
   // Sizes the buffers for this many steps (allocates only when it changes).
