@@ -16,9 +16,10 @@ How the numbers are chosen (the sweep is ``zpm tvlqr``'s, in docs/results):
 - The system is driftless, so rescaling time only trades ``R`` against ``Q``:
   ``duration`` = 1 fixes the unit. ``samples`` = 100 moves a straight
   U-to-goal path (2-3 rad) by 0.02-0.03 rad per sample, finer than
-  ZPM-RRT's 0.05 rad steps, and keeps the model's base motion within about
-  1e-5 of the simulated one (the midpoint rule; forward Euler at 50 samples
-  let a high base weight exploit a 20-fold discretisation error).
+  ZPM-RRT's steps (0.1 rad steering, 0.05 rad in connections), and keeps
+  the model's base motion within about 1e-5 of the simulated one (the
+  midpoint rule; forward Euler at 50 samples let a high base weight exploit
+  a 20-fold discretisation error).
 - ``r`` = 1e-2 is the paper's effort weight, now per unit time.
 - ``q_shape`` = 1e5 brings the final shape error below 1e-5 rad at every
   swept weight (the paper's ``Q_f = I``, read with undivided stage costs,
