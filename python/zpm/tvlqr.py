@@ -245,8 +245,7 @@ class Tvlqr:
         """The penalty on clearance and joint limits along a trajectory (0 without a world)."""
         if not self._penalised():
             return 0.0
-        return self.dt * self.clearance_weight * sum(float(self._shortfalls(x[3:]) @ self._shortfalls(x[3:]))
-                                                     for x in states[:-1])
+        return self.dt * self.clearance_weight * sum(float(np.sum(self._shortfalls(x[3:]) ** 2)) for x in states[:-1])
 
     def _constraint_derivatives(self, states) -> tuple[np.ndarray, np.ndarray]:
         """Gradient and Gauss-Newton Hessian of the constraint penalty at each running state."""
@@ -304,16 +303,15 @@ class Tvlqr:
                 [a for a, _ in linear], [b for _, b in linear], self.dt * self.q, self.dt * self.r, self.q_final,
                 states - self.target, controls, *self._constraint_derivatives(states),
             )
-            alpha, new_cost = 1.0, np.inf
-            while alpha > 1e-4:
+            alpha, accepted = 1.0, False
+            while alpha > 1e-4 and not accepted:
                 new_states, new_controls = self.rollout(controls, states, gains, feedforward, alpha)
                 new_cost = self.cost(new_states, new_controls)
-                if new_cost <= costs[-1] and self._keeps_valid(states, new_states):
-                    states, controls = new_states, new_controls
-                    break
+                accepted = new_cost <= costs[-1] and self._keeps_valid(states, new_states)
                 alpha *= 0.5
-            if new_cost > costs[-1]:
+            if not accepted:
                 break  # no step improves: re-linearising the same trajectory would repeat this one
+            states, controls = new_states, new_controls
             costs.append(new_cost)
             if costs[-2] - costs[-1] <= RELATIVE_DECREASE * costs[-2]:
                 break
