@@ -41,6 +41,7 @@ add_library(zpm_core STATIC
   cpp/src/base_integration.cpp
   cpp/src/collision_world.cpp
   cpp/src/ompl_space.cpp
+  cpp/src/parameters.cpp
   cpp/src/zero_perturbation_step.cpp
   cpp/src/zpm_steering.cpp
   cpp/src/zpm_connector.cpp
@@ -58,7 +59,8 @@ target_compile_options(zpm_core PRIVATE -Wall -Wextra)
 if(ZPM_BUILD_PYTHON)
   find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
   find_package(pybind11 CONFIG REQUIRED)
-  pybind11_add_module(_core cpp/bindings/module.cpp)
+  pybind11_add_module(_core cpp/bindings/module.cpp cpp/bindings/bind_models.cpp cpp/bindings/bind_collision.cpp
+                      cpp/bindings/bind_planning.cpp cpp/bindings/bind_scenarios.cpp)
   target_link_libraries(_core PRIVATE zpm_core)
   install(TARGETS _core LIBRARY DESTINATION zpm)
 endif()
@@ -93,6 +95,7 @@ if(ZPM_BUILD_TESTS)
     tests/cpp/test_collision_world.cpp
     tests/cpp/test_zpm_rrt.cpp
     tests/cpp/test_zpm_connector.cpp
+    tests/cpp/test_argument_checks.cpp
   )
   target_link_libraries(zpm_tests PRIVATE zpm_core GTest::gtest_main)
   target_compile_definitions(zpm_tests PRIVATE ZPM_DATA_DIR="${ZPM_DATA_DIR}")

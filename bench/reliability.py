@@ -63,7 +63,7 @@ def interrupt_latency(repeats: int = 5) -> dict:
             os.kill(os.getpid(), signal.SIGINT)
         threading.Thread(target=fire).start()
         try:
-            zpm.plan(scene, time_limit=30.0, attempts=1, connection="hop", alpha=1e-6)
+            zpm.plan(scene, time_limit=30.0, attempts=1, connection="hop", alpha=0.01)
         except KeyboardInterrupt:
             print(time.monotonic() - sent[0])
         print(zpm.plan(scene, seed=0).solved)

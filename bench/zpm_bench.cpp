@@ -180,7 +180,7 @@ void BM_ExtendAlongZpm(benchmark::State& state) {
   settings.max_arc = 2.0;
   ZpmSteering steering(scene.scenario.model, settings);
   const Eigen::VectorXd target = scene.scenario.goal + Eigen::VectorXd::Constant(scene.scenario.goal.size(), -0.6);
-  const ZpmSteering::MotionCheck valid = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  const MotionCheck valid = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
     return world.is_motion_valid(a, b, query);
   };
   const ZpmSteering::StepCallback none;

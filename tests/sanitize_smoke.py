@@ -3,7 +3,6 @@
 Run by `make sanitize` with the sanitized zpm._core and libasan preloaded.
 """
 
-import dataclasses
 
 import numpy as np
 
@@ -41,10 +40,10 @@ def main():
                 continue  # seconds per attempt uninstrumented; emplacement-1 and small() cover exact mode here
             result = zpm.plan(scene, seed=k, time_limit=20.0 if name == "zpm-rrt" else 5.0, **method)
             assert result.solved, result.message
-        failed = zpm.plan(scene, seed=0, time_limit=0.05, attempts=1, connection="hop", alpha=1e-6)
+        failed = zpm.plan(scene, seed=0, time_limit=0.05, attempts=1, connection="hop", alpha=0.01)
         assert not failed.solved
         expect_error(zpm.plan, scene, bogus=1)
-        expect_error(zpm.plan, dataclasses.replace(scene, goal=np.full(12, 3.0)))
+        expect_error(zpm.plan, scene.replace(goal=np.full(12, 3.0)))
     assert zpm.plan(zpm.scenarios.small(), seed=1, time_limit=20.0).exact
     assert zpm.connect_on_zpm(zpm.ViscousChain(), np.full(12, 0.3), np.full(12, 0.3) + 0.1 * np.sin(np.arange(12.0)),
                               guesses=2).status in ("connected", "not converged")

@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   solution.reverse();
   zpm::RowMatrix rows(solution.getStateCount(), n);
   for (std::size_t k = 0; k < solution.getStateCount(); ++k) rows.row(k) = zpm::as_vector(solution.getState(k), n);
-  const std::size_t entry = solution.getStateCount() - 1 - planner->getZpmEnd();
+  const std::size_t entry = solution.getStateCount() - planner->getZpmStateCount();
   const zpm::RowMatrix poses = zpm::integrate_base(*scene.model, rows.bottomRows(rows.rows() - entry),
                                                    zpm::Pose2::Zero(), 1e-3);
   const Eigen::Vector3d drift = (poses.rowwise() - poses.row(0)).cwiseAbs().colwise().maxCoeff();

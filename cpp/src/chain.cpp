@@ -1,4 +1,5 @@
 #include "zpm/chain.hpp"
+#include "zpm/checks.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -20,6 +21,8 @@ ChainState::ChainState(const Chain& chain)
 
 void forward_kinematics(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& theta,
                         ChainState& state) {
+  require_size("theta", theta.size(), chain.n_joints());
+  require_size("state.link_poses", state.link_poses.cols(), chain.n_links);
   const int b = chain.base_link;
   const double half = 0.5 * chain.link_length;
   auto& poses = state.link_poses;
@@ -46,6 +49,7 @@ void forward_kinematics(const Chain& chain, const Eigen::Ref<const Eigen::Vector
 }
 
 Eigen::Matrix2d hand_positions(const Chain& chain, const ChainState& state) {
+  require_size("state.link_poses", state.link_poses.cols(), chain.n_links);
   const double half = 0.5 * chain.link_length;
   const auto& p = state.link_poses;
   const auto& d = state.directions;
@@ -58,6 +62,7 @@ Eigen::Matrix2d hand_positions(const Chain& chain, const ChainState& state) {
 
 void hand_jacobian(const Chain& chain, const ChainState& state,
                    Eigen::Ref<Eigen::Matrix<double, 4, Eigen::Dynamic>> jacobian) {
+  require_size("jacobian columns", jacobian.cols(), chain.n_joints());
   const Eigen::Matrix2d hands = hand_positions(chain, state);
   jacobian.setZero();
   for (int j = 0; j < chain.n_joints(); ++j) {

@@ -1,4 +1,5 @@
 #include "zpm/collision_world.hpp"
+#include "zpm/checks.hpp"
 
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
@@ -31,7 +32,12 @@ fcl::Transform3d link_transform(double x, double y, double angle) {
 CollisionWorld::CollisionWorld(const Chain& chain, const Eigen::Ref<const RowMatrix>& obstacles,
                                double link_radius, const Eigen::Ref<const RowMatrix>& joint_limits,
                                const Pose2& base_pose)
-    : chain_(chain), obstacles_(obstacles.rows(), 3), limits_(joint_limits), link_radius_(link_radius) {
+    : chain_(chain),
+      obstacles_in_world_(obstacles),
+      obstacles_(obstacles.rows(), 3),
+      base_pose_(base_pose),
+      limits_(joint_limits),
+      link_radius_(link_radius) {
   if (obstacles.cols() != 3) throw std::invalid_argument("obstacles must have 3 columns (x, y, r)");
   if (!obstacles.allFinite() || (obstacles.rows() > 0 && obstacles.col(2).minCoeff() < 0.0))
     throw std::invalid_argument("obstacles must be finite with radius >= 0");
@@ -79,7 +85,9 @@ bool CollisionWorld::touches(const fcl::CollisionGeometryd& a, const fcl::Transf
 }
 
 bool CollisionWorld::is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const {
-  if (theta.size() != chain_.n_joints() || !theta.allFinite() || !within_limits(theta)) return false;
+  require_size("theta", theta.size(), chain_.n_joints());
+  require_finite("theta", theta);
+  if (!within_limits(theta)) return false;
   place_links(theta, query);
   const auto& p = query.state.link_poses;
   // Broad phase: a link lies inside the circle of radius l/2 + link_radius
@@ -162,8 +170,8 @@ double CollisionWorld::obstacle_distance(int i, Eigen::Index k, Query& query) co
 }
 
 double CollisionWorld::clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const {
-  if (theta.size() != chain_.n_joints() || !theta.allFinite())
-    throw std::invalid_argument("theta must be a finite vector of n_joints values");
+  require_size("theta", theta.size(), chain_.n_joints());
+  require_finite("theta", theta);
   place_links(theta, query);
   double least = std::numeric_limits<double>::infinity();
   // Pairs whose bounding circles are farther apart than the least gap so far

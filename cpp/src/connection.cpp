@@ -1,4 +1,5 @@
 #include "zpm/connection.hpp"
+#include "zpm/checks.hpp"
 
 #include <Eigen/Cholesky>
 #include <bitset>
@@ -18,14 +19,16 @@ PerturbationModel::PerturbationModel(const Chain& chain, unsigned components)
 
 void PerturbationModel::select_rows(const Eigen::Ref<const Eigen::Matrix3Xd>& p,
                                     Eigen::Ref<Eigen::MatrixXd> rows) const {
+  require_size("p columns", p.cols(), chain_.n_joints());
+  require_shape("rows", rows.rows(), rows.cols(), n_selected_, chain_.n_joints());
   int r = 0;
   for (int c = 0; c < 3; ++c)
     if (components_ & (1u << c)) rows.row(r++) = p.row(c);
 }
 
 MetricConnection::MetricConnection(const Chain& chain, std::vector<Eigen::Matrix3d> metrics,
-                                   unsigned components)
-    : PerturbationModel(chain, components), metrics_(std::move(metrics)) {
+                                   unsigned components, std::map<std::string, double> parameters)
+    : PerturbationModel(chain, components), metrics_(std::move(metrics)), parameters_(std::move(parameters)) {
   if (static_cast<int>(metrics_.size()) != chain.n_links)
     throw std::invalid_argument("metrics must hold one 3x3 matrix per link");
 }
@@ -33,6 +36,7 @@ MetricConnection::MetricConnection(const Chain& chain, std::vector<Eigen::Matrix
 void MetricConnection::perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainState& state,
                                         Eigen::Ref<Eigen::Matrix3Xd> p) const {
   const Chain& c = chain();
+  require_size("p columns", p.cols(), c.n_joints());
   forward_kinematics(c, theta, state);
   auto base_frame_metric = [&](int i) {
     // W = A^T M A with A = Ad(g^-1) = [[Q, u], [0, 1]], Q = R^T, built from
@@ -93,7 +97,7 @@ MetricConnection viscous_connection(const Chain& chain, double drag_ratio, unsig
   require_positive(drag_ratio, "drag_ratio");
   const double l = chain.link_length;
   return MetricConnection(chain, uniform_metrics(chain, {l, drag_ratio * l, drag_ratio * l * l * l / 12.0}),
-                          components);
+                          components, {{"drag_ratio", drag_ratio}});
 }
 
 MetricConnection mechanical_connection(const Chain& chain, double link_mass, double base_mass,
@@ -104,7 +108,8 @@ MetricConnection mechanical_connection(const Chain& chain, double link_mass, dou
   const double l = chain.link_length;
   auto metrics = uniform_metrics(chain, {link_mass, link_mass, link_mass * l * l / 12.0});
   metrics[chain.base_link] = Eigen::Vector3d(base_mass, base_mass, base_inertia).asDiagonal();
-  return MetricConnection(chain, std::move(metrics), components);
+  return MetricConnection(chain, std::move(metrics), components,
+                          {{"link_mass", link_mass}, {"base_mass", base_mass}, {"base_inertia", base_inertia}});
 }
 
 CallbackConnection::CallbackConnection(const Chain& chain, Function function, unsigned components)
@@ -114,6 +119,8 @@ CallbackConnection::CallbackConnection(const Chain& chain, Function function, un
 
 void CallbackConnection::perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainState&,
                                           Eigen::Ref<Eigen::Matrix3Xd> p) const {
+  require_size("theta", theta.size(), chain().n_joints());
+  require_size("p columns", p.cols(), chain().n_joints());
   Eigen::Matrix3Xd out(3, chain().n_joints());
   function_(theta, out);
   if (out.cols() != chain().n_joints() || !out.allFinite())
@@ -124,6 +131,8 @@ void CallbackConnection::perturbation_map(const Eigen::Ref<const Eigen::VectorXd
 void perturbation_map_derivative(const PerturbationModel& model, const Eigen::Ref<const Eigen::VectorXd>& theta,
                                  Eigen::Ref<Eigen::MatrixXd> derivative) {
   const int n = model.chain().n_joints();
+  require_size("theta", theta.size(), n);
+  require_shape("derivative", derivative.rows(), derivative.cols(), 3, n * n);
   constexpr double h = 1e-3;
   static constexpr double offsets[4] = {-2.0, -1.0, 1.0, 2.0};
   static constexpr double weights[4] = {1.0 / 12.0, -8.0 / 12.0, 8.0 / 12.0, -1.0 / 12.0};

@@ -1,4 +1,5 @@
 #include "zpm/null_space.hpp"
+#include "zpm/checks.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -28,6 +29,11 @@ NullSpaceProjector::NullSpaceProjector(int n_joints, double rank_tolerance)
 
 int NullSpaceProjector::project(const Eigen::Ref<const Eigen::MatrixXd>& s,
                                 const Eigen::Ref<const Eigen::VectorXd>& delta, Eigen::Ref<Eigen::VectorXd> out) {
+  const Eigen::Index n = basis_.rows();
+  if (s.rows() > 3) throw std::invalid_argument("s must have at most 3 rows, got " + std::to_string(s.rows()));
+  require_size("s columns", s.cols(), n);
+  require_size("delta", delta.size(), n);
+  require_size("out", out.size(), n);
   const Eigen::Index r = s.rows();
   Small gram(r, r);
   gram.noalias() = s.lazyProduct(s.transpose());

@@ -1,4 +1,5 @@
 #include "zpm/ompl_space.hpp"
+#include "zpm/checks.hpp"
 
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/goals/GoalStates.h>
@@ -79,6 +80,8 @@ ob::SpaceInformationPtr make_space_information(std::shared_ptr<const CollisionWo
 void define_problem(ob::ProblemDefinition& problem, const Eigen::VectorXd& goal_shape, const RowMatrix& starts) {
   const auto& si = problem.getSpaceInformation();
   const int n = static_cast<int>(si->getStateDimension());
+  require_size("goal_shape", goal_shape.size(), n);
+  require_shape("starts", starts.rows(), starts.cols(), starts.rows(), n);
   ob::ScopedState<> state(si);
   as_vector(state.get(), n) = goal_shape;
   problem.clearStartStates();

@@ -10,7 +10,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "zpm/collision_world.hpp"
 #include "zpm/ompl_space.hpp"
+#include "zpm/parameters.hpp"
 #include "zpm/zpm_rrt.hpp"
 
 namespace zpm {
@@ -34,7 +36,9 @@ ob::PlannerPtr make_planner(const PlanRequest& request, const ob::SpaceInformati
     return planner;
   }
   if (request.planner == "rrt") return std::make_shared<SeededRRT>(si, request.seed);
-  throw std::invalid_argument("unknown planner '" + request.planner + "'");
+  std::string known;
+  for (const std::string& name : planner_names()) known += (known.empty() ? "" : ", ") + name;
+  throw std::invalid_argument("unknown planner '" + request.planner + "' (known: " + known + ")");
 }
 
 // Rows of the path with every straight segment cut into pieces of at most
@@ -62,21 +66,40 @@ const std::vector<std::string>& planner_names() {
   return names;
 }
 
+std::vector<PlannerParameter> planner_parameters(const std::string& planner) {
+  // A planner on a one-joint chain declares the same parameters as on any other.
+  static const auto model = std::make_shared<MetricConnection>(viscous_connection(Chain(2, 0, 0.5), 1.0, 7));
+  static const auto world = [] {
+    RowMatrix limits(1, 2);
+    limits << -1.0, 1.0;
+    return std::make_shared<CollisionWorld>(Chain(2, 0, 0.5), RowMatrix(0, 3), 0.01, limits, Eigen::Vector3d::Zero());
+  }();
+  PlanRequest request;
+  request.model = model;
+  request.planner = planner;
+  const ob::PlannerPtr instance = make_planner(request, make_space_information(world, 0));
+  std::vector<PlannerParameter> out;
+  for (const auto& [name, param] : instance->params().getParams())
+    out.push_back({name, param->getValue(), param->getRangeSuggestion()});
+  return out;
+}
+
 PlanOutcome plan_once(const PlanRequest& request) {
+  if (!request.model) throw std::invalid_argument("model must not be null");
+  if (!request.world) throw std::invalid_argument("world must not be null");
   const int n = request.world->chain().n_joints();
-  if (request.goal.size() != n || request.starts.cols() != n || request.starts.rows() == 0)
-    throw std::invalid_argument("goal and starts must have n_joints entries, and starts at least one row");
+  if (request.model->chain().n_joints() != n) throw std::invalid_argument("model and world must have the same chain");
+  if (request.goal.size() != n || !request.goal.allFinite())
+    throw std::invalid_argument("goal must have n_joints finite entries");
+  if (request.starts.cols() != n || request.starts.rows() == 0 || !request.starts.allFinite())
+    throw std::invalid_argument("starts must have at least one row of n_joints finite entries");
   if (!(request.time_limit > 0.0)) throw std::invalid_argument("time_limit must be positive");
-  if (!(request.resolution > 0.0)) throw std::invalid_argument("resolution must be positive");
+  if (!(request.resolution >= 0.0) || !std::isfinite(request.resolution))
+    throw std::invalid_argument("resolution must be >= 0 (0: the planner's dt)");
 
   const ob::SpaceInformationPtr si = make_space_information(request.world, request.seed);
   const ob::PlannerPtr planner = make_planner(request, si);
-  for (const auto& [name, value] : request.params) {
-    if (!planner->params().hasParam(name))
-      throw std::invalid_argument("planner '" + request.planner + "' has no parameter '" + name + "'");
-    if (!planner->params().setParam(name, value))
-      throw std::invalid_argument("parameter '" + name + "' cannot take the value '" + value + "'");
-  }
+  for (const auto& [name, value] : request.params) set_parameter(planner->params(), name, value);
 
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   define_problem(*pdef, request.goal, request.starts);
@@ -101,7 +124,10 @@ PlanOutcome plan_once(const PlanRequest& request) {
   std::vector<Eigen::VectorXd> states;
   for (std::size_t k = geometric.getStateCount(); k-- > 0;) states.emplace_back(as_vector(geometric.getState(k), n));
   const auto* zpm = dynamic_cast<const ZPMRRT*>(planner.get());
-  std::size_t entry = zpm ? states.size() - 1 - zpm->getZpmEnd() : 0;
+  // RRT's segments are cut as finely as ZPM-RRT's steps would be by default.
+  const double resolution =
+      request.resolution > 0.0 ? request.resolution : zpm ? zpm->getStepSize() : SteeringSettings{}.dt;
+  std::size_t entry = zpm ? states.size() - zpm->getZpmStateCount() : 0;
   // The path ends on a start shape to within the goal threshold; snap to the
   // nearest one so that the path begins exactly there.
   Eigen::Index nearest = 0;
@@ -109,11 +135,14 @@ PlanOutcome plan_once(const PlanRequest& request) {
   const Eigen::VectorXd start = request.starts.row(nearest).transpose();
   if ((start - states.front()).norm() > 0.0) {
     CollisionWorld::Query query(*request.world);
-    if (!request.world->is_motion_valid(start, states.front(), query)) return outcome;
+    if (!request.world->is_motion_valid(start, states.front(), query)) {
+      outcome.status = "Refused: the snap onto the nearest start shape collides";
+      return outcome;
+    }
     states.insert(states.begin(), start);
     if (zpm) ++entry;
   }
-  outcome.path = densify(states, request.resolution, entry);
+  outcome.path = densify(states, resolution, entry);
   outcome.zpm_entry = static_cast<int>(entry);
   outcome.exact = zpm != nullptr && entry == 0;
   if (zpm) outcome.smoothing_reduction = zpm->getSmoothingReduction();

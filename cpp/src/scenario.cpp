@@ -1,5 +1,8 @@
 #include "zpm/scenario.hpp"
 
+#include "zpm/checks.hpp"
+#include "zpm/collision_world.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -28,34 +31,53 @@ Scenario load_emplacement(const std::string& path, int n_obstacles) {
   const auto& robot = data.at("robot");
   const int n_links = robot.at("n_links");
   const Chain chain(n_links, robot.at("base_link"), 1.0 / n_links);
-  Scenario scene;
-  scene.name = n_obstacles == 0 ? "obstacle-free" : "emplacement-" + key;
-  scene.drag_ratio = robot.at("drag_ratio");
-  scene.model = std::make_shared<MetricConnection>(viscous_connection(chain, scene.drag_ratio, kAllComponents));
   const int n = chain.n_joints();
-  const std::vector<double> goal = data.at("goal");
-  if (static_cast<int>(goal.size()) != n) throw std::invalid_argument("goal has the wrong length");
-  scene.goal = Eigen::Map<const Eigen::VectorXd>(goal.data(), n);
+  const auto model = std::make_shared<MetricConnection>(viscous_connection(chain, robot.at("drag_ratio"), kAllComponents));
+  const std::vector<double> goal_values = data.at("goal");
+  require_size("goal", static_cast<Eigen::Index>(goal_values.size()), n);
+  const Eigen::VectorXd goal = Eigen::Map<const Eigen::VectorXd>(goal_values.data(), n);
   const std::vector<std::vector<double>> circles = layouts.at(key);
-  scene.obstacles.resize(static_cast<Eigen::Index>(circles.size()), 3);
+  RowMatrix obstacles(static_cast<Eigen::Index>(circles.size()), 3);
   for (std::size_t k = 0; k < circles.size(); ++k)
-    scene.obstacles.row(static_cast<Eigen::Index>(k)) << circles[k].at(0), circles[k].at(1), circles[k].at(2);
+    obstacles.row(static_cast<Eigen::Index>(k)) << circles[k].at(0), circles[k].at(1), circles[k].at(2);
   const std::vector<double> limits = data.at("joint_limits");
-  scene.joint_limits.resize(n, 2);
-  scene.joint_limits.col(0).setConstant(limits.at(0));
-  scene.joint_limits.col(1).setConstant(limits.at(1));
-  scene.link_radius = data.at("link_radius");
-  scene.world = std::make_shared<CollisionWorld>(chain, scene.obstacles, scene.link_radius, scene.joint_limits,
-                                                 Pose2::Zero());
+  RowMatrix joint_limits(n, 2);
+  joint_limits.col(0).setConstant(limits.at(0));
+  joint_limits.col(1).setConstant(limits.at(1));
+  const auto world = std::make_shared<CollisionWorld>(chain, obstacles, data.at("link_radius"), joint_limits,
+                                                      Pose2::Zero());
 
   const RowMatrix all = u_shapes(chain);
-  CollisionWorld::Query query(*scene.world);
+  CollisionWorld::Query query(*world);
   std::vector<Eigen::Index> free;
   for (Eigen::Index r = 0; r < all.rows(); ++r)
-    if (scene.world->is_valid(all.row(r).transpose(), query)) free.push_back(r);
-  scene.starts.resize(static_cast<Eigen::Index>(free.size()), n);
-  for (std::size_t k = 0; k < free.size(); ++k) scene.starts.row(static_cast<Eigen::Index>(k)) = all.row(free[k]);
-  return scene;
+    if (world->is_valid(all.row(r).transpose(), query)) free.push_back(r);
+  RowMatrix starts(static_cast<Eigen::Index>(free.size()), n);
+  for (std::size_t k = 0; k < free.size(); ++k) starts.row(static_cast<Eigen::Index>(k)) = all.row(free[k]);
+
+  ChainState state(chain);
+  forward_kinematics(chain, goal, state);
+  const Eigen::Matrix2d targets = hand_positions(chain, state).transpose();
+  return make_scenario(n_obstacles == 0 ? "obstacle-free" : "emplacement-" + key, model, world, goal,
+                       std::move(starts), targets);
+}
+
+Scenario make_scenario(std::string name, std::shared_ptr<const PerturbationModel> model,
+                       std::shared_ptr<const CollisionWorld> world, Eigen::VectorXd goal, RowMatrix starts,
+                       const Eigen::Matrix2d& targets) {
+  if (!model) throw std::invalid_argument("model must not be null");
+  if (!world) throw std::invalid_argument("world must not be null");
+  const int n = model->chain().n_joints();
+  if (world->chain().n_links != model->chain().n_links || world->chain().base_link != model->chain().base_link ||
+      world->chain().link_length != model->chain().link_length)
+    throw std::invalid_argument("world must be of the model's chain");
+  require_size("goal", goal.size(), n);
+  require_finite("goal", goal);
+  if (starts.rows() == 0) throw std::invalid_argument("starts must have at least one row");
+  require_shape("starts", starts.rows(), starts.cols(), starts.rows(), n);
+  require_finite("starts", starts);
+  require_finite("targets", targets);
+  return Scenario{std::move(name), std::move(model), std::move(world), std::move(goal), std::move(starts), targets};
 }
 
 }  // namespace zpm

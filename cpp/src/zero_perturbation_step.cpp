@@ -1,4 +1,5 @@
 #include "zpm/zero_perturbation_step.hpp"
+#include "zpm/checks.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -40,6 +41,7 @@ bool ZeroPerturbationStep::project(const Eigen::Ref<const Eigen::VectorXd>& shap
 
 void ZeroPerturbationStep::projector_matrix(const Eigen::Ref<const Eigen::VectorXd>& shape,
                                             Eigen::Ref<Eigen::MatrixXd> out) {
+  require_shape("out", out.rows(), out.cols(), model_->chain().n_joints(), model_->chain().n_joints());
   model_->perturbation_map(shape, state_, p_);
   model_->select_rows(p_, rows_);
   for (Eigen::Index j = 0; j < out.cols(); ++j) {
@@ -62,6 +64,10 @@ void ZeroPerturbationStep::mean_rows(const Eigen::Ref<const Eigen::VectorXd>& cu
 bool ZeroPerturbationStep::solve(const Eigen::Ref<const Eigen::VectorXd>& current,
                                  const Eigen::Ref<const Eigen::VectorXd>& u, double length,
                                  Eigen::Ref<Eigen::VectorXd> d, const Eigen::Ref<const Eigen::MatrixXd>* warm) {
+  const Eigen::Index n = model_->chain().n_joints();
+  require_size("current", current.size(), n);
+  require_size("u", u.size(), n);
+  require_size("d", d.size(), n);
   if (warm) {
     projector_.project(*warm, u, direction_);
     if (!(direction_.norm() > kPerpendicular * u.norm())) return false;

@@ -21,28 +21,41 @@ ZPMRRT::ZPMRRT(const ob::SpaceInformationPtr& si, std::shared_ptr<const Perturba
     : ob::Planner(si, "ZPMRRT"),
       model_(std::move(model)),
       motion_valid_([this](const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return motionValid(a, b); }) {
+  if (!model_) throw ompl::Exception(getName(), "model must not be null");
   specs_.approximateSolutions = false;
   specs_.directed = true;
   specs_.multithreaded = false;
   // Defaults chosen by measurement on the three emplacement scenes, 30 seeds
   // each: dt 0.1 and vertex spacing 0.5 beat
-  // DESIGN.md's starting point (0.05, 0.2) by 2-8x in median and 90th
+  // the values first tried (0.05, 0.2) by 2-8x in median and 90th
   // percentile planning time; the fourth-order step keeps the drift of a
   // 0.1 rad step near 1e-9.
-  declareParam<double>("dt", this, &ZPMRRT::setStepSize, &ZPMRRT::getStepSize, "0.005:0.005:0.5");
-  declareParam<double>("vertex_spacing", this, &ZPMRRT::setVertexSpacing, &ZPMRRT::getVertexSpacing, "0.01:0.01:2.");
-  declareParam<double>("start_bias", this, &ZPMRRT::setStartBias, &ZPMRRT::getStartBias, "0.:.05:1.");
+  declareParam<double>("dt", this, &ZPMRRT::setStepSize, &ZPMRRT::getStepSize, kStepSizeRange.suggestion());
+  declareParam<double>("vertex_spacing", this, &ZPMRRT::setVertexSpacing, &ZPMRRT::getVertexSpacing,
+                       kVertexSpacingRange.suggestion());
+  declareParam<double>("goal_bias", this, &ZPMRRT::setGoalBias, &ZPMRRT::getGoalBias, kGoalBiasRange.suggestion());
   declareParam<std::string>("connection", this, &ZPMRRT::setConnection, &ZPMRRT::getConnection, "exact,hop");
-  declareParam<double>("connect_radius", this, &ZPMRRT::setConnectRadius, &ZPMRRT::getConnectRadius, "0.01:0.01:3.");
-  declareParam<double>("alpha", this, &ZPMRRT::setAlpha, &ZPMRRT::getAlpha, "0.01:0.01:3.");
-  declareParam<double>("max_extension", this, &ZPMRRT::setMaxExtension, &ZPMRRT::getMaxExtension, "0.1:0.1:100.");
-  declareParam<int>("smoothing_passes", this, &ZPMRRT::setSmoothingPasses, &ZPMRRT::getSmoothingPasses, "0:1:10");
+  declareParam<double>("connect_radius", this, &ZPMRRT::setConnectRadius, &ZPMRRT::getConnectRadius,
+                       kConnectRadiusRange.suggestion());
+  declareParam<double>("alpha", this, &ZPMRRT::setAlpha, &ZPMRRT::getAlpha, kAlphaRange.suggestion());
+  declareParam<double>("max_extension", this, &ZPMRRT::setMaxExtension, &ZPMRRT::getMaxExtension,
+                       kMaxArcRange.suggestion());
+  declareParam<int>("smoothing_passes", this, &ZPMRRT::setSmoothingPasses, &ZPMRRT::getSmoothingPasses,
+                    kSmoothingPassesRange.suggestion());
 }
 
 void ZPMRRT::setConnection(const std::string& connection) {
   if (connection != "exact" && connection != "hop")
-    throw std::invalid_argument("connection must be \"exact\" or \"hop\", got \"" + connection + "\"");
+    throw ompl::Exception(getName(), "connection must be one of {exact,hop}, got '" + connection + "'");
   connection_ = connection;
+}
+
+double ZPMRRT::checked(const ParameterRange& range, const std::string& name, double value) const {
+  try {
+    return range.check(name, value);
+  } catch (const std::invalid_argument& error) {
+    throw ompl::Exception(getName(), error.what());
+  }
 }
 
 ZPMRRT::~ZPMRRT() {
@@ -55,7 +68,7 @@ void ZPMRRT::setup() {
   Planner::setup();
   if (static_cast<int>(si_->getStateDimension()) != model_->chain().n_joints())
     throw ompl::Exception(getName(), "the state space dimension differs from the model's joint count");
-  for (std::shared_ptr<Tree>* tree : {&nn_, &start_nn_}) {
+  for (std::shared_ptr<Tree>* tree : {&nn_, &goal_trees_}) {
     if (!*tree) tree->reset(ompl::tools::SelfConfig::getDefaultNearestNeighbors<Motion*>(this));
     (*tree)->setDistanceFunction([this](const Motion* a, const Motion* b) { return distanceFunction(a, b); });
   }
@@ -68,10 +81,10 @@ void ZPMRRT::clear() {
   sampler_.reset();
   freeMemory();
   if (nn_) nn_->clear();
-  if (start_nn_) start_nn_->clear();
-  lastGoalMotion_ = nullptr;
-  joined_main_ = joined_start_ = nullptr;
-  zpm_end_ = 0;
+  if (goal_trees_) goal_trees_->clear();
+  last_goal_motion_ = nullptr;
+  joined_main_ = joined_goal_ = nullptr;
+  zpm_state_count_ = 0;
   smoothing_reduction_ = 0.0;
   connection_path_.resize(0, 0);
 }
@@ -87,7 +100,7 @@ void ZPMRRT::freeTree(Tree& tree, const ob::SpaceInformationPtr& si) {
 
 void ZPMRRT::freeMemory() {
   if (nn_) freeTree(*nn_, si_);
-  if (start_nn_) freeTree(*start_nn_, si_);
+  if (goal_trees_) freeTree(*goal_trees_, si_);
 }
 
 bool ZPMRRT::motionValid(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const {
@@ -174,7 +187,7 @@ constexpr std::size_t kConnectionsPerVertex = 2;
 
 bool ZPMRRT::joinTrees(Motion* motion, bool in_main_tree, const ob::PlannerTerminationCondition& ptc) {
   const int n = model_->chain().n_joints();
-  Tree& other = in_main_tree ? *start_nn_ : *nn_;
+  Tree& other = in_main_tree ? *goal_trees_ : *nn_;
   std::vector<Motion*> near;
   other.nearestR(motion, connect_radius_, near);
   std::sort(near.begin(), near.end(), [&](const Motion* a, const Motion* b) {
@@ -182,14 +195,14 @@ bool ZPMRRT::joinTrees(Motion* motion, bool in_main_tree, const ob::PlannerTermi
   });
   for (std::size_t k = 0; k < std::min(near.size(), kConnectionsPerVertex) && !ptc; ++k) {
     Motion* main = in_main_tree ? motion : near[k];
-    Motion* start = in_main_tree ? near[k] : motion;
+    Motion* goal_side = in_main_tree ? near[k] : motion;
     Connection connection =
-        connector_->connect(as_vector(main->state, n), as_vector(start->state, n), motion_valid_,
+        connector_->connect(as_vector(main->state, n), as_vector(goal_side->state, n), motion_valid_,
                             [&ptc] { return ptc.eval(); });
     if (connection.connected()) {
       connection_path_ = std::move(connection.path);
       joined_main_ = main;
-      joined_start_ = start;
+      joined_goal_ = goal_side;
       return true;
     }
   }
@@ -238,13 +251,13 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     OMPL_ERROR("%s: there are no valid initial states", getName().c_str());
     return ob::PlannerStatus::INVALID_START;
   }
-  if (exact && start_nn_->size() == 0)
+  if (exact && goal_trees_->size() == 0)
     for (std::size_t i = 0; i < goals.size(); ++i) {
       if (!si_->isValid(goal->getState(i))) continue;
       auto* root = new Motion(si_);
       si_->copyState(root->state, goal->getState(i));
       root->root_goal = static_cast<int>(i);
-      start_nn_->add(root);
+      goal_trees_->add(root);
     }
   if (!sampler_) sampler_ = si_->allocStateSampler();
   if (!steering_ || steering_->settings().dt != steering_settings_.dt ||
@@ -258,7 +271,7 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
   connector_ = std::make_unique<ZpmConnector>(model_, connector_settings,
                                               static_cast<std::uint_fast32_t>(rng_.uniformInt(0, 1 << 30)));
   connection_path_.resize(0, 0);
-  joined_main_ = joined_start_ = nullptr;
+  joined_main_ = joined_goal_ = nullptr;
   OMPL_INFORM("%s: starting planning with %u states already in datastructure", getName().c_str(), nn_->size());
 
   Motion* solution = nullptr;  // hop mode: the vertex that hops to goals[goal_index]
@@ -278,7 +291,7 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
   Eigen::VectorXd sample(n);
   while (!solved && !ptc) {
     int towards = -1;  // the goal state sampled, if any
-    if (rng_.uniform01() < start_bias_) {
+    if (rng_.uniform01() < goal_bias_) {
       towards = rng_.uniformInt(0, static_cast<int>(goals.size()) - 1);
       si_->copyState(sample_motion.state, goal->getState(towards));
     } else {
@@ -289,17 +302,17 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     if (towards >= 0) parent->exhausted[towards] = true;
     sample = as_vector(sample_motion.state, n);
     Motion* newest = extendTree(*nn_, parent, sample, towards, [&](Motion* v) { return solved = reaches_goal(v); }, ptc);
-    if (solved || ptc || !exact || start_nn_->size() == 0) continue;
+    if (solved || ptc || !exact || goal_trees_->size() == 0) continue;
     // RRT-Connect's second half: the goal-state trees grow towards the main tree's newest vertex.
     si_->copyState(target_motion.state, newest ? newest->state : sample_motion.state);
-    Motion* from = start_nn_->nearest(&target_motion);
-    extendTree(*start_nn_, from, as_vector(target_motion.state, n), -1,
+    Motion* from = goal_trees_->nearest(&target_motion);
+    extendTree(*goal_trees_, from, as_vector(target_motion.state, n), -1,
                [&](Motion* w) { return solved = joinTrees(w, false, ptc); }, ptc);
   }
   si_->freeState(sample_motion.state);
   si_->freeState(target_motion.state);
   if (!solved) {
-    OMPL_INFORM("%s: no start shape reached; created %u states", getName().c_str(), nn_->size() + start_nn_->size());
+    OMPL_INFORM("%s: no goal state reached; created %u states", getName().c_str(), nn_->size() + goal_trees_->size());
     return ob::PlannerStatus::TIMEOUT;
   }
 
@@ -318,13 +331,13 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     std::vector<Eigen::VectorXd> arc;
     for (Eigen::Index r = 1; r + 1 < connection_path_.rows(); ++r) arc.emplace_back(connection_path_.row(r).transpose());
     zpm_path.arcs.push_back(std::move(arc));
-    zpm_path.vertices.emplace_back(as_vector(joined_start_->state, n));
-    for (Motion* m = joined_start_; m->parent != nullptr; m = m->parent) {
+    zpm_path.vertices.emplace_back(as_vector(joined_goal_->state, n));
+    for (Motion* m = joined_goal_; m->parent != nullptr; m = m->parent) {
       zpm_path.arcs.emplace_back(m->arc.rbegin(), m->arc.rend());  // travelled from the vertex to its parent
       zpm_path.vertices.emplace_back(as_vector(m->parent->state, n));
     }
     goal_index = [&] {
-      const Motion* root = joined_start_;
+      const Motion* root = joined_goal_;
       while (root->parent != nullptr) root = root->parent;
       return root->root_goal;
     }();
@@ -334,7 +347,7 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
   smoothing_reduction_ = unsmoothed - zpm_path.arc_length();
 
   std::vector<Eigen::VectorXd> dense = zpm_path.dense();
-  zpm_end_ = dense.size() - 1;
+  zpm_state_count_ = dense.size();
   if ((goals[goal_index] - dense.back()).norm() > 0.0) dense.push_back(goals[goal_index]);  // the hop
   auto path = std::make_shared<ompl::geometric::PathGeometric>(si_);
   ob::State* state = si_->allocState();
@@ -344,9 +357,9 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
   }
   si_->freeState(state);
   pdef_->addSolutionPath(path, false, 0.0, getName());
-  lastGoalMotion_ = exact ? nullptr : solution;  // exact mode: the goal-state trees' roots are the goal vertices
+  last_goal_motion_ = exact ? nullptr : solution;  // exact mode: the goal-state trees' roots are the goal vertices
   OMPL_INFORM("%s: created %u states; path of %zu states, ZPM part %zu", getName().c_str(),
-              nn_->size() + start_nn_->size(), dense.size(), zpm_end_ + 1);
+              nn_->size() + goal_trees_->size(), dense.size(), zpm_state_count_);
   return ob::PlannerStatus::EXACT_SOLUTION;
 }
 
@@ -354,7 +367,7 @@ void ZPMRRT::getPlannerData(ob::PlannerData& data) const {
   Planner::getPlannerData(data);
   std::vector<Motion*> motions;
   if (nn_) nn_->list(motions);
-  if (lastGoalMotion_) data.addGoalVertex(ob::PlannerDataVertex(lastGoalMotion_->state));
+  if (last_goal_motion_) data.addGoalVertex(ob::PlannerDataVertex(last_goal_motion_->state));
   for (const Motion* motion : motions) {
     if (motion->parent == nullptr)
       data.addStartVertex(ob::PlannerDataVertex(motion->state));
@@ -363,7 +376,7 @@ void ZPMRRT::getPlannerData(ob::PlannerData& data) const {
   }
   // The goal-state trees: roots are goal states, edges point away from them.
   motions.clear();
-  if (start_nn_) start_nn_->list(motions);
+  if (goal_trees_) goal_trees_->list(motions);
   for (const Motion* motion : motions) {
     if (motion->parent == nullptr)
       data.addGoalVertex(ob::PlannerDataVertex(motion->state));

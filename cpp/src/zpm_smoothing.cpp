@@ -17,7 +17,7 @@ double polyline_length(const Eigen::VectorXd& from, const std::vector<Eigen::Vec
 
 class Smoother {
  public:
-  Smoother(ZpmConnector& connector, const ZpmConnector::MotionCheck& motion_valid, ompl::RNG& rng,
+  Smoother(ZpmConnector& connector, const MotionCheck& motion_valid, ompl::RNG& rng,
            const std::function<bool()>& stop)
       : connector_(connector), motion_valid_(motion_valid), rng_(rng), stop_(stop) {}
 
@@ -57,7 +57,7 @@ class Smoother {
   }
 
   ZpmConnector& connector_;
-  const ZpmConnector::MotionCheck& motion_valid_;
+  const MotionCheck& motion_valid_;
   ompl::RNG& rng_;
   const std::function<bool()>& stop_;
   int kept_ = 0;
@@ -80,7 +80,7 @@ double ZpmPath::arc_length() const {
   return length;
 }
 
-int smooth_zpm_path(ZpmPath& path, ZpmConnector& connector, const ZpmConnector::MotionCheck& motion_valid,
+int smooth_zpm_path(ZpmPath& path, ZpmConnector& connector, const MotionCheck& motion_valid,
                     ompl::RNG& rng, int passes, const std::function<bool()>& stop) {
   Smoother smoother(connector, motion_valid, rng, stop);
   for (int pass = 0; pass < passes && path.vertices.size() > 2; ++pass) {

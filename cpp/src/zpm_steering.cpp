@@ -1,5 +1,7 @@
 #include "zpm/zpm_steering.hpp"
 
+#include "zpm/collision_world.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -10,8 +12,8 @@ ZpmSteering::ZpmSteering(std::shared_ptr<const PerturbationModel> model, const S
     : model_(std::move(model)),
       settings_(settings),
       zero_step_(model_, settings.max_iterations, settings.residual_tolerance, settings.rank_tolerance) {
-  if (!(settings.dt > 0.0) || !std::isfinite(settings.dt)) throw std::invalid_argument("dt must be positive");
-  if (!(settings.max_arc > 0.0)) throw std::invalid_argument("max_arc must be positive");
+  kStepSizeRange.check("dt", settings.dt);
+  kMaxArcRange.check("max_arc", settings.max_arc);
   const int n = model_->chain().n_joints();
   delta_.resize(n);
   next_.resize(n);
@@ -66,11 +68,12 @@ SteeredPath steer(std::shared_ptr<const PerturbationModel> model, const Collisio
                   const Eigen::VectorXd& from, const Eigen::VectorXd& target, const SteeringSettings& settings,
                   double target_tolerance) {
   const int n = model->chain().n_joints();
-  if (from.size() != n || target.size() != n) throw std::invalid_argument("from and target need n_joints entries");
+  if (from.size() != n) throw std::invalid_argument("from must have n_joints entries");
+  if (target.size() != n) throw std::invalid_argument("target must have n_joints entries");
   ZpmSteering steering(std::move(model), settings);
   std::unique_ptr<CollisionWorld::Query> query;
   if (world) query = std::make_unique<CollisionWorld::Query>(*world);
-  const ZpmSteering::MotionCheck valid = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  const MotionCheck valid = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
     return world == nullptr || world->is_motion_valid(a, b, *query);
   };
   std::vector<Eigen::VectorXd> states{from};

@@ -7,7 +7,8 @@ from .exact_connection import ZpmConnection, connect_on_zpm
 from .integration import DEFAULT_MAX_STEP, integrate_base
 from . import scenarios
 from .models import COMPONENTS, ChainModel, CustomChain, FreeFloatingChain, ViscousChain
-from .planning import PLANNERS, PlanResult, plan, steer_along_zpm
+from .planning import PLANNERS, PlannerParameter, PlanResult, SteeredPath, plan, planner_parameters, steer_along_zpm
+from .scenarios import Scenario
 
 try:
     __version__ = version("zpm")
@@ -25,9 +26,13 @@ __all__ = [
     "ViscousChain",
     "integrate_base",
     "PLANNERS",
+    "PlannerParameter",
     "PlanResult",
     "plan",
+    "planner_parameters",
+    "Scenario",
     "scenarios",
+    "SteeredPath",
     "steer_along_zpm",
     "ZpmConnection",
     "__version__",

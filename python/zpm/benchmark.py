@@ -94,6 +94,26 @@ def median_time(function, repeat: int = 7) -> float:
     return float(np.median(timer.repeat(repeat=repeat, number=number))) / number
 
 
+BATCH = 1000
+"""Shapes per call of the batched perturbation_map timing."""
+
+
+def api_timings() -> dict:
+    """Seconds per call of the public Python API at 13 links, on zpm_bench's inputs.
+
+    ``perturbation_map`` and ``project_onto_zpm`` of one shape, and
+    ``perturbation_map`` of :data:`BATCH` shapes at once (per shape).
+    """
+    model = ViscousChain(13)
+    theta, delta = bench_shape(12), bench_target(12) - bench_shape(12)
+    batch = np.tile(theta, (BATCH, 1))
+    return {
+        "perturbation_map_s": median_time(lambda: model.perturbation_map(theta)),
+        "project_onto_zpm_s": median_time(lambda: model.project_onto_zpm(theta, delta)),
+        "batched_perturbation_map_s": median_time(lambda: model.perturbation_map(batch)) / BATCH,
+    }
+
+
 def python_timings() -> dict:
     """numpy reference and zpm's Python API on zpm_bench's inputs, seconds per call."""
     out = {}
@@ -136,7 +156,7 @@ def kernel(kernels: list, name: str) -> float:
     raise KeyError(name)
 
 
-def targets(kernels: list, planning: list, python: dict, connections: dict | None) -> list[dict]:
+def targets(kernels: list, planning: list, python: dict, api: dict, connections: dict | None) -> list[dict]:
     """Each performance target of the benchmark issue, measured."""
     step13 = kernel(kernels, "BM_ZpmStepProjector/links:13")
     step101 = kernel(kernels, "BM_ZpmStepProjector/links:101")
@@ -150,6 +170,24 @@ def targets(kernels: list, planning: list, python: dict, connections: dict | Non
          "measured": f"{growth:.1f}x (exponent {math.log(growth) / math.log(101 / 13):.2f} in the link count)",
          "met": growth <= 10},
     ]
+    # The issue's budgets were set where P took 0.47 us in C++; machines here
+    # differ by up to 1.8x, so each is met as a ratio to this run's C++ P.
+    p13 = kernel(kernels, "BM_PerturbationMapViscous/links:13") * 1e-9
+    for label, key, budget in [("perturbation_map", "perturbation_map_s", 1.5e-6),
+                               ("project_onto_zpm", "project_onto_zpm_s", 2.5e-6)]:
+        ratio, allowed = api[key] / p13, budget / 0.47e-6
+        out.append({
+            "target": f"{label} from Python at 13 links <= {budget * 1e6:g} us where C++ P takes 0.47 us "
+                      f"(<= {allowed:.1f}x the C++ P time)",
+            "measured": f"{api[key] * 1e6:.2f} us, {ratio:.1f}x the C++ P time ({p13 * 1e6:.2f} us)",
+            "met": ratio <= allowed,
+        })
+    batched = api["batched_perturbation_map_s"] / p13
+    out.append({
+        "target": f"batched perturbation_map of {BATCH:,} shapes from Python <= 1.5x the C++ time per shape",
+        "measured": f"{api['batched_perturbation_map_s'] * 1e9:,.0f} ns per shape, {batched:.2f}x",
+        "met": batched <= 1.5,
+    })
     if connections is not None:
         rate = connections["connected"] / connections["pairs"]
         out.append({
@@ -227,7 +265,7 @@ def run(out: Path, binary: str | None, seeds: int, time_limit: float, min_time: 
         command: str, connection_pairs: int = 1000) -> dict:
     kernels, planning, connections = run_zpm_bench(find_binary(binary), seeds, time_limit, min_time, repetitions,
                                                    connection_pairs)
-    python = python_timings()
+    python, api = python_timings(), api_timings()
     results = {
         "date": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
         "command": command,
@@ -238,10 +276,11 @@ def run(out: Path, binary: str | None, seeds: int, time_limit: float, min_time: 
                      "repetitions": repetitions, "connection_pairs": connection_pairs},
         "kernels": kernels,
         "python": {str(n): row for n, row in python.items()},
+        "api": api,
         "planning": planning,
         "connections": connections,
     }
-    results["targets"] = targets(kernels, planning, python, connections)
+    results["targets"] = targets(kernels, planning, python, api, connections)
     out.mkdir(parents=True, exist_ok=True)
     (out / "latest.json").write_text(json.dumps(results, indent=1))
     (out / "latest.md").write_text(markdown(results))

@@ -12,7 +12,6 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__, benchmark, experiments, scenarios
-from ._io import write_text
 from .drawing import draw
 from .protocol import SHAPE_TOLERANCE
 from .summary import one_line
@@ -175,13 +174,7 @@ def run_bench(args) -> int:
                                 args.repetitions, benchmark.default_command(args.argv), args.connection_pairs)
     except FileNotFoundError as error:
         raise CommandError(str(error)) from error
-    table = benchmark.markdown(results)
-    print(table)
-    readme = out.parent / "README.md"
-    begin, end = "<!-- latest results -->", "<!-- end of latest results -->"
-    if readme.exists() and begin in (text := readme.read_text()) and end in text:
-        head, rest = text.split(begin, 1)
-        write_text(readme, head + begin + "\n" + table + end + rest.split(end, 1)[1])
+    print(benchmark.markdown(results))
     print(f"wrote {out / 'latest.json'}, {out / 'latest.md'}")
     return 0 if all(t["met"] for t in results["targets"]) else 1
 

@@ -15,8 +15,8 @@ class CollisionWorld:
     The base is held static at ``base_pose`` while checking, the paper's
     definition of a collision-free path. Links are capsules of radius
     ``link_radius`` around their segments; links that are not neighbours must
-    not touch; obstacles are circles. Immutable after construction and safe to
-    share between threads.
+    not touch; obstacles are circles. Immutable (every attribute is a
+    read-only view of the compiled world) and safe to share between threads.
 
     Parameters
     ----------
@@ -31,6 +31,8 @@ class CollisionWorld:
     base_pose : array_like, shape (3,)
         World pose ``(x, y, psi)`` of the base.
     """
+
+    __slots__ = ("_core", "_model")
 
     def __init__(self, model: ChainModel, obstacles, link_radius: float, joint_limits, base_pose=(0.0, 0.0, 0.0)):
         if not isinstance(model, ChainModel):
@@ -50,19 +52,51 @@ class CollisionWorld:
         base_pose = as_array(base_pose, "base_pose", (3,))
         if np.any(np.abs(base_pose) > MAX_LENGTH):
             raise ValueError(f"base_pose must lie within {MAX_LENGTH:g} of the origin")
-        self.model = model
-        self.obstacles = obstacles
-        self.link_radius = link_radius
-        self.joint_limits = joint_limits
-        self.base_pose = base_pose
-        self._core = _core.CollisionWorld(model._chain, obstacles, link_radius, joint_limits, base_pose)
+        world = _core.CollisionWorld(model._chain, obstacles, link_radius, joint_limits, base_pose)
+        object.__setattr__(self, "_core", world)
+        object.__setattr__(self, "_model", model)
 
-    def _theta(self, theta) -> np.ndarray:
-        return as_array(theta, "theta", (self.model.n_joints,))
+    @classmethod
+    def _from_core(cls, core: _core.CollisionWorld, model: ChainModel) -> "CollisionWorld":
+        """Wrap a compiled world (e.g. a scenario's) without rebuilding it."""
+        world = object.__new__(cls)
+        object.__setattr__(world, "_core", core)
+        object.__setattr__(world, "_model", model)
+        return world
+
+    def __setattr__(self, name, value):
+        raise AttributeError("CollisionWorld is immutable; build a new one instead")
+
+    __delattr__ = __setattr__
+
+    @property
+    def model(self) -> ChainModel:
+        """The chain model whose geometry is checked."""
+        return self._model
+
+    @property
+    def obstacles(self) -> np.ndarray:
+        """Circles ``(x, y, r)`` in the world frame, shape (k, 3), read-only."""
+        return self._core.obstacles
+
+    @property
+    def link_radius(self) -> float:
+        """Capsule radius of every link."""
+        return self._core.link_radius
+
+    @property
+    def joint_limits(self) -> np.ndarray:
+        """``(lower, upper)`` per joint (rad), shape (n_joints, 2), read-only."""
+        return self._core.joint_limits
+
+    @property
+    def base_pose(self) -> np.ndarray:
+        """World pose ``(x, y, psi)`` of the base, read-only."""
+        return self._core.base_pose
 
     def is_valid(self, theta) -> bool:
         """True if ``theta`` is inside the joint limits and nothing touches."""
-        return self._core.is_valid(self._theta(theta))
+        return self._core.is_valid(theta)
 
     def is_motion_valid(self, start, end) -> bool:
         """True if the straight joint motion from ``start`` to ``end`` is valid throughout.
@@ -72,8 +106,7 @@ class CollisionWorld:
         the joints between them can move it; otherwise the motion is bisected.
         Both ends must be valid; a gap below 1e-9 counts as contact.
         """
-        return self._core.is_motion_valid(as_array(start, "start", (self.model.n_joints,)),
-                                          as_array(end, "end", (self.model.n_joints,)))
+        return self._core.is_motion_valid(start, end)
 
     def clearance(self, theta) -> float:
         """Signed distance to the nearest contact (obstacle or non-adjacent link).
@@ -82,4 +115,4 @@ class CollisionWorld:
         link axes cross, where it is ``-2 link_radius``. Joint
         limits are not part of it; ``inf`` when there is nothing to touch.
         """
-        return self._core.clearance(self._theta(theta))
+        return self._core.clearance(theta)

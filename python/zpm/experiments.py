@@ -8,7 +8,6 @@ figures from those files alone and :mod:`zpm.summary` the tables.
 
 from __future__ import annotations
 
-import dataclasses
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor, as_completed
@@ -16,6 +15,7 @@ from pathlib import Path
 from typing import Callable
 
 import numpy as np
+from tqdm import tqdm
 
 from . import scenarios
 from .metrics import resample
@@ -39,18 +39,14 @@ ZPM connection (zpm's default), ZPM-RRT with the paper's off-ZPM hop, and OMPL's
 
 def progress(items: list, label: str, work: Callable, jobs: int) -> list:
     """Map ``work`` over ``items`` on ``jobs`` threads (planning releases the GIL), with a
-    progress bar on a terminal."""
+    progress bar (tqdm: rate and ETA) when standard error is a terminal."""
     results = [None] * len(items)
-    show = sys.stderr.isatty()
-    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool, \
+            tqdm(total=len(items), desc=label, unit="trial", disable=not sys.stderr.isatty()) as bar:
         futures = {pool.submit(work, item): i for i, item in enumerate(items)}
-        for done, future in enumerate(as_completed(futures), start=1):
+        for future in as_completed(futures):
             results[futures[future]] = future.result()
-            if show:
-                bar = "#" * (30 * done // len(items))
-                print(f"\r{label:12} [{bar:30}] {done}/{len(items)}", end="", file=sys.stderr, flush=True)
-    if show:
-        print(file=sys.stderr)
+            bar.update()
     return results
 
 
@@ -141,7 +137,7 @@ def run_tvlqr(out: Path, trials: int = 30, seed: int = 0, time_limit: float = 10
         index = tvlqr_start(scene, s)
         row, path = _tvlqr_trial(scene, index, s, BASE_WEIGHT, samples, iterations)
         rows, paths = [row], {} if path is None else {path_key("tvlqr", None, s): path}
-        single = dataclasses.replace(scene, starts=scene.starts[index : index + 1])
+        single = scene.replace(starts=scene.starts[index : index + 1])
         for method in ("zpm-rrt", "zpm-rrt-hop"):
             row, more = _planned(single, method, s, None, time_limit, attempts, start_index=index)
             rows.append(row)

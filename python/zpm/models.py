@@ -27,7 +27,7 @@ MAX_PARAMETER = 1e100  # masses, inertias, drag ratios
 DEFAULT_RANK_TOLERANCE: float = _core.DEFAULT_RANK_TOLERANCE
 
 
-def _component_mask(components: Sequence[str]) -> tuple[tuple[str, ...], int]:
+def _component_mask(components: Sequence[str]) -> int:
     if isinstance(components, str):
         components = (components,)
     try:
@@ -37,8 +37,7 @@ def _component_mask(components: Sequence[str]) -> tuple[tuple[str, ...], int]:
     unknown = [c for c in names if c not in COMPONENTS]
     if unknown or not names or len(set(names)) != len(names):
         raise ValueError(f"components must be distinct names from {COMPONENTS}, got {names!r}")
-    ordered = tuple(c for c in COMPONENTS if c in names)
-    return ordered, sum(1 << COMPONENTS.index(c) for c in ordered)
+    return sum(1 << COMPONENTS.index(c) for c in names)
 
 
 def _chain(n_links, base_link, link_length) -> _core.Chain:
@@ -53,13 +52,20 @@ class ChainModel:
 
     Not constructed directly: use :class:`ViscousChain`,
     :class:`FreeFloatingChain` or :class:`CustomChain`. Models are immutable
-    and may be shared between threads.
+    (every attribute is a read-only view of the compiled model) and may be
+    shared between threads.
     """
 
-    def __init__(self, core: _core.PerturbationModel, components: tuple[str, ...]):
-        self._core = core
-        self._chain = core.chain
-        self.components = components
+    __slots__ = ("_core", "_chain")
+
+    def __init__(self, core: _core.PerturbationModel):
+        object.__setattr__(self, "_core", core)
+        object.__setattr__(self, "_chain", core.chain)
+
+    def __setattr__(self, name, value):
+        raise AttributeError(f"{type(self).__name__} is immutable; build a new model instead")
+
+    __delattr__ = __setattr__
 
     @property
     def n_links(self) -> int:
@@ -81,12 +87,44 @@ class ChainModel:
         """Length of every link."""
         return self._chain.link_length
 
-    def _theta(self, theta) -> np.ndarray:
-        return as_array(theta, "theta", (self.n_joints,))
+    @property
+    def components(self) -> tuple[str, ...]:
+        """The base components that count as perturbation, from ``("x", "y", "psi")``."""
+        mask = self._core.components
+        return tuple(c for i, c in enumerate(COMPONENTS) if mask & (1 << i))
 
     def perturbation_map(self, theta) -> np.ndarray:
-        """P(theta), shape (3, n_joints): joint rates to base body velocity (v_x, v_y, omega)."""
-        return self._core.perturbation_map(self._theta(theta))
+        """The perturbation map P(theta): joint rates to base body velocity.
+
+        Parameters
+        ----------
+        theta : array_like, shape (n_joints,) or (k, n_joints)
+            A shape (rad), or k shapes, one per row.
+
+        Returns
+        -------
+        numpy.ndarray, shape (3, n_joints) or (k, 3, n_joints)
+            ``P(theta) @ theta_dot`` is the base body velocity ``(v_x, v_y,
+            omega)`` in the base frame. A batch is evaluated in one compiled
+            loop (without the GIL), far faster than a Python loop.
+
+        Raises
+        ------
+        ValueError
+            If ``theta`` has another shape or is not finite.
+        TypeError
+            If ``theta`` is not an array of real numbers.
+
+        Examples
+        --------
+        >>> import numpy as np, zpm
+        >>> model = zpm.ViscousChain(13)
+        >>> model.perturbation_map(np.zeros(12)).shape
+        (3, 12)
+        >>> model.perturbation_map(np.zeros((5, 12))).shape
+        (5, 3, 12)
+        """
+        return self._core.perturbation_map(theta)
 
     def perturbation_map_derivative(self, theta) -> np.ndarray:
         """dP/dtheta, shape (n_joints, 3, n_joints): entry ``[j]`` is dP/dtheta_j.
@@ -95,7 +133,7 @@ class ChainModel:
         about 1e-10 for the built-in models).
         """
         n = self.n_joints
-        blocks = self._core.perturbation_map_derivative(self._theta(theta))
+        blocks = self._core.perturbation_map_derivative(theta)
         return np.ascontiguousarray(blocks.reshape(3, n, n).transpose(1, 0, 2))
 
     def zpm_basis(self, theta, rank_tolerance: float = DEFAULT_RANK_TOLERANCE) -> np.ndarray:
@@ -107,35 +145,49 @@ class ChainModel:
         ``(n_joints, n_joints - r)`` with ``r`` the rank (see :meth:`zpm_rank`);
         ``(n, 0)`` where no motion is free of perturbation.
         """
-        return self._core.zpm_basis(self._theta(theta), self._tolerance(rank_tolerance))[0]
+        return self._core.zpm_basis(theta, self._tolerance(rank_tolerance))
 
     def zpm_rank(self, theta, rank_tolerance: float = DEFAULT_RANK_TOLERANCE) -> int:
         """Numerical rank of the selected rows of P(theta); below their count at singular shapes."""
-        return self._core.zpm_basis(self._theta(theta), self._tolerance(rank_tolerance))[1]
+        return self._core.zpm_rank(theta, self._tolerance(rank_tolerance))
 
     def project_onto_zpm(self, theta, delta, rank_tolerance: float = DEFAULT_RANK_TOLERANCE) -> np.ndarray:
-        """Orthogonal projection of the joint displacement ``delta`` onto the ZPM at ``theta``.
+        """Orthogonal projection of a joint displacement onto the ZPM at ``theta``.
 
-        Uses ``delta - S^T (S S^T)^-1 S delta`` (S the selected rows of P), and
-        the SVD basis where S is close to losing rank.
+        Parameters
+        ----------
+        theta : array_like, shape (n_joints,)
+            The shape (rad).
+        delta : array_like, shape (n_joints,)
+            The joint displacement to project.
+        rank_tolerance : float
+            Singular values of the selected rows S of P at or below this
+            times the largest count as zero, in (0, 1).
+
+        Returns
+        -------
+        numpy.ndarray, shape (n_joints,)
+            ``delta - S^T (S S^T)^-1 S delta``, or, where S is close to losing
+            rank, the projection onto the SVD basis of :meth:`zpm_basis`.
         """
-        delta = as_array(delta, "delta", (self.n_joints,))
-        return self._core.project(self._theta(theta), delta, self._tolerance(rank_tolerance))[0]
+        if type(rank_tolerance) is not float:  # the core checks a float's range itself
+            rank_tolerance = self._tolerance(rank_tolerance)
+        return self._core.project_onto_zpm(theta, delta, rank_tolerance)
 
     def link_poses(self, theta) -> np.ndarray:
         """Link centres and orientations ``(x, y, angle)`` in the base frame, shape (n_links, 3)."""
-        return self._chain.link_poses(self._theta(theta))
+        return self._chain.link_poses(theta)
 
     def hand_positions(self, theta) -> np.ndarray:
         """Free ends of link 0 (row 0, left hand) and of the last link (row 1), base frame, (2, 2)."""
-        return self._chain.hand_positions(self._theta(theta))
+        return self._chain.hand_positions(theta)
 
     def hand_jacobian(self, theta) -> np.ndarray:
         """d(hands)/d(theta) with the base fixed, base frame, shape (4, n_joints).
 
         Rows are (left x, left y, right x, right y).
         """
-        return self._chain.hand_jacobian(self._theta(theta))
+        return self._chain.hand_jacobian(theta)
 
     @staticmethod
     def _tolerance(rank_tolerance) -> float:
@@ -143,6 +195,9 @@ class ChainModel:
         if value >= 1.0:
             raise ValueError(f"rank_tolerance must be below 1, got {value}")
         return value
+
+    def _parameter(self, name: str) -> float:
+        return self._core.parameters[name]
 
     def __repr__(self) -> str:
         return (
@@ -160,6 +215,8 @@ class ViscousChain(ChainModel):
     uses ``k = 10`` (the default). The drag coefficient ``c`` cancels from P.
     """
 
+    __slots__ = ()
+
     def __init__(
         self,
         n_links: int = 13,
@@ -169,9 +226,21 @@ class ViscousChain(ChainModel):
         components: Sequence[str] = COMPONENTS,
     ):
         chain = _chain(n_links, base_link, link_length)
-        names, mask = _component_mask(components)
-        self.drag_ratio = as_positive(drag_ratio, "drag_ratio", MAX_PARAMETER)
-        super().__init__(_core.viscous_connection(chain, self.drag_ratio, mask), names)
+        mask = _component_mask(components)
+        drag_ratio = as_positive(drag_ratio, "drag_ratio", MAX_PARAMETER)
+        super().__init__(_core.viscous_connection(chain, drag_ratio, mask))
+
+    @classmethod
+    def _from_core(cls, core: _core.PerturbationModel) -> "ViscousChain":
+        """Wrap a compiled viscous model (e.g. a scenario's) without rebuilding it."""
+        model = object.__new__(cls)
+        ChainModel.__init__(model, core)
+        return model
+
+    @property
+    def drag_ratio(self) -> float:
+        """Across-body to along-body drag ratio ``k``."""
+        return self._parameter("drag_ratio")
 
 
 class FreeFloatingChain(ChainModel):
@@ -181,6 +250,8 @@ class FreeFloatingChain(ChainModel):
     the centre). The base link may carry its own ``base_mass`` and
     ``base_inertia`` (default: a rod like the others), like a spacecraft hub.
     """
+
+    __slots__ = ()
 
     def __init__(
         self,
@@ -193,15 +264,29 @@ class FreeFloatingChain(ChainModel):
         components: Sequence[str] = COMPONENTS,
     ):
         chain = _chain(n_links, base_link, link_length)
-        names, mask = _component_mask(components)
-        self.link_mass = as_positive(link_mass, "link_mass", MAX_PARAMETER)
-        self.base_mass = self.link_mass if base_mass is None else as_positive(base_mass, "base_mass", MAX_PARAMETER)
+        mask = _component_mask(components)
+        link_mass = as_positive(link_mass, "link_mass", MAX_PARAMETER)
+        base_mass = link_mass if base_mass is None else as_positive(base_mass, "base_mass", MAX_PARAMETER)
         l = chain.link_length
-        self.base_inertia = (
-            self.base_mass * l * l / 12.0 if base_inertia is None else as_positive(base_inertia, "base_inertia", MAX_PARAMETER)
+        base_inertia = (
+            base_mass * l * l / 12.0 if base_inertia is None else as_positive(base_inertia, "base_inertia", MAX_PARAMETER)
         )
-        core = _core.mechanical_connection(chain, self.link_mass, self.base_mass, self.base_inertia, mask)
-        super().__init__(core, names)
+        super().__init__(_core.mechanical_connection(chain, link_mass, base_mass, base_inertia, mask))
+
+    @property
+    def link_mass(self) -> float:
+        """Mass of every link but the base link."""
+        return self._parameter("link_mass")
+
+    @property
+    def base_mass(self) -> float:
+        """Mass of the base link."""
+        return self._parameter("base_mass")
+
+    @property
+    def base_inertia(self) -> float:
+        """Rotational inertia of the base link about its centre."""
+        return self._parameter("base_inertia")
 
 
 class CustomChain(ChainModel):
@@ -212,6 +297,8 @@ class CustomChain(ChainModel):
     across threads. The callable must return finite values; anything else
     raises ``ValueError`` naming ``perturbation_map``.
     """
+
+    __slots__ = ("_user_map",)
 
     def __init__(
         self,
@@ -224,11 +311,16 @@ class CustomChain(ChainModel):
         if not callable(perturbation_map):
             raise TypeError(f"perturbation_map must be callable, got {type(perturbation_map).__name__}")
         chain = _chain(n_links, base_link, link_length)
-        names, mask = _component_mask(components)
+        mask = _component_mask(components)
         shape = (3, chain.n_joints)
 
         def checked(theta: np.ndarray) -> np.ndarray:
             return as_array(perturbation_map(theta.copy()), "perturbation_map(theta)", shape)
 
-        self.user_map = perturbation_map
-        super().__init__(_core.callback_connection(chain, checked, mask), names)
+        super().__init__(_core.callback_connection(chain, checked, mask))
+        object.__setattr__(self, "_user_map", perturbation_map)
+
+    @property
+    def user_map(self) -> Callable[[np.ndarray], np.ndarray]:
+        """The callable given as ``perturbation_map``."""
+        return self._user_map

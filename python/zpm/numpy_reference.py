@@ -1,7 +1,7 @@
 """A pure-numpy reference of P(theta) and of one ZPM step.
 
 The same algorithm as zpm's core, written as a researcher would in Python:
-per-link adjoints and metrics, the sums of DESIGN.md's formula, and the null
+per-link adjoints and metrics, the sums of the README's formula ("Physics"), and the null
 space from numpy's SVD. It is what the compiled core is timed against
 (zpm bench, python/zpm/benchmark.py) and, being a separate implementation, a test oracle
 (tests/python/test_numpy_reference.py).

@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-import math
+import numbers
 from dataclasses import dataclass, field
-from typing import Callable
+from typing import NamedTuple
 
 import numpy as np
 
@@ -24,50 +24,55 @@ MAX_TIME_LIMIT = 1e6
 CONNECTIONS: tuple[str, ...] = ("exact", "hop")
 """How ZPM-RRT joins a start shape: an exact ZPM connection (default) or the paper's straight hop."""
 
-DEFAULT_DT = 0.1
+
+class PlannerParameter(NamedTuple):
+    """A parameter a planner declares (OMPL's ``declareParam``), as the core reports it."""
+
+    name: str
+    default: str
+    """Its default value, as OMPL prints it."""
+    range: str
+    """OMPL's range suggestion: ``"low:step:high"`` or the allowed values separated by commas."""
+
+
+def planner_parameters(planner: str = "zpm-rrt") -> dict[str, PlannerParameter]:
+    """The parameters ``planner`` accepts, with their defaults and ranges, from the compiled core.
+
+    :func:`plan` accepts exactly these as keyword arguments; a value outside
+    its range raises ``ValueError`` naming the parameter.
+    """
+    if planner not in PLANNERS:
+        raise ValueError(f"planner must be one of {PLANNERS}, got {planner!r}")
+    return {p.name: PlannerParameter(p.name, p.default_value, p.range) for p in _core.planner_parameters(planner)}
+
+
+DEFAULT_DT: float = float(planner_parameters("zpm-rrt")["dt"].default)
 """ZPM-RRT's default steering step (rad), also the resolution of returned paths."""
 
-
-def _positive(name: str) -> Callable[[object], float]:
-    return lambda value: as_positive(value, name)
-
-
-def _within(value, name: str, low: float, high: float) -> float:
-    number = as_real(value, name)
-    if not low <= number <= high:
-        raise ValueError(f"{name} must be in [{low:g}, {high:g}], got {number}")
-    return number
+DEFAULT_MAX_ARC: float = float(planner_parameters("zpm-rrt")["max_extension"].default)
+"""ZPM-RRT's default cap on one extension's arc (rad), also :func:`steer_along_zpm`'s."""
 
 
-def _fraction(name: str) -> Callable[[object], float]:
-    return lambda value: _within(value, name, 0.0, 1.0)
+class SteeredPath(NamedTuple):
+    """What :func:`steer_along_zpm` returns (unpacks as ``states, stop``)."""
+
+    states: np.ndarray
+    """Shape (k, n_joints): row 0 is the start; consecutive rows are single steps."""
+    stop: str
+    """Why steering stopped: "reached", "no progress", "invalid" or "arc limit"."""
 
 
-def _choice(value, name: str, choices: tuple[str, ...]) -> str:
-    if value not in choices:
-        raise ValueError(f"{name} must be one of {choices}, got {value!r}")
-    return value
-
-
-def _count(name: str) -> Callable[[object], int]:
-    return lambda value: as_int(value, name, minimum=0)
-
-
-# Value checks for the parameters each planner declares (the names are the
-# OMPL planners' own; the C++ side rejects any other name).
-_PARAMETER_CHECKS: dict[str, dict[str, Callable[[object], object]]] = {
-    "zpm-rrt": {
-        "dt": lambda value: _within(value, "dt", 1e-3, 1.0),
-        "connection": lambda value: _choice(value, "connection", CONNECTIONS),
-        "connect_radius": lambda value: _within(value, "connect_radius", 0.01, 3.0),
-        "vertex_spacing": _positive("vertex_spacing"),
-        "start_bias": _fraction("start_bias"),
-        "alpha": _positive("alpha"),
-        "max_extension": _positive("max_extension"),
-        "smoothing_passes": _count("smoothing_passes"),
-    },
-    "rrt": {"range": _positive("range"), "goal_bias": _fraction("goal_bias")},
-}
+def _parameter_text(name: str, value) -> str:
+    # OMPL's ParamSet takes every value as text; bools as 0/1.
+    if isinstance(value, bool):
+        return str(int(value))
+    if isinstance(value, numbers.Integral):
+        return str(int(value))
+    if isinstance(value, numbers.Real):
+        return repr(float(value))
+    if isinstance(value, str):
+        return value
+    raise TypeError(f"{name} must be a number, a bool or a string, got {type(value).__name__}")
 
 
 @dataclass(frozen=True)
@@ -163,13 +168,14 @@ def plan(
     attempts : int
         Attempts in all, at least 1.
     **params
-        Planner parameters by their OMPL names. ZPM-RRT: ``connection``
-        ("exact", the default: an exact ZPM connection to the start shape, so
-        that nothing perturbs the base; or "hop", the paper's straight hop),
-        ``connect_radius`` (0.6 rad; exact mode), ``alpha`` (0.5 rad; hop
-        mode), ``dt`` (0.1), ``vertex_spacing`` (0.5), ``start_bias`` (0.5),
-        ``max_extension`` (10), ``smoothing_passes`` (3). RRT: ``range``,
-        ``goal_bias``.
+        Planner parameters by the names the planner declares (OMPL's, in
+        OMPL's roles: the planner's start state is ``scenario.goal`` and its
+        goal states are ``scenario.starts``, so ``goal_bias`` is the
+        probability of sampling a start shape). Each is checked against its
+        declared range by the compiled core. Defaults and ranges (from
+        :func:`planner_parameters`):
+
+{parameters}
 
     Returns
     -------
@@ -182,11 +188,7 @@ def plan(
     seed = as_int(seed, "seed", minimum=0, maximum=2**32 - 1)
     time_limit = as_positive(time_limit, "time_limit", MAX_TIME_LIMIT)
     attempts = as_int(attempts, "attempts", minimum=1, maximum=10_000)
-    checks = _PARAMETER_CHECKS[planner]
-    unknown = sorted(set(params) - set(checks))
-    if unknown:
-        raise ValueError(f"unknown parameter(s) {unknown} for planner {planner!r}; known: {sorted(checks)}")
-    values = {name: checks[name](value) for name, value in params.items()}
+    values = {name: _parameter_text(name, value) for name, value in params.items()}
 
     n = model.n_joints
     goal = as_array(scenario.goal, "scenario.goal", (n,))
@@ -196,7 +198,6 @@ def plan(
     usable = np.flatnonzero([world.is_valid(s) for s in starts])
     if usable.size == 0:
         raise ValueError(f"scenario.starts has no collision-free shape inside the joint limits (of {len(starts)})")
-    resolution = values.get("dt", DEFAULT_DT)
 
     total_time = 0.0
     for attempt in range(attempts):
@@ -206,10 +207,9 @@ def plan(
             goal,
             np.ascontiguousarray(starts[usable]),
             planner,
-            {name: _ompl_value(value) for name, value in values.items()},
+            values,
             attempt_seed(seed, attempt),
             time_limit,
-            resolution,
         )
         total_time += outcome.planning_time
         if outcome.solved:
@@ -234,10 +234,10 @@ def steer_along_zpm(
     start,
     target,
     dt: float = DEFAULT_DT,
-    max_arc: float = 10.0,
+    max_arc: float = DEFAULT_MAX_ARC,
     world: CollisionWorld | None = None,
     tolerance: float = 1e-9,
-) -> tuple[np.ndarray, str]:
+) -> SteeredPath:
     """Steer from ``start`` towards ``target`` along the zero-perturbation manifold.
 
     Each step of length ``dt`` is a straight joint segment whose base motion
@@ -246,12 +246,32 @@ def steer_along_zpm(
     (within ``tolerance``), when a step no longer approaches it, at a collision
     or joint limit of ``world`` (if given), or after ``max_arc`` rad.
 
+    Parameters
+    ----------
+    model : ChainModel
+        The robot.
+    start, target : array_like, shape (n_joints,)
+        Where steering starts and the shape it heads for.
+    dt : float
+        Step length (rad), within ZPM-RRT's declared range for ``dt``
+        (see :func:`planner_parameters`).
+    max_arc : float
+        Cap on the arc travelled (rad), within the range of ZPM-RRT's
+        ``max_extension``.
+    world : CollisionWorld, optional
+        Collisions and joint limits to stop at.
+    tolerance : float
+        Distance to the target (rad) at which it counts as reached.
+
     Returns
     -------
-    states : numpy.ndarray, shape (k, n_joints)
-        Row 0 is ``start``; consecutive rows are single steps.
-    stop : str
-        "reached", "no progress", "invalid" or "arc limit".
+    SteeredPath
+        ``(states, stop)``: the steps taken and why steering stopped.
+
+    Raises
+    ------
+    ValueError
+        For a start or target of the wrong shape, or dt or max_arc out of range.
     """
     if not isinstance(model, ChainModel):
         raise TypeError(f"model must be a zpm chain model, got {type(model).__name__}")
@@ -260,16 +280,16 @@ def steer_along_zpm(
     target = as_array(target, "target", (n,))
     if world is not None and not isinstance(world, CollisionWorld):
         raise TypeError(f"world must be a zpm.CollisionWorld or None, got {type(world).__name__}")
-    states, stop, _ = _core.steer(
+    steered = _core.steer(
         model._core,
         None if world is None else world._core,
         start,
         target,
-        _within(dt, "dt", 1e-4, 1.0),
-        _within(max_arc, "max_arc", 1e-9, 1e4),
+        as_real(dt, "dt"),
+        as_real(max_arc, "max_arc"),
         as_positive(tolerance, "tolerance"),
     )
-    return np.asarray(states), stop
+    return SteeredPath(np.asarray(steered.states), steered.stop)
 
 
 DISPLACEMENT_STEP = 1e-3
@@ -298,6 +318,31 @@ def _scenario_parts(scenario) -> tuple[ChainModel, CollisionWorld]:
     return model, world
 
 
-def _ompl_value(value) -> str:
-    # OMPL's ParamSet parses doubles and ints from their decimal text.
-    return repr(float(value)) if isinstance(value, float) and math.isfinite(value) else str(value)
+# What each declared parameter means, for plan's docstring; its default and
+# range come from the core.
+_MEANINGS = {
+    "alpha": "hop mode: distance (rad) to a start shape at which the search hops over",
+    "connect_radius": "exact mode: distance (rad) at which two trees try an exact connection",
+    "connection": '"exact" (the path is on the ZPM throughout) or "hop" (the paper\'s straight hop)',
+    "dt": "steering step (rad), also the resolution of the returned path",
+    "goal_bias": "probability of sampling one of the planner's goal states (a start shape)",
+    "max_extension": "cap on one extension's arc (rad)",
+    "smoothing_passes": "passes of ZPM smoothing (shortcuts by exact connections)",
+    "vertex_spacing": "arc (rad) between tree vertices",
+    "intermediate_states": "keep RRT's intermediate states (0 or 1)",
+    "range": "RRT's maximum extension (rad; 0: chosen by OMPL from the space)",
+}
+
+
+def _parameter_table() -> str:
+    lines = []
+    for planner in PLANNERS:
+        lines.append(f"        {planner}:")
+        lines.append("")
+        for p in planner_parameters(planner).values():
+            lines.append(f"        - ``{p.name}`` = {p.default} (range {p.range}): {_MEANINGS.get(p.name, '')}")
+        lines.append("")
+    return "\n".join(lines).rstrip()
+
+
+plan.__doc__ = plan.__doc__.replace("{parameters}", _parameter_table())

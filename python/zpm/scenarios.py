@@ -9,60 +9,142 @@ which says how they were chosen.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from importlib import resources
 
 import numpy as np
 
 from . import _core
-from ._validation import as_int
+from ._validation import as_array, as_int
 from .collision import CollisionWorld
 from .models import ChainModel, ViscousChain
 
 
-@dataclass(frozen=True)
 class Scenario:
     """A planning problem: a model, a goal shape, start shapes and a scene.
 
-    Attributes
+    One type on both sides of the bindings: a read-only view of the compiled
+    core's scenario, whose model and world the planner uses as they are.
+
+    Parameters
     ----------
     name : str
         Identifier, e.g. ``"emplacement-3"``.
     model : ChainModel
         The robot.
-    goal : numpy.ndarray, shape (n,)
+    goal : array_like, shape (n,)
         The shape to reach precisely (rad).
-    starts : numpy.ndarray, shape (m, n)
-        Acceptable start shapes, all collision-free.
-    targets : numpy.ndarray, shape (2, 2)
-        World positions the hands must reach (left hand first); the goal's
-        hands with the base at the origin.
-    obstacles : numpy.ndarray, shape (k, 3)
+    starts : array_like, shape (m, n)
+        Acceptable start shapes, m >= 1.
+    targets : array_like, shape (2, 2)
+        World positions the hands must reach (left hand first); for the
+        paper's scenes, the goal's hands with the base at the origin.
+    obstacles : array_like, shape (k, 3)
         Circles ``(x, y, r)`` in the world frame (body lengths).
     link_radius : float
         Capsule radius of the links.
-    joint_limits : numpy.ndarray, shape (n, 2)
+    joint_limits : array_like, shape (n, 2)
         Lower and upper limit of each joint (rad).
-    base_pose : numpy.ndarray, shape (3,)
+    base_pose : array_like, shape (3,)
         World pose of the base at the start (and while collision checking).
-    world : CollisionWorld
-        The scene, built from the fields above.
+
+    Every attribute is read-only (arrays are read-only views); use
+    :meth:`replace` for a changed copy. ``world`` is the
+    :class:`~zpm.CollisionWorld` built from the scene.
     """
 
-    name: str
-    model: ChainModel
-    goal: np.ndarray
-    starts: np.ndarray
-    targets: np.ndarray
-    obstacles: np.ndarray
-    link_radius: float
-    joint_limits: np.ndarray
-    base_pose: np.ndarray = field(default_factory=lambda: np.zeros(3))
-    world: CollisionWorld = field(init=False, repr=False, compare=False)
+    __slots__ = ("_core", "_model", "_world")
 
-    def __post_init__(self):
-        world = CollisionWorld(self.model, self.obstacles, self.link_radius, self.joint_limits, self.base_pose)
-        object.__setattr__(self, "world", world)
+    def __init__(self, name: str, model: ChainModel, goal, starts, targets, obstacles, link_radius: float,
+                 joint_limits, base_pose=(0.0, 0.0, 0.0)):
+        if not isinstance(name, str):
+            raise TypeError(f"name must be a string, got {type(name).__name__}")
+        world = CollisionWorld(model, obstacles, link_radius, joint_limits, base_pose)
+        n = model.n_joints
+        core = _core.Scenario(name, model._core, world._core, as_array(goal, "goal", (n,)),
+                              as_array(starts, "starts", (None, n)), as_array(targets, "targets", (2, 2)))
+        self._bind(core, model, world)
+
+    def _bind(self, core: _core.Scenario, model: ChainModel, world: CollisionWorld) -> None:
+        object.__setattr__(self, "_core", core)
+        object.__setattr__(self, "_model", model)
+        object.__setattr__(self, "_world", world)
+
+    @classmethod
+    def _from_core(cls, core: _core.Scenario) -> "Scenario":
+        """Wrap a scenario the core built (its model a viscous chain), without rebuilding it."""
+        model = ViscousChain._from_core(core.model)
+        scenario = object.__new__(cls)
+        scenario._bind(core, model, CollisionWorld._from_core(core.world, model))
+        return scenario
+
+    def __setattr__(self, name, value):
+        raise AttributeError("Scenario is immutable; use Scenario.replace for a changed copy")
+
+    __delattr__ = __setattr__
+
+    FIELDS = ("name", "model", "goal", "starts", "targets", "obstacles", "link_radius", "joint_limits", "base_pose")
+    """The constructor's arguments, in order."""
+
+    def replace(self, **changes) -> "Scenario":
+        """A new scenario with the given fields (see :attr:`FIELDS`) changed; the rest as here."""
+        unknown = sorted(set(changes) - set(self.FIELDS))
+        if unknown:
+            raise TypeError(f"Scenario has no field(s) {unknown}; fields: {self.FIELDS}")
+        return Scenario(**{field: changes.get(field, getattr(self, field)) for field in self.FIELDS})
+
+    @property
+    def name(self) -> str:
+        """Identifier, e.g. ``"emplacement-3"``."""
+        return self._core.name
+
+    @property
+    def model(self) -> ChainModel:
+        """The robot."""
+        return self._model
+
+    @property
+    def world(self) -> CollisionWorld:
+        """The scene: obstacles, link radius, joint limits, base pose."""
+        return self._world
+
+    @property
+    def goal(self) -> np.ndarray:
+        """The shape to reach precisely (rad), shape (n,)."""
+        return self._core.goal
+
+    @property
+    def starts(self) -> np.ndarray:
+        """Acceptable start shapes, shape (m, n)."""
+        return self._core.starts
+
+    @property
+    def targets(self) -> np.ndarray:
+        """World positions the hands must reach (left hand first), shape (2, 2)."""
+        return self._core.targets
+
+    @property
+    def obstacles(self) -> np.ndarray:
+        """Circles ``(x, y, r)`` in the world frame, shape (k, 3)."""
+        return self._world.obstacles
+
+    @property
+    def link_radius(self) -> float:
+        """Capsule radius of the links."""
+        return self._world.link_radius
+
+    @property
+    def joint_limits(self) -> np.ndarray:
+        """Lower and upper limit of each joint (rad), shape (n, 2)."""
+        return self._world.joint_limits
+
+    @property
+    def base_pose(self) -> np.ndarray:
+        """World pose of the base at the start, shape (3,)."""
+        return self._world.base_pose
+
+    def __repr__(self) -> str:
+        return (f"Scenario(name={self.name!r}, model={self.model!r}, starts={len(self.starts)}, "
+                f"obstacles={len(self.obstacles)})")
 
 
 def u_shapes(n_links: int, base_link: int) -> np.ndarray:
@@ -116,16 +198,4 @@ def small() -> Scenario:
 
 def _emplacement_layout(n_obstacles: int) -> Scenario:
     with resources.as_file(DATA.joinpath("emplacement.json")) as path:
-        data = _core.load_emplacement(str(path), n_obstacles)
-    model = ViscousChain(data["n_links"], base_link=data["base_link"], drag_ratio=data["drag_ratio"])
-    goal = np.asarray(data["goal"])
-    return Scenario(
-        name=data["name"],
-        model=model,
-        goal=goal,
-        starts=np.asarray(data["starts"]),
-        targets=model.hand_positions(goal),
-        obstacles=np.asarray(data["obstacles"]),
-        link_radius=float(data["link_radius"]),
-        joint_limits=np.asarray(data["joint_limits"]),
-    )
+        return Scenario._from_core(_core.load_emplacement(str(path), n_obstacles))

@@ -105,7 +105,7 @@ TEST(ZpmConnector, ConnectsRandomPairsOnTheManifold) {
 TEST(ZpmConnector, ConnectedCurvesAreValidUnderDenseSampling) {
   const zpm::Scenario scene = zpm::load_emplacement(ZPM_DATA_DIR "/emplacement.json", 1);
   zpm::CollisionWorld::Query query(*scene.world);
-  const zpm::ZpmConnector::MotionCheck valid = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  const zpm::MotionCheck valid = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
     return scene.world->is_motion_valid(a, b, query);
   };
   zpm::ConnectorSettings settings;
@@ -138,7 +138,7 @@ TEST(ZpmConnector, ConnectedCurvesAreValidUnderDenseSampling) {
 TEST(ZpmConnector, AbandonsCurvesThatCollideWhileConverging) {
   const zpm::Scenario scene = zpm::load_emplacement(ZPM_DATA_DIR "/emplacement.json", 3);
   zpm::CollisionWorld::Query query(*scene.world);
-  const zpm::ZpmConnector::MotionCheck valid = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  const zpm::MotionCheck valid = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
     return scene.world->is_motion_valid(a, b, query);
   };
   zpm::ConnectorSettings late;
@@ -215,7 +215,7 @@ TEST(ZPMRRT, ExactModeLiesOnTheManifoldFromStartToGoal) {
   EXPECT_EQ(problem.planner->getConnection(), "exact");
   ASSERT_EQ(problem.setup.solve(30.0), ob::PlannerStatus::EXACT_SOLUTION);
   const zpm::RowMatrix path = problem.solution();
-  EXPECT_EQ(problem.planner->getZpmEnd(), static_cast<std::size_t>(path.rows() - 1));
+  EXPECT_EQ(problem.planner->getZpmStateCount(), static_cast<std::size_t>(path.rows()));
   EXPECT_TRUE(problem.setup.getSolutionPath().check());
   EXPECT_LE(largest_displacement(*problem.model, path), 1e-7);
   EXPECT_GE(problem.planner->getSmoothingReduction(), 0.0);
@@ -226,7 +226,7 @@ TEST(ZPMRRT, HopModeTakesTheHopOfLeastDisplacement) {
   ASSERT_TRUE(problem.planner->params().setParam("connection", "hop"));
   ASSERT_EQ(problem.setup.solve(30.0), ob::PlannerStatus::EXACT_SOLUTION);
   const zpm::RowMatrix path = problem.solution();
-  const std::size_t zpm_end = problem.planner->getZpmEnd();
+  const std::size_t zpm_end = problem.planner->getZpmStateCount() - 1;
   ASSERT_LT(zpm_end, static_cast<std::size_t>(path.rows()));
   // The hop's vertex and every start within alpha of it with a valid hop: none moves the base less.
   const Eigen::VectorXd vertex = path.row(zpm_end).transpose();
@@ -255,10 +255,4 @@ TEST(ZPMRRT, HopModeTakesTheHopOfLeastDisplacement) {
     EXPECT_GE(hop_displacement(start), taken - 1e-6);
   }
   EXPECT_GE(candidates, 1);
-}
-
-TEST(ZPMRRT, RefusesAnUnknownConnection) {
-  SmallProblem problem;
-  EXPECT_THROW(problem.planner->setConnection("straight"), std::invalid_argument);
-  EXPECT_EQ(problem.planner->getConnection(), "exact");
 }

@@ -8,6 +8,7 @@
 #include "zpm/base_integration.hpp"
 #include "zpm/ompl_space.hpp"
 #include "zpm/scenario.hpp"
+#include "zpm/planning.hpp"
 #include "zpm/zpm_rrt.hpp"
 
 namespace ob = ompl::base;
@@ -33,10 +34,73 @@ struct Problem {
 
 TEST(ZPMRRT, DeclaresItsParameters) {
   Problem problem;
-  for (const char* name : {"dt", "vertex_spacing", "start_bias", "alpha", "max_extension", "smoothing_passes"})
+  for (const char* name : {"dt", "vertex_spacing", "goal_bias", "alpha", "max_extension", "smoothing_passes",
+                           "connection", "connect_radius"})
     EXPECT_TRUE(problem.planner->params().hasParam(name)) << name;
   EXPECT_TRUE(problem.planner->params().setParam("alpha", "0.4"));
   EXPECT_DOUBLE_EQ(problem.planner->getAlpha(), 0.4);
+}
+
+TEST(ZPMRRT, SettersRefuseValuesOutsideTheirDeclaredRanges) {
+  Problem problem;
+  zpm::ZPMRRT& planner = *problem.planner;
+  EXPECT_THROW(planner.setAlpha(-1.0), ompl::Exception);
+  EXPECT_THROW(planner.setStepSize(std::nan("")), ompl::Exception);
+  EXPECT_THROW(planner.setGoalBias(1.5), ompl::Exception);
+  EXPECT_THROW(planner.setSmoothingPasses(11), ompl::Exception);
+  EXPECT_THROW(planner.setConnection("straight"), ompl::Exception);
+  EXPECT_DOUBLE_EQ(planner.getAlpha(), 0.5);  // unchanged by the refused values
+  EXPECT_EQ(planner.getConnection(), "exact");
+  try {
+    planner.setConnectRadius(0.0);
+    FAIL() << "connect_radius 0 accepted";
+  } catch (const ompl::Exception& error) {
+    EXPECT_NE(std::string(error.what()).find("connect_radius"), std::string::npos) << error.what();
+  }
+  // Each declared range is the one the setter enforces: its ends pass, just past them fails.
+  for (const auto& [name, param] : planner.params().getParams()) {
+    const std::string range = param->getRangeSuggestion();
+    if (range.find(':') == std::string::npos) continue;
+    const double low = std::stod(range.substr(0, range.find(':')));
+    const double high = std::stod(range.substr(range.rfind(':') + 1));
+    EXPECT_TRUE(param->setValue(std::to_string(low)) && param->setValue(std::to_string(high))) << name;
+    EXPECT_THROW(param->setValue(std::to_string(high + 1.0)), ompl::Exception) << name;
+  }
+}
+
+TEST(Planning, RefusesUnknownAndOutOfRangeParametersForEveryPlanner) {
+  const zpm::Scenario scene = zpm::load_emplacement(ZPM_DATA_DIR "/emplacement.json", 1);
+  zpm::PlanRequest request;
+  request.model = scene.model;
+  request.world = scene.world;
+  request.goal = scene.goal;
+  request.starts = scene.starts;
+  request.time_limit = 0.01;
+  const auto refuses = [&](const std::string& planner, const std::string& name, const std::string& value,
+                           const std::string& says) {
+    request.planner = planner;
+    request.params = {{name, value}};
+    try {
+      zpm::plan_once(request);
+    } catch (const std::invalid_argument& error) {
+      return std::string(error.what()).find(says) != std::string::npos;
+    }
+    return false;
+  };
+  EXPECT_TRUE(refuses("rrt", "range", "-1", "range must be in"));
+  EXPECT_TRUE(refuses("rrt", "goal_bias", "2", "goal_bias must be in"));
+  EXPECT_TRUE(refuses("rrt", "intermediate_states", "2", "intermediate_states must be one of"));
+  EXPECT_TRUE(refuses("zpm-rrt", "smoothing_passes", "1.5", "smoothing_passes must be an integer"));
+  EXPECT_TRUE(refuses("zpm-rrt", "dt", "fast", "dt must be a number"));
+  EXPECT_TRUE(refuses("zpm-rrt", "start_bias", "0.5", "unknown parameter 'start_bias'"));
+  EXPECT_TRUE(refuses("prm", "range", "1", "unknown planner 'prm'"));
+  // Every declared parameter of both planners is accepted at its default.
+  for (const std::string& planner : zpm::planner_names()) {
+    request.planner = planner;
+    request.params.clear();
+    for (const zpm::PlannerParameter& p : zpm::planner_parameters(planner)) request.params[p.name] = p.default_value;
+    EXPECT_NO_THROW(zpm::plan_once(request)) << planner;
+  }
 }
 
 TEST(ZPMRRT, SolvesEmplacementOnTheManifold) {
@@ -53,13 +117,13 @@ TEST(ZPMRRT, SolvesEmplacementOnTheManifold) {
   EXPECT_TRUE(ends_on_start);
   EXPECT_TRUE(path.check());
 
-  const std::size_t zpm_end = problem.planner->getZpmEnd();
-  ASSERT_LT(zpm_end, path.getStateCount());
-  zpm::RowMatrix rows(zpm_end + 1, n);
-  for (std::size_t k = 0; k <= zpm_end; ++k) rows.row(k) = zpm::as_vector(path.getState(k), n);
+  const std::size_t on_zpm = problem.planner->getZpmStateCount();
+  ASSERT_LE(on_zpm, path.getStateCount());
+  zpm::RowMatrix rows(on_zpm, n);
+  for (std::size_t k = 0; k < on_zpm; ++k) rows.row(k) = zpm::as_vector(path.getState(k), n);
   const zpm::RowMatrix poses = zpm::integrate_base(*problem.scene.model, rows, zpm::Pose2::Zero(), 1e-3);
   EXPECT_LT(poses.cwiseAbs().maxCoeff(), 1e-6);
-  EXPECT_EQ(zpm_end, path.getStateCount() - 1);  // exact mode: on the ZPM throughout
+  EXPECT_EQ(on_zpm, path.getStateCount());  // exact mode: on the ZPM throughout
 
   ob::PlannerData data(problem.setup.getSpaceInformation());
   problem.planner->getPlannerData(data);

@@ -121,3 +121,54 @@ def test_custom_chain_calls_the_users_map(rng):
         zpm.integrate_base(custom, [theta, -theta]), zpm.integrate_base(reference, [theta, -theta]), atol=1e-14
     )
     assert calls and isinstance(calls[0], np.ndarray)
+
+
+@pytest.mark.parametrize("n_links", [5, 13])
+def test_batched_map_matches_resistive_force_integration_per_row(rng, n_links):
+    model = zpm.ViscousChain(n_links)
+    thetas = random_shapes(rng, model.n_joints, count=7)
+    batch = model.perturbation_map(thetas)
+    assert batch.shape == (7, 3, model.n_joints)
+    for theta, p in zip(thetas, batch):
+        np.testing.assert_allclose(p, oracle.viscous_p(theta, model.base_link, model.link_length, 10.0), atol=1e-9)
+    assert model.perturbation_map(np.zeros((0, model.n_joints))).shape == (0, 3, model.n_joints)
+    with pytest.raises(ValueError, match="theta"):
+        model.perturbation_map(np.zeros((3, model.n_joints + 1)))
+    with pytest.raises(ValueError, match="theta"):
+        model.perturbation_map(np.zeros((2, 2, model.n_joints)))
+
+
+def test_custom_map_may_evaluate_another_model_inside_its_callback(rng):
+    # The core keeps per-thread scratch between calls; a callback that calls
+    # into the core again (here a model of another size) must not clobber it.
+    inner = zpm.ViscousChain(13)
+    custom = zpm.CustomChain(5, lambda theta: inner.perturbation_map(np.resize(theta, 12))[:, :4])
+    thetas = random_shapes(rng, 4, count=3)
+    expected = [oracle.viscous_p(np.resize(t, 12), inner.base_link, inner.link_length, 10.0)[:, :4] for t in thetas]
+    np.testing.assert_allclose(custom.perturbation_map(thetas), expected, atol=1e-9)
+    np.testing.assert_allclose(custom.perturbation_map(thetas[0]), expected[0], atol=1e-9)
+
+
+def test_models_worlds_and_scenarios_are_immutable():
+    scene = zpm.scenarios.emplacement(3)
+    for obj, name, value in [
+        (scene.model, "drag_ratio", 2.0), (scene.model, "components", ("psi",)), (scene.model, "_core", None),
+        (scene.world, "obstacles", np.zeros((0, 3))), (scene.world, "link_radius", 0.0),
+        (scene, "goal", np.zeros(12)), (scene, "name", "other"), (zpm.FreeFloatingChain(5), "link_mass", 2.0),
+    ]:
+        with pytest.raises(AttributeError):
+            setattr(obj, name, value)
+    for array in (scene.goal, scene.starts, scene.targets, scene.obstacles, scene.joint_limits, scene.base_pose):
+        with pytest.raises(ValueError):
+            array[...] = 0.0
+    # The scenario's parts are the core's own, read back: the world checks the scenario's obstacles.
+    assert scene.model.drag_ratio == 10.0 and scene.world.model is scene.model
+    moved = scene.replace(obstacles=np.zeros((0, 3)))
+    assert moved.obstacles.shape == (0, 3) and scene.obstacles.shape == (3, 3)
+
+
+def test_free_floating_parameters_are_read_back_from_the_core():
+    model = zpm.FreeFloatingChain(7, link_mass=2.0, base_mass=5.0, base_inertia=0.3)
+    assert (model.link_mass, model.base_mass, model.base_inertia) == (2.0, 5.0, 0.3)
+    default = zpm.FreeFloatingChain(7, link_mass=2.0)
+    assert default.base_mass == 2.0 and default.base_inertia == pytest.approx(2.0 / 49 / 12)

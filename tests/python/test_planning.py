@@ -1,6 +1,5 @@
 """ZPM-RRT and the RRT baseline: validity by independent checks, drift, reproducibility, bad input."""
 
-import dataclasses
 
 import numpy as np
 import pytest
@@ -105,7 +104,7 @@ def test_smoothing_shortens_where_the_zpm_admits_shortcuts():
     )
     lengths = {}
     for passes in (0, 3):
-        result = zpm.plan(scene, seed=3, time_limit=10.0, smoothing_passes=passes, alpha=0.05, start_bias=0.1)
+        result = zpm.plan(scene, seed=3, time_limit=10.0, smoothing_passes=passes, alpha=0.05, goal_bias=0.1)
         assert result.solved
         zpm_part = result.path[result.zpm_entry :]
         lengths[passes] = np.linalg.norm(np.diff(zpm_part, axis=0), axis=1).sum()
@@ -114,15 +113,31 @@ def test_smoothing_shortens_where_the_zpm_admits_shortcuts():
 
 
 def test_failure_is_reported_not_raised(scene3):
-    result = zpm.plan(scene3, seed=0, time_limit=0.05, attempts=2, connection="hop", alpha=1e-3)
+    result = zpm.plan(scene3, seed=0, time_limit=0.05, attempts=2, connection="hop", alpha=0.01)
     assert not result.solved and result.attempts == 2
     assert result.path.shape == (0, 12) and result.start_index == -1
     assert "no start shape reached" in result.message
 
 
+def test_defaults_and_ranges_come_from_the_planner_itself(scene3, plans):
+    declared = zpm.planner_parameters("zpm-rrt")
+    # A plan with no parameters given reports the declared defaults as used.
+    assert {name: p.default for name, p in declared.items()} == {
+        name: value for name, value in plans["zpm-rrt"][0].params.items() if name in declared}
+    assert set(declared) >= {"goal_bias", "connection", "connect_radius", "dt"}
+    assert set(zpm.planner_parameters("rrt")) == {"range", "goal_bias", "intermediate_states"}
+    for planner in zpm.PLANNERS:
+        for p in zpm.planner_parameters(planner).values():
+            assert f"``{p.name}`` = {p.default} (range {p.range})" in zpm.plan.__doc__
+    assert zpm.planning.DEFAULT_DT == float(declared["dt"].default)
+    # Every RRT parameter is accepted at a value within its range.
+    result = zpm.plan(scene3, planner="rrt", seed=0, time_limit=5.0, range=0.5, goal_bias=0.1, intermediate_states=True)
+    assert result.solved and result.params["intermediate_states"] == "1"
+
+
 def test_result_records_parameters(scene3, plans):
     result = plans["zpm-rrt"][0]
-    assert {"dt", "vertex_spacing", "start_bias", "alpha", "connection", "connect_radius",
+    assert {"dt", "vertex_spacing", "goal_bias", "alpha", "connection", "connect_radius",
             "smoothing_passes"} <= set(result.params)
     assert float(result.params["alpha"]) == 0.5 and result.params["connection"] == "exact"
     assert result.planning_time > 0 and result.tree_size > 1 and result.attempts >= 1
@@ -143,24 +158,24 @@ def test_result_records_parameters(scene3, plans):
         ({}, dict(seed=-1), "seed"),
         ({}, dict(step=0.1), "step"),
         ({}, dict(dt=-0.1), "dt"),
-        ({}, dict(start_bias=1.5), "start_bias"),
+        ({}, dict(goal_bias=1.5), "goal_bias"),
+        ({}, dict(start_bias=0.5), "start_bias"),
+        ({}, dict(smoothing_passes=1.5), "smoothing_passes"),
+        ({}, dict(connection="straight"), "connection"),
+        ({}, dict(alpha=[0.5]), "alpha"),
     ],
 )
 def test_bad_input_raises_before_planning(scene3, change, kwargs, name):
-    fields = {f.name: getattr(scene3, f.name) for f in dataclasses.fields(scene3) if f.init}
-    fields.update(change)
     with pytest.raises((ValueError, TypeError), match=name):
-        scene = Scenario(**fields)
-        zpm.plan(scene, **kwargs)
+        zpm.plan(scene3.replace(**change), **kwargs)
 
 
 def test_goal_in_collision_and_all_colliding_starts(scene3):
-    fields = {f.name: getattr(scene3, f.name) for f in dataclasses.fields(scene3) if f.init}
-    blocked_goal = Scenario(**{**fields, "obstacles": np.vstack([scene3.obstacles, [[0.0, 0.3, 0.05]]])})
+    blocked_goal = scene3.replace(obstacles=np.vstack([scene3.obstacles, [[0.0, 0.3, 0.05]]]))
     assert not blocked_goal.world.is_valid(scene3.goal)
     with pytest.raises(ValueError, match="goal"):
         zpm.plan(blocked_goal)
     folded = np.zeros((2, 12))
     folded[:, 5] = folded[:, 6] = 1.99  # links fold onto each other
     with pytest.raises(ValueError, match="starts"):
-        zpm.plan(Scenario(**{**fields, "starts": folded}))
+        zpm.plan(scene3.replace(starts=folded))

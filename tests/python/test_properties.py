@@ -5,7 +5,6 @@ TypeError naming the argument, never a crash or a hang. The default profile
 keeps CI fast; ``pytest --hypothesis-profile=long`` runs thousands of examples.
 """
 
-import dataclasses
 
 import numpy as np
 import pytest
@@ -133,7 +132,7 @@ def small_scenes(draw):
                      joint_limits=np.tile([-2.0, 2.0], (n, 1)))
     usable = np.array([scene.world.is_valid(s) for s in scene.starts])
     assume(scene.world.is_valid(goal) and usable.any())
-    return dataclasses.replace(scene, starts=scene.starts[usable])
+    return scene.replace(starts=scene.starts[usable])
 
 
 @given(small_scenes(), st.sampled_from(zpm.PLANNERS), st.integers(0, 2**31))
@@ -150,7 +149,7 @@ def test_plans_are_valid_by_an_independent_check(scene, planner, seed):
         assert np.abs(poses - poses[0]).max() < 1e-4
 
 
-@given(st.dictionaries(st.sampled_from(["dt", "vertex_spacing", "start_bias", "alpha", "range", "bogus", "max_extension"]),
+@given(st.dictionaries(st.sampled_from(["dt", "vertex_spacing", "goal_bias", "alpha", "range", "bogus", "max_extension", "smoothing_passes"]),
                        st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=3), st.integers(-3, 3)),
                        min_size=1, max_size=2))
 def test_planner_parameters_are_checked(params):

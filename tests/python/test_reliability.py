@@ -1,6 +1,5 @@
 """Time limits, Ctrl-C, threads, singular shapes and memory under repetition."""
 
-import dataclasses
 import importlib.util
 import os
 import pathlib
@@ -22,7 +21,7 @@ def test_time_limit_is_honoured(planner, limit):
     # ZPM-RRT hopping only within a tiny alpha never connects, so it runs to the limit; RRT
     # (median 0.04 s here) is cut off by the shorter limits.
     scene = emplacement(3)
-    params = {"connection": "hop", "alpha": 1e-6} if planner == "zpm-rrt" else {}
+    params = {"connection": "hop", "alpha": 0.01} if planner == "zpm-rrt" else {}
     begin = time.monotonic()
     result = zpm.plan(scene, planner=planner, time_limit=limit, attempts=1, **params)
     elapsed = time.monotonic() - begin
@@ -62,7 +61,7 @@ def test_straight_chain_goal_is_planned_with_its_rank_reported():
     # shape only some directions are taken, and those stay on the ZPM; the
     # planner grows its tree from them.
     scene = obstacle_free()
-    straight = dataclasses.replace(scene, goal=np.zeros(12))
+    straight = scene.replace(goal=np.zeros(12))
     assert straight.model.zpm_rank(straight.goal) == 2
     rng = np.random.default_rng(0)
     moved = 0

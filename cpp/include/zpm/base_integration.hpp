@@ -1,4 +1,7 @@
 // Base reconstruction: the world pose of the base along a joint path.
+//
+// Sizes are checked: a theta, matrix or scratch state of the wrong size throws
+// std::invalid_argument naming the argument (zpm/checks.hpp).
 #pragma once
 
 #include "zpm/connection.hpp"

@@ -1,9 +1,12 @@
 // Planar serial chain kinematics in the base frame.
 //
-// Conventions (DESIGN.md): links 0..n_links-1 left to right, joint j joins
+// Conventions (README, "Conventions"): links 0..n_links-1 left to right, joint j joins
 // link j and link j+1, theta[j] = angle(link j+1) - angle(link j). The base
 // frame sits at the centre of link base_link with its x-axis towards link
 // base_link + 1. Lengths are in the caller's unit (body lengths by default).
+//
+// Sizes are checked: a theta, matrix or scratch state of the wrong size throws
+// std::invalid_argument naming the argument (zpm/checks.hpp).
 #pragma once
 
 #include <Eigen/Core>

@@ -4,8 +4,8 @@
 // Links are capsules (segment of the link plus link_radius); obstacles are
 // circles (x, y, r) in the world frame; links that are not adjacent must not
 // touch; joints stay inside their limits. The narrow phase is FCL's. Circles
-// are FCL spheres centred in the plane z = 0 rather than the cylinders
-// DESIGN.md names: for a capsule lying in that plane both give the same
+// are FCL spheres centred in the plane z = 0 rather than cylinders: for a
+// capsule lying in that plane both give the same
 // distance (the closest points lie in the plane by symmetry), and FCL has a
 // closed form for sphere-capsule where a cylinder would go through GJK.
 #pragma once
@@ -48,12 +48,16 @@ class CollisionWorld {
   };
 
   const Chain& chain() const { return chain_; }
+  const RowMatrix& obstacles() const { return obstacles_in_world_; }  // (x, y, r) in the world frame, as given
   const RowMatrix& obstacles_in_base() const { return obstacles_; }  // (x, y, r) in the base frame
+  const Pose2& base_pose() const { return base_pose_; }
   const RowMatrix& joint_limits() const { return limits_; }
   double link_radius() const { return link_radius_; }
 
   bool within_limits(const Eigen::Ref<const Eigen::VectorXd>& theta) const;
-  // Finite, inside the limits, no link touching an obstacle or a non-adjacent link.
+  // Inside the limits, no link touching an obstacle or a non-adjacent link.
+  // is_valid, clearance and is_motion_valid throw std::invalid_argument naming
+  // theta (a or b) if it is not a finite vector of n_joints values.
   bool is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const;
   // Signed distance: the least gap between a link and an obstacle or between
   // two non-adjacent links, negative when they overlap (penetration depth, exact
@@ -89,7 +93,9 @@ class CollisionWorld {
                const fcl::Transform3d& tb, Query& query) const;
 
   Chain chain_;
-  RowMatrix obstacles_;
+  RowMatrix obstacles_in_world_;
+  RowMatrix obstacles_;  // in the base frame
+  Pose2 base_pose_;
   RowMatrix limits_;
   double link_radius_;
   std::shared_ptr<fcl::Capsuled> link_shape_;

@@ -4,10 +4,15 @@
 // (v_x, v_y, omega) in the base frame. A model also says which base
 // components count as perturbation; the zero-perturbation manifold is the
 // null space of those rows.
+//
+// Sizes are checked: a theta, matrix or scratch state of the wrong size throws
+// std::invalid_argument naming the argument (zpm/checks.hpp).
 #pragma once
 
 #include <Eigen/Core>
 #include <functional>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "zpm/chain.hpp"
@@ -49,15 +54,20 @@ class PerturbationModel {
 // j moves) times joint j's twist: one pass over the links, linear in n.
 class MetricConnection final : public PerturbationModel {
  public:
-  MetricConnection(const Chain& chain, std::vector<Eigen::Matrix3d> metrics, unsigned components);
+  // parameters: the physical constants the metrics were built from, by name
+  // (e.g. drag_ratio), kept so that the model describes itself.
+  MetricConnection(const Chain& chain, std::vector<Eigen::Matrix3d> metrics, unsigned components,
+                   std::map<std::string, double> parameters = {});
 
   void perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainState& state,
                         Eigen::Ref<Eigen::Matrix3Xd> p) const override;
 
   const std::vector<Eigen::Matrix3d>& metrics() const { return metrics_; }
+  const std::map<std::string, double>& parameters() const { return parameters_; }
 
  private:
   std::vector<Eigen::Matrix3d> metrics_;
+  std::map<std::string, double> parameters_;
 };
 
 // Resistive-force theory for slender links: M = diag(l, k l, k l^3 / 12),

@@ -27,7 +27,9 @@ class NullSpaceProjector {
 
   explicit NullSpaceProjector(int n_joints, double rank_tolerance = kDefaultRankTolerance);
 
-  // out = projection of delta onto null(s); returns rank(s).
+  // out = projection of delta onto null(s); returns rank(s). Throws
+  // std::invalid_argument naming the argument unless s is r x n_joints with
+  // r <= 3 and delta and out have n_joints entries.
   int project(const Eigen::Ref<const Eigen::MatrixXd>& s, const Eigen::Ref<const Eigen::VectorXd>& delta,
               Eigen::Ref<Eigen::VectorXd> out);
 

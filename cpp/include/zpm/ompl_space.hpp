@@ -59,6 +59,8 @@ ompl::base::SpaceInformationPtr make_space_information(std::shared_ptr<const Col
 
 // zpm's problem in OMPL's terms: the tree's root, OMPL's start state, is the
 // goal shape; the acceptable start shapes (rows of starts) are a GoalStates.
+// Throws std::invalid_argument naming goal_shape or starts if not of the
+// space's dimension.
 void define_problem(ompl::base::ProblemDefinition& problem, const Eigen::VectorXd& goal_shape,
                     const RowMatrix& starts);
 

@@ -9,12 +9,14 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
-#include "zpm/collision_world.hpp"
 #include "zpm/connection.hpp"
 #include "zpm/types.hpp"
 
 namespace zpm {
+
+class CollisionWorld;
 
 struct PlanRequest {
   std::shared_ptr<const PerturbationModel> model;
@@ -22,16 +24,16 @@ struct PlanRequest {
   Eigen::VectorXd goal;                       // the shape to reach precisely (the tree's root)
   RowMatrix starts;                           // acceptable start shapes, one per row
   std::string planner = "zpm-rrt";            // "zpm-rrt" or "rrt"
-  std::map<std::string, std::string> params;  // OMPL planner parameters by name
+  std::map<std::string, std::string> params;  // planner parameters by their declared names (planner_parameters)
   std::uint32_t seed = 0;
   double time_limit = 10.0;                   // seconds
-  double resolution = 0.1;                    // rad; straight segments are cut to this length
+  double resolution = 0.0;                    // rad; straight segments are cut to this length (0: ZPM-RRT's dt)
   std::function<bool()> interrupt;            // polled by the planner; true stops it
 };
 
 struct PlanOutcome {
   bool solved = false;
-  std::string status;       // OMPL's status, e.g. "Exact solution" or "Timeout"
+  std::string status;       // OMPL's status ("Exact solution", "Timeout", ...), or why a solution was refused
   RowMatrix path;           // k x n, from starts.row(start_index) to goal
   int start_index = -1;
   int zpm_entry = 0;        // path.row(zpm_entry) onwards lies on the ZPM (0 for RRT, which does not claim it)
@@ -45,7 +47,20 @@ struct PlanOutcome {
 // Names accepted by PlanRequest::planner.
 const std::vector<std::string>& planner_names();
 
-// Throws std::invalid_argument for an unknown planner or parameter.
+// A parameter a planner declares: its name, default value and OMPL range
+// suggestion ("low:step:high", or the allowed values separated by commas).
+struct PlannerParameter {
+  std::string name, default_value, range;
+};
+
+// Every parameter `planner` declares, by name. Throws std::invalid_argument
+// for an unknown planner.
+std::vector<PlannerParameter> planner_parameters(const std::string& planner);
+
+// Throws std::invalid_argument, naming the argument, for a missing model or
+// world, a model and world of different chains, goal or starts of the wrong
+// size or not finite, an unknown planner, an unknown parameter or one out of
+// its declared range, a time_limit that is not positive or a negative resolution.
 PlanOutcome plan_once(const PlanRequest& request);
 
 }  // namespace zpm

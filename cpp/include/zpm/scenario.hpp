@@ -6,29 +6,39 @@
 #include <memory>
 #include <string>
 
-#include "zpm/collision_world.hpp"
 #include "zpm/connection.hpp"
 #include "zpm/types.hpp"
 
 namespace zpm {
 
+class CollisionWorld;
+
 // The generalized U-shapes: theta[i] = theta[j] = +pi/2 for i < base_link <= j,
 // all other joints 0 (both arms folded towards +y), rows ordered by i then j.
 RowMatrix u_shapes(const Chain& chain);
 
+// A planning problem: a robot, its scene, the shape to reach and the shapes
+// it may come from. The obstacles, link radius, joint limits and base pose
+// are the world's.
 struct Scenario {
   std::string name;
-  double drag_ratio;  // of the viscous model
   std::shared_ptr<const PerturbationModel> model;
   std::shared_ptr<const CollisionWorld> world;
-  Eigen::VectorXd goal;
-  RowMatrix starts;     // the U-shapes free of collision
-  RowMatrix obstacles;  // (x, y, r), world frame = base frame at the start
-  double link_radius;
-  RowMatrix joint_limits;
+  Eigen::VectorXd goal;   // the shape to reach precisely
+  RowMatrix starts;       // acceptable start shapes, one per row
+  Eigen::Matrix2d targets;  // rows: world positions the hands must reach (left hand first)
 };
 
-// Layout n_obstacles (0 for none, 1, 2 or 3) of the emplacement data file at path.
+// Checks the parts fit together: model and world of the same chain, goal of
+// n_joints finite entries, starts (m >= 1, n_joints) finite, targets finite;
+// throws std::invalid_argument naming the part otherwise.
+Scenario make_scenario(std::string name, std::shared_ptr<const PerturbationModel> model,
+                       std::shared_ptr<const CollisionWorld> world, Eigen::VectorXd goal, RowMatrix starts,
+                       const Eigen::Matrix2d& targets);
+
+// Layout n_obstacles (0 for none, 1, 2 or 3) of the emplacement data file at
+// path; the starts are the U-shapes free of collision, the targets the goal's
+// hands with the base at the origin.
 Scenario load_emplacement(const std::string& path, int n_obstacles);
 
 }  // namespace zpm

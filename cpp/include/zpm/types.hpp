@@ -3,9 +3,14 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 
 namespace zpm {
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// Validity of the straight joint motion between two shapes (collisions and
+// joint limits), as steering, connections and smoothing consult it.
+using MotionCheck = std::function<bool(const Eigen::VectorXd& from, const Eigen::VectorXd& to)>;
 
 }  // namespace zpm

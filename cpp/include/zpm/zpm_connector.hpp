@@ -56,7 +56,6 @@
 #include "zpm/connection.hpp"
 #include "zpm/types.hpp"
 #include "zpm/zero_perturbation_step.hpp"
-#include "zpm/zpm_steering.hpp"
 
 namespace zpm {
 
@@ -100,8 +99,6 @@ struct Connection {
 
 class ZpmConnector {
  public:
-  using MotionCheck = ZpmSteering::MotionCheck;
-
   ZpmConnector(std::shared_ptr<const PerturbationModel> model, const ConnectorSettings& settings,
                std::uint_fast32_t seed = 0);
 

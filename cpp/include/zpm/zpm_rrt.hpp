@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "zpm/connection.hpp"
+#include "zpm/parameters.hpp"
+#include "zpm/types.hpp"
 #include "zpm/zpm_connector.hpp"
 #include "zpm/zpm_steering.hpp"
 
@@ -26,7 +28,7 @@ namespace zpm {
    ompl::base::GoalStates (the acceptable shapes the robot may come from).
    Extensions follow the null space of the robot's perturbation map, so the
    base does not move along any tree edge. A sample is one of the goal states
-   with probability start_bias, else uniform. Each extension steers from the
+   with probability goal_bias, else uniform. Each extension steers from the
    nearest vertex towards the sample by zero-perturbation steps of length dt
    (ZpmSteering), adding a vertex every vertex_spacing of arc, until it
    collides, leaves the joint limits, reaches the sample, stops making
@@ -64,8 +66,8 @@ namespace zpm {
    execution. It is then shortened by ZPM smoothing (smoothing_passes
    passes), whose shortcuts are exact connections.
 
-   Implements the evident intent of the paper's pseudo-code, whose slips
-   DESIGN.md lists: delta = sample - current (not current - sample), the
+   Implements the evident intent of the paper's pseudo-code, correcting its
+   slips: delta = sample - current (not current - sample), the
    extension runs while neither timeout nor collision, and failure is
    returned after the main loop, not inside it.
 
@@ -73,6 +75,8 @@ namespace zpm {
    B. A. Bittner, J. Reid, K. C. Wolfe, Floating-base manipulation on
    zero-perturbation manifolds.
 */
+// Methods follow OMPL's naming (camelCase), as in every OMPL planner; data
+// members and the rest of zpm's C++ are snake_case.
 class ZPMRRT : public ompl::base::Planner {
  public:
   ZPMRRT(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const PerturbationModel> model);
@@ -83,38 +87,53 @@ class ZPMRRT : public ompl::base::Planner {
   void setup() override;
   void getPlannerData(ompl::base::PlannerData& data) const override;
 
-  /** Steering step length (rad). Default 0.1. */
-  void setStepSize(double dt) { steering_settings_.dt = dt; }
+  // Every setter checks its value against the range it declares (the
+  // k...Range constants) and throws ompl::Exception naming the parameter
+  // otherwise, as every misuse of the planner does; the defaults are the
+  // initial values of the members.
+
+  /** Steering step length (rad). */
+  void setStepSize(double dt) { steering_settings_.dt = checked(kStepSizeRange, "dt", dt); }
   double getStepSize() const { return steering_settings_.dt; }
-  /** Arc length between tree vertices (rad). Default 0.5. */
-  void setVertexSpacing(double spacing) { vertex_spacing_ = spacing; }
+  /** Arc length between tree vertices (rad). */
+  void setVertexSpacing(double spacing) { vertex_spacing_ = checked(kVertexSpacingRange, "vertex_spacing", spacing); }
   double getVertexSpacing() const { return vertex_spacing_; }
-  /** Probability of sampling one of the goal states. Default 0.5. */
-  void setStartBias(double bias) { start_bias_ = bias; }
-  double getStartBias() const { return start_bias_; }
-  /** How the tree joins a goal state: "exact" (an exact ZPM connection) or "hop" (a straight hop). Default "exact". */
+  /** Probability of sampling one of the goal states (as OMPL's RRT's goal_bias). */
+  void setGoalBias(double bias) { goal_bias_ = checked(kGoalBiasRange, "goal_bias", bias); }
+  double getGoalBias() const { return goal_bias_; }
+  /** How the tree joins a goal state: "exact" (an exact ZPM connection) or "hop" (a straight hop). */
   void setConnection(const std::string& connection);
   const std::string& getConnection() const { return connection_; }
-  /** Distance (rad) from a vertex to a goal state at which an exact connection is tried. Default 0.6. */
-  void setConnectRadius(double radius) { connect_radius_ = radius; }
+  /** Distance (rad) from a vertex to a goal state at which an exact connection is tried. */
+  void setConnectRadius(double radius) { connect_radius_ = checked(kConnectRadiusRange, "connect_radius", radius); }
   double getConnectRadius() const { return connect_radius_; }
-  /** Distance (rad) from a vertex to a goal state at which the search hops over ("hop" mode). Default 0.5. */
-  void setAlpha(double alpha) { alpha_ = alpha; }
+  /** Distance (rad) from a vertex to a goal state at which the search hops over ("hop" mode). */
+  void setAlpha(double alpha) { alpha_ = checked(kAlphaRange, "alpha", alpha); }
   double getAlpha() const { return alpha_; }
-  /** Cap on one extension's arc length (rad). Default 10. */
-  void setMaxExtension(double arc) { steering_settings_.max_arc = arc; }
+  /** Cap on one extension's arc length (rad). */
+  void setMaxExtension(double arc) { steering_settings_.max_arc = checked(kMaxArcRange, "max_extension", arc); }
   double getMaxExtension() const { return steering_settings_.max_arc; }
-  /** Passes of ZPM smoothing on a solution (0 disables it). Default 3. */
-  void setSmoothingPasses(int passes) { smoothing_passes_ = passes; }
+  /** Passes of ZPM smoothing on a solution (0 disables it). */
+  void setSmoothingPasses(int passes) {
+    smoothing_passes_ = static_cast<int>(checked(kSmoothingPassesRange, "smoothing_passes", passes));
+  }
   int getSmoothingPasses() const { return smoothing_passes_; }
 
   /** Seeds the planner's own random choices (sampling and smoothing). */
   void setLocalSeed(std::uint_fast32_t seed) { rng_.setLocalSeed(seed); }
 
-  /** Index of the last ZPM state of the last solution path (in hop mode the hop follows it). */
-  std::size_t getZpmEnd() const { return zpm_end_; }
+  /** Number of states at the beginning of the last solution path (from OMPL's
+      start state) that lie on the ZPM: all of them in exact mode, all but the
+      hop's end in hop mode. */
+  std::size_t getZpmStateCount() const { return zpm_state_count_; }
   /** Arc length (rad) that smoothing removed from the last solution path. */
   double getSmoothingReduction() const { return smoothing_reduction_; }
+
+  static constexpr ParameterRange kVertexSpacingRange{0.01, 0.01, 2.0};
+  static constexpr ParameterRange kGoalBiasRange{0.0, 0.05, 1.0};
+  static constexpr ParameterRange kConnectRadiusRange{0.01, 0.01, 3.0};
+  static constexpr ParameterRange kAlphaRange{0.01, 0.01, 3.0};
+  static constexpr ParameterRange kSmoothingPassesRange{0, 1, 10};
 
  protected:
   class Motion {
@@ -152,30 +171,32 @@ class ZPMRRT : public ompl::base::Planner {
   // Hop mode: the goal state within alpha of shape whose valid hop moves the base least, or -1.
   int hopWithLeastDisplacement(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals) const;
   bool motionValid(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const;
+  // value if range allows it; else throws ompl::Exception naming the parameter.
+  double checked(const ParameterRange& range, const std::string& name, double value) const;
 
   std::shared_ptr<const PerturbationModel> model_;
-  const ZpmSteering::MotionCheck motion_valid_;  // motionValid, for steering, connections and smoothing
+  const MotionCheck motion_valid_;  // motionValid, for steering, connections and smoothing
   SteeringSettings steering_settings_;
   std::unique_ptr<ZpmSteering> steering_;
   std::unique_ptr<ZpmConnector> connector_;
   std::string connection_{"exact"};
   double connect_radius_{0.6};
-  // Exact mode: the connection found, from joined_main_ (main tree) to joined_start_ (a goal-state tree).
+  // Exact mode: the connection found, from joined_main_ (main tree) to joined_goal_ (a goal-state tree).
   RowMatrix connection_path_;
   Motion* joined_main_{nullptr};
-  Motion* joined_start_{nullptr};
+  Motion* joined_goal_{nullptr};
   double smoothing_reduction_{0.0};
   double vertex_spacing_{0.5};
-  double start_bias_{0.5};
+  double goal_bias_{0.5};
   double alpha_{0.5};
   int smoothing_passes_{3};
 
   ompl::base::StateSamplerPtr sampler_;
   std::shared_ptr<Tree> nn_;        // the main tree, rooted at OMPL's start state
-  std::shared_ptr<Tree> start_nn_;  // exact mode: the trees rooted at the goal states
+  std::shared_ptr<Tree> goal_trees_;  // exact mode: the trees rooted at the goal states
   ompl::RNG rng_;
-  Motion* lastGoalMotion_{nullptr};
-  std::size_t zpm_end_{0};
+  Motion* last_goal_motion_{nullptr};
+  std::size_t zpm_state_count_{0};
   mutable ompl::base::State* scratch_from_{nullptr};
   mutable ompl::base::State* scratch_to_{nullptr};
 };

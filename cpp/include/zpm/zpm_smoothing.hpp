@@ -36,7 +36,7 @@ struct ZpmPath {
 // Once stop() returns true no further shortcut is tried (and one under way is
 // abandoned), so the path stays as valid as it was: a planner's time limit
 // bounds smoothing too.
-int smooth_zpm_path(ZpmPath& path, ZpmConnector& connector, const ZpmConnector::MotionCheck& motion_valid,
+int smooth_zpm_path(ZpmPath& path, ZpmConnector& connector, const MotionCheck& motion_valid,
                     ompl::RNG& rng, int passes, const std::function<bool()>& stop);
 
 }  // namespace zpm

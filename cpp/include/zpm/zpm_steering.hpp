@@ -3,7 +3,7 @@
 //
 // Each step (|d| = dt) is a ZeroPerturbationStep towards the target: a
 // straight joint segment whose executed base motion is zero to fourth order,
-// drift O(dt^5) per step. DESIGN.md's midpoint step (second order) is the
+// drift O(dt^5) per step. The plain midpoint step (second order) is the
 // one-point version of its rule.
 #pragma once
 
@@ -11,17 +11,24 @@
 #include <functional>
 #include <memory>
 
-#include "zpm/collision_world.hpp"
 #include "zpm/connection.hpp"
 #include "zpm/null_space.hpp"
+#include "zpm/parameters.hpp"
 #include "zpm/types.hpp"
 #include "zpm/zero_perturbation_step.hpp"
 
 namespace zpm {
 
+class CollisionWorld;
+
+// Allowed steps and arcs, for steering and for ZPM-RRT's dt and max_extension.
+// The drift per radian of arc grows as dt^4: 600 times from 0.1 to 0.5 rad.
+inline constexpr ParameterRange kStepSizeRange{0.005, 0.005, 0.5};
+inline constexpr ParameterRange kMaxArcRange{0.1, 0.1, 100.0};
+
 struct SteeringSettings {
-  double dt = 0.1;                   // step length in joint space (rad)
-  double max_arc = 10.0;             // cap on one extension's arc length (rad)
+  double dt = 0.1;                   // step length in joint space (rad), within kStepSizeRange
+  double max_arc = 10.0;             // cap on one extension's arc length (rad), within kMaxArcRange
   int max_iterations = 12;           // fixed-point iterations allowed per step
   double residual_tolerance = 1e-10; // |S_mean d| / |d| at which a step is accepted
   double rank_tolerance = kDefaultRankTolerance;
@@ -44,11 +51,10 @@ struct SteeringResult {
 
 class ZpmSteering {
  public:
-  // Validity of the straight motion between two shapes (collision and limits).
-  using MotionCheck = std::function<bool(const Eigen::VectorXd& from, const Eigen::VectorXd& to)>;
   // Called after each accepted step with the new shape; return false to stop.
   using StepCallback = std::function<bool(const Eigen::VectorXd& shape)>;
 
+  // Throws std::invalid_argument naming dt or max_arc if out of range.
   ZpmSteering(std::shared_ptr<const PerturbationModel> model, const SteeringSettings& settings);
 
   const SteeringSettings& settings() const { return settings_; }

@@ -1,0 +1,61 @@
+// The collision world: obstacles, capsule links, self-collision, joint limits.
+#include <pybind11/eigen.h>
+
+#include "arrays.hpp"
+#include "bindings.hpp"
+#include "zpm/collision_world.hpp"
+
+namespace zpm::bindings {
+
+namespace {
+
+ConstVectorMap shape_arg(const CollisionWorld& world, const DoubleArray& theta, const char* name) {
+  return vector_arg(theta, name, world.chain().n_joints());
+}
+
+}  // namespace
+
+void bind_collision(py::module_& m) {
+  py::class_<CollisionWorld, std::shared_ptr<CollisionWorld>>(
+      m, "CollisionWorld", "Circular obstacles, capsule links, self-collision and joint limits; immutable.")
+      .def(py::init<const Chain&, const Eigen::Ref<const RowMatrix>&, double, const Eigen::Ref<const RowMatrix>&,
+                    const Eigen::Vector3d&>(),
+           py::arg("chain"), py::arg("obstacles"), py::arg("link_radius"), py::arg("joint_limits"),
+           py::arg("base_pose"),
+           "obstacles (k, 3) circles (x, y, r) in the world frame; joint_limits (n_joints, 2); base_pose (x, y, psi).")
+      .def_property_readonly("chain", &CollisionWorld::chain, "The chain.")
+      .def_property_readonly("obstacles", &CollisionWorld::obstacles, "Circles (x, y, r) in the world frame, (k, 3).")
+      .def_property_readonly("obstacles_in_base", &CollisionWorld::obstacles_in_base,
+                             "Circles (x, y, r) in the base frame, (k, 3).")
+      .def_property_readonly("joint_limits", &CollisionWorld::joint_limits, "(lower, upper) per joint, (n_joints, 2).")
+      .def_property_readonly("link_radius", &CollisionWorld::link_radius, "Capsule radius of the links.")
+      .def_property_readonly("base_pose", &CollisionWorld::base_pose, "World pose (x, y, psi) of the base.")
+      .def(
+          "is_valid",
+          [](const CollisionWorld& w, const py::handle& theta_in) {
+            const DoubleArray theta = as_double_array(theta_in, "theta");
+            CollisionWorld::Query query(w);
+            return w.is_valid(shape_arg(w, theta, "theta"), query);
+          },
+          py::arg("theta"), "Inside the joint limits and nothing touching.")
+      .def(
+          "clearance",
+          [](const CollisionWorld& w, const py::handle& theta_in) {
+            const DoubleArray theta = as_double_array(theta_in, "theta");
+            CollisionWorld::Query query(w);
+            return w.clearance(shape_arg(w, theta, "theta"), query);
+          },
+          py::arg("theta"), "Signed distance to the nearest contact (negative: penetration depth).")
+      .def(
+          "is_motion_valid",
+          [](const CollisionWorld& w, const py::handle& start_in, const py::handle& end_in) {
+            const DoubleArray start = as_double_array(start_in, "start"), end = as_double_array(end_in, "end");
+            const ConstVectorMap a = shape_arg(w, start, "start"), b = shape_arg(w, end, "end");
+            py::gil_scoped_release release;
+            CollisionWorld::Query query(w);
+            return w.is_motion_valid(a, b, query);
+          },
+          py::arg("start"), py::arg("end"), "The straight joint motion start -> end is valid throughout (certified).");
+}
+
+}  // namespace zpm::bindings

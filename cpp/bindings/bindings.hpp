@@ -1,0 +1,13 @@
+// The bindings of zpm._core, one function per topic (one file each).
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+namespace zpm::bindings {
+
+void bind_models(pybind11::module_& m);      // chains, perturbation models, base integration
+void bind_collision(pybind11::module_& m);   // the collision world
+void bind_planning(pybind11::module_& m);    // planning, parameters, steering, connections
+void bind_scenarios(pybind11::module_& m);   // the Scenario type and the paper's scenes
+
+}  // namespace zpm::bindings
