@@ -55,7 +55,7 @@ sanitize: $(VENV)/.deps
 	cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DZPM_SANITIZE=ON -DZPM_BUILD_TESTS=ON \
 	  -DZPM_BUILD_PYTHON=ON -DPython_EXECUTABLE=$(abspath $(PY)) \
 	  -Dpybind11_DIR=$$($(PY) -m pybind11 --cmakedir)
-	cmake --build build/sanitize -j $(JOBS)
+	cmake --build build/sanitize -j $(JOBS) --target zpm_tests zpm_allocation_tests _core  # not the bench or examples
 	cd build/sanitize && $(SAN_ENV) ctest --output-on-failure -j $(JOBS) -E 'bench|example'
 	rm -rf build/sanitize/python && mkdir -p build/sanitize/python && cp -r python/zpm build/sanitize/python/ && \
 	  cp build/sanitize/_core*.so build/sanitize/python/zpm/

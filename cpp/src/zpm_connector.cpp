@@ -1,4 +1,5 @@
 #include "zpm/zpm_connector.hpp"
+#include "zpm/checks.hpp"
 
 #include <cmath>
 #include <limits>
@@ -84,7 +85,8 @@ void ZpmConnector::use_steps(int steps) {
 }
 
 bool ZpmConnector::shoot(const Eigen::VectorXd& a, const Eigen::VectorXd& c, bool jacobian, bool warm) {
-  if (c.size() != modes_.rows() * n_) throw std::invalid_argument("c must have modes * n_joints entries");
+  require_size("a", a.size(), n_);
+  require_size("c", c.size(), modes_.rows() * n_);
   const Eigen::Map<const Eigen::MatrixXd> coefficients(c.data(), n_, modes_.rows());
   shot_states_.col(0) = a;
   if (jacobian) shot_jacobian_.setZero();

@@ -1,4 +1,5 @@
 #include "zpm/zpm_steering.hpp"
+#include "zpm/checks.hpp"
 
 #include "zpm/collision_world.hpp"
 
@@ -22,6 +23,7 @@ ZpmSteering::ZpmSteering(std::shared_ptr<const PerturbationModel> model, const S
 }
 
 bool ZpmSteering::step(const Eigen::VectorXd& current, const Eigen::VectorXd& target, Eigen::VectorXd& step_out) {
+  require_size("target", target.size(), current.size());
   delta_ = target - current;
   step_out.resize(delta_.size());
   const double length = std::min(settings_.dt, delta_.norm());
@@ -30,6 +32,8 @@ bool ZpmSteering::step(const Eigen::VectorXd& current, const Eigen::VectorXd& ta
 
 SteeringResult ZpmSteering::extend(Eigen::VectorXd& current, const Eigen::VectorXd& target, double target_tolerance,
                                    const MotionCheck& motion_valid, const StepCallback& on_step) {
+  require_size("current", current.size(), model_->chain().n_joints());
+  require_size("target", target.size(), model_->chain().n_joints());
   SteeringResult result{SteeringStop::kReached, 0.0, 0};
   Eigen::VectorXd& d = next_;
   Eigen::VectorXd& gap = gap_;

@@ -98,7 +98,7 @@ BATCH = 1000
 """Shapes per call of the batched perturbation_map timing."""
 
 
-def api_timings() -> dict:
+def api_timings(repeat: int = 7) -> dict:
     """Seconds per call of the public Python API at 13 links, on zpm_bench's inputs.
 
     ``perturbation_map`` and ``project_onto_zpm`` of one shape, and
@@ -108,13 +108,13 @@ def api_timings() -> dict:
     theta, delta = bench_shape(12), bench_target(12) - bench_shape(12)
     batch = np.tile(theta, (BATCH, 1))
     return {
-        "perturbation_map_s": median_time(lambda: model.perturbation_map(theta)),
-        "project_onto_zpm_s": median_time(lambda: model.project_onto_zpm(theta, delta)),
-        "batched_perturbation_map_s": median_time(lambda: model.perturbation_map(batch)) / BATCH,
+        "perturbation_map_s": median_time(lambda: model.perturbation_map(theta), repeat),
+        "project_onto_zpm_s": median_time(lambda: model.project_onto_zpm(theta, delta), repeat),
+        "batched_perturbation_map_s": median_time(lambda: model.perturbation_map(batch), repeat) / BATCH,
     }
 
 
-def python_timings() -> dict:
+def python_timings(repeat: int = 7) -> dict:
     """numpy reference and zpm's Python API on zpm_bench's inputs, seconds per call."""
     out = {}
     for n_links in LINK_COUNTS:
@@ -122,9 +122,9 @@ def python_timings() -> dict:
         theta, target = bench_shape(n_links - 1), bench_target(n_links - 1)
         b, l = model.base_link, model.link_length
         out[n_links] = {
-            "numpy_p_s": median_time(lambda: numpy_reference.perturbation_map(theta, b, l)),
-            "numpy_step_s": median_time(lambda: numpy_reference.zpm_step(theta, target, b, l, 1e-3)),
-            "zpm_python_step_s": median_time(lambda: model.project_onto_zpm(theta, target - theta)),
+            "numpy_p_s": median_time(lambda: numpy_reference.perturbation_map(theta, b, l), repeat),
+            "numpy_step_s": median_time(lambda: numpy_reference.zpm_step(theta, target, b, l, 1e-3), repeat),
+            "zpm_python_step_s": median_time(lambda: model.project_onto_zpm(theta, target - theta), repeat),
         }
     return out
 
@@ -265,7 +265,8 @@ def run(out: Path, binary: str | None, seeds: int, time_limit: float, min_time: 
         command: str, connection_pairs: int = 1000) -> dict:
     kernels, planning, connections = run_zpm_bench(find_binary(binary), seeds, time_limit, min_time, repetitions,
                                                    connection_pairs)
-    python, api = python_timings(), api_timings()
+    # As many timed batches of each Python call as Google Benchmark repetitions (at least 3).
+    python, api = python_timings(max(3, repetitions)), api_timings(max(3, repetitions))
     results = {
         "date": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
         "command": command,

@@ -12,6 +12,7 @@
 #include "zpm/null_space.hpp"
 #include "zpm/scenario.hpp"
 #include "zpm/zpm_connector.hpp"
+#include "zpm/zpm_steering.hpp"
 
 namespace {
 
@@ -68,4 +69,10 @@ TEST(ArgumentChecks, EveryEntryPointNamesTheWrongSizedArgument) {
 
   zpm::ZpmConnector connector(scene.model, zpm::ConnectorSettings{});
   EXPECT_TRUE(names(refusal([&] { connector.connect(short_theta, theta, {}); }), "a must"));
+  EXPECT_TRUE(names(refusal([&] { connector.shoot(short_theta, Eigen::VectorXd::Zero(4 * n), false); }), "a must"));
+
+  zpm::ZpmSteering steering(scene.model, zpm::SteeringSettings{});
+  Eigen::VectorXd current = theta, step(n);
+  EXPECT_TRUE(names(refusal([&] { steering.extend(current, short_theta, 1e-9, {}, {}); }), "target"));
+  EXPECT_TRUE(names(refusal([&] { steering.step(current, short_theta, step); }), "target"));
 }

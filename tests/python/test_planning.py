@@ -36,7 +36,8 @@ def test_paths_join_a_start_to_the_goal_without_collision(scene3, plans, method)
         np.testing.assert_array_equal(result.path[0], scene3.starts[result.start_index])
         np.testing.assert_array_equal(result.path[-1], scene3.goal)
         assert np.linalg.norm(np.diff(result.path, axis=0), axis=1).max() <= zpm.planning.DEFAULT_DT + 1e-12
-        assert densely_collision_free(scene3, result.path)
+    # The pure-Python oracle takes about 20 s per path: one per method (test_protocol checks more).
+    assert densely_collision_free(scene3, plans[method][0].path)
 
 
 def test_zpm_part_does_not_move_the_base(scene3, plans):

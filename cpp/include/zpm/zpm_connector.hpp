@@ -113,7 +113,8 @@ class ZpmConnector {
   // d end / dc into shot_jacobian(). False if a step failed. Public for tests
   // and benchmarks of the integration and its sensitivities.
   // With warm, each step starts from the mean rows of the same step of the
-  // current iterate's curve (see ZeroPerturbationStep::solve).
+  // current iterate's curve (see ZeroPerturbationStep::solve). Throws
+  // std::invalid_argument naming a or c if of the wrong size.
   bool shoot(const Eigen::VectorXd& a, const Eigen::VectorXd& c, bool jacobian, bool warm = false);
   const Eigen::MatrixXd& shot_states() const { return shot_states_; }      // n x (steps + 1)
   const Eigen::MatrixXd& shot_jacobian() const { return shot_jacobian_; }  // n x (modes n)

@@ -65,6 +65,8 @@ class ZpmSteering {
   // offers no direction towards the target or the step does not converge.
   bool step(const Eigen::VectorXd& current, const Eigen::VectorXd& target, Eigen::VectorXd& step_out);
 
+  // step and extend throw std::invalid_argument naming current or target if
+  // they are not n_joints long.
   // Steers current towards target until one of SteeringStop happens; current
   // is updated in place. The last step ends within target_tolerance of target
   // when the projection of the remaining gap onto the ZPM is the whole gap.
