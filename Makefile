@@ -27,7 +27,7 @@ $(VENV)/.deps:
 	fi
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q "scikit-build-core>=0.8" "pybind11>=2.11" numpy matplotlib tqdm pytest scipy hypothesis
+	$(PY) -m pip install -q "scikit-build-core>=0.8" "pybind11>=2.11" numpy matplotlib tqdm dask distributed pyarrow pytest pytest-xdist scipy hypothesis
 	touch $@
 
 install: $(VENV)/.installed

@@ -39,6 +39,8 @@ void bind_planning(py::module_& m) {
       .def_readonly("range", &PlannerParameter::range, "OMPL's range suggestion (low:step:high, or a,b,...).");
   m.def("planner_parameters", &planner_parameters, py::arg("planner"),
         "The parameters the planner declares, with defaults and ranges.");
+  m.def("check_planner_parameters", &check_planner_parameters, py::arg("planner"), py::arg("params"),
+        "Check parameter values (as text) as plan_once would, without planning; ValueError names the first bad one.");
 
   py::class_<PlanOutcome>(m, "PlanOutcome", "One planning attempt's result.")
       .def_readonly("solved", &PlanOutcome::solved, "Whether a start shape was joined to the goal shape.")

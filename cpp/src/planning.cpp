@@ -66,8 +66,11 @@ const std::vector<std::string>& planner_names() {
   return names;
 }
 
-std::vector<PlannerParameter> planner_parameters(const std::string& planner) {
-  // A planner on a one-joint chain declares the same parameters as on any other.
+namespace {
+
+// A planner of kind `planner` on a one-joint chain: it declares the same
+// parameters, with the same ranges, as on any other chain.
+ob::PlannerPtr reference_planner(const std::string& planner) {
   static const auto model = std::make_shared<MetricConnection>(viscous_connection(Chain(2, 0, 0.5), 1.0, 7));
   static const auto world = [] {
     RowMatrix limits(1, 2);
@@ -77,11 +80,22 @@ std::vector<PlannerParameter> planner_parameters(const std::string& planner) {
   PlanRequest request;
   request.model = model;
   request.planner = planner;
-  const ob::PlannerPtr instance = make_planner(request, make_space_information(world, 0));
+  return make_planner(request, make_space_information(world, 0));
+}
+
+}  // namespace
+
+std::vector<PlannerParameter> planner_parameters(const std::string& planner) {
+  const ob::PlannerPtr instance = reference_planner(planner);
   std::vector<PlannerParameter> out;
   for (const auto& [name, param] : instance->params().getParams())
     out.push_back({name, param->getValue(), param->getRangeSuggestion()});
   return out;
+}
+
+void check_planner_parameters(const std::string& planner, const std::map<std::string, std::string>& params) {
+  const ob::PlannerPtr instance = reference_planner(planner);
+  for (const auto& [name, value] : params) set_parameter(instance->params(), name, value);
 }
 
 PlanOutcome plan_once(const PlanRequest& request) {

@@ -156,7 +156,38 @@ def kernel(kernels: list, name: str) -> float:
     raise KeyError(name)
 
 
-def targets(kernels: list, planning: list, python: dict, api: dict, connections: dict | None) -> list[dict]:
+SWEEP_PLANS = dict(methods=("zpm-rrt-hop",), n_links=(13,), n_obstacles=(0, 2), time_limit=5.0)
+"""The throughput benchmark's small plans: ZPM-RRT in hop mode on random 13-link scenes (median about 0.07 s)."""
+
+
+def sweep_throughput(plans: int) -> dict:
+    """The same ``plans`` small plans (:data:`SWEEP_PLANS`) swept on LocalClusters of 1 and of 2 workers.
+
+    Per run: wall time from the first submission to the last row (cluster
+    start-up excluded), the tasks' own times (scene, plan, measures), and the
+    scheduling overhead per task, ``(wall * workers - sum of task times) / plans``:
+    all worker time not spent in a task (Dask's scheduling and transfers,
+    idle workers at the end), shared out over the tasks.
+    """
+    from .sweep import sweep
+
+    runs = {}
+    for workers in (1, 2):
+        with tempfile.TemporaryDirectory() as tmp:
+            report = sweep(Path(tmp) / "throughput.csv", seeds=range(math.ceil(plans / 2)), workers=workers,
+                           progress=False, **SWEEP_PLANS)
+        times = np.array([row["task_time"] for row in report.rows][:plans])
+        overhead = (report.elapsed * workers - times.sum()) / len(times)
+        runs[str(workers)] = {"plans": len(times), "elapsed_s": report.elapsed, "task_median_s": float(np.median(times)),
+                              "task_total_s": float(times.sum()), "overhead_per_task_s": float(overhead),
+                              "overhead_share": float(overhead / np.median(times)),
+                              "solved": sum(bool(row["success"]) for row in report.rows), "failed": report.failed}
+    runs["speedup"] = runs["1"]["elapsed_s"] / runs["2"]["elapsed_s"]
+    return runs
+
+
+def targets(kernels: list, planning: list, python: dict, api: dict, connections: dict | None,
+            throughput: dict | None = None) -> list[dict]:
     """Each performance target of the benchmark issue, measured."""
     step13 = kernel(kernels, "BM_ZpmStepProjector/links:13")
     step101 = kernel(kernels, "BM_ZpmStepProjector/links:101")
@@ -196,6 +227,21 @@ def targets(kernels: list, planning: list, python: dict, api: dict, connections:
             "measured": f"{connections['connected']}/{connections['pairs']}, median {connections['median_s'] * 1e3:.1f} ms "
                         f"per connection, median arc {connections['arc_median']:.2f} rad",
             "met": rate >= 0.9,
+        })
+    if throughput is not None:
+        one, two = throughput["1"], throughput["2"]
+        out.append({
+            "target": f"sweep on a LocalCluster: 2 workers >= 1.8x one worker on {one['plans']} small plans",
+            "measured": f"{throughput['speedup']:.2f}x ({one['elapsed_s']:.1f} s, {two['elapsed_s']:.1f} s)",
+            "met": throughput["speedup"] >= 1.8,
+        })
+        worst = max(one["overhead_share"], two["overhead_share"])
+        out.append({
+            "target": "sweep scheduling overhead per task <= 5% of the median task time",
+            "measured": f"1 worker {one['overhead_per_task_s'] * 1e3:.1f} ms ({one['overhead_share']:.1%}), 2 workers "
+                        f"{two['overhead_per_task_s'] * 1e3:.1f} ms ({two['overhead_share']:.1%}) of a median task of "
+                        f"{one['task_median_s'] * 1e3:.0f} / {two['task_median_s'] * 1e3:.0f} ms",
+            "met": worst <= 0.05,
         })
     for row in planning:
         if row["planner"] == "zpm-rrt":  # exact mode
@@ -262,11 +308,12 @@ def markdown(results: dict) -> str:
 
 
 def run(out: Path, binary: str | None, seeds: int, time_limit: float, min_time: float, repetitions: int,
-        command: str, connection_pairs: int = 1000) -> dict:
+        command: str, connection_pairs: int = 1000, sweep_plans: int = 400) -> dict:
     kernels, planning, connections = run_zpm_bench(find_binary(binary), seeds, time_limit, min_time, repetitions,
                                                    connection_pairs)
     # As many timed batches of each Python call as Google Benchmark repetitions (at least 3).
     python, api = python_timings(max(3, repetitions)), api_timings(max(3, repetitions))
+    throughput = sweep_throughput(sweep_plans) if sweep_plans else None
     results = {
         "date": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
         "command": command,
@@ -274,14 +321,15 @@ def run(out: Path, binary: str | None, seeds: int, time_limit: float, min_time: 
         "git_revision": git_revision(),
         "machine": machine(),
         "settings": {"planning_seeds": seeds, "planning_time_limit": time_limit, "min_time": min_time,
-                     "repetitions": repetitions, "connection_pairs": connection_pairs},
+                     "repetitions": repetitions, "connection_pairs": connection_pairs, "sweep_plans": sweep_plans},
         "kernels": kernels,
         "python": {str(n): row for n, row in python.items()},
         "api": api,
         "planning": planning,
         "connections": connections,
+        "sweep_throughput": throughput,
     }
-    results["targets"] = targets(kernels, planning, python, api, connections)
+    results["targets"] = targets(kernels, planning, python, api, connections, throughput)
     out.mkdir(parents=True, exist_ok=True)
     (out / "latest.json").write_text(json.dumps(results, indent=1))
     (out / "latest.md").write_text(markdown(results))

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__, benchmark, experiments, scenarios
+from . import __version__, benchmark, experiments, scaling, scenarios, sweep
 from .drawing import draw
 from .protocol import SHAPE_TOLERANCE
 from .summary import one_line
@@ -171,12 +171,66 @@ def run_bench(args) -> int:
     out = output_dir(args.out)
     try:
         results = benchmark.run(out, args.binary, args.planning_seeds, args.time_limit, args.min_time,
-                                args.repetitions, benchmark.default_command(args.argv), args.connection_pairs)
+                                args.repetitions, benchmark.default_command(args.argv), args.connection_pairs, args.sweep_plans)
     except FileNotFoundError as error:
         raise CommandError(str(error)) from error
     print(benchmark.markdown(results))
     print(f"wrote {out / 'latest.json'}, {out / 'latest.md'}")
     return 0 if all(t["met"] for t in results["targets"]) else 1
+
+
+def assignment(value: str) -> tuple[str, list[str]]:
+    name, sep, values = value.partition("=")
+    if not sep or not name or not values:
+        raise argparse.ArgumentTypeError(f"must be NAME=VALUE[,VALUE...], got {value!r}")
+    return name, values.split(",")
+
+
+def scene_option(value: str) -> tuple[str, object]:
+    name, values = assignment(value)
+    try:
+        numbers = [float(v) for v in values]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"scene options are numbers, got {value!r}") from None
+    if name == "max_tries":
+        numbers = [int(v) for v in numbers]
+    return name, numbers[0] if len(numbers) == 1 else tuple(numbers)
+
+
+def run_sweep(args) -> int:
+    try:
+        report = sweep.sweep(args.out, methods=args.methods, n_links=args.links, n_obstacles=args.obstacles,
+                       seeds=range(args.seed, args.seed + args.seeds), parameters=dict(args.param),
+                       model=args.model, time_limit=args.time_limit, attempts=args.attempts,
+                       scene_options=dict(args.scene_option), scheduler=args.scheduler, workers=args.workers)
+    except ValueError as error:
+        raise CommandError(str(error)) from error
+    print(f"{report.ran} tasks run, {report.skipped} already in {report.path}, {report.failed} failed; "
+          f"{report.elapsed:.1f} s on {report.workers} workers")
+    for cell in scaling.cell_statistics(report.rows):
+        print(f"{cell['method']:12} links {cell['n_links']:>3} obstacles {cell['n_obstacles']:>2}: "
+              f"{cell['success']}/{cell['tasks']} solved, median {cell['median_time']:.3g} s, "
+              f"p90 {cell['p90_time']:.3g} s" + (f", {cell['failed']} failed" if cell["failed"] else ""))
+    return 0
+
+
+def run_scaling(args) -> int:
+    out = output_dir(args.out)
+    try:
+        report = scaling.run_study(out, links=args.links, obstacles=args.obstacles, seeds=args.seeds, first_seed=args.seed,
+                           time_limit=args.time_limit, scheduler=args.scheduler, workers=args.workers)
+    except ValueError as error:
+        raise CommandError(str(error)) from error
+    print(f"{report.ran} tasks run, {report.skipped} resumed, {report.failed} failed; wrote {out}/scaling.md, "
+          f"scaling.csv, scaling.png, scaling.pdf")
+    return 0
+
+
+def cluster_options(sub: argparse.ArgumentParser) -> None:
+    sub.add_argument("--scheduler", metavar="ADDRESS",
+                     help="address of a running Dask scheduler (default: a local cluster on this machine)")
+    sub.add_argument("--workers", type=positive_int,
+                     help="worker processes of the local cluster (default: all cores)")
 
 
 def tvlqr_options(sub: argparse.ArgumentParser) -> None:
@@ -223,6 +277,45 @@ def build_parser() -> argparse.ArgumentParser:
     layouts.add_argument("--out", default="zpm-out", help="output directory (default: zpm-out)")
     layouts.set_defaults(run=run_layouts)
 
+    sweeping = commands.add_parser("sweep", help="a grid of plans on random scenes, on Dask, to Parquet or CSV",
+                                   description="Plan on random scenes (zpm.scenarios.random_scene) for every "
+                                   "combination of the options, as Dask tasks; one row per task streams to OUT, "
+                                   "and a rerun skips the tasks OUT holds.")
+    sweeping.add_argument("--out", default="sweep.parquet", help="results file, .parquet or .csv (default: sweep.parquet)")
+    sweeping.add_argument("--methods", nargs="+", choices=list(experiments.METHODS), default=list(experiments.METHODS),
+                          help="methods (default: all)")
+    sweeping.add_argument("--links", type=positive_int, nargs="+", default=[7, 13], help="link counts (default 7 13)")
+    sweeping.add_argument("--obstacles", type=non_negative_int, nargs="+", default=[0, 2],
+                          help="obstacle counts (default 0 2)")
+    sweeping.add_argument("--seeds", type=positive_int, default=10, help="scenes per cell (default 10)")
+    sweeping.add_argument("--seed", type=non_negative_int, default=0, help="first seed (default 0)")
+    sweeping.add_argument("--param", type=assignment, action="append", default=[], metavar="NAME=V1,V2",
+                          help="a planner parameter to sweep (repeatable), for the methods whose planner declares it")
+    sweeping.add_argument("--scene-option", type=scene_option, action="append", default=[], metavar="NAME=VALUE",
+                          help=f"a random_scene option for every scene (repeatable): {', '.join(sweep.SCENE_OPTIONS)}")
+    sweeping.add_argument("--model", choices=list(scenarios.RANDOM_MODELS), default="viscous",
+                          help="chain model (default viscous)")
+    sweeping.add_argument("--time-limit", type=positive_float, default=10.0, help="seconds per attempt (default 10)")
+    sweeping.add_argument("--attempts", type=positive_int, default=1, help="attempts per plan (default 1)")
+    cluster_options(sweeping)
+    sweeping.set_defaults(run=run_sweep)
+
+    study = commands.add_parser("scaling", help="the scaling study: cost against link count and obstacles",
+                                description="ZPM-RRT (exact, hop) and RRT on random scenes over link and obstacle "
+                                "counts (a sweep, resumed if OUT/scaling.parquet exists), with tables, fitted "
+                                "exponents and a figure.")
+    study.add_argument("--out", default="zpm-out/scaling", help="output directory (default: zpm-out/scaling)")
+    study.add_argument("--links", type=positive_int, nargs="+", default=list(scaling.LINKS),
+                       help=f"link counts (default {' '.join(map(str, scaling.LINKS))})")
+    study.add_argument("--obstacles", type=non_negative_int, nargs="+", default=list(scaling.OBSTACLES),
+                       help=f"obstacle counts (default {' '.join(map(str, scaling.OBSTACLES))})")
+    study.add_argument("--seeds", type=positive_int, default=scaling.SEEDS, help=f"scenes per cell (default {scaling.SEEDS})")
+    study.add_argument("--seed", type=non_negative_int, default=0, help="first seed (default 0)")
+    study.add_argument("--time-limit", type=positive_float, default=scaling.TIME_LIMIT,
+                       help=f"seconds per plan, one attempt (default {scaling.TIME_LIMIT:g})")
+    cluster_options(study)
+    study.set_defaults(run=run_scaling)
+
     bench = commands.add_parser("bench", help="zpm_bench kernels, numpy comparison, planning trials")
     bench.add_argument("--out", default="bench/results", help="output directory (default: bench/results)")
     bench.add_argument("--binary", help="path of zpm_bench (default: the installed copy, else build/ctest/zpm_bench)")
@@ -233,6 +326,8 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--repetitions", type=positive_int, default=5, help="repetitions per kernel (default 5)")
     bench.add_argument("--connection-pairs", type=non_negative_int, default=1000,
                        help="random shape pairs 0.3 rad apart for the connector trials (default 1000; 0 skips)")
+    bench.add_argument("--sweep-plans", type=non_negative_int, default=400,
+                       help="small plans swept on 1 and on 2 Dask workers for the throughput targets (default 400; 0 skips)")
     bench.set_defaults(run=run_bench)
     return parser
 

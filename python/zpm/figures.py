@@ -209,6 +209,49 @@ def pareto_figure(weights: Sequence[Mapping], trials: Sequence[Mapping], planner
     return _save(fig, path)
 
 
+def scaling_figure(stats: Sequence[Mapping], path: Path) -> list[Path]:
+    """The scaling study: per obstacle count, median planning time (bar to p90) and success against links.
+
+    ``stats`` holds one row per (method, n_links, n_obstacles) cell (see
+    :func:`zpm.scaling.cell_statistics`); one column of panels per obstacle
+    count, one line per method; time and links on logarithmic axes, the
+    time limit dashed.
+    """
+    obstacles = sorted({s["n_obstacles"] for s in stats})
+    links = sorted({s["n_links"] for s in stats})
+    methods = [m for m in COLOURS if any(s["method"] == m for s in stats)]
+    fig, axes = plt.subplots(2, len(obstacles), figsize=(3.2 * len(obstacles) + 1, 6), sharex=True, sharey="row",
+                             squeeze=False)
+    for column, k in enumerate(obstacles):
+        time_ax, success_ax = axes[0, column], axes[1, column]
+        for method in methods:
+            cells = sorted((s for s in stats if s["method"] == method and s["n_obstacles"] == k),
+                           key=lambda s: s["n_links"])
+            n = np.array([s["n_links"] for s in cells], dtype=float)
+            median = np.array([s["median_time"] for s in cells])
+            p90 = np.array([s["p90_time"] for s in cells])
+            style = dict(color=COLOURS[method], marker="o", ms=4, lw=1.2, label=LABELS[method])
+            time_ax.errorbar(n, median, yerr=[np.zeros_like(median), np.maximum(p90 - median, 0.0)], capsize=2,
+                             **style)
+            success_ax.plot(n, [s["success"] / s["tasks"] for s in cells], **style)
+        for limit in sorted({s["time_limit"] for s in stats if s["n_obstacles"] == k}):
+            time_ax.axhline(limit, color="0.5", ls="--", lw=1)
+        time_ax.set_title(f"{k} obstacles", fontsize=10)
+        time_ax.set_yscale("log")
+        success_ax.set_ylim(-0.03, 1.03)
+        success_ax.set_xlabel("links")
+        for ax in (time_ax, success_ax):
+            ax.set_xscale("log")
+            ax.set_xticks(links, [str(n) for n in links])
+            ax.minorticks_off()
+            ax.grid(alpha=0.3, which="both")
+    axes[0, 0].set_ylabel("planning time (s)\nmedian, bar to p90")
+    axes[1, 0].set_ylabel("success (share of scenes)")
+    axes[1, 0].legend(fontsize=7)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
 def _save(fig, path: Path) -> list[Path]:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -46,6 +46,22 @@ def planner_parameters(planner: str = "zpm-rrt") -> dict[str, PlannerParameter]:
     return {p.name: PlannerParameter(p.name, p.default_value, p.range) for p in _core.planner_parameters(planner)}
 
 
+def check_parameters(planner: str = "zpm-rrt", **params) -> None:
+    """Check planner parameters as :func:`plan` would, without planning.
+
+    Raises
+    ------
+    ValueError
+        Naming the first parameter ``planner`` does not declare, or whose value
+        is outside its declared range (see :func:`planner_parameters`).
+    TypeError
+        For a value that is not a number, a bool or a string.
+    """
+    if planner not in PLANNERS:
+        raise ValueError(f"planner must be one of {PLANNERS}, got {planner!r}")
+    _core.check_planner_parameters(planner, {name: _parameter_text(name, value) for name, value in params.items()})
+
+
 DEFAULT_DT: float = float(planner_parameters("zpm-rrt")["dt"].default)
 """ZPM-RRT's default steering step (rad), also the resolution of returned paths."""
 

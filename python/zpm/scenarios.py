@@ -238,7 +238,7 @@ def random_scene(
     4. The starts: the U-shapes (:func:`u_shapes`) that are collision-free.
 
     A draw whose circles do not fit, or leave no collision-free goal or
-    U-shape, is drawn again, up to ``max_tries`` times. Every scene returned is valid (its goal
+    U-shape, is drawn again (targets and circles), up to ``max_tries`` times. Every scene returned is valid (its goal
     and every start collision-free); it need not be solvable.
 
     Parameters
@@ -296,12 +296,12 @@ def random_scene(
     chain = ViscousChain(n_links) if model == "viscous" else FreeFloatingChain(n_links)
     n, b, l = chain.n_joints, chain.base_link, chain.link_length
     limits = np.tile([-joint_limit, joint_limit], (n, 1))
-    turns = rng.uniform(1.5, 3.0, size=2)
-    curl = np.where(np.arange(n) < b, turns[0] / b, turns[1] / (n - b)) + rng.normal(0.0, 0.05, n)
-    curl = np.clip(curl, -joint_limit, joint_limit)
-    targets = chain.hand_positions(curl)
     starts_all = u_shapes(n_links, b)
     for _ in range(max_tries):
+        turns = rng.uniform(1.5, 3.0, size=2)
+        curl = np.where(np.arange(n) < b, turns[0] / b, turns[1] / (n - b)) + rng.normal(0.0, 0.05, n)
+        curl = np.clip(curl, -joint_limit, joint_limit)
+        targets = chain.hand_positions(curl)
         obstacles = _random_circles(rng, n_obstacles, (low, high), targets, l, link_radius + clearance)
         if obstacles is None:
             continue

@@ -153,12 +153,15 @@ def test_bench_command_at_a_tiny_size(tmp_path):
     except FileNotFoundError:
         pytest.skip("zpm_bench is not built here")
     code = main(["bench", "--out", str(tmp_path), "--planning-seeds", "1", "--min-time", "0.001", "--connection-pairs", "3",
-                 "--repetitions", "1", "--time-limit", "2"])
+                 "--repetitions", "1", "--time-limit", "2", "--sweep-plans", "4"])
     assert code in (0, 1)  # 1: a target missed, which a run this short may well do
     results = json.loads((tmp_path / "latest.json").read_text())
     assert {"kernels", "python", "planning", "targets", "machine"} <= set(results)
     assert all(np.isfinite(k["median_ns"]) and k["median_ns"] > 0 for k in results["kernels"])
     assert "| target | measured | met |" in (tmp_path / "latest.md").read_text()
+    throughput = results["sweep_throughput"]
+    assert throughput["1"]["plans"] == throughput["2"]["plans"] == 4 and throughput["speedup"] > 0
+    assert any(t["target"].startswith("sweep scheduling overhead") for t in results["targets"])
 
 
 def test_layouts_command(tmp_path):

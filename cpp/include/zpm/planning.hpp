@@ -57,6 +57,11 @@ struct PlannerParameter {
 // for an unknown planner.
 std::vector<PlannerParameter> planner_parameters(const std::string& planner);
 
+// Checks `params` as plan_once would, without planning: throws
+// std::invalid_argument naming an unknown planner, an undeclared parameter or
+// a value outside its declared range.
+void check_planner_parameters(const std::string& planner, const std::map<std::string, std::string>& params);
+
 // Throws std::invalid_argument, naming the argument, for a missing model or
 // world, a model and world of different chains, goal or starts of the wrong
 // size or not finite, an unknown planner, an unknown parameter or one out of
