@@ -40,8 +40,10 @@ ctest: $(VENV)/.deps
 	cmake --build build/ctest -j $(JOBS)
 	cd build/ctest && ctest --output-on-failure -j $(JOBS)
 
+# The tests in parallel (pytest-xdist), then the few that time themselves alone.
 pytest: install
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n $(JOBS) --dist loadgroup -m "not timing"
+	$(PY) -m pytest -q -m timing
 
 test: ctest pytest sanitize
 

@@ -7,8 +7,19 @@ from .exact_connection import ZpmConnection, connect_on_zpm
 from .integration import DEFAULT_MAX_STEP, integrate_base
 from . import scenarios
 from .models import COMPONENTS, ChainModel, CustomChain, FreeFloatingChain, ViscousChain
-from .planning import PLANNERS, PlannerParameter, PlanResult, SteeredPath, plan, planner_parameters, steer_along_zpm
+from .planning import (PLANNERS, PlannerParameter, PlanResult, SteeredPath, check_parameters, plan, planner_parameters,
+                       steer_along_zpm)
 from .scenarios import Scenario
+
+
+def __getattr__(name: str):
+    # zpm.sweep is imported on first use: it brings in the experiments and, when run, Dask.
+    if name == "sweep":
+        from .sweeps import sweep
+
+        return sweep
+    raise AttributeError(f"module 'zpm' has no attribute {name!r}")
+
 
 try:
     __version__ = version("zpm")
@@ -18,6 +29,7 @@ except PackageNotFoundError:  # running from a source tree
 __all__ = [
     "COMPONENTS",
     "ChainModel",
+    "check_parameters",
     "CollisionWorld",
     "connect_on_zpm",
     "CustomChain",
@@ -34,6 +46,7 @@ __all__ = [
     "scenarios",
     "SteeredPath",
     "steer_along_zpm",
+    "sweep",
     "ZpmConnection",
     "__version__",
 ]

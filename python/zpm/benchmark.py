@@ -169,7 +169,7 @@ def sweep_throughput(plans: int) -> dict:
     all worker time not spent in a task (Dask's scheduling and transfers,
     idle workers at the end), shared out over the tasks.
     """
-    from .sweep import sweep
+    from .sweeps import sweep
 
     runs = {}
     for workers in (1, 2):

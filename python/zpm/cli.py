@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__, benchmark, experiments, scaling, scenarios, sweep
+from . import __version__, benchmark, experiments, scaling, scenarios, sweeps
 from .drawing import draw
 from .protocol import SHAPE_TOLERANCE
 from .summary import one_line
@@ -199,7 +199,7 @@ def scene_option(value: str) -> tuple[str, object]:
 
 def run_sweep(args) -> int:
     try:
-        report = sweep.sweep(args.out, methods=args.methods, n_links=args.links, n_obstacles=args.obstacles,
+        report = sweeps.sweep(args.out, methods=args.methods, n_links=args.links, n_obstacles=args.obstacles,
                        seeds=range(args.seed, args.seed + args.seeds), parameters=dict(args.param),
                        model=args.model, time_limit=args.time_limit, attempts=args.attempts,
                        scene_options=dict(args.scene_option), scheduler=args.scheduler, workers=args.workers)
@@ -292,7 +292,7 @@ def build_parser() -> argparse.ArgumentParser:
     sweeping.add_argument("--param", type=assignment, action="append", default=[], metavar="NAME=V1,V2",
                           help="a planner parameter to sweep (repeatable), for the methods whose planner declares it")
     sweeping.add_argument("--scene-option", type=scene_option, action="append", default=[], metavar="NAME=VALUE",
-                          help=f"a random_scene option for every scene (repeatable): {', '.join(sweep.SCENE_OPTIONS)}")
+                          help=f"a random_scene option for every scene (repeatable): {', '.join(sweeps.SCENE_OPTIONS)}")
     sweeping.add_argument("--model", choices=list(scenarios.RANDOM_MODELS), default="viscous",
                           help="chain model (default viscous)")
     sweeping.add_argument("--time-limit", type=positive_float, default=10.0, help="seconds per attempt (default 10)")

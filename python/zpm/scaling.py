@@ -1,6 +1,6 @@
 """The scaling study: how planning cost grows with the link count and the clutter.
 
-A :func:`zpm.sweep.sweep` over random scenes (:func:`zpm.scenarios.random_scene`)
+A :func:`zpm.sweep` over random scenes (:func:`zpm.scenarios.random_scene`)
 for ZPM-RRT (exact and hop) and RRT, then per cell (method, link count,
 obstacle count) the success count and the planning time's median and p90,
 and per method the exponent b of median time ~ n_links**b. ``zpm scaling``
@@ -19,7 +19,7 @@ import numpy as np
 from ._io import write_text
 from .experiments import METHODS
 from .results import write_csv
-from .sweep import SweepReport, sweep
+from .sweeps import SweepReport, sweep
 
 LINKS = (7, 13, 25, 51)
 OBSTACLES = (0, 2, 4, 6)
@@ -27,8 +27,9 @@ SEEDS = 30
 TIME_LIMIT = 10.0
 """The study's grid: link counts, obstacle counts, scenes per cell, seconds per plan (one attempt)."""
 
-LEAST_SUCCESS = 0.5
-"""Cells fitted for the growth exponent: at least this share of tasks solved (their median is a solution time)."""
+LEAST_SUCCESS = 2 / 3
+"""Cells fitted for the growth exponent: at least this share of tasks solved, so that the median over all
+tasks is at most the 75th percentile of the solution times, not a time pressed against the limit."""
 
 
 def run_study(out: Path, links: Sequence[int] = LINKS, obstacles: Sequence[int] = OBSTACLES, seeds: int = SEEDS,
@@ -111,6 +112,11 @@ def markdown(stats: list[dict], rows: list[dict]) -> str:
         f"at {first.get('git_revision', '?')}, Dask {first.get('dask_version', '?')}. Each cell: successes of "
         "tasks (a path reaching the goal shape, collision-free, by the protocol of `zpm.protocol`), and the "
         "planning time's median and p90 over every task (a failed plan counts its time limit).",
+        "",
+        f"Made by `zpm scaling --out DIR --links {' '.join(map(str, links))} --obstacles "
+        f"{' '.join(map(str, obstacles))} --seeds {len(seeds)} --seed {seeds[0] if seeds else 0} --time-limit "
+        f"{first.get('time_limit', TIME_LIMIT):g}` (every task in `scaling.parquet`, one row each; the cells in "
+        "`scaling.csv`; the figure `scaling.png`).",
         "",
     ]
     for method in methods:

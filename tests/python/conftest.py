@@ -13,6 +13,14 @@ settings.load_profile("ci")
 GOLDEN = pathlib.Path(__file__).resolve().parents[3] / "shared" / "data" / "golden_chain.json"
 
 
+def pytest_collection_modifyitems(items):
+    # Under pytest-xdist (make pytest), the tests sharing the session's smoke runs go to one worker
+    # (--dist loadgroup), so that the runs are made once.
+    for item in items:
+        if "smoke_results" in getattr(item, "fixturenames", ()):
+            item.add_marker(pytest.mark.xdist_group("smoke_results"))
+
+
 @pytest.fixture
 def rng():
     return np.random.default_rng(12345)

@@ -15,6 +15,7 @@ from zpm.scenarios import emplacement, obstacle_free, small
 BENCH = pathlib.Path(__file__).resolve().parents[2] / "bench"
 
 
+@pytest.mark.timing
 @pytest.mark.parametrize("planner", zpm.PLANNERS)
 @pytest.mark.parametrize("limit", [0.005, 0.05, 0.3])
 def test_time_limit_is_honoured(planner, limit):
@@ -30,6 +31,7 @@ def test_time_limit_is_honoured(planner, limit):
     assert elapsed <= 1.05 * limit + 0.02, elapsed
 
 
+@pytest.mark.timing
 def test_ctrl_c_interrupts_planning_quickly_and_the_process_stays_usable():
     # The measurement of docs/reliability.md, once: a SIGINT 0.3 s into a 30 s
     # plan, in a subprocess, then a plan in the same process.

@@ -114,7 +114,8 @@ class SweepTask:
 
 
 def run_task(task: SweepTask, parameter_names: Sequence[str] = ()) -> dict:
-    """Run ``task`` and return its row; an exception becomes a row with ``status`` "failed".
+    """Run ``task`` and return its row (every column, None where it has no value); an exception
+    becomes a row with ``status`` "failed" and its message in ``error``.
 
     The scene is ``random_scene(n_links, n_obstacles, seed, model, **scene_options)``
     and the plan's seed is the task's seed too, so every method meets the same
@@ -137,7 +138,7 @@ def run_task(task: SweepTask, parameter_names: Sequence[str] = ()) -> dict:
         row.update(status="failed", error=f"{type(error).__name__}: {error}")
     row["task_time"] = time.perf_counter() - begin
     row.update(_where_and_what())
-    return row
+    return {name: row.get(name) for name in _columns(parameter_names)}
 
 
 def _where_and_what() -> dict:
@@ -304,6 +305,15 @@ class ResultsFile:
         if self.path.suffix == ".csv":
             self._csv.close()
 
+    def compact(self) -> None:
+        """Parquet: merge the parts into one (written before the others are removed; readers skip repeats)."""
+        parts = sorted(self.path.glob("part-*.parquet")) if self.path.suffix == ".parquet" else []
+        if len(parts) > 1:
+            self._pending = read_rows(self.path)
+            self.flush()
+            for part in parts:
+                part.unlink()
+
 
 def _schema(columns: Mapping[str, type]):
     import pyarrow as pa
@@ -429,14 +439,14 @@ def sweep(
         On Ctrl-C, after the rows that finished are written and the tasks cancelled.
     """
     tasks = grid(methods, n_links, n_obstacles, seeds, parameters, model, time_limit, attempts, scene_options)
-    names = sorted(parameters or {})
-    results = ResultsFile(out, _columns(names))
-    todo = [task for task in tasks if task.key not in results.finished]
     if scheduler is not None and workers is not None:
         raise ValueError("workers is for the local cluster; an existing scheduler has its own workers")
     workers = None if workers is None else as_int(workers, "workers", minimum=1, maximum=4096)
     flush_seconds = as_positive(flush_seconds, "flush_seconds")
     chunk_size = None if chunk_size is None else as_int(chunk_size, "chunk_size", minimum=1, maximum=100_000)
+    names = sorted(parameters or {})
+    results = ResultsFile(out, _columns(names))
+    todo = [task for task in tasks if task.key not in results.finished]
     begin, cluster_workers = time.perf_counter(), 0
     try:
         if todo:
@@ -446,6 +456,7 @@ def sweep(
                 _run(client, cluster_workers, todo, names, results, progress, flush_seconds, chunk_size)
     finally:
         results.close()
+    results.compact()  # only after a sweep that ran to its end
     elapsed = time.perf_counter() - begin if todo else 0.0
     keys = {task.key for task in tasks}
     rows = [row for row in read_rows(out) if row["task"] in keys]
@@ -547,4 +558,4 @@ def _run(client, workers: int, todo: list[SweepTask], names: list[str], results:
 def _failed(task: SweepTask, names: Sequence[str], error: BaseException) -> dict:
     row = {**task.describe(names), **_where_and_what()}
     row.update(status="failed", error=f"{type(error).__name__}: {error}", worker="")
-    return row
+    return {name: row.get(name) for name in _columns(names)}
