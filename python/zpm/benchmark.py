@@ -156,19 +156,27 @@ def kernel(kernels: list, name: str) -> float:
     raise KeyError(name)
 
 
-SWEEP_PLANS = dict(methods=("zpm-rrt-hop",), n_links=(13,), n_obstacles=(0, 2), time_limit=5.0)
-"""The throughput benchmark's small plans: ZPM-RRT in hop mode on random 13-link scenes (median about 0.07 s)."""
+SWEEP_PLANS = dict(methods=("zpm-rrt-hop",), n_links=(13,), n_obstacles=(0, 2), time_limit=1.0)
+"""The throughput benchmark's small plans: ZPM-RRT in hop mode on random 13-link scenes, 1 s each at most
+(median about 0.05 s; a longer limit lets one plan in 400 run for 5 s, and the sweep's end wait for it)."""
 
 
 def sweep_throughput(plans: int) -> dict:
     """The same ``plans`` small plans (:data:`SWEEP_PLANS`) swept on LocalClusters of 1 and of 2 workers.
 
-    Per run: wall time from the first submission to the last row (cluster
-    start-up excluded), the tasks' own times (scene, plan, measures), and the
-    scheduling overhead per task, ``(wall * workers - sum of task times) / plans``:
-    all worker time not spent in a task (Dask's scheduling and transfers,
-    idle workers at the end), shared out over the tasks.
+    Per run: the wall time from the first submission to the last row (cluster
+    start-up excluded), the tasks' own times (scene, plan and measures, timed
+    inside each task), and where the rest of the workers' time went, from
+    each task's start and end on its worker:
+
+    - scheduling overhead: a worker's time between its first task's start and
+      its last task's end not spent in tasks (Dask's dispatch, transfers and
+      bookkeeping between tasks), summed over workers, per task;
+    - load imbalance: the time workers sat idle before their first task or
+      after their last while another still worked, summed over workers.
     """
+    from datetime import datetime
+
     from .sweeps import sweep
 
     runs = {}
@@ -176,12 +184,21 @@ def sweep_throughput(plans: int) -> dict:
         with tempfile.TemporaryDirectory() as tmp:
             report = sweep(Path(tmp) / "throughput.csv", seeds=range(math.ceil(plans / 2)), workers=workers,
                            progress=False, **SWEEP_PLANS)
-        times = np.array([row["task_time"] for row in report.rows][:plans])
-        overhead = (report.elapsed * workers - times.sum()) / len(times)
+        rows = report.rows[:plans]
+        times = np.array([row["task_time"] for row in rows])
+        spans: dict[str, list[float]] = {}
+        for row in rows:
+            end = datetime.fromisoformat(row["finished_at"]).timestamp()
+            first, last = spans.get(row["worker"], (math.inf, -math.inf))
+            spans[row["worker"]] = [min(first, end - row["task_time"]), max(last, end)]
+        busy = sum(last - first for first, last in spans.values())
+        start, finish = min(f for f, _ in spans.values()), max(last for _, last in spans.values())
+        overhead = (busy - times.sum()) / len(times)
         runs[str(workers)] = {"plans": len(times), "elapsed_s": report.elapsed, "task_median_s": float(np.median(times)),
                               "task_total_s": float(times.sum()), "overhead_per_task_s": float(overhead),
                               "overhead_share": float(overhead / np.median(times)),
-                              "solved": sum(bool(row["success"]) for row in report.rows), "failed": report.failed}
+                              "imbalance_s": float(len(spans) * (finish - start) - busy),
+                              "solved": sum(bool(row["success"]) for row in rows), "failed": report.failed}
     runs["speedup"] = runs["1"]["elapsed_s"] / runs["2"]["elapsed_s"]
     return runs
 
@@ -238,9 +255,10 @@ def targets(kernels: list, planning: list, python: dict, api: dict, connections:
         worst = max(one["overhead_share"], two["overhead_share"])
         out.append({
             "target": "sweep scheduling overhead per task <= 5% of the median task time",
-            "measured": f"1 worker {one['overhead_per_task_s'] * 1e3:.1f} ms ({one['overhead_share']:.1%}), 2 workers "
-                        f"{two['overhead_per_task_s'] * 1e3:.1f} ms ({two['overhead_share']:.1%}) of a median task of "
-                        f"{one['task_median_s'] * 1e3:.0f} / {two['task_median_s'] * 1e3:.0f} ms",
+            "measured": f"1 worker {one['overhead_per_task_s'] * 1e3:.2f} ms ({one['overhead_share']:.1%}), 2 workers "
+                        f"{two['overhead_per_task_s'] * 1e3:.2f} ms ({two['overhead_share']:.1%}) of a median task of "
+                        f"{one['task_median_s'] * 1e3:.0f} / {two['task_median_s'] * 1e3:.0f} ms; load imbalance with 2 "
+                        f"workers {two['imbalance_s']:.2f} s of {two['elapsed_s']:.1f} s",
             "met": worst <= 0.05,
         })
     for row in planning:

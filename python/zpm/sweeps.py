@@ -148,7 +148,7 @@ def _where_and_what() -> dict:
         worker = get_worker().address
     except (ImportError, ValueError):
         worker = f"local:{platform.node()}:{os.getpid()}"
-    return {"worker": worker, "finished_at": datetime.now(timezone.utc).isoformat(timespec="milliseconds"),
+    return {"worker": worker, "finished_at": datetime.now(timezone.utc).isoformat(timespec="microseconds"),
             **_versions()}
 
 
@@ -504,22 +504,33 @@ class _client:
 
 
 def chunks(todo: Sequence[SweepTask], workers: int, chunk_size: int | None = None) -> list[list[SweepTask]]:
-    """``todo`` cut into the Dask tasks of a sweep: ``chunk_size`` sweep tasks each, taken with a stride.
+    """``todo`` cut into the Dask tasks of a sweep.
 
-    Default: up to :data:`MAX_CHUNK` tasks, leaving at least
-    :data:`CHUNKS_PER_WORKER` chunks per worker. A chunk takes every k-th
-    task, so that each mixes methods and cells and chunks cost alike.
+    With ``chunk_size``, chunks of that many sweep tasks. By default, the
+    first ``1 - TAIL_SHARE`` of the tasks go in chunks of up to
+    :data:`MAX_CHUNK`, leaving at least :data:`CHUNKS_PER_WORKER` chunks per
+    worker, and the rest one by one, so that the workers run out of work
+    together (Dask runs tasks roughly in the order submitted). A chunk takes
+    every k-th task of its part, so that each mixes methods and cells and
+    chunks cost alike.
     """
-    size = chunk_size or min(MAX_CHUNK, max(1, len(todo) // (CHUNKS_PER_WORKER * max(1, workers))))
-    count = math.ceil(len(todo) / size)
-    return [list(todo[i::count]) for i in range(count)]
+    if chunk_size:
+        head, tail, size = list(todo), [], chunk_size
+    else:
+        split = len(todo) - math.ceil(TAIL_SHARE * len(todo))
+        head, tail = list(todo[:split]), list(todo[split:])
+        size = min(MAX_CHUNK, max(1, len(head) // (CHUNKS_PER_WORKER * max(1, workers))))
+    count = math.ceil(len(head) / size)
+    return [head[i::count] for i in range(count)] + [[task] for task in tail]
 
 
 MAX_CHUNK = 8
 CHUNKS_PER_WORKER = 16
+TAIL_SHARE = 0.25
 """Default chunking: a Dask task per plan costs a few ms of scheduling and transfer, a tenth of a
-small plan (13 links, hop mode); chunks of up to 8 cut that eightfold while 16 chunks per worker keep
-the load balanced and the progress bar moving."""
+small plan (13 links, hop mode); chunks of up to 8 cut that eightfold, while 16 chunks per worker and
+the last quarter of the tasks sent singly keep the load balanced (plan times are heavy-tailed) and
+the progress bar moving."""
 
 
 def run_chunk(chunk: Sequence[SweepTask], parameter_names: Sequence[str] = ()) -> list[dict]:
