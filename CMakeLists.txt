@@ -33,11 +33,15 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl REQUIRED)
 find_package(ompl REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(urdfdom REQUIRED)
 
 add_library(zpm_core STATIC
   cpp/src/chain.cpp
   cpp/src/connection.cpp
   cpp/src/null_space.cpp
+  cpp/src/se3.cpp
+  cpp/src/spatial_tree.cpp
+  cpp/src/urdf_robot.cpp
   cpp/src/base_integration.cpp
   cpp/src/collision_world.cpp
   cpp/src/ompl_space.cpp
@@ -53,14 +57,15 @@ add_library(zpm_core STATIC
 target_include_directories(zpm_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include
   ${OMPL_INCLUDE_DIRS})
-target_link_libraries(zpm_core PUBLIC Eigen3::Eigen fcl ${OMPL_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
+target_include_directories(zpm_core PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(zpm_core PUBLIC Eigen3::Eigen fcl ${OMPL_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json ${urdfdom_LIBRARIES})
 target_compile_options(zpm_core PRIVATE -Wall -Wextra)
 
 if(ZPM_BUILD_PYTHON)
   find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
   find_package(pybind11 CONFIG REQUIRED)
   pybind11_add_module(_core cpp/bindings/module.cpp cpp/bindings/bind_models.cpp cpp/bindings/bind_collision.cpp
-                      cpp/bindings/bind_planning.cpp cpp/bindings/bind_scenarios.cpp)
+                      cpp/bindings/bind_planning.cpp cpp/bindings/bind_scenarios.cpp cpp/bindings/bind_spatial.cpp)
   target_link_libraries(_core PRIVATE zpm_core)
   install(TARGETS _core LIBRARY DESTINATION zpm)
 endif()
@@ -88,6 +93,8 @@ if(ZPM_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_executable(zpm_tests
     tests/cpp/test_se2.cpp
+    tests/cpp/test_se3.cpp
+    tests/cpp/test_spatial_tree.cpp
     tests/cpp/test_chain.cpp
     tests/cpp/test_connection.cpp
     tests/cpp/test_null_space.cpp

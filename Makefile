@@ -9,7 +9,7 @@ JOBS ?= $(shell nproc)
 DEBIAN_PACKAGES := g++ make cmake pkg-config python3-venv python3-dev \
   libeigen3-dev libompl-dev libfcl-dev libboost-serialization-dev \
   libboost-filesystem-dev libboost-system-dev libgtest-dev libbenchmark-dev \
-  nlohmann-json3-dev
+  nlohmann-json3-dev liburdfdom-dev
 SOURCES := $(shell find cpp python -type f -not -name '*.pyc') CMakeLists.txt pyproject.toml
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
@@ -27,7 +27,7 @@ $(VENV)/.deps:
 	fi
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q "scikit-build-core>=0.8" "pybind11>=2.11" numpy matplotlib tqdm dask distributed pyarrow pytest pytest-xdist scipy hypothesis
+	$(PY) -m pip install -q "scikit-build-core>=0.8" "pybind11>=2.11" numpy matplotlib tqdm dask distributed pyarrow pytest pytest-xdist scipy hypothesis pin example-robot-data
 	touch $@
 
 install: $(VENV)/.installed
@@ -51,10 +51,12 @@ test: ctest pytest sanitize
 # smoke run against a sanitized zpm._core. Python itself is not instrumented,
 # so libasan is preloaded, with libstdc++ (ASan's __cxa_throw interceptor
 # needs it loaded first); leak checking is off there, CPython keeps objects at
-# exit.
+# exit. -O1 -g1: AddressSanitizer's advice, with line tables for its stack
+# traces, and a faster build than -O2 -g.
 SAN_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 sanitize: $(VENV)/.deps
-	cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DZPM_SANITIZE=ON -DZPM_BUILD_TESTS=ON \
+	cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+	  -DZPM_SANITIZE=ON -DZPM_BUILD_TESTS=ON \
 	  -DZPM_BUILD_PYTHON=ON -DPython_EXECUTABLE=$(abspath $(PY)) \
 	  -Dpybind11_DIR=$$($(PY) -m pybind11 --cmakedir)
 	cmake --build build/sanitize -j $(JOBS) --target zpm_tests zpm_allocation_tests _core  # not the bench or examples

@@ -9,5 +9,6 @@ void bind_models(pybind11::module_& m);      // chains, perturbation models, bas
 void bind_collision(pybind11::module_& m);   // the collision world
 void bind_planning(pybind11::module_& m);    // planning, parameters, steering, connections
 void bind_scenarios(pybind11::module_& m);   // the Scenario type and the paper's scenes
+void bind_spatial(pybind11::module_& m);     // 3D floating-base trees and URDF input
 
 }  // namespace zpm::bindings

@@ -9,6 +9,7 @@ from . import scenarios
 from .models import COMPONENTS, ChainModel, CustomChain, FreeFloatingChain, ViscousChain
 from .planning import (PLANNERS, PlannerParameter, PlanResult, SteeredPath, check_parameters, plan, planner_parameters,
                        steer_along_zpm)
+from .robots import FreeFloatingRobot
 from .scenarios import Scenario
 
 
@@ -35,6 +36,7 @@ __all__ = [
     "CustomChain",
     "DEFAULT_MAX_STEP",
     "FreeFloatingChain",
+    "FreeFloatingRobot",
     "ViscousChain",
     "integrate_base",
     "PLANNERS",

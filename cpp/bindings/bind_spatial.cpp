@@ -1,0 +1,106 @@
+// Spatial trees on a floating base (3D robots) and URDF input.
+#include <pybind11/stl.h>
+
+#include <memory>
+
+#include "arrays.hpp"
+#include "bindings.hpp"
+#include "zpm/spatial_tree.hpp"
+#include "zpm/urdf_robot.hpp"
+
+namespace zpm::bindings {
+
+namespace {
+
+using TreePtr = std::shared_ptr<SpatialTree>;  // pybind11 holders are not const; nothing mutates it
+
+// A (k, rows, cols) stack of matrices, k = count.
+const double* stack_arg(const DoubleArray& a, const char* name, py::ssize_t count, py::ssize_t rows, py::ssize_t cols) {
+  const bool ok = cols == 0 ? a.ndim() == 2 && a.shape(0) == count && a.shape(1) == rows
+                            : a.ndim() == 3 && a.shape(0) == count && a.shape(1) == rows && a.shape(2) == cols;
+  if (!ok)
+    throw py::value_error(std::string(name) + " must have shape (" + std::to_string(count) + ", " +
+                          std::to_string(rows) + (cols ? ", " + std::to_string(cols) : std::string()) + "), got " +
+                          shape_text(a));
+  require_finite(a.data(), a.size(), name);
+  return a.data();
+}
+
+TreePtr make_tree(const py::handle& parents_in, const py::handle& placements_in, const py::handle& axes_in,
+                  const py::handle& masses_in, const py::handle& coms_in, const py::handle& inertias_in) {
+  const DoubleArray parents = as_double_array(parents_in, "parents");
+  if (parents.ndim() != 1) throw py::value_error("parents must have shape (n,), got " + shape_text(parents));
+  const py::ssize_t n = parents.shape(0);
+  const DoubleArray placements = as_double_array(placements_in, "placements"), axes = as_double_array(axes_in, "axes"),
+                    masses = as_double_array(masses_in, "masses"), coms = as_double_array(coms_in, "coms"),
+                    inertias = as_double_array(inertias_in, "inertias");
+  const double* placement = stack_arg(placements, "placements", n, 4, 4);
+  const double* axis = stack_arg(axes, "axes", n, 3, 0);
+  const ConstVectorMap mass = vector_arg(masses, "masses", n + 1);
+  const double* com = stack_arg(coms, "coms", n + 1, 3, 0);
+  const double* inertia = stack_arg(inertias, "inertias", n + 1, 3, 3);
+  auto body = [&](py::ssize_t i) {
+    BodyInertia b;
+    b.mass = mass[i];
+    b.com = Eigen::Map<const Eigen::Vector3d>(com + 3 * i);
+    b.inertia = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(inertia + 9 * i);
+    return b;
+  };
+  std::vector<RevoluteJoint> joints(n);
+  std::vector<BodyInertia> bodies;
+  for (py::ssize_t j = 0; j < n; ++j) {
+    const double parent = parents.data()[j];
+    if (parent != static_cast<int>(parent)) throw py::value_error("parents must hold integers");
+    const Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> m(placement + 16 * j);
+    joints[j] = {static_cast<int>(parent), {m.topLeftCorner<3, 3>(), m.topRightCorner<3, 1>()},
+                 Eigen::Map<const Eigen::Vector3d>(axis + 3 * j)};
+    bodies.push_back(body(j + 1));
+  }
+  return std::make_shared<SpatialTree>(body(0), std::move(joints), std::move(bodies));
+}
+
+DoubleArray perturbation_map(const SpatialTree& tree, const py::handle& q_in) {
+  const DoubleArray q = as_double_array(q_in, "q");
+  const int n = tree.n_joints();
+  const ConstVectorMap shape = vector_arg(q, "q", n);
+  SpatialTreeData data(tree);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> p(6, n);
+  zero_momentum_map(tree, shape, data, p);
+  DoubleArray out = new_array({6, n});
+  as_rows(out, 6, n) = p;
+  return out;
+}
+
+DoubleArray body_poses(const SpatialTree& tree, const py::handle& q_in) {
+  const DoubleArray q = as_double_array(q_in, "q");
+  SpatialTreeData data(tree);
+  forward_kinematics(tree, vector_arg(q, "q", tree.n_joints()), data);
+  DoubleArray out = new_array({tree.n_bodies(), 4, 4});
+  for (int i = 0; i < tree.n_bodies(); ++i)
+    Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(out.mutable_data() + 16 * i) = data.poses[i].matrix();
+  return out;
+}
+
+}  // namespace
+
+void bind_spatial(py::module_& m) {
+  py::class_<SpatialTree, TreePtr>(m, "SpatialTree", "A floating-base tree of rigid bodies and revolute joints.")
+      .def(py::init(&make_tree), py::arg("parents"), py::arg("placements"), py::arg("axes"), py::arg("masses"),
+           py::arg("coms"), py::arg("inertias"),
+           "parents (n,), placements (n, 4, 4), axes (n, 3); masses (n + 1,), coms (n + 1, 3), inertias "
+           "(n + 1, 3, 3), body 0 the base.")
+      .def_property_readonly("n_joints", &SpatialTree::n_joints, "Revolute joints.")
+      .def_property_readonly("n_bodies", &SpatialTree::n_bodies, "Bodies, the base included.")
+      .def("perturbation_map", &perturbation_map, py::arg("q"), "P(q), (6, n): base body twist (v, omega) per joint rate.")
+      .def("body_poses", &body_poses, py::arg("q"), "(n_bodies, 4, 4) poses of the bodies in the base frame.");
+
+  py::class_<UrdfRobot>(m, "UrdfRobot", "A SpatialTree read from a URDF file, with its joint and body names.")
+      .def_property_readonly("tree", [](const UrdfRobot& robot) { return std::make_shared<SpatialTree>(robot.tree); },
+                             "The tree.")
+      .def_readonly("joint_names", &UrdfRobot::joint_names, "Name of each planned joint, in q's order.")
+      .def_readonly("body_names", &UrdfRobot::body_names, "URDF link of each body (0: the root).");
+  m.def("load_urdf", &load_urdf, py::arg("path"), py::arg("base_link"), py::arg("joints"),
+        "Read a URDF file into a floating-base SpatialTree (see zpm/urdf_robot.hpp).");
+}
+
+}  // namespace zpm::bindings

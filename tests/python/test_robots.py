@@ -1,0 +1,112 @@
+"""3D floating-base robots: URDF input, and P(q) against Pinocchio and against the planar chain."""
+
+from importlib.metadata import PackageNotFoundError, distribution
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import zpm
+from zpm.robots import FreeFloatingRobot
+
+pin = pytest.importorskip("pinocchio")
+
+
+def robot_urdf(relative: str) -> str:
+    """A URDF of example-robot-data (its PyPI wheel holds the files only)."""
+    try:
+        robots = distribution("example-robot-data").locate_file("cmeel.prefix/share/example-robot-data/robots")
+    except PackageNotFoundError:
+        pytest.skip("example-robot-data is not installed")
+    return str(Path(robots) / relative)
+
+
+PANDA = "panda_description/urdf/panda.urdf"
+
+
+def pinocchio_map(urdf: str, joint_names, q) -> np.ndarray:
+    """P from Pinocchio's centroidal momentum matrix: A_g v = 0 with v = (xi_b, q_dot), solved for xi_b."""
+    model = pin.buildModelFromUrdf(urdf, pin.JointModelFreeFlyer())
+    locked = [model.getJointId(name) for name in model.names[2:] if name not in joint_names]
+    model = pin.buildReducedModel(model, locked, pin.neutral(model))
+    data = model.createData()
+    configuration = pin.neutral(model)
+    for name, angle in zip(joint_names, q):
+        joint = model.joints[model.getJointId(name)]
+        if joint.nq == 2:  # continuous joints are (cos, sin) in Pinocchio
+            configuration[joint.idx_q : joint.idx_q + 2] = np.cos(angle), np.sin(angle)
+        else:
+            configuration[joint.idx_q] = angle
+    a_g = pin.computeCentroidalMap(model, data, configuration)
+    columns = [model.joints[model.getJointId(name)].idx_v for name in joint_names]
+    return -np.linalg.solve(a_g[:, :6], a_g[:, columns])
+
+
+@pytest.mark.parametrize("robot, joints", [(PANDA, 7), ("ur_description/urdf/ur5_robot.urdf", 6)])
+def test_perturbation_map_agrees_with_pinocchios_centroidal_map(robot, joints):
+    urdf = robot_urdf(robot)
+    ours = FreeFloatingRobot.from_urdf(urdf)
+    assert ours.n_joints == joints
+    rng = np.random.default_rng(3)
+    for _ in range(10):
+        q = rng.uniform(-2.0, 2.0, ours.n_joints)
+        expected = pinocchio_map(urdf, ours.joint_names, q)
+        got = ours.perturbation_map(q)
+        assert got.shape == (6, ours.n_joints)
+        np.testing.assert_allclose(got, expected, rtol=0, atol=1e-9 * max(1.0, np.abs(expected).max()))
+
+
+def test_a_chain_in_a_plane_reproduces_the_planar_free_floating_map():
+    planar = zpm.FreeFloatingChain(7, link_mass=0.7, base_mass=2.0, base_inertia=0.05)
+    n, b, l = planar.n_joints, planar.base_link, planar.link_length
+    m = planar.link_mass
+
+    def rod(mass, izz, com):  # a thin rod along x
+        return mass, com, np.diag([0.0, izz, izz])
+
+    # Joints right of the base turn their distal side by +theta about z, those left of it by -theta;
+    # the tree lists the right branch outwards, then the left one, and the columns are put back after.
+    order = list(range(b, n)) + list(range(b - 1, -1, -1))
+    parents, placements, axes = [], [], []
+    masses, coms, inertias = [planar.base_mass], [np.zeros(3)], [np.diag([0.0, 0.0, planar.base_inertia])]
+    for k, j in enumerate(order):
+        right = j >= b
+        first = j in (b, b - 1)
+        parents.append(0 if first else k)  # body k + 1 carries joint order[k]; its outward neighbour comes next
+        placement = np.eye(4)
+        placement[0, 3] = (0.5 * l if first else l) * (1 if right else -1)
+        placements.append(placement)
+        axes.append([0.0, 0.0, 1.0 if right else -1.0])
+        mass, com, inertia = rod(m, m * l**2 / 12, np.array([0.5 * l if right else -0.5 * l, 0.0, 0.0]))
+        masses.append(mass)
+        coms.append(com)
+        inertias.append(inertia)
+    robot = FreeFloatingRobot(np.array(parents), placements, axes, masses, coms, inertias)
+    rng = np.random.default_rng(5)
+    for _ in range(5):
+        theta = rng.uniform(-1.5, 1.5, n)
+        spatial = robot.perturbation_map(theta[order])
+        back = np.empty_like(spatial)
+        back[:, order] = spatial
+        np.testing.assert_allclose(back[[0, 1, 5]], planar.perturbation_map(theta), atol=1e-12)
+        np.testing.assert_allclose(back[[2, 3, 4]], 0.0, atol=1e-12)
+
+
+def test_urdf_input_refuses_what_it_cannot_model(tmp_path):
+    urdf = robot_urdf(PANDA)
+    with pytest.raises(ValueError, match="path"):
+        FreeFloatingRobot.from_urdf(tmp_path / "missing.urdf")
+    with pytest.raises(ValueError, match="base_link must be the URDF root"):
+        FreeFloatingRobot.from_urdf(urdf, base_link="panda_link3")
+    with pytest.raises(ValueError, match="no joint 'elbow'"):
+        FreeFloatingRobot.from_urdf(urdf, joints=["elbow"])
+    with pytest.raises(ValueError, match="not a revolute"):
+        FreeFloatingRobot.from_urdf(urdf, joints=["panda_finger_joint1"])
+    some = FreeFloatingRobot.from_urdf(urdf, joints=["panda_joint2", "panda_joint4"])
+    assert some.joint_names == ("panda_joint2", "panda_joint4")
+    q = np.array([0.3, -1.2])
+    np.testing.assert_allclose(some.perturbation_map(q), pinocchio_map(urdf, some.joint_names, q), atol=1e-9)
+    with pytest.raises(ValueError, match=r"q must have shape \(2,\)"):
+        some.perturbation_map(np.zeros(3))
+    with pytest.raises(AttributeError):
+        some.n_joints = 3
