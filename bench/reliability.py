@@ -55,6 +55,7 @@ def interrupt_latency(repeats: int = 5) -> dict:
     script = textwrap.dedent(
         """
         import os, signal, threading, time, zpm
+        signal.signal(signal.SIGINT, signal.default_int_handler)  # even if started with SIGINT ignored
         scene = zpm.scenarios.emplacement(3)
         sent = []
         def fire():

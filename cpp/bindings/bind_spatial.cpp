@@ -81,6 +81,21 @@ DoubleArray body_poses(const SpatialTree& tree, const py::handle& q_in) {
   return out;
 }
 
+DoubleArray integrate(const SpatialTree& tree, const py::handle& path_in, const py::handle& start_in, double max_step) {
+  const DoubleArray path = as_double_array(path_in, "path"), start = as_double_array(start_in, "start");
+  const ConstRowMap rows = matrix_arg(path, "path", tree.n_joints(), 1);
+  const Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> g(stack_arg(start, "start", 4, 4, 0));
+  std::vector<Pose3> poses;
+  {
+    py::gil_scoped_release release;
+    poses = integrate_base(tree, rows, {g.topLeftCorner<3, 3>(), g.topRightCorner<3, 1>()}, max_step);
+  }
+  DoubleArray out = new_array({static_cast<py::ssize_t>(poses.size()), 4, 4});
+  for (std::size_t k = 0; k < poses.size(); ++k)
+    Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(out.mutable_data() + 16 * k) = poses[k].matrix();
+  return out;
+}
+
 }  // namespace
 
 void bind_spatial(py::module_& m) {
@@ -91,8 +106,26 @@ void bind_spatial(py::module_& m) {
            "(n + 1, 3, 3), body 0 the base.")
       .def_property_readonly("n_joints", &SpatialTree::n_joints, "Revolute joints.")
       .def_property_readonly("n_bodies", &SpatialTree::n_bodies, "Bodies, the base included.")
+      .def_property_readonly(
+          "masses",
+          [](const SpatialTree& tree) {
+            DoubleArray out = new_array({tree.n_bodies()});
+            for (int i = 0; i < tree.n_bodies(); ++i) out.mutable_data()[i] = tree.body(i).mass;
+            return out;
+          },
+          "(n_bodies,) mass of each body.")
+      .def_property_readonly(
+          "coms",
+          [](const SpatialTree& tree) {
+            DoubleArray out = new_array({tree.n_bodies(), 3});
+            for (int i = 0; i < tree.n_bodies(); ++i) as_rows(out, tree.n_bodies(), 3).row(i) = tree.body(i).com.transpose();
+            return out;
+          },
+          "(n_bodies, 3) centre of mass of each body in its frame.")
       .def("perturbation_map", &perturbation_map, py::arg("q"), "P(q), (6, n): base body twist (v, omega) per joint rate.")
-      .def("body_poses", &body_poses, py::arg("q"), "(n_bodies, 4, 4) poses of the bodies in the base frame.");
+      .def("body_poses", &body_poses, py::arg("q"), "(n_bodies, 4, 4) poses of the bodies in the base frame.")
+      .def("integrate_base", &integrate, py::arg("path"), py::arg("start"), py::arg("max_step"),
+           "(k, 4, 4) world poses of the base along the joint path (k, n) from start (4, 4).");
 
   py::class_<UrdfRobot>(m, "UrdfRobot", "A SpatialTree read from a URDF file, with its joint and body names.")
       .def_property_readonly("tree", [](const UrdfRobot& robot) { return std::make_shared<SpatialTree>(robot.tree); },

@@ -1,6 +1,7 @@
 #include "zpm/spatial_tree.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -104,6 +105,45 @@ void zero_momentum_map(const SpatialTree& tree, const Eigen::Ref<const Eigen::Ve
   for (int i = tree.n_bodies() - 1; i >= 1; --i) data.composite[tree.parent(i)] += data.composite[i];
   const Eigen::LDLT<Matrix6> total(data.composite[0]);
   for (int j = 0; j < n; ++j) p.col(j).noalias() = -(total.solve(data.composite[j + 1] * data.joint_twists[j]));
+}
+
+std::vector<Pose3> integrate_base(const SpatialTree& tree, const Eigen::Ref<const RowMatrix>& path, const Pose3& start,
+                                  double max_step) {
+  const int n = tree.n_joints();
+  if (path.cols() != n) throw std::invalid_argument("path must have n_joints = " + std::to_string(n) + " columns");
+  require_finite("path", path);
+  require_finite("start", start.matrix());
+  if ((start.rotation.transpose() * start.rotation - Eigen::Matrix3d::Identity()).norm() > 1e-9 ||
+      start.rotation.determinant() < 0.0)
+    throw std::invalid_argument("start must hold a rotation matrix");
+  if (!(max_step > 0.0) || !std::isfinite(max_step)) throw std::invalid_argument("max_step must be positive");
+  const double node = std::sqrt(3.0) / 6.0;
+  SpatialTreeData data(tree);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> p(6, n);
+  Eigen::VectorXd from(n), step(n), q(n);
+  auto twist = [&](double fraction) {  // the base twist per substep, at from + fraction * step
+    q = from + fraction * step;
+    zero_momentum_map(tree, q, data, p);
+    return Twist3(p * step);
+  };
+  std::vector<Pose3> poses;
+  poses.reserve(path.rows());
+  Pose3 g = start;
+  for (Eigen::Index k = 0; k < path.rows(); ++k) {
+    if (k > 0) {
+      const Eigen::VectorXd delta = path.row(k).transpose() - path.row(k - 1).transpose();
+      const double pieces = std::ceil(delta.norm() / max_step);
+      if (!(pieces <= 1e8)) throw std::invalid_argument("path segment too long for max_step (over 1e8 substeps)");
+      const long substeps = std::max(1L, static_cast<long>(pieces));
+      step = delta / static_cast<double>(substeps);
+      for (long m = 0; m < substeps; ++m) {
+        from = path.row(k - 1).transpose() + static_cast<double>(m) * step;
+        g = magnus4_step(g, twist(0.5 - node), twist(0.5 + node), 1.0);
+      }
+    }
+    poses.push_back(g);
+  }
+  return poses;
 }
 
 }  // namespace zpm

@@ -15,7 +15,8 @@ from typing import Sequence
 import numpy as np
 
 from . import _core
-from ._validation import as_array
+from ._validation import as_array, as_positive
+from .integration import DEFAULT_MAX_STEP
 
 
 class FreeFloatingRobot:
@@ -135,6 +136,40 @@ class FreeFloatingRobot:
         """
         return self._core.perturbation_map(q)
 
+    @property
+    def masses(self) -> np.ndarray:
+        """Mass of each body, shape (n_bodies,)."""
+        return self._core.masses
+
+    @property
+    def coms(self) -> np.ndarray:
+        """Centre of mass of each body in its own frame, shape (n_bodies, 3)."""
+        return self._core.coms
+
     def body_poses(self, q) -> np.ndarray:
         """Homogeneous poses of the bodies in the base frame, shape (n_bodies, 4, 4)."""
         return self._core.body_poses(q)
+
+    def integrate_base(self, path, base_pose=None, max_step: float = DEFAULT_MAX_STEP) -> np.ndarray:
+        """World poses of the base along a piecewise-linear joint path, zero momentum throughout.
+
+        Integrates ``g_dot = g hat(P(q) q_dot)`` with each segment cut into
+        equal substeps of joint-space length at most ``max_step`` (rad), each a
+        fourth-order Magnus step, so the error falls as ``max_step**4``.
+
+        Parameters
+        ----------
+        path : array_like, shape (k, n)
+            Configurations, k >= 1.
+        base_pose : array_like, shape (4, 4), optional
+            World pose of the base at ``path[0]`` (default identity).
+        max_step : float
+            Substep bound (rad).
+
+        Returns
+        -------
+        numpy.ndarray, shape (k, 4, 4)
+        """
+        start = np.eye(4) if base_pose is None else as_array(base_pose, "base_pose", (4, 4))
+        return self._core.integrate_base(as_array(path, "path", (None, self.n_joints)), start,
+                                         as_positive(max_step, "max_step"))

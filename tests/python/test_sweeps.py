@@ -134,7 +134,9 @@ def test_ctrl_c_keeps_finished_rows_and_a_rerun_resumes(tmp_path):
     out = tmp_path / "sweep.csv"
     command = [sys.executable, "-m", "zpm", "sweep", "--out", str(out), "--methods", "zpm-rrt-hop", "--links", "7",
                "--obstacles", "0", "--seeds", "10", "--param", "alpha=0.01", "--time-limit", "0.5", "--workers", "2"]
-    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # A shell that runs this suite in the background hands SIGINT down ignored; Ctrl-C needs it back.
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         wait_for(lambda: data_rows(out) >= 2, 60, "two rows")
         process.send_signal(signal.SIGINT)

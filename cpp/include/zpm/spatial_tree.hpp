@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "zpm/se3.hpp"
+#include "zpm/types.hpp"
 
 namespace zpm {
 
@@ -81,5 +82,13 @@ void forward_kinematics(const SpatialTree& tree, const Eigen::Ref<const Eigen::V
 // linear in the number of bodies).
 void zero_momentum_map(const SpatialTree& tree, const Eigen::Ref<const Eigen::VectorXd>& q, SpatialTreeData& data,
                        Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> p);
+
+// The world pose of the base along the piecewise-linear joint path whose rows
+// are configurations (k x n), from `start`: g_dot = g hat(P(q) q_dot), each
+// segment cut into ceil(|delta q| / max_step) equal substeps, each a
+// fourth-order Magnus step (se3.hpp), so the error falls as max_step^4.
+// Returns the k poses.
+std::vector<Pose3> integrate_base(const SpatialTree& tree, const Eigen::Ref<const RowMatrix>& path, const Pose3& start,
+                                  double max_step);
 
 }  // namespace zpm
