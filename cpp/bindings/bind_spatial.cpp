@@ -59,15 +59,30 @@ TreePtr make_tree(const py::handle& parents_in, const py::handle& placements_in,
   return std::make_shared<SpatialTree>(body(0), std::move(joints), std::move(bodies));
 }
 
+// Scratch kept per thread between calls (resized for a tree of another size):
+// the map itself allocates nothing, and neither does a repeated call.
+struct TreeScratch {
+  std::unique_ptr<SpatialTreeData> data;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> p;
+
+  static TreeScratch& for_tree(const SpatialTree& tree) {
+    thread_local TreeScratch kept;
+    if (!kept.data || static_cast<int>(kept.data->poses.size()) != tree.n_bodies()) {
+      kept.data = std::make_unique<SpatialTreeData>(tree);
+      kept.p.resize(6, tree.n_joints());
+    }
+    return kept;
+  }
+};
+
 DoubleArray perturbation_map(const SpatialTree& tree, const py::handle& q_in) {
   const DoubleArray q = as_double_array(q_in, "q");
   const int n = tree.n_joints();
   const ConstVectorMap shape = vector_arg(q, "q", n);
-  SpatialTreeData data(tree);
-  Eigen::Matrix<double, 6, Eigen::Dynamic> p(6, n);
-  zero_momentum_map(tree, shape, data, p);
+  TreeScratch& scratch = TreeScratch::for_tree(tree);
+  zero_momentum_map(tree, shape, *scratch.data, scratch.p);
   DoubleArray out = new_array({6, n});
-  as_rows(out, 6, n) = p;
+  as_rows(out, 6, n) = scratch.p;
   return out;
 }
 

@@ -114,6 +114,34 @@ def api_timings(repeat: int = 7) -> dict:
     }
 
 
+PANDA_URDF = "panda_description/urdf/panda.urdf"
+
+
+def robot_timings(repeat: int = 7) -> dict | None:
+    """Seconds per call of P(q) for example-robot-data's Panda (7 joints) from Python: zpm's
+    ``FreeFloatingRobot.perturbation_map`` and Pinocchio's ``computeCentroidalMap`` (the matrix P is
+    solved from) on the same robot and configuration. None without Pinocchio or example-robot-data."""
+    from .robots import FreeFloatingRobot, example_robot_urdf
+
+    try:
+        import pinocchio as pin
+
+        urdf = str(example_robot_urdf(PANDA_URDF))
+    except (ImportError, FileNotFoundError):
+        return None
+    robot = FreeFloatingRobot.from_urdf(urdf)
+    model = pin.buildModelFromUrdf(urdf, pin.JointModelFreeFlyer())
+    locked = [model.getJointId(name) for name in model.names[2:] if name not in robot.joint_names]
+    model = pin.buildReducedModel(model, locked, pin.neutral(model))
+    data, configuration = model.createData(), pin.neutral(model)
+    q = 0.5 * np.sin(np.arange(robot.n_joints) + 0.3)
+    for name, angle in zip(robot.joint_names, q):
+        configuration[model.joints[model.getJointId(name)].idx_q] = angle
+    return {"zpm_perturbation_map_s": median_time(lambda: robot.perturbation_map(q), repeat),
+            "pinocchio_centroidal_map_s": median_time(lambda: pin.computeCentroidalMap(model, data, configuration), repeat),
+            "pinocchio_version": pin.__version__}
+
+
 def python_timings(repeat: int = 7) -> dict:
     """numpy reference and zpm's Python API on zpm_bench's inputs, seconds per call."""
     out = {}
@@ -204,7 +232,7 @@ def sweep_throughput(plans: int) -> dict:
 
 
 def targets(kernels: list, planning: list, python: dict, api: dict, connections: dict | None,
-            throughput: dict | None = None) -> list[dict]:
+            throughput: dict | None = None, robot: dict | None = None) -> list[dict]:
     """Each performance target of the benchmark issue, measured."""
     step13 = kernel(kernels, "BM_ZpmStepProjector/links:13")
     step101 = kernel(kernels, "BM_ZpmStepProjector/links:101")
@@ -244,6 +272,14 @@ def targets(kernels: list, planning: list, python: dict, api: dict, connections:
             "measured": f"{connections['connected']}/{connections['pairs']}, median {connections['median_s'] * 1e3:.1f} ms "
                         f"per connection, median arc {connections['arc_median']:.2f} rad",
             "met": rate >= 0.9,
+        })
+    if robot is not None:
+        ratio = robot["zpm_perturbation_map_s"] / robot["pinocchio_centroidal_map_s"]
+        out.append({
+            "target": "P(q) of the 7-joint Panda within 3x Pinocchio's computeCentroidalMap (both from Python)",
+            "measured": f"{robot['zpm_perturbation_map_s'] * 1e6:.2f} us against {robot['pinocchio_centroidal_map_s'] * 1e6:.2f}"
+                        f" us (Pinocchio {robot['pinocchio_version']}): {ratio:.2f}x",
+            "met": ratio <= 3.0,
         })
     if throughput is not None:
         one, two = throughput["1"], throughput["2"]
@@ -332,6 +368,7 @@ def run(out: Path, binary: str | None, seeds: int, time_limit: float, min_time: 
     # As many timed batches of each Python call as Google Benchmark repetitions (at least 3).
     python, api = python_timings(max(3, repetitions)), api_timings(max(3, repetitions))
     throughput = sweep_throughput(sweep_plans) if sweep_plans else None
+    robot = robot_timings(max(3, repetitions))
     results = {
         "date": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
         "command": command,
@@ -346,8 +383,9 @@ def run(out: Path, binary: str | None, seeds: int, time_limit: float, min_time: 
         "planning": planning,
         "connections": connections,
         "sweep_throughput": throughput,
+        "robot": robot,
     }
-    results["targets"] = targets(kernels, planning, python, api, connections, throughput)
+    results["targets"] = targets(kernels, planning, python, api, connections, throughput, robot)
     out.mkdir(parents=True, exist_ok=True)
     (out / "latest.json").write_text(json.dumps(results, indent=1))
     (out / "latest.md").write_text(markdown(results))

@@ -10,6 +10,8 @@ free-flyer velocity convention).
 from __future__ import annotations
 
 import os
+from importlib.metadata import PackageNotFoundError, distribution
+from pathlib import Path
 from typing import Sequence
 
 import numpy as np
@@ -17,6 +19,25 @@ import numpy as np
 from . import _core
 from ._validation import as_array, as_positive
 from .integration import DEFAULT_MAX_STEP
+
+
+def example_robot_urdf(relative: str) -> Path:
+    """The path of a URDF of example-robot-data (``pip install example-robot-data``), e.g.
+    ``example_robot_urdf("panda_description/urdf/panda.urdf")``.
+
+    Raises
+    ------
+    FileNotFoundError
+        If example-robot-data is not installed or has no such file.
+    """
+    try:
+        robots = distribution("example-robot-data").locate_file("cmeel.prefix/share/example-robot-data/robots")
+    except PackageNotFoundError:
+        raise FileNotFoundError("example-robot-data is not installed (pip install example-robot-data)") from None
+    path = Path(robots) / relative
+    if not path.is_file():
+        raise FileNotFoundError(f"example-robot-data has no {relative}")
+    return path
 
 
 class FreeFloatingRobot:

@@ -1,24 +1,19 @@
 """3D floating-base robots: URDF input, and P(q) against Pinocchio and against the planar chain."""
 
-from importlib.metadata import PackageNotFoundError, distribution
-from pathlib import Path
-
 import numpy as np
 import pytest
 
 import zpm
-from zpm.robots import FreeFloatingRobot
+from zpm.robots import FreeFloatingRobot, example_robot_urdf
 
 pin = pytest.importorskip("pinocchio")
 
 
 def robot_urdf(relative: str) -> str:
-    """A URDF of example-robot-data (its PyPI wheel holds the files only)."""
     try:
-        robots = distribution("example-robot-data").locate_file("cmeel.prefix/share/example-robot-data/robots")
-    except PackageNotFoundError:
-        pytest.skip("example-robot-data is not installed")
-    return str(Path(robots) / relative)
+        return str(example_robot_urdf(relative))
+    except FileNotFoundError as error:
+        pytest.skip(str(error))
 
 
 PANDA = "panda_description/urdf/panda.urdf"
