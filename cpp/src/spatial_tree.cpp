@@ -104,6 +104,11 @@ void zero_momentum_map(const SpatialTree& tree, const Eigen::Ref<const Eigen::Ve
   }
   for (int i = tree.n_bodies() - 1; i >= 1; --i) data.composite[tree.parent(i)] += data.composite[i];
   const Eigen::LDLT<Matrix6> total(data.composite[0]);
+  // All mass on a line (point masses in a row, say) leaves the locked inertia
+  // singular: there is no P, and a solve would return noise.
+  const auto pivots = total.vectorD();  // all positive for a positive-definite inertia (rcond skips zero pivots)
+  if (total.info() != Eigen::Success || !(pivots.minCoeff() > 1e-12 * pivots.cwiseAbs().maxCoeff()))
+    throw std::invalid_argument("q: the locked inertia of the robot is singular at this configuration");
   for (int j = 0; j < n; ++j) p.col(j).noalias() = -(total.solve(data.composite[j + 1] * data.joint_twists[j]));
 }
 

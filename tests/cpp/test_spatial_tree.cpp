@@ -99,4 +99,12 @@ TEST(SpatialTree, RefusesMalformedTrees) {
   SpatialTreeData data(tree);
   Eigen::Matrix<double, 6, Eigen::Dynamic> p(6, 1);
   EXPECT_THROW(zero_momentum_map(tree, Eigen::VectorXd::Zero(2), data, p), std::invalid_argument);
+  // Two point masses: no inertia about the line through them, no P.
+  BodyInertia point;
+  point.mass = 1.0;
+  const SpatialTree dumbbell(point, {RevoluteJoint{0, exp(Twist3((Twist3() << 1, 0, 0, 0, 0, 0).finished())),
+                                                   Eigen::Vector3d::UnitZ()}},
+                             {point});
+  SpatialTreeData dumbbell_data(dumbbell);
+  EXPECT_THROW(zero_momentum_map(dumbbell, Eigen::VectorXd::Zero(1), dumbbell_data, p), std::invalid_argument);
 }

@@ -79,7 +79,8 @@ void forward_kinematics(const SpatialTree& tree, const Eigen::Ref<const Eigen::V
 // the momentum in the base frame, sum_i I_i (xi_b + sum_{j <= i} S_j q_dot_j),
 // vanishes, so P = -(I_total)^-1 [I_subtree(j) S_j]_j with I the spatial
 // inertias and S_j the joint twists in the base frame (composite bodies,
-// linear in the number of bodies).
+// linear in the number of bodies). Throws std::invalid_argument if the locked
+// inertia is singular at q (all mass on one line).
 void zero_momentum_map(const SpatialTree& tree, const Eigen::Ref<const Eigen::VectorXd>& q, SpatialTreeData& data,
                        Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> p);
 
