@@ -64,6 +64,20 @@ inline ConstRowMap matrix_arg(const DoubleArray& a, const char* name, Eigen::Ind
   return ConstRowMap(a.data(), a.shape(0), a.shape(1));
 }
 
+// An array of exactly the given shape (any number of axes); its data, row-major.
+inline const double* shaped_arg(const DoubleArray& a, const char* name, std::initializer_list<py::ssize_t> shape) {
+  bool ok = a.ndim() == static_cast<py::ssize_t>(shape.size());
+  std::string expected = "(";
+  py::ssize_t d = 0;
+  for (py::ssize_t extent : shape) {
+    ok = ok && a.shape(d) == extent;
+    expected += (d++ ? ", " : "") + std::to_string(extent);
+  }
+  if (!ok) throw py::value_error(std::string(name) + " must have shape " + expected + "), got " + shape_text(a));
+  require_finite(a.data(), a.size(), name);
+  return a.data();
+}
+
 // A new C-contiguous array of the given shape, and an Eigen view of it as rows x cols.
 inline DoubleArray new_array(std::initializer_list<py::ssize_t> shape) { return DoubleArray(std::vector<py::ssize_t>(shape)); }
 

@@ -14,18 +14,6 @@ namespace {
 
 using TreePtr = std::shared_ptr<SpatialTree>;  // pybind11 holders are not const; nothing mutates it
 
-// A (k, rows, cols) stack of matrices, k = count.
-const double* stack_arg(const DoubleArray& a, const char* name, py::ssize_t count, py::ssize_t rows, py::ssize_t cols) {
-  const bool ok = cols == 0 ? a.ndim() == 2 && a.shape(0) == count && a.shape(1) == rows
-                            : a.ndim() == 3 && a.shape(0) == count && a.shape(1) == rows && a.shape(2) == cols;
-  if (!ok)
-    throw py::value_error(std::string(name) + " must have shape (" + std::to_string(count) + ", " +
-                          std::to_string(rows) + (cols ? ", " + std::to_string(cols) : std::string()) + "), got " +
-                          shape_text(a));
-  require_finite(a.data(), a.size(), name);
-  return a.data();
-}
-
 TreePtr make_tree(const py::handle& parents_in, const py::handle& placements_in, const py::handle& axes_in,
                   const py::handle& masses_in, const py::handle& coms_in, const py::handle& inertias_in) {
   const DoubleArray parents = as_double_array(parents_in, "parents");
@@ -34,11 +22,11 @@ TreePtr make_tree(const py::handle& parents_in, const py::handle& placements_in,
   const DoubleArray placements = as_double_array(placements_in, "placements"), axes = as_double_array(axes_in, "axes"),
                     masses = as_double_array(masses_in, "masses"), coms = as_double_array(coms_in, "coms"),
                     inertias = as_double_array(inertias_in, "inertias");
-  const double* placement = stack_arg(placements, "placements", n, 4, 4);
-  const double* axis = stack_arg(axes, "axes", n, 3, 0);
+  const double* placement = shaped_arg(placements, "placements", {n, 4, 4});
+  const double* axis = shaped_arg(axes, "axes", {n, 3});
   const ConstVectorMap mass = vector_arg(masses, "masses", n + 1);
-  const double* com = stack_arg(coms, "coms", n + 1, 3, 0);
-  const double* inertia = stack_arg(inertias, "inertias", n + 1, 3, 3);
+  const double* com = shaped_arg(coms, "coms", {n + 1, 3});
+  const double* inertia = shaped_arg(inertias, "inertias", {n + 1, 3, 3});
   auto body = [&](py::ssize_t i) {
     BodyInertia b;
     b.mass = mass[i];
@@ -99,7 +87,7 @@ DoubleArray body_poses(const SpatialTree& tree, const py::handle& q_in) {
 DoubleArray integrate(const SpatialTree& tree, const py::handle& path_in, const py::handle& start_in, double max_step) {
   const DoubleArray path = as_double_array(path_in, "path"), start = as_double_array(start_in, "start");
   const ConstRowMap rows = matrix_arg(path, "path", tree.n_joints(), 1);
-  const Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> g(stack_arg(start, "start", 4, 4, 0));
+  const Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> g(shaped_arg(start, "start", {4, 4}));
   std::vector<Pose3> poses;
   {
     py::gil_scoped_release release;

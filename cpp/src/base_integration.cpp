@@ -1,12 +1,15 @@
 #include "zpm/base_integration.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace zpm {
 
-namespace {
-constexpr double kMaxSubsteps = 1e8;
+long substep_count(double length, double max_step) {
+  const double pieces = std::ceil(length / max_step);
+  if (!(pieces <= 1e8)) throw std::invalid_argument("path segment too long for max_step (over 1e8 substeps)");
+  return std::max(1L, static_cast<long>(pieces));
 }
 
 RowMatrix integrate_base(const PerturbationModel& model, const Eigen::Ref<const RowMatrix>& path,
@@ -30,9 +33,7 @@ RowMatrix integrate_base(const PerturbationModel& model, const Eigen::Ref<const 
   for (Eigen::Index k = 1; k < path.rows(); ++k) {
     const Eigen::VectorXd from = path.row(k - 1).transpose();
     const Eigen::VectorXd delta = path.row(k).transpose() - from;
-    const double pieces = std::ceil(delta.norm() / max_step);
-    if (!(pieces <= kMaxSubsteps)) throw std::invalid_argument("path segment too long for max_step (over 1e8 substeps)");
-    const long substeps = std::max(1L, static_cast<long>(pieces));
+    const long substeps = substep_count(delta.norm(), max_step);
     step = delta / static_cast<double>(substeps);
     for (long m = 0; m < substeps; ++m) {
       shape = from + (m + 0.5 - node) * step;

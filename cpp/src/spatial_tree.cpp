@@ -1,11 +1,11 @@
 #include "zpm/spatial_tree.hpp"
 
 #include <Eigen/Dense>
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
+#include "zpm/base_integration.hpp"
 #include "zpm/checks.hpp"
 
 namespace zpm {
@@ -137,9 +137,7 @@ std::vector<Pose3> integrate_base(const SpatialTree& tree, const Eigen::Ref<cons
   for (Eigen::Index k = 0; k < path.rows(); ++k) {
     if (k > 0) {
       const Eigen::VectorXd delta = path.row(k).transpose() - path.row(k - 1).transpose();
-      const double pieces = std::ceil(delta.norm() / max_step);
-      if (!(pieces <= 1e8)) throw std::invalid_argument("path segment too long for max_step (over 1e8 substeps)");
-      const long substeps = std::max(1L, static_cast<long>(pieces));
+      const long substeps = substep_count(delta.norm(), max_step);
       step = delta / static_cast<double>(substeps);
       for (long m = 0; m < substeps; ++m) {
         from = path.row(k - 1).transpose() + static_cast<double>(m) * step;

@@ -226,7 +226,16 @@ def run_scaling(args) -> int:
     return 0
 
 
-def cluster_options(sub: argparse.ArgumentParser) -> None:
+def grid_options(sub: argparse.ArgumentParser, links, obstacles, seeds: int, time_limit: float, per: str) -> None:
+    """The options a sweep and the scaling study share: the grid's counts and seeds, the time limit, the cluster."""
+    sub.add_argument("--links", type=positive_int, nargs="+", default=list(links),
+                     help=f"link counts (default {' '.join(map(str, links))})")
+    sub.add_argument("--obstacles", type=non_negative_int, nargs="+", default=list(obstacles),
+                     help=f"obstacle counts (default {' '.join(map(str, obstacles))})")
+    sub.add_argument("--seeds", type=positive_int, default=seeds, help=f"scenes per cell (default {seeds})")
+    sub.add_argument("--seed", type=non_negative_int, default=0, help="first seed (default 0)")
+    sub.add_argument("--time-limit", type=positive_float, default=time_limit,
+                     help=f"seconds per {per} (default {time_limit:g})")
     sub.add_argument("--scheduler", metavar="ADDRESS",
                      help="address of a running Dask scheduler (default: a local cluster on this machine)")
     sub.add_argument("--workers", type=positive_int,
@@ -284,20 +293,14 @@ def build_parser() -> argparse.ArgumentParser:
     sweeping.add_argument("--out", default="sweep.parquet", help="results file, .parquet or .csv (default: sweep.parquet)")
     sweeping.add_argument("--methods", nargs="+", choices=list(experiments.METHODS), default=list(experiments.METHODS),
                           help="methods (default: all)")
-    sweeping.add_argument("--links", type=positive_int, nargs="+", default=[7, 13], help="link counts (default 7 13)")
-    sweeping.add_argument("--obstacles", type=non_negative_int, nargs="+", default=[0, 2],
-                          help="obstacle counts (default 0 2)")
-    sweeping.add_argument("--seeds", type=positive_int, default=10, help="scenes per cell (default 10)")
-    sweeping.add_argument("--seed", type=non_negative_int, default=0, help="first seed (default 0)")
     sweeping.add_argument("--param", type=assignment, action="append", default=[], metavar="NAME=V1,V2",
                           help="a planner parameter to sweep (repeatable), for the methods whose planner declares it")
     sweeping.add_argument("--scene-option", type=scene_option, action="append", default=[], metavar="NAME=VALUE",
                           help=f"a random_scene option for every scene (repeatable): {', '.join(sweeps.SCENE_OPTIONS)}")
     sweeping.add_argument("--model", choices=list(scenarios.RANDOM_MODELS), default="viscous",
                           help="chain model (default viscous)")
-    sweeping.add_argument("--time-limit", type=positive_float, default=10.0, help="seconds per attempt (default 10)")
     sweeping.add_argument("--attempts", type=positive_int, default=1, help="attempts per plan (default 1)")
-    cluster_options(sweeping)
+    grid_options(sweeping, (7, 13), (0, 2), 10, 10.0, "attempt")
     sweeping.set_defaults(run=run_sweep)
 
     study = commands.add_parser("scaling", help="the scaling study: cost against link count and obstacles",
@@ -305,15 +308,7 @@ def build_parser() -> argparse.ArgumentParser:
                                 "counts (a sweep, resumed if OUT/scaling.parquet exists), with tables, fitted "
                                 "exponents and a figure.")
     study.add_argument("--out", default="zpm-out/scaling", help="output directory (default: zpm-out/scaling)")
-    study.add_argument("--links", type=positive_int, nargs="+", default=list(scaling.LINKS),
-                       help=f"link counts (default {' '.join(map(str, scaling.LINKS))})")
-    study.add_argument("--obstacles", type=non_negative_int, nargs="+", default=list(scaling.OBSTACLES),
-                       help=f"obstacle counts (default {' '.join(map(str, scaling.OBSTACLES))})")
-    study.add_argument("--seeds", type=positive_int, default=scaling.SEEDS, help=f"scenes per cell (default {scaling.SEEDS})")
-    study.add_argument("--seed", type=non_negative_int, default=0, help="first seed (default 0)")
-    study.add_argument("--time-limit", type=positive_float, default=scaling.TIME_LIMIT,
-                       help=f"seconds per plan, one attempt (default {scaling.TIME_LIMIT:g})")
-    cluster_options(study)
+    grid_options(study, scaling.LINKS, scaling.OBSTACLES, scaling.SEEDS, scaling.TIME_LIMIT, "plan, one attempt")
     study.set_defaults(run=run_scaling)
 
     bench = commands.add_parser("bench", help="zpm_bench kernels, numpy comparison, planning trials")

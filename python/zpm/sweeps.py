@@ -46,7 +46,7 @@ from ._io import write_bytes
 from ._revision import git_revision
 from ._validation import as_int, as_positive
 from .experiments import METHODS
-from .planning import MAX_TIME_LIMIT, check_parameters, plan, planner_parameters
+from .planning import MAX_TIME_LIMIT, _parameter_text, check_parameters, plan, planner_parameters
 from .protocol import measure
 
 SCENE_OPTIONS = ("link_radius", "joint_limit", "obstacle_radius", "clearance", "max_tries")
@@ -197,12 +197,12 @@ def grid(
             raise ValueError(f"scene_options may hold {SCENE_OPTIONS}, got {name!r}")
     parameters = {name: _distinct(values, f"parameters[{name!r}]") for name, values in (parameters or {}).items()}
 
+    declared = {method: planner_parameters(METHODS[method]["planner"]) for method in methods}
     tasks = []
     for method in methods:
         planner = METHODS[method]["planner"]
-        declared = planner_parameters(planner)
         fixed = {k: v for k, v in METHODS[method].items() if k != "planner"}
-        swept = {name: values for name, values in parameters.items() if name in declared}
+        swept = {name: values for name, values in parameters.items() if name in declared[method]}
         for name, values in swept.items():
             if name in fixed:
                 raise ValueError(f"parameters[{name!r}] is fixed by the method {method!r}; choose the method instead")
@@ -213,10 +213,10 @@ def grid(
                     raise ValueError(f"parameters[{name!r}]: {error}") from None
         names = sorted(swept)
         for values, n, k, seed in product(product(*(swept[name] for name in names)), links, obstacles, seeds):
-            params = tuple((name, _text(value)) for name, value in zip(names, values))
+            params = tuple((name, _parameter_text(name, value)) for name, value in zip(names, values))
             tasks.append(SweepTask(method, n, k, seed, model, time_limit, attempts, params,
                                    tuple(sorted(options.items()))))
-    unused = [name for name in parameters if not any(name in planner_parameters(METHODS[m]["planner"]) for m in methods)]
+    unused = [name for name in parameters if not any(name in names for names in declared.values())]
     if unused:
         raise ValueError(f"parameters {unused} are declared by none of the methods {methods}")
     return tasks
@@ -231,10 +231,6 @@ def _distinct(values, name: str) -> list:
     if len({repr(v) for v in values}) != len(values):
         raise ValueError(f"{name} has repeated values: {values}")
     return values
-
-
-def _text(value) -> str:
-    return str(int(value)) if isinstance(value, bool) else str(value)
 
 
 # --- results files --------------------------------------------------------------------------------

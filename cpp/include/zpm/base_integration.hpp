@@ -10,6 +10,10 @@
 
 namespace zpm {
 
+// Equal substeps of at most max_step (> 0) for a segment of the given joint-space
+// length: at least one; throws std::invalid_argument past 1e8.
+long substep_count(double length, double max_step);
+
 // Integrates g_dot = g hat(xi), xi = P(theta) theta_dot, along the
 // piecewise-linear joint path whose rows are shapes (k x n). Each segment is
 // cut into ceil(|delta theta| / max_step) equal substeps (max_step in rad,
