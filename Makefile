@@ -13,7 +13,7 @@ DEBIAN_PACKAGES := g++ make cmake pkg-config python3-venv python3-dev \
 SOURCES := $(shell find cpp python -type f -not -name '*.pyc') CMakeLists.txt pyproject.toml
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps install ctest pytest test sanitize demo bench clean
+.PHONY: all deps test-deps install ctest pytest test sanitize demo bench clean
 
 all: install
 
@@ -27,7 +27,14 @@ $(VENV)/.deps:
 	fi
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q "scikit-build-core>=0.8" "pybind11>=2.11" numpy matplotlib tqdm dask distributed pyarrow pytest pytest-xdist scipy hypothesis pin example-robot-data
+	$(PY) -m pip install -q "scikit-build-core>=0.8" "pybind11>=2.11" numpy matplotlib tqdm dask distributed pyarrow
+	touch $@
+
+# Test-only: the oracles (Pinocchio, MuJoCo; MuJoCo 4's wheel is a shell around
+# separate mujoco-core/studio wheels, so 3.x) and the test runners.
+test-deps: $(VENV)/.test-deps
+$(VENV)/.test-deps: $(VENV)/.deps
+	$(PY) -m pip install -q pytest pytest-xdist scipy hypothesis pin example-robot-data "mujoco>=3.3,<4"
 	touch $@
 
 install: $(VENV)/.installed
@@ -41,7 +48,7 @@ ctest: $(VENV)/.deps
 	cd build/ctest && ctest --output-on-failure -j $(JOBS)
 
 # The tests in parallel (pytest-xdist), then the few that time themselves alone.
-pytest: install
+pytest: install $(VENV)/.test-deps
 	$(PY) -m pytest -q -n $(JOBS) --dist loadgroup -m "not timing"
 	$(PY) -m pytest -q -m timing
 
@@ -70,7 +77,7 @@ sanitize: $(VENV)/.deps
 demo: install
 	$(PY) -m zpm demo
 
-bench: install ctest
+bench: install ctest $(VENV)/.test-deps
 	$(PY) -m zpm bench --binary build/ctest/zpm_bench --out bench/results
 
 clean:
