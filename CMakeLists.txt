@@ -37,12 +37,15 @@ find_package(urdfdom REQUIRED)
 
 add_library(zpm_core STATIC
   cpp/src/chain.cpp
+  cpp/src/perturbation_map.cpp
   cpp/src/connection.cpp
   cpp/src/null_space.cpp
   cpp/src/se3.cpp
   cpp/src/spatial_tree.cpp
+  cpp/src/spatial_connection.cpp
   cpp/src/urdf_robot.cpp
   cpp/src/base_integration.cpp
+  cpp/src/shape_validity.cpp
   cpp/src/collision_world.cpp
   cpp/src/ompl_space.cpp
   cpp/src/parameters.cpp

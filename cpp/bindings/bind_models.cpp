@@ -149,7 +149,23 @@ void bind_models(py::module_& m) {
           },
           py::arg("theta"), "d(hands)/d(theta) with the base fixed, shape (4, n_joints): rows left x, y, right x, y.");
 
-  py::class_<Model, ModelPtr>(m, "PerturbationModel",
+  py::class_<PerturbationMap, std::shared_ptr<PerturbationMap>>(
+      m, "PerturbationMap", "What planning needs of a floating-base system: P(q)'s rows that count, of any base.")
+      .def_property_readonly("n_joints", &PerturbationMap::n_joints, "Joints.")
+      .def_property_readonly("n_rows", &PerturbationMap::n_rows, "Rows of P: the base's dimension (3 or 6).")
+      .def_property_readonly("n_selected", &PerturbationMap::n_selected, "Rows that count as perturbation.")
+      .def(
+          "base_displacement",
+          [](const PerturbationMap& map, const py::handle& path_in) {
+            const DoubleArray path = as_double_array(path_in, "path");
+            const ConstRowMap rows = matrix_arg(path, "path", map.n_joints(), 1);
+            py::gil_scoped_release release;
+            return map.base_displacement(rows);
+          },
+          py::arg("path"), "Size of the base's motion along the joint path (k, n): translation in the model's length "
+          "scale plus rotation (rad).");
+
+  py::class_<Model, PerturbationMap, ModelPtr>(m, "PerturbationModel",
                               "A chain with its perturbation map P(theta): joint rates to base body velocity.")
       .def_property_readonly("chain", &Model::chain, "The chain.")
       .def_property_readonly("components", &Model::components, "Bit mask of the base components (1 x, 2 y, 4 psi).")

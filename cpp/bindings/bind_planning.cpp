@@ -8,7 +8,7 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
-#include "zpm/collision_world.hpp"
+#include "zpm/shape_validity.hpp"
 #include "zpm/planning.hpp"
 #include "zpm/zpm_connector.hpp"
 #include "zpm/zpm_steering.hpp"
@@ -17,12 +17,12 @@ namespace zpm::bindings {
 
 namespace {
 
-using ModelPtr = std::shared_ptr<const PerturbationModel>;
-using WorldPtr = std::shared_ptr<const CollisionWorld>;
+using ModelPtr = std::shared_ptr<const PerturbationMap>;
+using WorldPtr = std::shared_ptr<const ShapeValidity>;
 
-MotionCheck motion_check(const WorldPtr& world, std::unique_ptr<CollisionWorld::Query>& query) {
+MotionCheck motion_check(const WorldPtr& world, std::unique_ptr<ShapeValidity::Query>& query) {
   if (!world) return {};
-  query = std::make_unique<CollisionWorld::Query>(*world);
+  query = world->make_query();
   return [&world, &query](const Eigen::VectorXd& from, const Eigen::VectorXd& to) {
     return world->is_motion_valid(from, to, *query);
   };
@@ -128,7 +128,7 @@ void bind_planning(py::module_& m) {
         settings.max_arc = max_arc;
         py::gil_scoped_release release;
         ZpmConnector connector(model, settings, seed);
-        std::unique_ptr<CollisionWorld::Query> query;
+        std::unique_ptr<ShapeValidity::Query> query;
         return connector.connect(a, b, motion_check(world, query));
       },
       py::arg("model"), py::arg("world"), py::arg("a"), py::arg("b"), py::arg("modes"), py::arg("steps"),

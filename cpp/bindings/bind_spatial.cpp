@@ -5,6 +5,7 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "zpm/spatial_connection.hpp"
 #include "zpm/spatial_tree.hpp"
 #include "zpm/urdf_robot.hpp"
 
@@ -130,6 +131,16 @@ void bind_spatial(py::module_& m) {
       .def("integrate_base", &integrate, py::arg("path"), py::arg("start"), py::arg("max_step"),
            "(k, 4, 4) world poses of the base along the joint path (k, n) from start (4, 4).");
 
+  py::class_<SpatialZeroMomentum, PerturbationMap, std::shared_ptr<SpatialZeroMomentum>>(
+      m, "SpatialZeroMomentum", "A tree's zero-momentum map as a PerturbationMap, for planning.")
+      .def(py::init([](const TreePtr& tree, unsigned components) {
+             return std::make_shared<SpatialZeroMomentum>(tree, components);
+           }),
+           py::arg("tree"), py::arg("components"),
+           "components: bit mask over (v_x, v_y, v_z, omega_x, omega_y, omega_z), 1 .. 63.")
+      .def_property_readonly("components", &SpatialZeroMomentum::components, "Bit mask of the rows that count.")
+      .def_property_readonly("length_scale", &SpatialZeroMomentum::length_scale,
+                             "The robot's reach: the longest sum of joint offsets to the root.");
   py::class_<UrdfRobot>(m, "UrdfRobot", "A SpatialTree read from a URDF file, with its joint and body names.")
       .def_property_readonly("tree", [](const UrdfRobot& robot) { return std::make_shared<SpatialTree>(robot.tree); },
                              "The tree.")

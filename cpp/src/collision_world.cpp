@@ -84,7 +84,8 @@ bool CollisionWorld::touches(const fcl::CollisionGeometryd& a, const fcl::Transf
   return fcl::collide(&a, ta, &b, tb, request, query.result) > 0;
 }
 
-bool CollisionWorld::is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const {
+bool CollisionWorld::is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, ShapeValidity::Query& scratch) const {
+  auto& query = static_cast<Query&>(scratch);
   require_size("theta", theta.size(), chain_.n_joints());
   require_finite("theta", theta);
   if (!within_limits(theta)) return false;
@@ -169,7 +170,8 @@ double CollisionWorld::obstacle_distance(int i, Eigen::Index k, Query& query) co
          obstacles_(k, 2);
 }
 
-double CollisionWorld::clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const {
+double CollisionWorld::clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, ShapeValidity::Query& scratch) const {
+  auto& query = static_cast<Query&>(scratch);
   require_size("theta", theta.size(), chain_.n_joints());
   require_finite("theta", theta);
   place_links(theta, query);
@@ -241,8 +243,9 @@ bool CollisionWorld::certify_recursive(const Eigen::VectorXd& a, const Eigen::Ve
 }
 
 bool CollisionWorld::is_motion_valid(const Eigen::Ref<const Eigen::VectorXd>& a,
-                                     const Eigen::Ref<const Eigen::VectorXd>& b, Query& query,
+                                     const Eigen::Ref<const Eigen::VectorXd>& b, ShapeValidity::Query& scratch,
                                      double* last_valid) const {
+  auto& query = static_cast<Query&>(scratch);
   if (last_valid) *last_valid = 0.0;
   // Joint limits: the box is convex, so valid ends bound the whole motion.
   if (!is_valid(a, query) || !is_valid(b, query)) return false;

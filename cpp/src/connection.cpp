@@ -7,23 +7,48 @@
 #include <stdexcept>
 #include <utility>
 
+#include "zpm/base_integration.hpp"
 #include "zpm/se2.hpp"
 
 namespace zpm {
 
 PerturbationModel::PerturbationModel(const Chain& chain, unsigned components)
-    : chain_(chain), components_(components), n_selected_(static_cast<int>(std::bitset<3>(components).count())) {
-  if (components == 0 || components > kAllComponents)
-    throw std::invalid_argument("components must name at least one of x, y, psi");
-}
+    : PerturbationMap(chain.n_joints(), 3, components), chain_(chain) {}
 
 void PerturbationModel::select_rows(const Eigen::Ref<const Eigen::Matrix3Xd>& p,
                                     Eigen::Ref<Eigen::MatrixXd> rows) const {
   require_size("p columns", p.cols(), chain_.n_joints());
-  require_shape("rows", rows.rows(), rows.cols(), n_selected_, chain_.n_joints());
+  require_shape("rows", rows.rows(), rows.cols(), n_selected(), chain_.n_joints());
   int r = 0;
   for (int c = 0; c < 3; ++c)
-    if (components_ & (1u << c)) rows.row(r++) = p.row(c);
+    if (components() & (1u << c)) rows.row(r++) = p.row(c);
+}
+
+namespace {
+
+struct ChainScratch final : PerturbationMap::Scratch {
+  explicit ChainScratch(const Chain& chain) : state(chain), p(3, chain.n_joints()) {}
+  ChainState state;
+  Eigen::Matrix3Xd p;
+};
+
+}  // namespace
+
+std::unique_ptr<PerturbationMap::Scratch> PerturbationModel::make_scratch() const {
+  return std::make_unique<ChainScratch>(chain_);
+}
+
+void PerturbationModel::selected_rows(const Eigen::Ref<const Eigen::VectorXd>& q, Scratch& scratch,
+                                      Eigen::Ref<Eigen::MatrixXd> rows) const {
+  auto& chain_scratch = static_cast<ChainScratch&>(scratch);
+  perturbation_map(q, chain_scratch.state, chain_scratch.p);
+  select_rows(chain_scratch.p, rows);
+}
+
+double PerturbationModel::base_displacement(const Eigen::Ref<const RowMatrix>& path) const {
+  // 1e-3 rad substeps of the fourth-order integrator: errors near 1e-12.
+  const Pose2 moved = integrate_base(*this, path, Pose2::Zero(), 1e-3).bottomRows<1>().transpose();
+  return moved.head<2>().norm() / (chain_.n_links * chain_.link_length) + std::abs(moved.z());
 }
 
 MetricConnection::MetricConnection(const Chain& chain, std::vector<Eigen::Matrix3d> metrics,

@@ -30,7 +30,7 @@ NullSpaceProjector::NullSpaceProjector(int n_joints, double rank_tolerance)
 int NullSpaceProjector::project(const Eigen::Ref<const Eigen::MatrixXd>& s,
                                 const Eigen::Ref<const Eigen::VectorXd>& delta, Eigen::Ref<Eigen::VectorXd> out) {
   const Eigen::Index n = basis_.rows();
-  if (s.rows() > 3) throw std::invalid_argument("s must have at most 3 rows, got " + std::to_string(s.rows()));
+  if (s.rows() > kMaxRows) throw std::invalid_argument("s must have at most 6 rows, got " + std::to_string(s.rows()));
   require_size("s columns", s.cols(), n);
   require_size("delta", delta.size(), n);
   require_size("out", out.size(), n);

@@ -11,35 +11,35 @@ namespace zpm {
 namespace ob = ompl::base;
 
 WorldValidityChecker::WorldValidityChecker(const ob::SpaceInformationPtr& si,
-                                           std::shared_ptr<const CollisionWorld> world)
-    : ob::StateValidityChecker(si), world_(std::move(world)), query_(*world_) {
+                                           std::shared_ptr<const ShapeValidity> world)
+    : ob::StateValidityChecker(si), world_(std::move(world)), query_(world_->make_query()) {
   specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::EXACT;
 }
 
 bool WorldValidityChecker::isValid(const ob::State* state) const {
-  return world_->is_valid(as_vector(state, world_->chain().n_joints()), query_);
+  return world_->is_valid(as_vector(state, world_->n_joints()), *query_);
 }
 
 double WorldValidityChecker::clearance(const ob::State* state) const {
-  return world_->clearance(as_vector(state, world_->chain().n_joints()), query_);
+  return world_->clearance(as_vector(state, world_->n_joints()), *query_);
 }
 
 CertifiedMotionValidator::CertifiedMotionValidator(const ob::SpaceInformationPtr& si,
-                                                   std::shared_ptr<const CollisionWorld> world)
-    : ob::MotionValidator(si), world_(std::move(world)), query_(*world_) {}
+                                                   std::shared_ptr<const ShapeValidity> world)
+    : ob::MotionValidator(si), world_(std::move(world)), query_(world_->make_query()) {}
 
 bool CertifiedMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
-  const int n = world_->chain().n_joints();
-  const bool valid = world_->is_motion_valid(as_vector(s1, n), as_vector(s2, n), query_);
+  const int n = world_->n_joints();
+  const bool valid = world_->is_motion_valid(as_vector(s1, n), as_vector(s2, n), *query_);
   valid ? ++valid_ : ++invalid_;
   return valid;
 }
 
 bool CertifiedMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
                                            std::pair<ob::State*, double>& last_valid) const {
-  const int n = world_->chain().n_joints();
+  const int n = world_->n_joints();
   double fraction = 0.0;
-  const bool valid = world_->is_motion_valid(as_vector(s1, n), as_vector(s2, n), query_, &fraction);
+  const bool valid = world_->is_motion_valid(as_vector(s1, n), as_vector(s2, n), *query_, &fraction);
   if (!valid) {
     last_valid.second = fraction;
     if (last_valid.first) si_->getStateSpace()->interpolate(s1, s2, fraction, last_valid.first);
@@ -59,8 +59,8 @@ class SeededSampler : public ob::RealVectorStateSampler {
 
 }  // namespace
 
-ob::SpaceInformationPtr make_space_information(std::shared_ptr<const CollisionWorld> world, std::uint_fast32_t seed) {
-  const int n = world->chain().n_joints();
+ob::SpaceInformationPtr make_space_information(std::shared_ptr<const ShapeValidity> world, std::uint_fast32_t seed) {
+  const int n = world->n_joints();
   auto space = std::make_shared<ob::RealVectorStateSpace>(n);
   ob::RealVectorBounds bounds(n);
   for (int j = 0; j < n; ++j) {

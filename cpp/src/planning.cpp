@@ -10,9 +10,10 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "zpm/collision_world.hpp"
+#include "zpm/connection.hpp"
 #include "zpm/ompl_space.hpp"
 #include "zpm/parameters.hpp"
+#include "zpm/shape_validity.hpp"
 #include "zpm/zpm_rrt.hpp"
 
 namespace zpm {
@@ -72,11 +73,7 @@ namespace {
 // parameters, with the same ranges, as on any other chain.
 ob::PlannerPtr reference_planner(const std::string& planner) {
   static const auto model = std::make_shared<MetricConnection>(viscous_connection(Chain(2, 0, 0.5), 1.0, 7));
-  static const auto world = [] {
-    RowMatrix limits(1, 2);
-    limits << -1.0, 1.0;
-    return std::make_shared<CollisionWorld>(Chain(2, 0, 0.5), RowMatrix(0, 3), 0.01, limits, Eigen::Vector3d::Zero());
-  }();
+  static const auto world = std::make_shared<JointLimits>((RowMatrix(1, 2) << -1.0, 1.0).finished());
   PlanRequest request;
   request.model = model;
   request.planner = planner;
@@ -101,8 +98,8 @@ void check_planner_parameters(const std::string& planner, const std::map<std::st
 PlanOutcome plan_once(const PlanRequest& request) {
   if (!request.model) throw std::invalid_argument("model must not be null");
   if (!request.world) throw std::invalid_argument("world must not be null");
-  const int n = request.world->chain().n_joints();
-  if (request.model->chain().n_joints() != n) throw std::invalid_argument("model and world must have the same chain");
+  const int n = request.world->n_joints();
+  if (request.model->n_joints() != n) throw std::invalid_argument("model and world must have the same number of joints");
   if (request.goal.size() != n || !request.goal.allFinite())
     throw std::invalid_argument("goal must have n_joints finite entries");
   if (request.starts.cols() != n || request.starts.rows() == 0 || !request.starts.allFinite())
@@ -148,8 +145,7 @@ PlanOutcome plan_once(const PlanRequest& request) {
   (request.starts.rowwise() - states.front().transpose()).rowwise().norm().minCoeff(&nearest);
   const Eigen::VectorXd start = request.starts.row(nearest).transpose();
   if ((start - states.front()).norm() > 0.0) {
-    CollisionWorld::Query query(*request.world);
-    if (!request.world->is_motion_valid(start, states.front(), query)) {
+    if (!request.world->is_motion_valid(start, states.front(), *request.world->make_query())) {
       outcome.status = "Refused: the snap onto the nearest start shape collides";
       return outcome;
     }

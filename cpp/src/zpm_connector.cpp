@@ -32,12 +32,12 @@ const char* to_string(ConnectionStatus status) {
   return "unknown";
 }
 
-ZpmConnector::ZpmConnector(std::shared_ptr<const PerturbationModel> model, const ConnectorSettings& settings,
+ZpmConnector::ZpmConnector(std::shared_ptr<const PerturbationMap> model, const ConnectorSettings& settings,
                            std::uint_fast32_t seed)
     : model_(std::move(model)),
       settings_(settings),
       zero_step_(model_, settings.step_iterations, settings.step_residual, settings.rank_tolerance),
-      n_(model_->chain().n_joints()),
+      n_(model_->n_joints()),
       lu_(n_),
       ldlt_(n_) {
   const auto& s = settings_;

@@ -9,7 +9,6 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "zpm/base_integration.hpp"
 #include "zpm/ompl_space.hpp"
 #include "zpm/zpm_smoothing.hpp"
 
@@ -17,7 +16,7 @@ namespace zpm {
 
 namespace ob = ompl::base;
 
-ZPMRRT::ZPMRRT(const ob::SpaceInformationPtr& si, std::shared_ptr<const PerturbationModel> model)
+ZPMRRT::ZPMRRT(const ob::SpaceInformationPtr& si, std::shared_ptr<const PerturbationMap> model)
     : ob::Planner(si, "ZPMRRT"),
       model_(std::move(model)),
       motion_valid_([this](const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return motionValid(a, b); }) {
@@ -66,7 +65,7 @@ ZPMRRT::~ZPMRRT() {
 
 void ZPMRRT::setup() {
   Planner::setup();
-  if (static_cast<int>(si_->getStateDimension()) != model_->chain().n_joints())
+  if (static_cast<int>(si_->getStateDimension()) != model_->n_joints())
     throw ompl::Exception(getName(), "the state space dimension differs from the model's joint count");
   for (std::shared_ptr<Tree>* tree : {&nn_, &goal_trees_}) {
     if (!*tree) tree->reset(ompl::tools::SelfConfig::getDefaultNearestNeighbors<Motion*>(this));
@@ -104,7 +103,7 @@ void ZPMRRT::freeMemory() {
 }
 
 bool ZPMRRT::motionValid(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const {
-  const int n = model_->chain().n_joints();
+  const int n = model_->n_joints();
   as_vector(scratch_from_, n) = from;
   as_vector(scratch_to_, n) = to;
   return si_->checkMotion(scratch_from_, scratch_to_);
@@ -125,7 +124,7 @@ ZPMRRT::Motion* ZPMRRT::addVertex(Tree& tree, Motion* parent, std::vector<Eigen:
   auto* motion = new Motion(si_);
   motion->exhausted.assign(parent->exhausted.size(), false);
   motion->root_goal = parent->root_goal;
-  as_vector(motion->state, model_->chain().n_joints()) = shape;
+  as_vector(motion->state, model_->n_joints()) = shape;
   motion->parent = parent;
   motion->arc = std::move(arc);
   arc.clear();
@@ -136,7 +135,7 @@ ZPMRRT::Motion* ZPMRRT::addVertex(Tree& tree, Motion* parent, std::vector<Eigen:
 ZPMRRT::Motion* ZPMRRT::extendTree(Tree& tree, Motion* from, const Eigen::VectorXd& target, int towards,
                                    const std::function<bool(Motion*)>& on_vertex,
                                    const ob::PlannerTerminationCondition& ptc) {
-  const int n = model_->chain().n_joints();
+  const int n = model_->n_joints();
   Eigen::VectorXd current = as_vector(from->state, n), last = current;
   std::vector<Eigen::VectorXd> arc;
   Motion* parent = from;
@@ -186,7 +185,7 @@ constexpr std::size_t kConnectionsPerVertex = 2;
 }  // namespace
 
 bool ZPMRRT::joinTrees(Motion* motion, bool in_main_tree, const ob::PlannerTerminationCondition& ptc) {
-  const int n = model_->chain().n_joints();
+  const int n = model_->n_joints();
   Tree& other = in_main_tree ? *goal_trees_ : *nn_;
   std::vector<Motion*> near;
   other.nearestR(motion, connect_radius_, near);
@@ -210,18 +209,14 @@ bool ZPMRRT::joinTrees(Motion* motion, bool in_main_tree, const ob::PlannerTermi
 }
 
 int ZPMRRT::hopWithLeastDisplacement(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals) const {
-  const Chain& chain = model_->chain();
-  const double body_length = chain.n_links * chain.link_length;
-  RowMatrix hop(2, chain.n_joints());
+  RowMatrix hop(2, model_->n_joints());
   int best = -1;
   double least = std::numeric_limits<double>::infinity();
   for (const auto& [distance, index] : goals_within(shape, goals, alpha_)) {
     if (!motionValid(shape, goals[index])) continue;
     hop.row(0) = shape.transpose();
     hop.row(1) = goals[index].transpose();
-    // 1e-3 rad substeps of the fourth-order integrator: far below the hops' 1e-2 displacements.
-    const Pose2 moved = integrate_base(*model_, hop, Pose2::Zero(), 1e-3).row(1).transpose();
-    const double displacement = moved.head<2>().norm() / body_length + std::abs(moved.z());
+    const double displacement = model_->base_displacement(hop);
     if (displacement < least) least = displacement, best = index;
   }
   return best;
@@ -234,7 +229,7 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     OMPL_ERROR("%s: the goal must be an ompl::base::GoalStates with at least one state", getName().c_str());
     return ob::PlannerStatus::INVALID_GOAL;
   }
-  const int n = model_->chain().n_joints();
+  const int n = model_->n_joints();
   const bool exact = connection_ == "exact";
   std::vector<Eigen::VectorXd> goals;
   for (std::size_t i = 0; i < goal->getStateCount(); ++i) goals.emplace_back(as_vector(goal->getState(i), n));

@@ -1,7 +1,7 @@
 #include "zpm/zpm_steering.hpp"
 #include "zpm/checks.hpp"
 
-#include "zpm/collision_world.hpp"
+#include "zpm/shape_validity.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -9,13 +9,13 @@
 
 namespace zpm {
 
-ZpmSteering::ZpmSteering(std::shared_ptr<const PerturbationModel> model, const SteeringSettings& settings)
+ZpmSteering::ZpmSteering(std::shared_ptr<const PerturbationMap> model, const SteeringSettings& settings)
     : model_(std::move(model)),
       settings_(settings),
       zero_step_(model_, settings.max_iterations, settings.residual_tolerance, settings.rank_tolerance) {
   kStepSizeRange.check("dt", settings.dt);
   kMaxArcRange.check("max_arc", settings.max_arc);
-  const int n = model_->chain().n_joints();
+  const int n = model_->n_joints();
   delta_.resize(n);
   next_.resize(n);
   gap_.resize(n);
@@ -32,8 +32,8 @@ bool ZpmSteering::step(const Eigen::VectorXd& current, const Eigen::VectorXd& ta
 
 SteeringResult ZpmSteering::extend(Eigen::VectorXd& current, const Eigen::VectorXd& target, double target_tolerance,
                                    const MotionCheck& motion_valid, const StepCallback& on_step) {
-  require_size("current", current.size(), model_->chain().n_joints());
-  require_size("target", target.size(), model_->chain().n_joints());
+  require_size("current", current.size(), model_->n_joints());
+  require_size("target", target.size(), model_->n_joints());
   SteeringResult result{SteeringStop::kReached, 0.0, 0};
   Eigen::VectorXd& d = next_;
   Eigen::VectorXd& gap = gap_;
@@ -68,15 +68,15 @@ const char* to_string(SteeringStop stop) {
   return "unknown";
 }
 
-SteeredPath steer(std::shared_ptr<const PerturbationModel> model, const CollisionWorld* world,
+SteeredPath steer(std::shared_ptr<const PerturbationMap> model, const ShapeValidity* world,
                   const Eigen::VectorXd& from, const Eigen::VectorXd& target, const SteeringSettings& settings,
                   double target_tolerance) {
-  const int n = model->chain().n_joints();
+  const int n = model->n_joints();
   if (from.size() != n) throw std::invalid_argument("from must have n_joints entries");
   if (target.size() != n) throw std::invalid_argument("target must have n_joints entries");
   ZpmSteering steering(std::move(model), settings);
-  std::unique_ptr<CollisionWorld::Query> query;
-  if (world) query = std::make_unique<CollisionWorld::Query>(*world);
+  std::unique_ptr<ShapeValidity::Query> query;
+  if (world) query = world->make_query();
   const MotionCheck valid = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
     return world == nullptr || world->is_motion_valid(a, b, *query);
   };

@@ -58,7 +58,7 @@ TEST(ArgumentChecks, EveryEntryPointNamesTheWrongSizedArgument) {
   Eigen::VectorXd out(n);
   const Eigen::MatrixXd s = Eigen::MatrixXd::Ones(3, n);
   EXPECT_TRUE(names(refusal([&] { projector.project(s, short_theta, out); }), "delta"));
-  EXPECT_TRUE(names(refusal([&] { projector.project(Eigen::MatrixXd::Ones(4, n), theta, out); }), "s must"));
+  EXPECT_TRUE(names(refusal([&] { projector.project(Eigen::MatrixXd::Ones(7, n), theta, out); }), "s must"));
 
   zpm::CollisionWorld::Query query(*scene.world);
   EXPECT_TRUE(names(refusal([&] { scene.world->is_valid(short_theta, query); }), "theta"));

@@ -22,11 +22,12 @@
 
 #include "zpm/chain.hpp"
 #include "zpm/se2.hpp"
+#include "zpm/shape_validity.hpp"
 #include "zpm/types.hpp"
 
 namespace zpm {
 
-class CollisionWorld {
+class CollisionWorld final : public ShapeValidity {
  public:
   // obstacles: k x 3 rows (x, y, r) in the world frame, r >= 0;
   // joint_limits: n x 2 rows (lower, upper); base_pose: world pose of the base.
@@ -34,7 +35,7 @@ class CollisionWorld {
                  const Eigen::Ref<const RowMatrix>& joint_limits, const Pose2& base_pose);
 
   // Per-query scratch; one per thread. The world itself is immutable.
-  class Query {
+  class Query final : public ShapeValidity::Query {
    public:
     explicit Query(const CollisionWorld& world);
 
@@ -48,22 +49,25 @@ class CollisionWorld {
   };
 
   const Chain& chain() const { return chain_; }
+  int n_joints() const override { return chain_.n_joints(); }
+  std::unique_ptr<ShapeValidity::Query> make_query() const override { return std::make_unique<Query>(*this); }
   const RowMatrix& obstacles() const { return obstacles_in_world_; }  // (x, y, r) in the world frame, as given
   const RowMatrix& obstacles_in_base() const { return obstacles_; }  // (x, y, r) in the base frame
   const Pose2& base_pose() const { return base_pose_; }
-  const RowMatrix& joint_limits() const { return limits_; }
+  const RowMatrix& joint_limits() const override { return limits_; }
   double link_radius() const { return link_radius_; }
 
   bool within_limits(const Eigen::Ref<const Eigen::VectorXd>& theta) const;
   // Inside the limits, no link touching an obstacle or a non-adjacent link.
   // is_valid, clearance and is_motion_valid throw std::invalid_argument naming
   // theta (a or b) if it is not a finite vector of n_joints values.
-  bool is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const;
+  // query: a CollisionWorld::Query of this world.
+  bool is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, ShapeValidity::Query& query) const override;
   // Signed distance: the least gap between a link and an obstacle or between
   // two non-adjacent links, negative when they overlap (penetration depth, exact
   // unless two link axes cross, where it is -2 link_radius). Joint limits do
   // not enter; +inf with nothing to measure against.
-  double clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const;
+  double clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, ShapeValidity::Query& query) const override;
 
   // Whether the straight joint motion a -> b is valid throughout, not only at
   // samples. Along the motion the gap between two links changes only through
@@ -78,7 +82,7 @@ class CollisionWorld {
   static constexpr double kContactTolerance = 1e-9;
   static constexpr int kMaxBisections = 30;
   bool is_motion_valid(const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b,
-                       Query& query, double* last_valid = nullptr) const;
+                       ShapeValidity::Query& query, double* last_valid = nullptr) const override;
 
  private:
   void place_links(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const;

@@ -16,20 +16,18 @@
 #include <vector>
 
 #include "zpm/chain.hpp"
+#include "zpm/perturbation_map.hpp"
 
 namespace zpm {
 
 // Bit mask of the base components that count as perturbation.
 enum Component : unsigned { kX = 1u, kY = 2u, kPsi = 4u, kAllComponents = 7u };
 
-class PerturbationModel {
+class PerturbationModel : public PerturbationMap {
  public:
   PerturbationModel(const Chain& chain, unsigned components);
-  virtual ~PerturbationModel() = default;
 
   const Chain& chain() const { return chain_; }
-  unsigned components() const { return components_; }
-  int n_selected() const { return n_selected_; }
 
   // Writes P(theta) (3 x n_joints) into p. state is scratch of this chain.
   virtual void perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainState& state,
@@ -38,10 +36,14 @@ class PerturbationModel {
   // Copies the selected rows of p (3 x n) into rows (n_selected x n).
   void select_rows(const Eigen::Ref<const Eigen::Matrix3Xd>& p, Eigen::Ref<Eigen::MatrixXd> rows) const;
 
+  std::unique_ptr<Scratch> make_scratch() const override;
+  void selected_rows(const Eigen::Ref<const Eigen::VectorXd>& q, Scratch& scratch,
+                     Eigen::Ref<Eigen::MatrixXd> rows) const override;
+  // Distance in body lengths (n_links * link_length) plus |psi|.
+  double base_displacement(const Eigen::Ref<const RowMatrix>& path) const override;
+
  private:
   Chain chain_;
-  unsigned components_;
-  int n_selected_;
 };
 
 // The connection of a chain whose links carry 3x3 metrics M_i in their body

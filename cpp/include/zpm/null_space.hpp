@@ -1,5 +1,5 @@
 // The zero-perturbation manifold at a shape: the null space of the selected
-// rows S (r x n, r <= 3) of P(theta).
+// rows S (r x n, r <= 6: an SE(2) or SE(3) base) of P(theta).
 #pragma once
 
 #include <Eigen/Core>
@@ -18,18 +18,19 @@ int null_space_basis(const Eigen::Ref<const Eigen::MatrixXd>& s, double rank_tol
 
 // Projects vectors onto null(S) as delta - S^T (S S^T)^-1 S delta, at O(r n)
 // instead of a full SVD. The Gram matrix G = S S^T squares S's condition
-// number, so when the bound |G|_F |G^-1|_F (at most 3 cond(G)) exceeds
+// number, so when the bound |G|_F |G^-1|_F (at most r cond(G)) exceeds
 // kMaxGramCondition the projector falls back to the SVD basis with the same
 // rank tolerance: it never trusts the inverse of a near-singular Gram matrix.
 class NullSpaceProjector {
  public:
   static constexpr double kMaxGramCondition = 1e6;
+  static constexpr int kMaxRows = 6;
 
   explicit NullSpaceProjector(int n_joints, double rank_tolerance = kDefaultRankTolerance);
 
   // out = projection of delta onto null(s); returns rank(s). Throws
   // std::invalid_argument naming the argument unless s is r x n_joints with
-  // r <= 3 and delta and out have n_joints entries.
+  // r <= kMaxRows and delta and out have n_joints entries.
   int project(const Eigen::Ref<const Eigen::MatrixXd>& s, const Eigen::Ref<const Eigen::VectorXd>& delta,
               Eigen::Ref<Eigen::VectorXd> out);
 
@@ -37,8 +38,8 @@ class NullSpaceProjector {
   bool used_fallback() const { return used_fallback_; }
 
  private:
-  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
-  using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
+  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRows, kMaxRows>;
+  using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRows, 1>;
   double rank_tolerance_;
   Eigen::MatrixXd basis_;
   bool used_fallback_ = false;

@@ -1,6 +1,6 @@
-// The joint space of a chain as an OMPL space: RealVectorStateSpace bounded
-// by the joint limits, the collision world as validity checker and a
-// certified motion validator (CollisionWorld::is_motion_valid), and a state
+// The joint space of a robot as an OMPL space: RealVectorStateSpace bounded
+// by the joint limits, the scene as validity checker and a certified motion
+// validator (ShapeValidity::is_motion_valid), and a state
 // sampler seeded so that a plan is reproducible.
 #pragma once
 
@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <memory>
 
-#include "zpm/collision_world.hpp"
+#include "zpm/shape_validity.hpp"
 #include "zpm/types.hpp"
 
 namespace zpm {
@@ -27,34 +27,34 @@ inline Eigen::Map<Eigen::VectorXd> as_vector(ompl::base::State* state, int n) {
 }
 
 // OMPL calls a SpaceInformation's checkers from one planning thread, so each
-// owns one scratch Query; the world itself is shared read-only.
+// owns one scratch Query; the scene itself is shared read-only.
 class WorldValidityChecker : public ompl::base::StateValidityChecker {
  public:
-  WorldValidityChecker(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const CollisionWorld> world);
+  WorldValidityChecker(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const ShapeValidity> world);
   bool isValid(const ompl::base::State* state) const override;
   double clearance(const ompl::base::State* state) const override;
-  const CollisionWorld& world() const { return *world_; }
+  const ShapeValidity& world() const { return *world_; }
 
  private:
-  std::shared_ptr<const CollisionWorld> world_;
-  mutable CollisionWorld::Query query_;
+  std::shared_ptr<const ShapeValidity> world_;
+  std::unique_ptr<ShapeValidity::Query> query_;
 };
 
 class CertifiedMotionValidator : public ompl::base::MotionValidator {
  public:
-  CertifiedMotionValidator(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const CollisionWorld> world);
+  CertifiedMotionValidator(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const ShapeValidity> world);
   bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2) const override;
   bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2,
                    std::pair<ompl::base::State*, double>& last_valid) const override;
 
  private:
-  std::shared_ptr<const CollisionWorld> world_;
-  mutable CollisionWorld::Query query_;
+  std::shared_ptr<const ShapeValidity> world_;
+  std::unique_ptr<ShapeValidity::Query> query_;
 };
 
-// A set-up SpaceInformation for the world's chain; its state samplers draw
+// A set-up SpaceInformation for the scene's joints; its state samplers draw
 // from an RNG seeded with seed.
-ompl::base::SpaceInformationPtr make_space_information(std::shared_ptr<const CollisionWorld> world,
+ompl::base::SpaceInformationPtr make_space_information(std::shared_ptr<const ShapeValidity> world,
                                                        std::uint_fast32_t seed);
 
 // zpm's problem in OMPL's terms: the tree's root, OMPL's start state, is the

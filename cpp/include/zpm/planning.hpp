@@ -11,16 +11,16 @@
 #include <string>
 #include <vector>
 
-#include "zpm/connection.hpp"
+#include "zpm/perturbation_map.hpp"
 #include "zpm/types.hpp"
 
 namespace zpm {
 
-class CollisionWorld;
+class ShapeValidity;
 
 struct PlanRequest {
-  std::shared_ptr<const PerturbationModel> model;
-  std::shared_ptr<const CollisionWorld> world;
+  std::shared_ptr<const PerturbationMap> model;
+  std::shared_ptr<const ShapeValidity> world;
   Eigen::VectorXd goal;                       // the shape to reach precisely (the tree's root)
   RowMatrix starts;                           // acceptable start shapes, one per row
   std::string planner = "zpm-rrt";            // "zpm-rrt" or "rrt"
@@ -63,7 +63,7 @@ std::vector<PlannerParameter> planner_parameters(const std::string& planner);
 void check_planner_parameters(const std::string& planner, const std::map<std::string, std::string>& params);
 
 // Throws std::invalid_argument, naming the argument, for a missing model or
-// world, a model and world of different chains, goal or starts of the wrong
+// world, a model and world of different joint counts, goal or starts of the wrong
 // size or not finite, an unknown planner, an unknown parameter or one out of
 // its declared range, a time_limit that is not positive or a negative resolution.
 PlanOutcome plan_once(const PlanRequest& request);

@@ -6,12 +6,11 @@
 #include <memory>
 #include <string>
 
+#include "zpm/collision_world.hpp"
 #include "zpm/connection.hpp"
 #include "zpm/types.hpp"
 
 namespace zpm {
-
-class CollisionWorld;
 
 // The generalized U-shapes: theta[i] = theta[j] = +pi/2 for i < base_link <= j,
 // all other joints 0 (both arms folded towards +y), rows ordered by i then j.

@@ -16,14 +16,14 @@
 #include <Eigen/Core>
 #include <memory>
 
-#include "zpm/connection.hpp"
+#include "zpm/perturbation_map.hpp"
 #include "zpm/null_space.hpp"
 
 namespace zpm {
 
 class ZeroPerturbationStep {
  public:
-  ZeroPerturbationStep(std::shared_ptr<const PerturbationModel> model, int max_iterations,
+  ZeroPerturbationStep(std::shared_ptr<const PerturbationMap> model, int max_iterations,
                        double residual_tolerance, double rank_tolerance);
 
   // out = the projection of u onto the ZPM at shape. Returns false when it is
@@ -55,13 +55,12 @@ class ZeroPerturbationStep {
   // rows_ = the selected rows of P averaged over the Gauss points of current -> current + d.
   void mean_rows(const Eigen::Ref<const Eigen::VectorXd>& current, const Eigen::Ref<const Eigen::VectorXd>& d);
 
-  std::shared_ptr<const PerturbationModel> model_;
+  std::shared_ptr<const PerturbationMap> model_;
   int max_iterations_;
   double residual_tolerance_;
-  ChainState state_;
+  std::unique_ptr<PerturbationMap::Scratch> scratch_;
   NullSpaceProjector projector_;
-  Eigen::Matrix3Xd p_, p_mean_;
-  Eigen::MatrixXd rows_;
+  Eigen::MatrixXd rows_, rows_second_;  // selected rows of P; rows_second_ at the second Gauss point
   Eigen::VectorXd probe_, direction_, unit_;
 };
 

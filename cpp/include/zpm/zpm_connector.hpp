@@ -53,7 +53,7 @@
 #include <functional>
 #include <memory>
 
-#include "zpm/connection.hpp"
+#include "zpm/perturbation_map.hpp"
 #include "zpm/types.hpp"
 #include "zpm/zero_perturbation_step.hpp"
 
@@ -99,7 +99,7 @@ struct Connection {
 
 class ZpmConnector {
  public:
-  ZpmConnector(std::shared_ptr<const PerturbationModel> model, const ConnectorSettings& settings,
+  ZpmConnector(std::shared_ptr<const PerturbationMap> model, const ConnectorSettings& settings,
                std::uint_fast32_t seed = 0);
 
   // Joins a to b on the ZPM. motion_valid may be empty (no obstacles, no
@@ -132,7 +132,7 @@ class ZpmConnector {
   void use_steps(int steps);
   bool valid(const MotionCheck& motion_valid);
 
-  std::shared_ptr<const PerturbationModel> model_;
+  std::shared_ptr<const PerturbationMap> model_;
   ConnectorSettings settings_;
   ZeroPerturbationStep zero_step_;
   ompl::RNG rng_;

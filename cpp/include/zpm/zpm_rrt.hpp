@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "zpm/connection.hpp"
 #include "zpm/parameters.hpp"
+#include "zpm/perturbation_map.hpp"
 #include "zpm/types.hpp"
 #include "zpm/zpm_connector.hpp"
 #include "zpm/zpm_steering.hpp"
@@ -79,7 +79,7 @@ namespace zpm {
 // members and the rest of zpm's C++ are snake_case.
 class ZPMRRT : public ompl::base::Planner {
  public:
-  ZPMRRT(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const PerturbationModel> model);
+  ZPMRRT(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const PerturbationMap> model);
   ~ZPMRRT() override;
 
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
@@ -174,7 +174,7 @@ class ZPMRRT : public ompl::base::Planner {
   // value if range allows it; else throws ompl::Exception naming the parameter.
   double checked(const ParameterRange& range, const std::string& name, double value) const;
 
-  std::shared_ptr<const PerturbationModel> model_;
+  std::shared_ptr<const PerturbationMap> model_;
   const MotionCheck motion_valid_;  // motionValid, for steering, connections and smoothing
   SteeringSettings steering_settings_;
   std::unique_ptr<ZpmSteering> steering_;

@@ -11,7 +11,7 @@
 #include <functional>
 #include <memory>
 
-#include "zpm/connection.hpp"
+#include "zpm/perturbation_map.hpp"
 #include "zpm/null_space.hpp"
 #include "zpm/parameters.hpp"
 #include "zpm/types.hpp"
@@ -19,7 +19,7 @@
 
 namespace zpm {
 
-class CollisionWorld;
+class ShapeValidity;
 
 // Allowed steps and arcs, for steering and for ZPM-RRT's dt and max_extension.
 // The drift per radian of arc grows as dt^4: 600 times from 0.1 to 0.5 rad.
@@ -55,10 +55,10 @@ class ZpmSteering {
   using StepCallback = std::function<bool(const Eigen::VectorXd& shape)>;
 
   // Throws std::invalid_argument naming dt or max_arc if out of range.
-  ZpmSteering(std::shared_ptr<const PerturbationModel> model, const SteeringSettings& settings);
+  ZpmSteering(std::shared_ptr<const PerturbationMap> model, const SteeringSettings& settings);
 
   const SteeringSettings& settings() const { return settings_; }
-  const PerturbationModel& model() const { return *model_; }
+  const PerturbationMap& model() const { return *model_; }
 
   // One zero-perturbation step from current towards target, written to step
   // (length dt, or |target - current| if shorter). Returns false if the ZPM
@@ -74,7 +74,7 @@ class ZpmSteering {
                         const MotionCheck& motion_valid, const StepCallback& on_step);
 
  private:
-  std::shared_ptr<const PerturbationModel> model_;
+  std::shared_ptr<const PerturbationMap> model_;
   SteeringSettings settings_;
   ZeroPerturbationStep zero_step_;
   Eigen::VectorXd delta_, next_, gap_, from_;
@@ -89,7 +89,7 @@ struct SteeredPath {
 
 // One extension from `from` towards `target`, every state recorded; motions
 // are checked against world unless it is null.
-SteeredPath steer(std::shared_ptr<const PerturbationModel> model, const CollisionWorld* world,
+SteeredPath steer(std::shared_ptr<const PerturbationMap> model, const ShapeValidity* world,
                   const Eigen::VectorXd& from, const Eigen::VectorXd& target, const SteeringSettings& settings,
                   double target_tolerance);
 

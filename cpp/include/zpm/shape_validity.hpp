@@ -1,0 +1,64 @@
+// What planning needs to know of a scene: whether a shape (joint
+// configuration) is valid and whether the straight joint motion between two
+// is valid throughout, with the base held static at its pose (the paper's
+// definition of a collision-free path). The planar CollisionWorld implements
+// it, as does JointLimits below; the OMPL space (ompl_space.hpp) and
+// plan_once see nothing else.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+
+#include "zpm/types.hpp"
+
+namespace zpm {
+
+class ShapeValidity {
+ public:
+  // Per-query scratch; one per thread, from the same object's make_query().
+  class Query {
+   public:
+    virtual ~Query() = default;
+  };
+
+  virtual ~ShapeValidity() = default;
+
+  virtual int n_joints() const = 0;
+  // n_joints x 2 rows (lower, upper).
+  virtual const RowMatrix& joint_limits() const = 0;
+  virtual std::unique_ptr<Query> make_query() const = 0;
+
+  // Each throws std::invalid_argument naming theta (a or b) unless it is a
+  // finite vector of n_joints values.
+  virtual bool is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const = 0;
+  // A distance to the nearest invalid shape's boundary, in the scene's own
+  // measure (negative inside), +inf with nothing to measure against.
+  virtual double clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const = 0;
+  // Valid throughout, not only at samples; last_valid, if given, receives the
+  // fraction of the motion certified from a when it is not.
+  virtual bool is_motion_valid(const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b,
+                               Query& query, double* last_valid = nullptr) const = 0;
+};
+
+// A scene of joint limits alone (free space, no self-collision): for robots
+// whose geometry is not modelled. The joint box is convex, so a straight
+// motion is valid iff both ends are; clearance is the least distance (rad)
+// to a limit.
+class JointLimits final : public ShapeValidity {
+ public:
+  // limits: n x 2 rows (lower, upper), lower <= upper, finite.
+  explicit JointLimits(const Eigen::Ref<const RowMatrix>& limits);
+
+  int n_joints() const override { return static_cast<int>(limits_.rows()); }
+  const RowMatrix& joint_limits() const override { return limits_; }
+  std::unique_ptr<Query> make_query() const override { return std::make_unique<Query>(); }
+  bool is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const override;
+  double clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const override;
+  bool is_motion_valid(const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b,
+                       Query& query, double* last_valid = nullptr) const override;
+
+ private:
+  RowMatrix limits_;
+};
+
+}  // namespace zpm
