@@ -2,14 +2,14 @@
 
 from importlib.metadata import PackageNotFoundError, version
 
-from .collision import CollisionWorld
+from .collision import CollisionWorld, JointLimits
 from .exact_connection import ZpmConnection, connect_on_zpm
 from .integration import DEFAULT_MAX_STEP, integrate_base
 from . import scenarios
 from .models import COMPONENTS, ChainModel, CustomChain, FreeFloatingChain, ViscousChain
 from .planning import (PLANNERS, PlannerParameter, PlanResult, SteeredPath, check_parameters, plan, planner_parameters,
                        steer_along_zpm)
-from .robots import FreeFloatingRobot
+from .robots import SPATIAL_COMPONENTS, FreeFloatingRobot
 from .scenarios import Scenario
 
 
@@ -39,6 +39,7 @@ __all__ = [
     "FreeFloatingRobot",
     "ViscousChain",
     "integrate_base",
+    "JointLimits",
     "PLANNERS",
     "PlannerParameter",
     "PlanResult",
@@ -46,6 +47,7 @@ __all__ = [
     "planner_parameters",
     "Scenario",
     "scenarios",
+    "SPATIAL_COMPONENTS",
     "SteeredPath",
     "steer_along_zpm",
     "sweep",

@@ -1,4 +1,4 @@
-"""Collision checking of shapes with the base held static."""
+"""Scenes: validity of shapes with the base held static (collisions, joint limits)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,67 @@ from ._validation import as_array, as_real
 from .models import MAX_LENGTH, ChainModel
 
 
-class CollisionWorld:
+def _joint_limits(joint_limits, n_joints: int | None = None) -> np.ndarray:
+    limits = as_array(joint_limits, "joint_limits", (n_joints, 2))
+    if len(limits) == 0:
+        raise ValueError("joint_limits must have a row per joint, got none")
+    if np.any(limits[:, 0] > limits[:, 1]):
+        raise ValueError("joint_limits must have lower <= upper in every row")
+    return limits
+
+
+class Scene:
+    """Which shapes, and which straight joint motions, are valid, with the base held static.
+
+    The common API of :class:`CollisionWorld` and :class:`JointLimits`;
+    immutable, safe to share between threads.
+    """
+
+    __slots__ = ("_core",)
+
+    def __setattr__(self, name, value):
+        raise AttributeError(f"{type(self).__name__} is immutable; build a new one instead")
+
+    __delattr__ = __setattr__
+
+    @property
+    def n_joints(self) -> int:
+        """Joints."""
+        return self._core.n_joints
+
+    @property
+    def joint_limits(self) -> np.ndarray:
+        """``(lower, upper)`` per joint (rad), shape (n_joints, 2), read-only."""
+        return self._core.joint_limits
+
+    def is_valid(self, theta) -> bool:
+        """True if ``theta`` is inside the joint limits and, in a collision world, nothing touches."""
+        return self._core.is_valid(theta)
+
+    def is_motion_valid(self, start, end) -> bool:
+        """True if the straight joint motion from ``start`` to ``end`` is valid throughout.
+
+        Certified, not sampled. In a collision world each pair of links (or
+        link and obstacle) is cleared for the whole motion when its gap
+        exceeds a bound on how far the joints between them can move it;
+        otherwise the motion is bisected; a gap below 1e-9 counts as contact.
+        Joint limits alone: both ends inside (the box is convex).
+        """
+        return self._core.is_motion_valid(start, end)
+
+    def clearance(self, theta) -> float:
+        """Signed distance to the nearest invalid shape, negative inside.
+
+        Collision world: the least gap to an obstacle or non-adjacent link
+        (penetration depth when overlapping, exact unless two link axes cross,
+        where it is ``-2 link_radius``; joint limits not part of it; ``inf``
+        with nothing to touch). Joint limits alone: the least distance (rad)
+        to a limit.
+        """
+        return self._core.clearance(theta)
+
+
+class CollisionWorld(Scene):
     """Circular obstacles, capsule links, self-collision and joint limits (FCL).
 
     The base is held static at ``base_pose`` while checking, the paper's
@@ -32,7 +92,7 @@ class CollisionWorld:
         World pose ``(x, y, psi)`` of the base.
     """
 
-    __slots__ = ("_core", "_model")
+    __slots__ = ("_model",)
 
     def __init__(self, model: ChainModel, obstacles, link_radius: float, joint_limits, base_pose=(0.0, 0.0, 0.0)):
         if not isinstance(model, ChainModel):
@@ -46,9 +106,7 @@ class CollisionWorld:
         link_radius = as_real(link_radius, "link_radius")
         if not 0 <= link_radius <= MAX_LENGTH:
             raise ValueError(f"link_radius must be in [0, {MAX_LENGTH:g}], got {link_radius}")
-        joint_limits = as_array(joint_limits, "joint_limits", (model.n_joints, 2))
-        if np.any(joint_limits[:, 0] > joint_limits[:, 1]):
-            raise ValueError("joint_limits must have lower <= upper in every row")
+        joint_limits = _joint_limits(joint_limits, model.n_joints)
         base_pose = as_array(base_pose, "base_pose", (3,))
         if np.any(np.abs(base_pose) > MAX_LENGTH):
             raise ValueError(f"base_pose must lie within {MAX_LENGTH:g} of the origin")
@@ -63,11 +121,6 @@ class CollisionWorld:
         object.__setattr__(world, "_core", core)
         object.__setattr__(world, "_model", model)
         return world
-
-    def __setattr__(self, name, value):
-        raise AttributeError("CollisionWorld is immutable; build a new one instead")
-
-    __delattr__ = __setattr__
 
     @property
     def model(self) -> ChainModel:
@@ -85,34 +138,24 @@ class CollisionWorld:
         return self._core.link_radius
 
     @property
-    def joint_limits(self) -> np.ndarray:
-        """``(lower, upper)`` per joint (rad), shape (n_joints, 2), read-only."""
-        return self._core.joint_limits
-
-    @property
     def base_pose(self) -> np.ndarray:
         """World pose ``(x, y, psi)`` of the base, read-only."""
         return self._core.base_pose
 
-    def is_valid(self, theta) -> bool:
-        """True if ``theta`` is inside the joint limits and nothing touches."""
-        return self._core.is_valid(theta)
 
-    def is_motion_valid(self, start, end) -> bool:
-        """True if the straight joint motion from ``start`` to ``end`` is valid throughout.
+class JointLimits(Scene):
+    """A scene of joint limits alone: free space, no self-collision.
 
-        Certified, not sampled: each pair of links (or link and obstacle) is
-        cleared for the whole motion when its gap exceeds a bound on how far
-        the joints between them can move it; otherwise the motion is bisected.
-        Both ends must be valid; a gap below 1e-9 counts as contact.
-        """
-        return self._core.is_motion_valid(start, end)
+    For robots whose geometry is not modelled (a 3D robot from arrays, say).
+    The joint box is convex, so a straight motion is valid iff both ends are.
 
-    def clearance(self, theta) -> float:
-        """Signed distance to the nearest contact (obstacle or non-adjacent link).
+    Parameters
+    ----------
+    joint_limits : array_like, shape (n_joints, 2)
+        ``(lower, upper)`` per joint in rad, ``lower <= upper``.
+    """
 
-        Negative when geometry overlaps: the penetration depth, exact unless two
-        link axes cross, where it is ``-2 link_radius``. Joint
-        limits are not part of it; ``inf`` when there is nothing to touch.
-        """
-        return self._core.clearance(theta)
+    __slots__ = ()
+
+    def __init__(self, joint_limits):
+        object.__setattr__(self, "_core", _core.JointLimits(_joint_limits(joint_limits)))

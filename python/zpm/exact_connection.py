@@ -8,8 +8,7 @@ import numpy as np
 
 from . import _core
 from ._validation import as_array, as_int, as_positive, as_real
-from .collision import CollisionWorld
-from .models import ChainModel
+from ._parts import Robot, Scene, perturbation_core, scene_core
 
 
 @dataclass(frozen=True)
@@ -46,10 +45,10 @@ class ZpmConnection:
 
 
 def connect_on_zpm(
-    model: ChainModel,
+    model: Robot,
     a,
     b,
-    world: CollisionWorld | None = None,
+    world: Scene | None = None,
     *,
     modes: int = 4,
     steps: int = 32,
@@ -74,12 +73,12 @@ def connect_on_zpm(
 
     Parameters
     ----------
-    model : ChainModel
+    model : ChainModel or FreeFloatingRobot
         The robot.
     a, b : array_like, shape (n_joints,)
         The shapes to join (rad).
-    world : CollisionWorld, optional
-        If given, every segment must be collision-free and inside the joint limits.
+    world : CollisionWorld or JointLimits, optional
+        If given, every segment must be valid in it (collision-free, inside the joint limits).
     modes : int
         Cosine modes per joint (1 to 16).
     steps : int
@@ -104,11 +103,9 @@ def connect_on_zpm(
     -------
     ZpmConnection
     """
-    if not isinstance(model, ChainModel):
-        raise TypeError(f"model must be a zpm chain model, got {type(model).__name__}")
-    if world is not None and (not isinstance(world, CollisionWorld) or world.model.n_joints != model.n_joints):
-        raise TypeError("world must be a zpm.CollisionWorld of the same chain, or None")
+    model_core = perturbation_core(model)
     n = model.n_joints
+    world_core = None if world is None else scene_core(world, n)
     a = as_array(a, "a", (n,))
     b = as_array(b, "b", (n,))
     tolerance = as_positive(tolerance, "tolerance", 1e-3)
@@ -118,7 +115,7 @@ def connect_on_zpm(
     if spread < 0:
         raise ValueError(f"spread must be >= 0, got {spread}")
     result = _core.connect(
-        model._core, None if world is None else world._core, a, b,
+        model_core, world_core, a, b,
         modes=as_int(modes, "modes", 1, 16),
         steps=as_int(steps, "steps", 4, 1000),
         max_step=as_positive(max_step, "max_step", 1.0),

@@ -27,17 +27,18 @@ MAX_PARAMETER = 1e100  # masses, inertias, drag ratios
 DEFAULT_RANK_TOLERANCE: float = _core.DEFAULT_RANK_TOLERANCE
 
 
-def _component_mask(components: Sequence[str]) -> int:
+def _component_mask(components: Sequence[str], names: tuple[str, ...] = COMPONENTS) -> int:
+    """Bit mask of ``components``, distinct names from ``names`` (bit i for names[i])."""
     if isinstance(components, str):
         components = (components,)
     try:
-        names = tuple(components)
+        given = tuple(components)
     except TypeError as error:
-        raise TypeError("components must be a sequence of names from ('x', 'y', 'psi')") from error
-    unknown = [c for c in names if c not in COMPONENTS]
-    if unknown or not names or len(set(names)) != len(names):
-        raise ValueError(f"components must be distinct names from {COMPONENTS}, got {names!r}")
-    return sum(1 << COMPONENTS.index(c) for c in names)
+        raise TypeError(f"components must be a sequence of names from {names}") from error
+    unknown = [c for c in given if c not in names]
+    if unknown or not given or len(set(given)) != len(given):
+        raise ValueError(f"components must be distinct names from {names}, got {given!r}")
+    return sum(1 << names.index(c) for c in given)
 
 
 def _chain(n_links, base_link, link_length) -> _core.Chain:

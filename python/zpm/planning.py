@@ -10,10 +10,10 @@ import numpy as np
 
 from . import _core
 from ._validation import as_array, as_int, as_positive, as_real
-from .collision import CollisionWorld
+from ._parts import Robot, Scene, perturbation_core, scene_core
 from .integration import integrate_base
 from .metrics import body_length
-from .models import ChainModel
+from .robots import FreeFloatingRobot
 
 PLANNERS: tuple[str, ...] = tuple(_core.PLANNERS)
 """Planner names accepted by :func:`plan`."""
@@ -113,11 +113,12 @@ class PlanResult:
     exact : bool
         Whether the path lies on the ZPM from the start shape to the goal
         (ZPM-RRT in exact mode; False for RRT and for hop plans).
-    base_displacement : numpy.ndarray, shape (3,)
+    base_displacement : numpy.ndarray, shape (3,) or (6,)
         ``(dx, dy, dpsi)``: the pose of the base at the goal relative to its
         pose at the start, in the start base frame, unregulated, integrated
         along the whole path (1e-3 rad substeps, fourth order); dx and dy in
-        body lengths. NaN if not solved.
+        body lengths. For a 3D robot ``(dx, dy, dz)`` in reach units and the
+        rotation vector (rad). NaN if not solved.
     smoothing_reduction : float
         Arc length (rad) that ZPM smoothing removed (0 for RRT).
     planning_time : float
@@ -171,8 +172,9 @@ def plan(
     Parameters
     ----------
     scenario
-        An object with ``model`` (ChainModel), ``goal`` (n,), ``starts``
-        (m, n), and ``world`` (CollisionWorld), such as
+        An object with ``model`` (a planar ChainModel or a 3D
+        FreeFloatingRobot), ``goal`` (n,), ``starts`` (m, n), and ``world``
+        (CollisionWorld or JointLimits), such as
         :func:`zpm.scenarios.emplacement`.
     planner : {"zpm-rrt", "rrt"}
         ZPM-RRT, or OMPL's geometric RRT on the same space, validity checker
@@ -200,7 +202,7 @@ def plan(
     """
     if planner not in PLANNERS:
         raise ValueError(f"planner must be one of {PLANNERS}, got {planner!r}")
-    model, world = _scenario_parts(scenario)
+    model, model_core, world = _scenario_parts(scenario)
     seed = as_int(seed, "seed", minimum=0, maximum=2**32 - 1)
     time_limit = as_positive(time_limit, "time_limit", MAX_TIME_LIMIT)
     attempts = as_int(attempts, "attempts", minimum=1, maximum=10_000)
@@ -218,7 +220,7 @@ def plan(
     total_time = 0.0
     for attempt in range(attempts):
         outcome = _core.plan_once(
-            model._core,
+            model_core,
             world._core,
             goal,
             np.ascontiguousarray(starts[usable]),
@@ -240,18 +242,19 @@ def plan(
                           smoothing_reduction=outcome.smoothing_reduction,
                           message=f"solved on attempt {attempt + 1}", **common)
     return PlanResult(solved=False, path=np.zeros((0, n)), start_index=-1, zpm_entry=0, exact=False,
-                      base_displacement=np.full(3, np.nan), smoothing_reduction=0.0,
+                      base_displacement=np.full(6 if isinstance(model, FreeFloatingRobot) else 3, np.nan),
+                      smoothing_reduction=0.0,
                       message=f"no start shape reached in {attempts} attempt(s) of {time_limit:g} s ({outcome.status})",
                       **common)
 
 
 def steer_along_zpm(
-    model: ChainModel,
+    model: Robot,
     start,
     target,
     dt: float = DEFAULT_DT,
     max_arc: float = DEFAULT_MAX_ARC,
-    world: CollisionWorld | None = None,
+    world: Scene | None = None,
     tolerance: float = 1e-9,
 ) -> SteeredPath:
     """Steer from ``start`` towards ``target`` along the zero-perturbation manifold.
@@ -264,7 +267,7 @@ def steer_along_zpm(
 
     Parameters
     ----------
-    model : ChainModel
+    model : ChainModel or FreeFloatingRobot
         The robot.
     start, target : array_like, shape (n_joints,)
         Where steering starts and the shape it heads for.
@@ -274,7 +277,7 @@ def steer_along_zpm(
     max_arc : float
         Cap on the arc travelled (rad), within the range of ZPM-RRT's
         ``max_extension``.
-    world : CollisionWorld, optional
+    world : CollisionWorld or JointLimits, optional
         Collisions and joint limits to stop at.
     tolerance : float
         Distance to the target (rad) at which it counts as reached.
@@ -289,16 +292,13 @@ def steer_along_zpm(
     ValueError
         For a start or target of the wrong shape, or dt or max_arc out of range.
     """
-    if not isinstance(model, ChainModel):
-        raise TypeError(f"model must be a zpm chain model, got {type(model).__name__}")
+    model_core = perturbation_core(model)
     n = model.n_joints
     start = as_array(start, "start", (n,))
     target = as_array(target, "target", (n,))
-    if world is not None and not isinstance(world, CollisionWorld):
-        raise TypeError(f"world must be a zpm.CollisionWorld or None, got {type(world).__name__}")
     steered = _core.steer(
-        model._core,
-        None if world is None else world._core,
+        model_core,
+        None if world is None else scene_core(world, n),
         start,
         target,
         as_real(dt, "dt"),
@@ -312,26 +312,28 @@ DISPLACEMENT_STEP = 1e-3
 """Substep bound (rad) of the integration behind :attr:`PlanResult.base_displacement`."""
 
 
-def base_displacement(model: ChainModel, path) -> np.ndarray:
-    """``(dx, dy, dpsi)`` of the base from ``path[0]`` to ``path[-1]``, in the start base frame.
+def base_displacement(model: Robot, path) -> np.ndarray:
+    """The base's motion from ``path[0]`` to ``path[-1]``, in the start base frame.
 
-    dx and dy are in body lengths; the whole path is integrated (nothing is
-    regulated), with substeps of at most :data:`DISPLACEMENT_STEP` rad.
+    Planar chains: ``(dx, dy, dpsi)``, dx and dy in body lengths. 3D robots:
+    :meth:`FreeFloatingRobot.base_displacement`, ``(dx, dy, dz)`` in reach
+    units and the rotation vector (rad). The whole path is integrated
+    (nothing is regulated), with substeps of at most :data:`DISPLACEMENT_STEP` rad.
     """
+    if isinstance(model, FreeFloatingRobot):
+        return model.base_displacement(path, max_step=DISPLACEMENT_STEP)
     end = integrate_base(model, path, max_step=DISPLACEMENT_STEP)[-1]
     return np.array([end[0] / body_length(model), end[1] / body_length(model), end[2]])
 
 
-def _scenario_parts(scenario) -> tuple[ChainModel, CollisionWorld]:
+def _scenario_parts(scenario):
     for name in ("model", "goal", "starts", "world"):
         if not hasattr(scenario, name):
             raise TypeError(f"scenario must have a {name!r} attribute (see zpm.scenarios)")
     model, world = scenario.model, scenario.world
-    if not isinstance(model, ChainModel):
-        raise TypeError("scenario.model must be a zpm chain model")
-    if not isinstance(world, CollisionWorld) or world.model.n_joints != model.n_joints:
-        raise TypeError("scenario.world must be a zpm.CollisionWorld of the same chain")
-    return model, world
+    model_core = perturbation_core(model, "scenario.model")
+    scene_core(world, model.n_joints, "scenario.world")
+    return model, model_core, world
 
 
 # What each declared parameter means, for plan's docstring; its default and

@@ -17,8 +17,12 @@ from typing import Sequence
 import numpy as np
 
 from . import _core
-from ._validation import as_array, as_positive
+from ._validation import as_array, as_int, as_positive
 from .integration import DEFAULT_MAX_STEP
+from .models import _component_mask
+
+SPATIAL_COMPONENTS = ("vx", "vy", "vz", "wx", "wy", "wz")
+"""Names of the rows of P for 3D robots: the base's body twist (v, omega)."""
 
 
 def example_robot_urdf(relative: str) -> Path:
@@ -60,6 +64,9 @@ class FreeFloatingRobot:
         Rotational inertia of each body about its centre of mass, body axes.
     joint_names, body_names : sequence of str, optional
         Names (default ``joint_<j>`` and ``body_<i>``).
+    components : sequence of str
+        The base motions that count as perturbation when planning, from
+        :data:`SPATIAL_COMPONENTS` (default all six: position and attitude).
 
     Raises
     ------
@@ -69,10 +76,11 @@ class FreeFloatingRobot:
         an inertia that is not symmetric positive semi-definite, or no mass.
     """
 
-    __slots__ = ("_core", "_joint_names", "_body_names")
+    __slots__ = ("_core", "_map", "_joint_names", "_body_names")
 
     def __init__(self, parents, placements, axes, masses, coms, inertias,
-                 joint_names: Sequence[str] | None = None, body_names: Sequence[str] | None = None):
+                 joint_names: Sequence[str] | None = None, body_names: Sequence[str] | None = None,
+                 components: Sequence[str] = SPATIAL_COMPONENTS):
         parents = np.asarray(parents)
         if parents.ndim != 1 or not np.issubdtype(parents.dtype, np.integer):
             raise TypeError("parents must be a 1-D array of integers")
@@ -81,12 +89,14 @@ class FreeFloatingRobot:
                                  as_array(axes, "axes", (n, 3)), as_array(masses, "masses", (n + 1,)),
                                  as_array(coms, "coms", (n + 1, 3)), as_array(inertias, "inertias", (n + 1, 3, 3)))
         self._init(tree, joint_names or [f"joint_{j}" for j in range(n)],
-                   body_names or [f"body_{i}" for i in range(n + 1)])
+                   body_names or [f"body_{i}" for i in range(n + 1)], components)
 
-    def _init(self, tree, joint_names, body_names):
+    def _init(self, tree, joint_names, body_names, components):
         if len(joint_names) != tree.n_joints or len(body_names) != tree.n_bodies:
             raise ValueError(f"joint_names and body_names must have {tree.n_joints} and {tree.n_bodies} entries")
+        mask = _component_mask(components, SPATIAL_COMPONENTS)
         object.__setattr__(self, "_core", tree)
+        object.__setattr__(self, "_map", _core.SpatialZeroMomentum(tree, mask))
         object.__setattr__(self, "_joint_names", tuple(joint_names))
         object.__setattr__(self, "_body_names", tuple(body_names))
 
@@ -95,7 +105,8 @@ class FreeFloatingRobot:
 
     @classmethod
     def from_urdf(cls, path: str | os.PathLike, base_link: str | None = None,
-                  joints: Sequence[str] | None = None) -> "FreeFloatingRobot":
+                  joints: Sequence[str] | None = None,
+                  components: Sequence[str] = SPATIAL_COMPONENTS) -> "FreeFloatingRobot":
         """Read a robot from a URDF file (urdfdom's parser, in the compiled core).
 
         Parameters
@@ -108,6 +119,8 @@ class FreeFloatingRobot:
             Names of the joints to plan, revolute or continuous (default: all
             of those). Every other joint is locked at 0 and the link it carries
             merged into its parent, inertia included.
+        components : sequence of str
+            As for the constructor.
 
         Raises
         ------
@@ -117,7 +130,7 @@ class FreeFloatingRobot:
         """
         robot = _core.load_urdf(os.fspath(path), base_link or "", list(joints or []))
         self = cls.__new__(cls)
-        self._init(robot.tree, robot.joint_names, robot.body_names)
+        self._init(robot.tree, robot.joint_names, robot.body_names, components)
         return self
 
     @property
@@ -134,6 +147,17 @@ class FreeFloatingRobot:
     def joint_names(self) -> tuple[str, ...]:
         """Name of each joint, in the order of ``q``."""
         return self._joint_names
+
+    @property
+    def components(self) -> tuple[str, ...]:
+        """The base motions that count as perturbation, from :data:`SPATIAL_COMPONENTS`."""
+        return tuple(name for i, name in enumerate(SPATIAL_COMPONENTS) if self._map.components & (1 << i))
+
+    @property
+    def length_scale(self) -> float:
+        """The robot's reach (m): the longest sum of joint offsets from the base, the unit of
+        :meth:`base_displacement`'s translation."""
+        return self._map.length_scale
 
     @property
     def body_names(self) -> tuple[str, ...]:
@@ -194,3 +218,70 @@ class FreeFloatingRobot:
         start = np.eye(4) if base_pose is None else as_array(base_pose, "base_pose", (4, 4))
         return self._core.integrate_base(as_array(path, "path", (None, self.n_joints)), start,
                                          as_positive(max_step, "max_step"))
+
+    def base_displacement(self, path, max_step: float = 1e-3) -> np.ndarray:
+        """The base's motion from ``path[0]`` to ``path[-1]`` in its start frame, shape (6,).
+
+        ``(dx, dy, dz)`` in :attr:`length_scale` units, then the rotation
+        vector (rad); the whole path is integrated (see :meth:`integrate_base`).
+        """
+        end = self.integrate_base(path, max_step=max_step)[-1]
+        return np.concatenate([end[:3, 3] / self.length_scale, rotation_vector(end[:3, :3])])
+
+
+def rotation_vector(rotation: np.ndarray) -> np.ndarray:
+    """The axis times the angle (rad, in [0, pi]) of a rotation matrix, accurate at every angle."""
+    w = 0.5 * np.array([rotation[2, 1] - rotation[1, 2], rotation[0, 2] - rotation[2, 0],
+                        rotation[1, 0] - rotation[0, 1]])
+    sine, cosine = np.linalg.norm(w), 0.5 * (np.trace(rotation) - 1.0)
+    angle = np.arctan2(sine, cosine)
+    if cosine > 0.0 or sine > 1e-3:  # the axis w / sine keeps its digits
+        return w * (angle / sine) if sine > 0.0 else w
+    # Near pi, w vanishes: the axis is the column of (R + I) / 2 = a a^T with the largest diagonal.
+    symmetric = 0.5 * (rotation + np.eye(3))
+    k = int(np.argmax(np.diag(symmetric)))
+    axis = symmetric[:, k] / np.sqrt(symmetric[k, k])
+    return axis * (angle if axis @ w >= 0.0 else -angle)
+
+
+def rod_chain(n_joints: int, link_length: float = 1.0, link_mass: float = 1.0, base_mass: float | None = None,
+              link_radius: float | None = None,
+              components: Sequence[str] = SPATIAL_COMPONENTS) -> FreeFloatingRobot:
+    """A free-floating serial chain of uniform solid cylinders in 3D, the spatial kin of :class:`FreeFloatingChain`.
+
+    The base is a rod like the others (or of mass ``base_mass``) along its x
+    axis; joint j sits at the far end of the body before it and turns about
+    z for even j and y for odd j (yaw, pitch, yaw, ...), so the chain leaves
+    the plane. A cylinder of radius r has inertia ``m (3 r^2 + l^2) / 12``
+    across and ``m r^2 / 2`` about its axis (without it a straight chain
+    could spin about its line for free: a singular locked inertia).
+
+    Parameters
+    ----------
+    n_joints : int
+        Joints (>= 1); the chain has ``n_joints + 1`` bodies.
+    link_length, link_mass : float
+        Length and mass of each rod.
+    base_mass : float, optional
+        Mass of the base rod (default ``link_mass``).
+    link_radius : float, optional
+        Cylinder radius (default ``link_length / 20``).
+    components : sequence of str
+        As for :class:`FreeFloatingRobot`.
+    """
+    n = as_int(n_joints, "n_joints", minimum=1, maximum=10_000)
+    length = as_positive(link_length, "link_length")
+    mass = as_positive(link_mass, "link_mass")
+    base = mass if base_mass is None else as_positive(base_mass, "base_mass")
+    radius = 0.05 * length if link_radius is None else as_positive(link_radius, "link_radius")
+    placements = np.tile(np.eye(4), (n, 1, 1))
+    placements[:, 0, 3] = length
+    axes = np.array([[0.0, 0.0, 1.0] if j % 2 == 0 else [0.0, 1.0, 0.0] for j in range(n)])
+    masses = np.r_[base, np.full(n, mass)]
+    coms = np.zeros((n + 1, 3))
+    coms[:, 0] = 0.5 * length
+    across = (3.0 * radius**2 + length**2) / 12.0
+    inertias = masses[:, None, None] * np.diag([0.5 * radius**2, across, across])[None]
+    return FreeFloatingRobot(np.arange(n), placements, axes, masses, coms, inertias,
+                             joint_names=[f"joint_{j}" for j in range(n)],
+                             body_names=["base"] + [f"link_{j}" for j in range(n)], components=components)

@@ -1,0 +1,35 @@
+"""The compiled parts behind the planning API's arguments: a robot's perturbation map and a scene.
+
+Planning, steering and exact connections take any robot zpm models, planar
+chains (:class:`~zpm.models.ChainModel`) or 3D trees
+(:class:`~zpm.robots.FreeFloatingRobot`), and any scene
+(:class:`~zpm.collision.CollisionWorld`, :class:`~zpm.collision.JointLimits`);
+the core sees them through one interface each.
+"""
+
+from __future__ import annotations
+
+from .collision import CollisionWorld, JointLimits
+from .models import ChainModel
+from .robots import FreeFloatingRobot
+
+Robot = ChainModel | FreeFloatingRobot
+Scene = CollisionWorld | JointLimits
+
+
+def perturbation_core(model, name: str = "model"):
+    """The compiled PerturbationMap of ``model``; TypeError naming ``name`` for anything else."""
+    if isinstance(model, ChainModel):
+        return model._core
+    if isinstance(model, FreeFloatingRobot):
+        return model._map
+    raise TypeError(f"{name} must be a zpm chain model or a zpm.FreeFloatingRobot, got {type(model).__name__}")
+
+
+def scene_core(world, n_joints: int, name: str = "world"):
+    """The compiled scene of ``world`` for a robot of ``n_joints``; TypeError naming ``name`` otherwise."""
+    if not isinstance(world, (CollisionWorld, JointLimits)):
+        raise TypeError(f"{name} must be a zpm.CollisionWorld or zpm.JointLimits, got {type(world).__name__}")
+    if world.n_joints != n_joints:
+        raise TypeError(f"{name} has {world.n_joints} joints, the robot {n_joints}")
+    return world._core

@@ -1,0 +1,75 @@
+// ZPMRRT on a 3D robot: the planner, written against PerturbationMap and
+// ShapeValidity, plans on the six-row map of a spatial tree as on a planar
+// chain, and the base's attitude, integrated afresh along the returned path
+// with fine substeps, does not change.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "zpm/planning.hpp"
+#include "zpm/se3.hpp"
+#include "zpm/shape_validity.hpp"
+#include "zpm/spatial_connection.hpp"
+
+using namespace zpm;
+
+namespace {
+
+// Ten solid rods in series, joints alternating about z and y.
+std::shared_ptr<const SpatialTree> rod_chain(int n) {
+  const double length = 0.3, radius = 0.015;
+  auto rod = [&](double mass) {
+    BodyInertia b;
+    b.mass = mass;
+    b.com = Eigen::Vector3d(0.5 * length, 0.0, 0.0);
+    const double across = mass * (3.0 * radius * radius + length * length) / 12.0;
+    b.inertia = Eigen::Vector3d(0.5 * mass * radius * radius, across, across).asDiagonal();
+    return b;
+  };
+  std::vector<RevoluteJoint> joints;
+  std::vector<BodyInertia> bodies;
+  for (int j = 0; j < n; ++j) {
+    joints.push_back({j, {Eigen::Matrix3d::Identity(), Eigen::Vector3d(length, 0.0, 0.0)},
+                      j % 2 == 0 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitY()});
+    bodies.push_back(rod(1.0));
+  }
+  return std::make_shared<SpatialTree>(rod(5.0), joints, bodies);
+}
+
+}  // namespace
+
+TEST(SpatialPlanning, ExactPlansKeepTheBasesAttitude) {
+  const int n = 10;
+  const auto tree = rod_chain(n);
+  PlanRequest request;
+  request.model = std::make_shared<SpatialZeroMomentum>(tree, kRotation);
+  RowMatrix limits(n, 2);
+  limits.col(0).setConstant(-3.0);
+  limits.col(1).setConstant(3.0);
+  request.world = std::make_shared<JointLimits>(limits);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  request.goal = Eigen::VectorXd::NullaryExpr(n, [&] { return unit(rng); });
+  request.starts = RowMatrix(4, n);
+  for (Eigen::Index r = 0; r < request.starts.rows(); ++r)
+    request.starts.row(r) = request.goal.transpose() + 0.6 * RowMatrix::NullaryExpr(1, n, [&] { return unit(rng); });
+  request.params = {{"connection", "exact"}};
+  request.time_limit = 20.0;  // the sanitized build is several times slower
+  const PlanOutcome outcome = plan_once(request);
+  ASSERT_TRUE(outcome.solved) << outcome.status;
+  EXPECT_TRUE(outcome.exact);
+  EXPECT_EQ((outcome.path.row(0) - request.starts.row(outcome.start_index)).norm(), 0.0);
+  EXPECT_LT((outcome.path.bottomRows<1>().transpose() - request.goal).norm(), 1e-12);
+  const std::vector<Pose3> poses = integrate_base(*tree, outcome.path, Pose3::identity(), 2e-4);
+  EXPECT_LT(log(poses.back()).tail<3>().norm(), 1e-7);
+  // Its position is not held (the arm moves the centre of mass): it does move.
+  EXPECT_GT(poses.back().translation.norm(), 1e-3);
+}
+
+TEST(SpatialPlanning, ComponentMasksAreChecked) {
+  const auto tree = rod_chain(3);
+  EXPECT_THROW(SpatialZeroMomentum(tree, 0u), std::invalid_argument);
+  EXPECT_THROW(SpatialZeroMomentum(tree, 64u), std::invalid_argument);
+  EXPECT_THROW(SpatialZeroMomentum(nullptr), std::invalid_argument);
+  EXPECT_EQ(SpatialZeroMomentum(tree, kRotation).n_selected(), 3);
+}
