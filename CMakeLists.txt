@@ -99,6 +99,7 @@ if(ZPM_BUILD_TESTS)
     tests/cpp/test_se3.cpp
     tests/cpp/test_spatial_tree.cpp
     tests/cpp/test_spatial_planning.cpp
+    tests/cpp/test_spatial_connection.cpp
     tests/cpp/test_chain.cpp
     tests/cpp/test_connection.cpp
     tests/cpp/test_null_space.cpp

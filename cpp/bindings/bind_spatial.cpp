@@ -64,12 +64,12 @@ struct TreeScratch {
   }
 };
 
-DoubleArray perturbation_map(const SpatialTree& tree, const py::handle& q_in) {
+DoubleArray perturbation_map(const SpatialConnection& connection, const py::handle& q_in) {
   const DoubleArray q = as_double_array(q_in, "q");
-  const int n = tree.n_joints();
+  const int n = connection.n_joints();
   const ConstVectorMap shape = vector_arg(q, "q", n);
-  TreeScratch& scratch = TreeScratch::for_tree(tree);
-  zero_momentum_map(tree, shape, *scratch.data, scratch.p);
+  TreeScratch& scratch = TreeScratch::for_tree(connection.tree());
+  connection.perturbation_map(shape, *scratch.data, scratch.p);
   DoubleArray out = new_array({6, n});
   as_rows(out, 6, n) = scratch.p;
   return out;
@@ -85,14 +85,15 @@ DoubleArray body_poses(const SpatialTree& tree, const py::handle& q_in) {
   return out;
 }
 
-DoubleArray integrate(const SpatialTree& tree, const py::handle& path_in, const py::handle& start_in, double max_step) {
+DoubleArray integrate(const SpatialConnection& connection, const py::handle& path_in, const py::handle& start_in,
+                      double max_step) {
   const DoubleArray path = as_double_array(path_in, "path"), start = as_double_array(start_in, "start");
-  const ConstRowMap rows = matrix_arg(path, "path", tree.n_joints(), 1);
+  const ConstRowMap rows = matrix_arg(path, "path", connection.n_joints(), 1);
   const Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> g(shaped_arg(start, "start", {4, 4}));
   std::vector<Pose3> poses;
   {
     py::gil_scoped_release release;
-    poses = integrate_base(tree, rows, {g.topLeftCorner<3, 3>(), g.topRightCorner<3, 1>()}, max_step);
+    poses = integrate_base(connection, rows, {g.topLeftCorner<3, 3>(), g.topRightCorner<3, 1>()}, max_step);
   }
   DoubleArray out = new_array({static_cast<py::ssize_t>(poses.size()), 4, 4});
   for (std::size_t k = 0; k < poses.size(); ++k)
@@ -126,21 +127,32 @@ void bind_spatial(py::module_& m) {
             return out;
           },
           "(n_bodies, 3) centre of mass of each body in its frame.")
+      .def("body_poses", &body_poses, py::arg("q"), "(n_bodies, 4, 4) poses of the bodies in the base frame.");
+
+  py::class_<SpatialConnection, PerturbationMap, std::shared_ptr<SpatialConnection>>(
+      m, "SpatialConnection", "A tree's perturbation map (zero momentum or drag) as a PerturbationMap, for planning.")
+      .def_property_readonly("components", &SpatialConnection::components, "Bit mask of the rows that count.")
+      .def_property_readonly("length_scale", &SpatialConnection::length_scale,
+                             "The robot's reach: the longest sum of joint offsets to the root.")
+      .def_property_readonly("parameters", &SpatialConnection::parameters, "Physical constants, by name.")
       .def("perturbation_map", &perturbation_map, py::arg("q"), "P(q), (6, n): base body twist (v, omega) per joint rate.")
-      .def("body_poses", &body_poses, py::arg("q"), "(n_bodies, 4, 4) poses of the bodies in the base frame.")
       .def("integrate_base", &integrate, py::arg("path"), py::arg("start"), py::arg("max_step"),
            "(k, 4, 4) world poses of the base along the joint path (k, n) from start (4, 4).");
-
-  py::class_<SpatialZeroMomentum, PerturbationMap, std::shared_ptr<SpatialZeroMomentum>>(
-      m, "SpatialZeroMomentum", "A tree's zero-momentum map as a PerturbationMap, for planning.")
-      .def(py::init([](const TreePtr& tree, unsigned components) {
-             return std::make_shared<SpatialZeroMomentum>(tree, components);
-           }),
-           py::arg("tree"), py::arg("components"),
-           "components: bit mask over (v_x, v_y, v_z, omega_x, omega_y, omega_z), 1 .. 63.")
-      .def_property_readonly("components", &SpatialZeroMomentum::components, "Bit mask of the rows that count.")
-      .def_property_readonly("length_scale", &SpatialZeroMomentum::length_scale,
-                             "The robot's reach: the longest sum of joint offsets to the root.");
+  m.def(
+      "spatial_zero_momentum",
+      [](const TreePtr& tree, unsigned components) {
+        return std::make_shared<SpatialConnection>(spatial_zero_momentum(tree, components));
+      },
+      py::arg("tree"), py::arg("components"),
+      "Zero total momentum; components: bit mask over (v_x, v_y, v_z, omega_x, omega_y, omega_z), 1 .. 63.");
+  m.def(
+      "spatial_viscous_rods",
+      [](const TreePtr& tree, const std::vector<double>& lengths, double drag_ratio, double radius,
+         unsigned components) {
+        return std::make_shared<SpatialConnection>(spatial_viscous_rods(tree, lengths, drag_ratio, radius, components));
+      },
+      py::arg("tree"), py::arg("lengths"), py::arg("drag_ratio"), py::arg("radius"), py::arg("components"),
+      "Resistive-force theory for bodies that are rods along their x axes (see zpm/spatial_connection.hpp).");
   py::class_<UrdfRobot>(m, "UrdfRobot", "A SpatialTree read from a URDF file, with its joint and body names.")
       .def_property_readonly("tree", [](const UrdfRobot& robot) { return std::make_shared<SpatialTree>(robot.tree); },
                              "The tree.")

@@ -5,7 +5,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "zpm/base_integration.hpp"
 #include "zpm/checks.hpp"
 
 namespace zpm {
@@ -91,62 +90,32 @@ void forward_kinematics(const SpatialTree& tree, const Eigen::Ref<const Eigen::V
   }
 }
 
-void zero_momentum_map(const SpatialTree& tree, const Eigen::Ref<const Eigen::VectorXd>& q, SpatialTreeData& data,
-                       Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> p) {
+void metric_connection_map(const SpatialTree& tree, const std::vector<Matrix6>& metrics,
+                           const Eigen::Ref<const Eigen::VectorXd>& q, SpatialTreeData& data,
+                           Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> p) {
   const int n = tree.n_joints();
   require_shape("p", p.rows(), p.cols(), 6, n);
+  require_size("metrics", static_cast<Eigen::Index>(metrics.size()), tree.n_bodies());
   forward_kinematics(tree, q, data);
-  // Each body's inertia in the base frame, Ad^-T I Ad^-1, then the subtree
+  // Each body's metric in the base frame, Ad^-T M Ad^-1, then the subtree
   // sums from the leaves up (a child's index is above its parent's).
   for (int i = 0; i < tree.n_bodies(); ++i) {
     const Matrix6 to_body = adjoint(inverse(data.poses[i]));
-    data.composite[i].noalias() = to_body.transpose() * tree.spatial_inertia(i) * to_body;
+    data.composite[i].noalias() = to_body.transpose() * metrics[i] * to_body;
   }
   for (int i = tree.n_bodies() - 1; i >= 1; --i) data.composite[tree.parent(i)] += data.composite[i];
   const Eigen::LDLT<Matrix6> total(data.composite[0]);
-  // All mass on a line (point masses in a row, say) leaves the locked inertia
-  // singular: there is no P, and a solve would return noise.
-  const auto pivots = total.vectorD();  // all positive for a positive-definite inertia (rcond skips zero pivots)
+  // All mass (or drag) on a line, point masses in a row say, leaves the
+  // locked metric singular: there is no P, and a solve would return noise.
+  const auto pivots = total.vectorD();  // all positive for a positive-definite metric (rcond skips zero pivots)
   if (total.info() != Eigen::Success || !(pivots.minCoeff() > 1e-12 * pivots.cwiseAbs().maxCoeff()))
-    throw std::invalid_argument("q: the locked inertia of the robot is singular at this configuration");
+    throw std::invalid_argument("q: the locked metric (inertia or drag) of the robot is singular at this configuration");
   for (int j = 0; j < n; ++j) p.col(j).noalias() = -(total.solve(data.composite[j + 1] * data.joint_twists[j]));
 }
 
-std::vector<Pose3> integrate_base(const SpatialTree& tree, const Eigen::Ref<const RowMatrix>& path, const Pose3& start,
-                                  double max_step) {
-  const int n = tree.n_joints();
-  if (path.cols() != n) throw std::invalid_argument("path must have n_joints = " + std::to_string(n) + " columns");
-  require_finite("path", path);
-  require_finite("start", start.matrix());
-  if ((start.rotation.transpose() * start.rotation - Eigen::Matrix3d::Identity()).norm() > 1e-9 ||
-      start.rotation.determinant() < 0.0)
-    throw std::invalid_argument("start must hold a rotation matrix");
-  if (!(max_step > 0.0) || !std::isfinite(max_step)) throw std::invalid_argument("max_step must be positive");
-  const double node = std::sqrt(3.0) / 6.0;
-  SpatialTreeData data(tree);
-  Eigen::Matrix<double, 6, Eigen::Dynamic> p(6, n);
-  Eigen::VectorXd from(n), step(n), q(n);
-  auto twist = [&](double fraction) {  // the base twist per substep, at from + fraction * step
-    q = from + fraction * step;
-    zero_momentum_map(tree, q, data, p);
-    return Twist3(p * step);
-  };
-  std::vector<Pose3> poses;
-  poses.reserve(path.rows());
-  Pose3 g = start;
-  for (Eigen::Index k = 0; k < path.rows(); ++k) {
-    if (k > 0) {
-      const Eigen::VectorXd delta = path.row(k).transpose() - path.row(k - 1).transpose();
-      const long substeps = substep_count(delta.norm(), max_step);
-      step = delta / static_cast<double>(substeps);
-      for (long m = 0; m < substeps; ++m) {
-        from = path.row(k - 1).transpose() + static_cast<double>(m) * step;
-        g = magnus4_step(g, twist(0.5 - node), twist(0.5 + node), 1.0);
-      }
-    }
-    poses.push_back(g);
-  }
-  return poses;
+void zero_momentum_map(const SpatialTree& tree, const Eigen::Ref<const Eigen::VectorXd>& q, SpatialTreeData& data,
+                       Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> p) {
+  metric_connection_map(tree, tree.spatial_inertias(), q, data, p);
 }
 
 }  // namespace zpm

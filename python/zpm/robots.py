@@ -45,7 +45,11 @@ def example_robot_urdf(relative: str) -> Path:
 
 
 class FreeFloatingRobot:
-    """A tree of rigid bodies joined by revolute joints on a free-floating base, zero total momentum.
+    """A tree of rigid bodies joined by revolute joints on a floating base.
+
+    Built from arrays or URDF, the base floats freely with zero total
+    momentum (a free-flying arm, a satellite). :func:`viscous_rod_chain`
+    builds the other kind, a swimmer whose base moves by drag balance.
 
     Parameters
     ----------
@@ -89,14 +93,14 @@ class FreeFloatingRobot:
                                  as_array(axes, "axes", (n, 3)), as_array(masses, "masses", (n + 1,)),
                                  as_array(coms, "coms", (n + 1, 3)), as_array(inertias, "inertias", (n + 1, 3, 3)))
         self._init(tree, joint_names or [f"joint_{j}" for j in range(n)],
-                   body_names or [f"body_{i}" for i in range(n + 1)], components)
+                   body_names or [f"body_{i}" for i in range(n + 1)],
+                   _core.spatial_zero_momentum(tree, _component_mask(components, SPATIAL_COMPONENTS)))
 
-    def _init(self, tree, joint_names, body_names, components):
+    def _init(self, tree, joint_names, body_names, connection):
         if len(joint_names) != tree.n_joints or len(body_names) != tree.n_bodies:
             raise ValueError(f"joint_names and body_names must have {tree.n_joints} and {tree.n_bodies} entries")
-        mask = _component_mask(components, SPATIAL_COMPONENTS)
         object.__setattr__(self, "_core", tree)
-        object.__setattr__(self, "_map", _core.SpatialZeroMomentum(tree, mask))
+        object.__setattr__(self, "_map", connection)
         object.__setattr__(self, "_joint_names", tuple(joint_names))
         object.__setattr__(self, "_body_names", tuple(body_names))
 
@@ -130,7 +134,8 @@ class FreeFloatingRobot:
         """
         robot = _core.load_urdf(os.fspath(path), base_link or "", list(joints or []))
         self = cls.__new__(cls)
-        self._init(robot.tree, robot.joint_names, robot.body_names, components)
+        self._init(robot.tree, robot.joint_names, robot.body_names,
+                   _core.spatial_zero_momentum(robot.tree, _component_mask(components, SPATIAL_COMPONENTS)))
         return self
 
     @property
@@ -175,11 +180,13 @@ class FreeFloatingRobot:
         Returns
         -------
         numpy.ndarray, shape (6, n)
-            Computed by composite rigid bodies: the momentum in the base
-            frame, ``sum_i I_i (xi_b + sum_j S_j q_dot_j)`` over the bodies and
-            the joints they hang from, vanishes, so ``P = -I_total^-1 [I_subtree(j) S_j]``.
+            Computed by composite bodies: the momentum (or, for a swimmer,
+            the drag force and torque) in the base frame,
+            ``sum_i M_i (xi_b + sum_j S_j q_dot_j)`` over the bodies and the
+            joints they hang from, vanishes, so ``P = -M_total^-1 [M_subtree(j) S_j]``
+            with ``M_i`` each body's spatial inertia (or drag matrix).
         """
-        return self._core.perturbation_map(q)
+        return self._map.perturbation_map(q)
 
     @property
     def masses(self) -> np.ndarray:
@@ -196,7 +203,7 @@ class FreeFloatingRobot:
         return self._core.body_poses(q)
 
     def integrate_base(self, path, base_pose=None, max_step: float = DEFAULT_MAX_STEP) -> np.ndarray:
-        """World poses of the base along a piecewise-linear joint path, zero momentum throughout.
+        """World poses of the base along a piecewise-linear joint path (``xi_b = P(q) q_dot`` throughout).
 
         Integrates ``g_dot = g hat(P(q) q_dot)`` with each segment cut into
         equal substeps of joint-space length at most ``max_step`` (rad), each a
@@ -216,8 +223,8 @@ class FreeFloatingRobot:
         numpy.ndarray, shape (k, 4, 4)
         """
         start = np.eye(4) if base_pose is None else as_array(base_pose, "base_pose", (4, 4))
-        return self._core.integrate_base(as_array(path, "path", (None, self.n_joints)), start,
-                                         as_positive(max_step, "max_step"))
+        return self._map.integrate_base(as_array(path, "path", (None, self.n_joints)), start,
+                                        as_positive(max_step, "max_step"))
 
     def base_displacement(self, path, max_step: float = 1e-3) -> np.ndarray:
         """The base's motion from ``path[0]`` to ``path[-1]`` in its start frame, shape (6,).
@@ -244,8 +251,36 @@ def rotation_vector(rotation: np.ndarray) -> np.ndarray:
     return axis * (angle if axis @ w >= 0.0 else -angle)
 
 
+def _rod_geometry(n_joints, link_length, link_radius, components) -> tuple[int, float, float, int]:
+    """Checked (n, length, radius, component mask) of a rod chain."""
+    n = as_int(n_joints, "n_joints", minimum=1, maximum=10_000)
+    length = as_positive(link_length, "link_length")
+    radius = 0.05 * length if link_radius is None else as_positive(link_radius, "link_radius")
+    return n, length, radius, _component_mask(components, SPATIAL_COMPONENTS)
+
+
+def _rod_tree(n: int, length: float, masses: np.ndarray, radius: float, planar: bool):
+    """A serial tree of solid cylinders along their x axes, joints at their far ends turning about z, y, z, ...
+    (about z only if planar)."""
+    placements = np.tile(np.eye(4), (n, 1, 1))
+    placements[:, 0, 3] = length
+    axes = np.array([[0.0, 0.0, 1.0] if planar or j % 2 == 0 else [0.0, 1.0, 0.0] for j in range(n)])
+    coms = np.zeros((n + 1, 3))
+    coms[:, 0] = 0.5 * length
+    across = (3.0 * radius**2 + length**2) / 12.0
+    inertias = masses[:, None, None] * np.diag([0.5 * radius**2, across, across])[None]
+    return _core.SpatialTree(np.arange(n, dtype=float), placements, axes, masses, coms, inertias)
+
+
+def _rod_robot(tree, connection) -> FreeFloatingRobot:
+    robot = FreeFloatingRobot.__new__(FreeFloatingRobot)
+    robot._init(tree, [f"joint_{j}" for j in range(tree.n_joints)],
+                ["base"] + [f"link_{j}" for j in range(tree.n_joints)], connection)
+    return robot
+
+
 def rod_chain(n_joints: int, link_length: float = 1.0, link_mass: float = 1.0, base_mass: float | None = None,
-              link_radius: float | None = None,
+              link_radius: float | None = None, planar: bool = False,
               components: Sequence[str] = SPATIAL_COMPONENTS) -> FreeFloatingRobot:
     """A free-floating serial chain of uniform solid cylinders in 3D, the spatial kin of :class:`FreeFloatingChain`.
 
@@ -266,22 +301,47 @@ def rod_chain(n_joints: int, link_length: float = 1.0, link_mass: float = 1.0, b
         Mass of the base rod (default ``link_mass``).
     link_radius : float, optional
         Cylinder radius (default ``link_length / 20``).
+    planar : bool
+        Every joint about z: the chain stays in the base's xy-plane.
     components : sequence of str
         As for :class:`FreeFloatingRobot`.
     """
-    n = as_int(n_joints, "n_joints", minimum=1, maximum=10_000)
-    length = as_positive(link_length, "link_length")
+    n, length, radius, mask = _rod_geometry(n_joints, link_length, link_radius, components)
     mass = as_positive(link_mass, "link_mass")
     base = mass if base_mass is None else as_positive(base_mass, "base_mass")
-    radius = 0.05 * length if link_radius is None else as_positive(link_radius, "link_radius")
-    placements = np.tile(np.eye(4), (n, 1, 1))
-    placements[:, 0, 3] = length
-    axes = np.array([[0.0, 0.0, 1.0] if j % 2 == 0 else [0.0, 1.0, 0.0] for j in range(n)])
-    masses = np.r_[base, np.full(n, mass)]
-    coms = np.zeros((n + 1, 3))
-    coms[:, 0] = 0.5 * length
-    across = (3.0 * radius**2 + length**2) / 12.0
-    inertias = masses[:, None, None] * np.diag([0.5 * radius**2, across, across])[None]
-    return FreeFloatingRobot(np.arange(n), placements, axes, masses, coms, inertias,
-                             joint_names=[f"joint_{j}" for j in range(n)],
-                             body_names=["base"] + [f"link_{j}" for j in range(n)], components=components)
+    tree = _rod_tree(n, length, np.r_[base, np.full(n, mass)], radius, bool(planar))
+    return _rod_robot(tree, _core.spatial_zero_momentum(tree, mask))
+
+
+def viscous_rod_chain(n_joints: int, link_length: float = 1.0, drag_ratio: float = 2.0,
+                      link_radius: float | None = None, planar: bool = False,
+                      components: Sequence[str] = SPATIAL_COMPONENTS) -> FreeFloatingRobot:
+    """A 3D swimmer: the chain of :func:`rod_chain` in a viscous fluid, by resistive-force theory.
+
+    The spatial kin of :class:`ViscousChain`: drag per unit length 1 along a
+    rod and ``drag_ratio`` across it, so the drag matrix of a rod about its
+    centre is ``diag(l, k l, k l, s, k l^3/12, k l^3/12)``; spin about its own
+    axis, which the theory leaves free, is resisted as for a cylinder of
+    radius r, ``s = k r^2 l``. The base (the first rod) moves so that drag
+    forces and torques balance; inertia plays no part (the bodies' masses,
+    one per rod, only describe them).
+
+    Parameters
+    ----------
+    n_joints : int
+        Joints (>= 1); ``n_joints + 1`` rods.
+    link_length : float
+        Length of each rod.
+    drag_ratio : float
+        Across-body to along-body drag (2 for slender filaments).
+    link_radius : float, optional
+        Rod radius for the spin drag (default ``link_length / 20``).
+    planar : bool
+        Every joint about z: the chain stays in the base's xy-plane.
+    components : sequence of str
+        As for :class:`FreeFloatingRobot`.
+    """
+    n, length, radius, mask = _rod_geometry(n_joints, link_length, link_radius, components)
+    ratio = as_positive(drag_ratio, "drag_ratio")
+    tree = _rod_tree(n, length, np.ones(n + 1), radius, bool(planar))
+    return _rod_robot(tree, _core.spatial_viscous_rods(tree, [length] * (n + 1), ratio, radius, mask))

@@ -42,7 +42,8 @@ TEST(SpatialPlanning, ExactPlansKeepTheBasesAttitude) {
   const int n = 10;
   const auto tree = rod_chain(n);
   PlanRequest request;
-  request.model = std::make_shared<SpatialZeroMomentum>(tree, kRotation);
+  const auto model = std::make_shared<SpatialConnection>(spatial_zero_momentum(tree, kRotation));
+  request.model = model;
   RowMatrix limits(n, 2);
   limits.col(0).setConstant(-3.0);
   limits.col(1).setConstant(3.0);
@@ -60,7 +61,7 @@ TEST(SpatialPlanning, ExactPlansKeepTheBasesAttitude) {
   EXPECT_TRUE(outcome.exact);
   EXPECT_EQ((outcome.path.row(0) - request.starts.row(outcome.start_index)).norm(), 0.0);
   EXPECT_LT((outcome.path.bottomRows<1>().transpose() - request.goal).norm(), 1e-12);
-  const std::vector<Pose3> poses = integrate_base(*tree, outcome.path, Pose3::identity(), 2e-4);
+  const std::vector<Pose3> poses = integrate_base(*model, outcome.path, Pose3::identity(), 2e-4);
   EXPECT_LT(log(poses.back()).tail<3>().norm(), 1e-7);
   // Its position is not held (the arm moves the centre of mass): it does move.
   EXPECT_GT(poses.back().translation.norm(), 1e-3);
@@ -68,8 +69,14 @@ TEST(SpatialPlanning, ExactPlansKeepTheBasesAttitude) {
 
 TEST(SpatialPlanning, ComponentMasksAreChecked) {
   const auto tree = rod_chain(3);
-  EXPECT_THROW(SpatialZeroMomentum(tree, 0u), std::invalid_argument);
-  EXPECT_THROW(SpatialZeroMomentum(tree, 64u), std::invalid_argument);
-  EXPECT_THROW(SpatialZeroMomentum(nullptr), std::invalid_argument);
-  EXPECT_EQ(SpatialZeroMomentum(tree, kRotation).n_selected(), 3);
+  EXPECT_THROW(spatial_zero_momentum(tree, 0u), std::invalid_argument);
+  EXPECT_THROW(spatial_zero_momentum(tree, 64u), std::invalid_argument);
+  EXPECT_THROW(spatial_zero_momentum(nullptr), std::invalid_argument);
+  EXPECT_EQ(spatial_zero_momentum(tree, kRotation).n_selected(), 3);
+  EXPECT_THROW(spatial_viscous_rods(tree, {1.0, 1.0}, 2.0, 0.01), std::invalid_argument);  // 4 bodies
+  EXPECT_THROW(spatial_viscous_rods(tree, {1.0, 1.0, 1.0, 0.0}, 2.0, 0.01), std::invalid_argument);
+  EXPECT_THROW(spatial_viscous_rods(tree, {1.0, 1.0, 1.0, 1.0}, 0.0, 0.01), std::invalid_argument);
+  std::vector<Matrix6> asymmetric(4, Matrix6::Identity());
+  asymmetric[2](0, 1) = 1.0;
+  EXPECT_THROW(SpatialConnection(tree, asymmetric, kRotation), std::invalid_argument);
 }

@@ -7,13 +7,14 @@
 #include <Eigen/Dense>
 #include <random>
 
+#include "spatial_helpers.hpp"
 #include "zpm/spatial_tree.hpp"
 
 using namespace zpm;
+using zpm::testing::body_motions;
+using zpm::testing::vee3;
 
 namespace {
-
-Eigen::Vector3d vee3(const Eigen::Matrix3d& w) { return Eigen::Vector3d(w(2, 1), w(0, 2), w(1, 0)); }
 
 SpatialTree random_tree(std::mt19937& rng, int n) {
   std::normal_distribution<double> normal;
@@ -41,16 +42,10 @@ SpatialTree random_tree(std::mt19937& rng, int n) {
 
 // Linear and angular momentum (about the base origin, base axes) of all bodies.
 Twist3 momentum(const SpatialTree& tree, const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot, const Twist3& xi_b) {
-  const double h = 1e-6;
-  SpatialTreeData at(tree), ahead(tree), behind(tree);
-  forward_kinematics(tree, q, at);
-  forward_kinematics(tree, q + h * q_dot, ahead);
-  forward_kinematics(tree, q - h * q_dot, behind);
+  const auto motions = body_motions(tree, q, q_dot, xi_b);
   Twist3 total = Twist3::Zero();
   for (int i = 0; i < tree.n_bodies(); ++i) {
-    const Eigen::Matrix4d g = at.poses[i].matrix();
-    // d/dt of the body's pose in a base frame that itself moves by xi_b.
-    const Eigen::Matrix4d g_dot = hat(xi_b) * g + (ahead.poses[i].matrix() - behind.poses[i].matrix()) / (2 * h);
+    const auto& [g, g_dot] = motions[i];
     const BodyInertia& body = tree.body(i);
     const Eigen::Vector4d c(body.com.x(), body.com.y(), body.com.z(), 1.0);
     const Eigen::Vector3d position = (g * c).head<3>(), velocity = (g_dot * c).head<3>();

@@ -138,3 +138,19 @@ def test_urdf_input_refuses_what_it_cannot_model(tmp_path):
         some.perturbation_map(np.zeros(3))
     with pytest.raises(AttributeError):
         some.n_joints = 3
+
+
+def test_a_viscous_rod_chain_in_a_plane_reproduces_the_planar_swimmer():
+    # The planar swimmer's base frame sits at its base link's centre, the 3D
+    # chain's at the base rod's end: the twists differ by that offset,
+    # v_centre = v_end + omega x (l/2, 0, 0).
+    n_links, length, ratio = 6, 0.25, 2.0
+    planar = zpm.ViscousChain(n_links, base_link=0, link_length=length, drag_ratio=ratio)
+    spatial = zpm.robots.viscous_rod_chain(n_links - 1, link_length=length, drag_ratio=ratio, planar=True)
+    rng = np.random.default_rng(8)
+    for _ in range(5):
+        theta = rng.uniform(-1.5, 1.5, n_links - 1)
+        p = spatial.perturbation_map(theta)
+        at_centre = np.array([p[0], p[1] + 0.5 * length * p[5], p[5]])
+        np.testing.assert_allclose(at_centre, planar.perturbation_map(theta), atol=1e-12)
+        np.testing.assert_allclose(p[[2, 3, 4]], 0.0, atol=1e-12)

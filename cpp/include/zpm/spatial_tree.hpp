@@ -55,8 +55,8 @@ class SpatialTree {
   // Body 0 is the base, body j + 1 the one joint j carries.
   const BodyInertia& body(int i) const { return bodies_[i]; }
   int parent(int body) const { return body == 0 ? -1 : joints_[body - 1].parent; }
-  // body(i).spatial(), computed once.
-  const Matrix6& spatial_inertia(int i) const { return spatial_[i]; }
+  // body(i).spatial(), computed once, for every body.
+  const std::vector<Matrix6>& spatial_inertias() const { return spatial_; }
 
  private:
   std::vector<RevoluteJoint> joints_;
@@ -75,21 +75,21 @@ struct SpatialTreeData {
 // Fills data.poses and data.joint_twists for the joint angles q (n_joints).
 void forward_kinematics(const SpatialTree& tree, const Eigen::Ref<const Eigen::VectorXd>& q, SpatialTreeData& data);
 
-// P(q), 6 x n_joints, with xi_b = P(q) q_dot for zero total momentum:
-// the momentum in the base frame, sum_i I_i (xi_b + sum_{j <= i} S_j q_dot_j),
-// vanishes, so P = -(I_total)^-1 [I_subtree(j) S_j]_j with I the spatial
-// inertias and S_j the joint twists in the base frame (composite bodies,
-// linear in the number of bodies). Throws std::invalid_argument if the locked
-// inertia is singular at q (all mass on one line).
+// P(q), 6 x n_joints, with xi_b = P(q) q_dot for a connection given by one
+// symmetric positive semi-definite 6x6 metric per body (body frame, about
+// its origin, (v, omega) order): sum_i Ad_i^T M_i Ad_i (xi_b + sum_{j <= i}
+// S_j q_dot_j) = 0, momentum for inertias, force balance for drag. So
+// P = -(M_total)^-1 [M_subtree(j) S_j]_j with the metrics moved to the base
+// frame and S_j the joint twists there (composite bodies, linear in the
+// number of bodies). Throws std::invalid_argument if the locked metric is
+// singular at q (all mass, or all drag, on one line), or for metrics not one
+// per body.
+void metric_connection_map(const SpatialTree& tree, const std::vector<Matrix6>& metrics,
+                           const Eigen::Ref<const Eigen::VectorXd>& q, SpatialTreeData& data,
+                           Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> p);
+
+// Zero total momentum: the metrics are the bodies' spatial inertias.
 void zero_momentum_map(const SpatialTree& tree, const Eigen::Ref<const Eigen::VectorXd>& q, SpatialTreeData& data,
                        Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> p);
-
-// The world pose of the base along the piecewise-linear joint path whose rows
-// are configurations (k x n), from `start`: g_dot = g hat(P(q) q_dot), each
-// segment cut into ceil(|delta q| / max_step) equal substeps, each a
-// fourth-order Magnus step (se3.hpp), so the error falls as max_step^4.
-// Returns the k poses.
-std::vector<Pose3> integrate_base(const SpatialTree& tree, const Eigen::Ref<const RowMatrix>& path, const Pose3& start,
-                                  double max_step);
 
 }  // namespace zpm
