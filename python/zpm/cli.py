@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__, benchmark, experiments, scaling, scenarios, sweeps
+from . import __version__, benchmark, dof_study, experiments, scaling, scenarios, sweeps
 from .drawing import draw
 from .protocol import SHAPE_TOLERANCE
 from .summary import one_line
@@ -226,6 +226,18 @@ def run_scaling(args) -> int:
     return 0
 
 
+def run_dof_study(args) -> int:
+    out = output_dir(args.out)
+    try:
+        rows = dof_study.run_study(out, joints=args.joints, seeds=args.seeds, first_seed=args.seed,
+                                   time_limit=args.time_limit, robots=args.robots, scheduler=args.scheduler,
+                                   workers=args.workers)
+    except ValueError as error:
+        raise CommandError(str(error)) from error
+    print(f"{len(rows)} tasks; wrote {out}/dof.md, dof.csv, dof.png, dof.pdf")
+    return 0
+
+
 def grid_options(sub: argparse.ArgumentParser, links, obstacles, seeds: int, time_limit: float, per: str) -> None:
     """The options a sweep and the scaling study share: the grid's counts and seeds, the time limit, the cluster."""
     sub.add_argument("--links", type=positive_int, nargs="+", default=list(links),
@@ -297,8 +309,8 @@ def build_parser() -> argparse.ArgumentParser:
                           help="a planner parameter to sweep (repeatable), for the methods whose planner declares it")
     sweeping.add_argument("--scene-option", type=scene_option, action="append", default=[], metavar="NAME=VALUE",
                           help=f"a random_scene option for every scene (repeatable): {', '.join(sweeps.SCENE_OPTIONS)}")
-    sweeping.add_argument("--model", choices=list(scenarios.RANDOM_MODELS), default="viscous",
-                          help="chain model (default viscous)")
+    sweeping.add_argument("--model", choices=list(sweeps.MODELS), default="viscous",
+                          help="chain model of the random planar scenes, or a 3D scene (default viscous)")
     sweeping.add_argument("--attempts", type=positive_int, default=1, help="attempts per plan (default 1)")
     grid_options(sweeping, (7, 13), (0, 2), 10, 10.0, "attempt")
     sweeping.set_defaults(run=run_sweep)
@@ -310,6 +322,25 @@ def build_parser() -> argparse.ArgumentParser:
     study.add_argument("--out", default="zpm-out/scaling", help="output directory (default: zpm-out/scaling)")
     grid_options(study, scaling.LINKS, scaling.OBSTACLES, scaling.SEEDS, scaling.TIME_LIMIT, "plan, one attempt")
     study.set_defaults(run=run_scaling)
+
+    dof = commands.add_parser("dof-study", help="the degrees-of-freedom study: 3D swimmers and free-floating arms",
+                              description="ZPM-RRT (exact, hop) and RRT on 3D swimmers (all six base components "
+                              "held) and free-floating arms (attitude held) over joint counts (a sweep per robot, "
+                              "resumed if OUT/dof-<robot>.parquet exists), with tables and a figure.")
+    dof.add_argument("--out", default="zpm-out/dof", help="output directory (default: zpm-out/dof)")
+    dof.add_argument("--joints", type=positive_int, nargs="+", default=list(dof_study.JOINTS),
+                     help=f"joint counts (default {' '.join(map(str, dof_study.JOINTS))})")
+    dof.add_argument("--robots", nargs="+", choices=list(dof_study.ROBOTS), default=list(dof_study.ROBOTS),
+                     help="robot kinds (default: both)")
+    dof.add_argument("--seeds", type=positive_int, default=dof_study.SEEDS,
+                     help=f"scenes per cell (default {dof_study.SEEDS})")
+    dof.add_argument("--seed", type=non_negative_int, default=0, help="first seed (default 0)")
+    dof.add_argument("--time-limit", type=positive_float, default=dof_study.TIME_LIMIT,
+                     help=f"seconds per plan, one attempt (default {dof_study.TIME_LIMIT:g})")
+    dof.add_argument("--scheduler", metavar="ADDRESS",
+                     help="address of a running Dask scheduler (default: a local cluster on this machine)")
+    dof.add_argument("--workers", type=positive_int, help="local cluster workers (default: one per core)")
+    dof.set_defaults(run=run_dof_study)
 
     bench = commands.add_parser("bench", help="zpm_bench kernels, numpy comparison, planning trials")
     bench.add_argument("--out", default="bench/results", help="output directory (default: bench/results)")

@@ -262,3 +262,37 @@ def _save(fig, path: Path) -> list[Path]:
         written.append(target)
     plt.close(fig)
     return written
+
+
+def dof_figure(table: Sequence[Mapping], path: Path) -> list[Path]:
+    """The degrees-of-freedom study: per robot kind, success, median planning time and the median
+    final base rotation of the solved plans against the joint count, one line per method.
+
+    ``table`` holds one row per (model, method, n_joints) cell (see
+    :func:`zpm.dof_study.cell_table`); time and rotation on logarithmic axes.
+    """
+    models = sorted({c["model"] for c in table})
+    methods = [m for m in COLOURS if any(c["method"] == m for c in table)]
+    fig, axes = plt.subplots(3, len(models), figsize=(3.6 * len(models) + 1, 8), sharex=True, squeeze=False)
+    for column, model in enumerate(models):
+        for method in methods:
+            cells = sorted((c for c in table if c["model"] == model and c["method"] == method),
+                           key=lambda c: c["n_joints"])
+            n = [c["n_joints"] for c in cells]
+            style = dict(color=COLOURS[method], marker="o", ms=4, lw=1.2, label=LABELS[method])
+            axes[0, column].plot(n, [c["success"] / c["tasks"] for c in cells], **style)
+            axes[1, column].plot(n, [c["median_time"] for c in cells], **style)
+            axes[2, column].plot(n, [max(c["median_final_rotation"], 1e-16) for c in cells], **style)
+        axes[0, column].set_title(model, fontsize=10)
+        axes[0, column].set_ylim(-0.03, 1.03)
+        axes[1, column].set_yscale("log")
+        axes[2, column].set_yscale("log")
+        axes[2, column].set_xlabel("joints")
+        for ax in axes[:, column]:
+            ax.grid(alpha=0.3, which="both")
+    axes[0, 0].set_ylabel("success (share of scenes)")
+    axes[1, 0].set_ylabel("planning time (s), median")
+    axes[2, 0].set_ylabel("final base rotation (rad)\nmedian of solved")
+    axes[0, 0].legend(fontsize=7)
+    fig.tight_layout()
+    return _save(fig, path)

@@ -22,6 +22,12 @@ regulated) and measures, for ZPM-RRT, RRT and TVLQR alike:
   collision-free with the base at its simulated pose (on the ZPM the two
   coincide; off it, a plan certified with a still base may hit an obstacle);
 - ``planning_time``: seconds the method spent (s).
+
+3D scenes (:class:`~zpm.scenarios.SpatialScenario`) are measured alike:
+displacement in the robot's reach (:attr:`zpm.FreeFloatingRobot.length_scale`),
+rotation as the angle of the base's attitude change; they have no hands
+(the hand columns are None) and no obstacles, so a path valid with the
+base still is valid with it moving.
 """
 
 from __future__ import annotations
@@ -30,6 +36,7 @@ import numpy as np
 
 from .collision import CollisionWorld
 from .metrics import Execution, body_length, execute, to_world
+from .robots import FreeFloatingRobot, rotation_vector
 
 SHAPE_TOLERANCE = 1e-3
 """Largest final joint error (rad) with which a path counts as reaching the goal shape."""
@@ -76,6 +83,8 @@ def measure(scenario, path, planning_time: float | None, claimed: bool = True, z
     path = np.asarray(path, dtype=float)
     if not claimed or path.size == 0:
         return row, None
+    if isinstance(scenario.model, FreeFloatingRobot):
+        return _measure_spatial(scenario, path, row), None
     start = scenario.base_pose
     execution = execute(scenario.model, path, zpm_entry, base_pose=start)
     moved = execution.base[-1]
@@ -93,3 +102,20 @@ def measure(scenario, path, planning_time: float | None, claimed: bool = True, z
     )
     row["success"] = bool(row["shape_error"] <= SHAPE_TOLERANCE and row["collision_free"])
     return row, execution
+
+
+def _measure_spatial(scenario, path: np.ndarray, row: dict) -> dict:
+    robot = scenario.model
+    poses = robot.integrate_base(path, max_step=1e-3)
+    displacement = np.linalg.norm(poses[:, :3, 3] - poses[0, :3, 3], axis=1) / robot.length_scale
+    rotation = np.array([np.linalg.norm(rotation_vector(poses[0, :3, :3].T @ pose[:3, :3])) for pose in poses])
+    row.update(
+        arc_length=float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum()),
+        final_displacement=float(displacement[-1]), final_rotation=float(rotation[-1]),
+        max_displacement=float(displacement.max()), max_rotation=float(rotation.max()),
+        hand_error=None, hand_error_regulated=None,
+        shape_error=shape_error(path, scenario.goal), collision_free=collision_free(scenario.world, path),
+    )
+    row["valid_with_moving_base"] = row["collision_free"]  # nothing in the scene but the joints' own limits
+    row["success"] = bool(row["shape_error"] <= SHAPE_TOLERANCE and row["collision_free"])
+    return row

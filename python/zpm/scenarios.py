@@ -17,6 +17,7 @@ from . import _core
 from ._validation import as_array, as_int, as_positive
 from .collision import CollisionWorld
 from .models import ChainModel, FreeFloatingChain, ViscousChain
+from . import spatial_scenarios
 
 
 class Scenario:
@@ -367,3 +368,9 @@ def _reach(model: ChainModel, world: CollisionWorld, targets: np.ndarray, initia
         if np.linalg.norm(targets - model.hand_positions(theta)) < 1e-9 and world.is_valid(theta):
             return theta
     return None
+
+
+# The 3D scenes live in their own module and are offered here beside the planar ones.
+SpatialScenario = spatial_scenarios.SpatialScenario
+swimmer_3d = spatial_scenarios.swimmer_3d
+free_floating_arm = spatial_scenarios.free_floating_arm

@@ -52,6 +52,14 @@ from .protocol import measure
 SCENE_OPTIONS = ("link_radius", "joint_limit", "obstacle_radius", "clearance", "max_tries")
 """Keyword arguments of :func:`zpm.scenarios.random_scene` a sweep may fix for all its scenes."""
 
+SPATIAL_MODELS = ("swimmer-3d", "arm-3d")
+"""3D scenes a sweep can run (``model``): :func:`zpm.scenarios.swimmer_3d` and
+:func:`zpm.scenarios.free_floating_arm` of ``n_links`` bodies (``n_links - 1`` joints) and the seed;
+they take no obstacles and no scene options."""
+
+MODELS = (*scenarios.RANDOM_MODELS, *SPATIAL_MODELS)
+"""Every ``model`` of a sweep: the planar random scenes' models, then the 3D scenes."""
+
 TASK_COLUMNS: dict[str, type] = {
     "task": str, "method": str, "planner": str, "connection": str, "model": str, "n_links": int, "n_obstacles": int,
     "seed": int, "time_limit": float, "attempts": int, "scene_options": str,
@@ -118,14 +126,13 @@ def run_task(task: SweepTask, parameter_names: Sequence[str] = ()) -> dict:
     becomes a row with ``status`` "failed" and its message in ``error``.
 
     The scene is ``random_scene(n_links, n_obstacles, seed, model, **scene_options)``
-    and the plan's seed is the task's seed too, so every method meets the same
+    (or a 3D scene, :data:`SPATIAL_MODELS`) and the plan's seed is the task's seed too, so every method meets the same
     scene for a seed.
     """
     row = task.describe(parameter_names)
     begin = time.perf_counter()
     try:
-        scene = scenarios.random_scene(task.n_links, task.n_obstacles, task.seed, model=task.model,
-                                       **dict(task.scene_options))
+        scene = _scene(task)
         result = plan(scene, seed=task.seed, time_limit=task.time_limit, attempts=task.attempts,
                       **METHODS[task.method], **dict(task.params))
         measures, _ = measure(scene, result.path, result.planning_time, result.solved, result.zpm_entry)
@@ -139,6 +146,15 @@ def run_task(task: SweepTask, parameter_names: Sequence[str] = ()) -> dict:
     row["task_time"] = time.perf_counter() - begin
     row.update(_where_and_what())
     return {name: row.get(name) for name in _columns(parameter_names)}
+
+
+def _scene(task: SweepTask):
+    if task.model == "swimmer-3d":
+        return scenarios.swimmer_3d(task.n_links, task.seed)
+    if task.model == "arm-3d":
+        return scenarios.free_floating_arm(task.n_links - 1, task.seed)
+    return scenarios.random_scene(task.n_links, task.n_obstacles, task.seed, model=task.model,
+                                  **dict(task.scene_options))
 
 
 def _where_and_what() -> dict:
@@ -187,8 +203,10 @@ def grid(
     links = [as_int(n, "n_links", minimum=scenarios.MIN_RANDOM_LINKS, maximum=1000) for n in _distinct(n_links, "n_links")]
     obstacles = [as_int(k, "n_obstacles", minimum=0, maximum=50) for k in _distinct(n_obstacles, "n_obstacles")]
     seeds = [as_int(s, "seeds", minimum=0, maximum=2**32 - 1) for s in _distinct(seeds, "seeds")]
-    if model not in scenarios.RANDOM_MODELS:
-        raise ValueError(f"model must be one of {scenarios.RANDOM_MODELS}, got {model!r}")
+    if model not in MODELS:
+        raise ValueError(f"model must be one of {MODELS}, got {model!r}")
+    if model in SPATIAL_MODELS and (any(obstacles) or scene_options):
+        raise ValueError(f"the 3D scenes ({model!r}) take no obstacles (n_obstacles 0) and no scene_options")
     time_limit = as_positive(time_limit, "time_limit", MAX_TIME_LIMIT)
     attempts = as_int(attempts, "attempts", minimum=1, maximum=10_000)
     options = dict(scene_options or {})
