@@ -5,10 +5,11 @@
 //   zpm_bench [--data FILE] [--planning_out FILE] [--planning_seeds N]
 //             [--planning_time_limit S] [Google Benchmark flags]
 //
-//             [--connection_pairs N] [--connections_out FILE]
+//             [--connection_pairs N] [--connections_out FILE] [--urdf FILE]
 //
 // --planning_seeds 0 skips the planning trials, --connection_pairs 0 the
-// connector trials. Kernel timings go where
+// connector trials; --urdf adds kernels for that robot on a free base (P and
+// the ZPM step of its attitude; zpm bench passes example-robot-data's Panda). Kernel timings go where
 // --benchmark_out says (JSON with --benchmark_out_format=json).
 #include <benchmark/benchmark.h>
 
@@ -33,6 +34,9 @@
 #include "zpm/planning.hpp"
 #include "zpm/scenario.hpp"
 #include "zpm/base_integration.hpp"
+#include "zpm/spatial_connection.hpp"
+#include "zpm/urdf_robot.hpp"
+#include "zpm/zero_perturbation_step.hpp"
 #include "zpm/zpm_connector.hpp"
 #include "zpm/zpm_steering.hpp"
 
@@ -146,6 +150,42 @@ void BM_SteeringStep(benchmark::State& state) {
     if (!steering.step(theta, target, step) || ++steps % 20 == 0) theta = start;
     theta += step;
     benchmark::DoNotOptimize(theta.data());
+  }
+}
+
+// A URDF robot on a free base: every joint it has planned, at a fixed shape.
+std::shared_ptr<const SpatialTree> urdf_tree(const std::string& path) {
+  return std::make_shared<SpatialTree>(load_urdf(path, "", {}).tree);
+}
+
+Eigen::VectorXd arm_shape(int n) { return 0.5 * Eigen::VectorXd::LinSpaced(n, 0.3, n - 0.7).array().sin(); }
+
+// The whole 6 x n P(q) (Pinocchio's computeCentroidalMap does the like).
+void BM_ArmPerturbationMap(benchmark::State& state, const std::string& path) {
+  const SpatialConnection model = spatial_zero_momentum(urdf_tree(path));
+  const Eigen::VectorXd q = arm_shape(model.n_joints());
+  SpatialTreeData data(model.tree());
+  Eigen::Matrix<double, 6, Eigen::Dynamic> p(6, model.n_joints());
+  for (auto _ : state) {
+    model.perturbation_map(q, data, p);
+    benchmark::DoNotOptimize(p.data());
+  }
+}
+
+// One fourth-order zero-perturbation step of 0.05 rad keeping the attitude
+// (the arm's planning map), walking from a fixed shape, reset every 20 steps.
+void BM_ArmZpmStep(benchmark::State& state, const std::string& path) {
+  const auto model = std::make_shared<SpatialConnection>(spatial_zero_momentum(urdf_tree(path), kRotation));
+  const int n = model->n_joints();
+  const SteeringSettings settings;
+  ZeroPerturbationStep step(model, settings.max_iterations, settings.residual_tolerance, settings.rank_tolerance);
+  const Eigen::VectorXd start = arm_shape(n), direction = Eigen::VectorXd::LinSpaced(n, 1.0, -1.0);
+  Eigen::VectorXd q = start, d(n);
+  long steps = 0;
+  for (auto _ : state) {
+    if (!step.solve(q, direction, 0.05, d) || ++steps % 20 == 0) q = start;
+    q += d;
+    benchmark::DoNotOptimize(q.data());
   }
 }
 
@@ -346,7 +386,7 @@ int main(int argc, char** argv) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   int seeds = 30, connection_pairs = 1000;
   double time_limit = 10.0;
-  std::string planning_out, connections_out;
+  std::string planning_out, connections_out, urdf;
   std::vector<char*> rest{argv[0]};
   for (int i = 1; i < argc; ++i) {
     auto value = [&](const char* flag) -> const char* {
@@ -360,7 +400,12 @@ int main(int argc, char** argv) {
     else if (const char* v = value("--planning_out")) planning_out = v;
     else if (const char* v = value("--connection_pairs")) connection_pairs = std::stoi(v);
     else if (const char* v = value("--connections_out")) connections_out = v;
+    else if (const char* v = value("--urdf")) urdf = v;
     else rest.push_back(argv[i]);
+  }
+  if (!urdf.empty()) {
+    benchmark::RegisterBenchmark("BM_ArmPerturbationMap", BM_ArmPerturbationMap, urdf);
+    benchmark::RegisterBenchmark("BM_ArmZpmStep", BM_ArmZpmStep, urdf);
   }
   int rest_argc = static_cast<int>(rest.size());
   benchmark::Initialize(&rest_argc, rest.data());

@@ -154,6 +154,8 @@ void bind_models(py::module_& m) {
       .def_property_readonly("n_joints", &PerturbationMap::n_joints, "Joints.")
       .def_property_readonly("n_rows", &PerturbationMap::n_rows, "Rows of P: the base's dimension (3 or 6).")
       .def_property_readonly("n_selected", &PerturbationMap::n_selected, "Rows that count as perturbation.")
+      .def_property_readonly("components", &PerturbationMap::components,
+                             "Bit mask of the rows that count: planar 1 x, 2 y, 4 psi; spatial 1 v_x .. 32 omega_z.")
       .def(
           "base_displacement",
           [](const PerturbationMap& map, const py::handle& path_in) {
@@ -168,7 +170,6 @@ void bind_models(py::module_& m) {
   py::class_<Model, PerturbationMap, ModelPtr>(m, "PerturbationModel",
                               "A chain with its perturbation map P(theta): joint rates to base body velocity.")
       .def_property_readonly("chain", &Model::chain, "The chain.")
-      .def_property_readonly("components", &Model::components, "Bit mask of the base components (1 x, 2 y, 4 psi).")
       .def_property_readonly(
           "parameters",
           [](const Model& model) {

@@ -131,7 +131,6 @@ void bind_spatial(py::module_& m) {
 
   py::class_<SpatialConnection, PerturbationMap, std::shared_ptr<SpatialConnection>>(
       m, "SpatialConnection", "A tree's perturbation map (zero momentum or drag) as a PerturbationMap, for planning.")
-      .def_property_readonly("components", &SpatialConnection::components, "Bit mask of the rows that count.")
       .def_property_readonly("length_scale", &SpatialConnection::length_scale,
                              "The robot's reach: the longest sum of joint offsets to the root.")
       .def_property_readonly("parameters", &SpatialConnection::parameters, "Physical constants, by name.")

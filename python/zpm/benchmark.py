@@ -55,7 +55,7 @@ def find_binary(explicit: str | None) -> Path:
 
 
 def run_zpm_bench(binary: Path, seeds: int, time_limit: float, min_time: float, repetitions: int,
-                  connection_pairs: int) -> tuple[list, list, dict | None]:
+                  connection_pairs: int, urdf: Path | None = None) -> tuple[list, list, dict | None]:
     with tempfile.TemporaryDirectory() as tmp:
         kernels, planning = Path(tmp) / "kernels.json", Path(tmp) / "planning.json"
         connections = Path(tmp) / "connections.json"
@@ -72,7 +72,7 @@ def run_zpm_bench(binary: Path, seeds: int, time_limit: float, min_time: float, 
             f"--planning_out={planning}",
             f"--connection_pairs={connection_pairs}",
             f"--connections_out={connections}",
-        ]
+        ] + ([f"--urdf={urdf}"] if urdf else [])
         subprocess.run(command, check=True, stdout=sys.stderr)
         rows = json.loads(kernels.read_text())["benchmarks"]
         # The median aggregate of each kernel; with one repetition Google
@@ -117,18 +117,29 @@ def api_timings(repeat: int = 7) -> dict:
 PANDA_URDF = "panda_description/urdf/panda.urdf"
 
 
+def panda_urdf() -> Path | None:
+    """example-robot-data's Panda, if installed."""
+    from .robots import example_robot_urdf
+
+    try:
+        return example_robot_urdf(PANDA_URDF)
+    except FileNotFoundError:
+        return None
+
+
 def robot_timings(repeat: int = 7) -> dict | None:
     """Seconds per call of P(q) for example-robot-data's Panda (7 joints) from Python: zpm's
     ``FreeFloatingRobot.perturbation_map`` and Pinocchio's ``computeCentroidalMap`` (the matrix P is
     solved from) on the same robot and configuration. None without Pinocchio or example-robot-data."""
-    from .robots import FreeFloatingRobot, example_robot_urdf
+    from .robots import FreeFloatingRobot
 
     try:
         import pinocchio as pin
-
-        urdf = str(example_robot_urdf(PANDA_URDF))
-    except (ImportError, FileNotFoundError):
+    except ImportError:
         return None
+    if panda_urdf() is None:
+        return None
+    urdf = str(panda_urdf())
     robot = FreeFloatingRobot.from_urdf(urdf)
     model = pin.buildModelFromUrdf(urdf, pin.JointModelFreeFlyer())
     locked = [model.getJointId(name) for name in model.names[2:] if name not in robot.joint_names]
@@ -281,6 +292,18 @@ def targets(kernels: list, planning: list, python: dict, api: dict, connections:
                         f" us (Pinocchio {robot['pinocchio_version']}): {ratio:.2f}x",
             "met": ratio <= 3.0,
         })
+        if any(row["name"] == "BM_ArmPerturbationMap" for row in kernels):
+            # Pinocchio's time includes its Python call (a few hundred ns), so this ratio flatters zpm;
+            # the like-for-like one above decides the target.
+            compiled = kernel(kernels, "BM_ArmPerturbationMap") * 1e-9 / robot["pinocchio_centroidal_map_s"]
+            out.append({
+                "target": "P(q) of the Panda compiled (zpm_bench) against computeCentroidalMap from Python "
+                          "(reported; Pinocchio's C++ library is not linked here)",
+                "measured": f"{kernel(kernels, 'BM_ArmPerturbationMap') / 1e3:.2f} us against "
+                            f"{robot['pinocchio_centroidal_map_s'] * 1e6:.2f} us: {compiled:.2f}x; one attitude-keeping "
+                            f"ZPM step of 0.05 rad {kernel(kernels, 'BM_ArmZpmStep') / 1e3:.1f} us",
+                "met": compiled <= 3.0,
+            })
     if throughput is not None:
         one, two = throughput["1"], throughput["2"]
         out.append({
@@ -364,7 +387,7 @@ def markdown(results: dict) -> str:
 def run(out: Path, binary: str | None, seeds: int, time_limit: float, min_time: float, repetitions: int,
         command: str, connection_pairs: int = 1000, sweep_plans: int = 400) -> dict:
     kernels, planning, connections = run_zpm_bench(find_binary(binary), seeds, time_limit, min_time, repetitions,
-                                                   connection_pairs)
+                                                   connection_pairs, panda_urdf())
     # As many timed batches of each Python call as Google Benchmark repetitions (at least 3).
     python, api = python_timings(max(3, repetitions)), api_timings(max(3, repetitions))
     throughput = sweep_throughput(sweep_plans) if sweep_plans else None

@@ -272,6 +272,7 @@ def dof_figure(table: Sequence[Mapping], path: Path) -> list[Path]:
     :func:`zpm.dof_study.cell_table`); time and rotation on logarithmic axes.
     """
     models = sorted({c["model"] for c in table})
+    joints = sorted({c["n_joints"] for c in table})
     methods = [m for m in COLOURS if any(c["method"] == m for c in table)]
     fig, axes = plt.subplots(3, len(models), figsize=(3.6 * len(models) + 1, 8), sharex=True, squeeze=False)
     for column, model in enumerate(models):
@@ -288,6 +289,7 @@ def dof_figure(table: Sequence[Mapping], path: Path) -> list[Path]:
         axes[1, column].set_yscale("log")
         axes[2, column].set_yscale("log")
         axes[2, column].set_xlabel("joints")
+        axes[2, column].set_xticks(joints)
         for ax in axes[:, column]:
             ax.grid(alpha=0.3, which="both")
     axes[0, 0].set_ylabel("success (share of scenes)")

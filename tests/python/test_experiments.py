@@ -162,6 +162,10 @@ def test_bench_command_at_a_tiny_size(tmp_path):
     throughput = results["sweep_throughput"]
     assert throughput["1"]["plans"] == throughput["2"]["plans"] == 4 and throughput["speedup"] > 0
     assert any(t["target"].startswith("sweep scheduling overhead") for t in results["targets"])
+    from zpm.benchmark import panda_urdf
+
+    if panda_urdf() is not None:  # the 7-joint arm's kernels
+        assert {"BM_ArmPerturbationMap", "BM_ArmZpmStep"} <= {k["name"] for k in results["kernels"]}
 
 
 def test_layouts_command(tmp_path):

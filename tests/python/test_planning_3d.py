@@ -106,3 +106,31 @@ def test_bad_robot_arguments_are_refused():
         rod_chain(0)
     with pytest.raises(ValueError, match="joint_limits"):
         zpm.JointLimits(np.array([[1.0, -1.0]]))
+
+
+def bracket_rank(robot, q, h=1e-5) -> tuple[int, int]:
+    """Ranks of the ZPM distribution at q and of it with its first Lie brackets, the fields being
+    X_v(q) = Proj_ZPM(q) v for a basis v of the ZPM at q; brackets by central differences."""
+    rows = [zpm.SPATIAL_COMPONENTS.index(c) for c in robot.components]
+    n = robot.n_joints
+
+    def field(at, v):
+        s = robot.perturbation_map(at)[rows]
+        return v - s.T @ np.linalg.solve(s @ s.T, s @ v)
+
+    basis = np.linalg.svd(robot.perturbation_map(q)[rows])[2][len(rows):]
+    jacobians = [np.column_stack([(field(q + h * e, v) - field(q - h * e, v)) / (2 * h) for e in np.eye(n)])
+                 for v in basis]
+    fields = [field(q, v) for v in basis]
+    brackets = [jacobians[j] @ fields[i] - jacobians[i] @ fields[j]
+                for i in range(len(basis)) for j in range(i + 1, len(basis))]
+    return np.linalg.matrix_rank(np.column_stack(fields), 1e-8), np.linalg.matrix_rank(
+        np.column_stack(fields + brackets), 1e-6)
+
+
+def test_first_brackets_span_for_the_swimmer_but_not_past_the_centre_of_mass_for_the_free_floater():
+    q = np.random.default_rng(0).uniform(-1.0, 1.0, 10)
+    swimmer = zpm.robots.viscous_rod_chain(10, link_length=1 / 11)
+    assert bracket_rank(swimmer, q) == (4, 10)
+    floating = rod_chain(10, link_length=1 / 11)
+    assert bracket_rank(floating, q) == (4, 7)  # three directions lost to the base-frame centre of mass

@@ -58,8 +58,9 @@ namespace zpm {
      alpha of a goal state and the straight hop to it is valid. The hop is
      off the ZPM, the one place the plan perturbs the base (the paper's
      "access to the ZPM"); among the valid hops from that vertex the one of
-     least induced base displacement (|(x, y)| / body length + |psi|,
-     integrated) is taken.
+     least induced base displacement (PerturbationMap::base_displacement:
+     translation in the model's length scale plus rotation, integrated) is
+     taken.
    The solution path is dense: its consecutive states are single steering
    (or connection) steps, so the straight motion between them is what the
    robot executes; in hop mode its last segment is the hop. Reverse it for

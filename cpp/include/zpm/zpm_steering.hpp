@@ -11,9 +11,9 @@
 #include <functional>
 #include <memory>
 
-#include "zpm/perturbation_map.hpp"
 #include "zpm/null_space.hpp"
 #include "zpm/parameters.hpp"
+#include "zpm/perturbation_map.hpp"
 #include "zpm/types.hpp"
 #include "zpm/zero_perturbation_step.hpp"
 
