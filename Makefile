@@ -9,13 +9,9 @@ JOBS ?= $(shell nproc)
 DEBIAN_PACKAGES := g++ make cmake pkg-config python3-venv python3-dev \
   libeigen3-dev libompl-dev libfcl-dev libboost-serialization-dev \
   libboost-filesystem-dev libboost-system-dev libgtest-dev libbenchmark-dev \
-  nlohmann-json3-dev liburdfdom-dev ccache
+  nlohmann-json3-dev liburdfdom-dev
 SOURCES := $(shell find cpp python -type f -not -name '*.pyc') CMakeLists.txt pyproject.toml
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
-# The C++ core is compiled with the same flags for the tests and for the
-# package: ccache compiles it once. Recursive (=): looked up when a recipe
-# runs, after `deps` has installed it.
-CCACHE = $(if $(shell command -v ccache),-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 
 .PHONY: all deps test-deps install ctest pytest test sanitize demo bench clean
 
@@ -43,12 +39,11 @@ $(VENV)/.test-deps: $(VENV)/.deps
 
 install: $(VENV)/.installed
 $(VENV)/.installed: $(VENV)/.deps $(SOURCES)
-	$(PY) -m pip install -q --no-build-isolation --no-deps -Ccmake.define.CMAKE_BUILD_PARALLEL_LEVEL=$(JOBS) \
-	  $(patsubst -D%,-Ccmake.define.%,$(CCACHE)) .
+	$(PY) -m pip install -q --no-build-isolation --no-deps -Ccmake.define.CMAKE_BUILD_PARALLEL_LEVEL=$(JOBS) .
 	touch $@
 
 ctest: $(VENV)/.deps
-	cmake -S . -B build/ctest -DCMAKE_BUILD_TYPE=Release -DZPM_BUILD_TESTS=ON -DZPM_BUILD_PYTHON=OFF $(CCACHE)
+	cmake -S . -B build/ctest -DCMAKE_BUILD_TYPE=Release -DZPM_BUILD_TESTS=ON -DZPM_BUILD_PYTHON=OFF
 	cmake --build build/ctest -j $(JOBS)
 	cd build/ctest && ctest --output-on-failure -j $(JOBS)
 
