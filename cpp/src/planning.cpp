@@ -42,14 +42,19 @@ ob::PlannerPtr make_planner(const PlanRequest& request, const ob::SpaceInformati
   throw std::invalid_argument("unknown planner '" + request.planner + "' (known: " + known + ")");
 }
 
-// Rows of the path with every straight segment cut into pieces of at most
-// resolution; entry (an index into states) is mapped to the dense index.
-RowMatrix densify(const std::vector<Eigen::VectorXd>& states, double resolution, std::size_t& entry) {
+// Rows of the path with its straight segments cut into pieces of at most
+// resolution, except those of the ZPM part (from states[entry] on, when
+// on_zpm); entry is mapped to the dense index. Each ZPM segment is a
+// zero-perturbation step, whose base motion vanishes over the whole chord
+// only: a state cut in between lies off the ZPM (by 1e-5 rad in the middle of
+// a 0.05-rad step of a 10-joint spatial chain, measured).
+RowMatrix densify(const std::vector<Eigen::VectorXd>& states, double resolution, bool on_zpm, std::size_t& entry) {
   std::vector<Eigen::VectorXd> rows{states.front()};
   std::size_t dense_entry = 0;
   for (std::size_t k = 1; k < states.size(); ++k) {
     const Eigen::VectorXd delta = states[k] - states[k - 1];
-    const int pieces = std::max(1, static_cast<int>(std::ceil(delta.norm() / resolution - 1e-9)));
+    const int pieces =
+        on_zpm && k > entry ? 1 : std::max(1, static_cast<int>(std::ceil(delta.norm() / resolution - 1e-9)));
     for (int p = 1; p < pieces; ++p) rows.push_back(states[k - 1] + (static_cast<double>(p) / pieces) * delta);
     rows.push_back(states[k]);  // exactly, so that the path ends on the goal shape
     if (k == entry) dense_entry = rows.size() - 1;
@@ -152,7 +157,7 @@ PlanOutcome plan_once(const PlanRequest& request) {
     states.insert(states.begin(), start);
     if (zpm) ++entry;
   }
-  outcome.path = densify(states, resolution, entry);
+  outcome.path = densify(states, resolution, zpm != nullptr, entry);
   outcome.zpm_entry = static_cast<int>(entry);
   outcome.exact = zpm != nullptr && entry == 0;
   if (zpm) outcome.smoothing_reduction = zpm->getSmoothingReduction();

@@ -63,7 +63,7 @@ def check_parameters(planner: str = "zpm-rrt", **params) -> None:
 
 
 DEFAULT_DT: float = float(planner_parameters("zpm-rrt")["dt"].default)
-"""ZPM-RRT's default steering step (rad), also the resolution of returned paths."""
+"""ZPM-RRT's default steering step (rad), also the resolution of returned paths off the ZPM."""
 
 DEFAULT_MAX_ARC: float = float(planner_parameters("zpm-rrt")["max_extension"].default)
 """ZPM-RRT's default cap on one extension's arc (rad), also :func:`steer_along_zpm`'s."""
@@ -342,7 +342,7 @@ _MEANINGS = {
     "alpha": "hop mode: distance (rad) to a start shape at which the search hops over",
     "connect_radius": "exact mode: distance (rad) at which two trees try an exact connection",
     "connection": '"exact" (the path is on the ZPM throughout) or "hop" (the paper\'s straight hop)',
-    "dt": "steering step (rad), also the resolution of the returned path",
+    "dt": "steering step (rad), also the resolution of the returned path off the ZPM",
     "goal_bias": "probability of sampling one of the planner's goal states (a start shape)",
     "max_extension": "cap on one extension's arc (rad)",
     "smoothing_passes": "passes of ZPM smoothing (shortcuts by exact connections)",

@@ -1,9 +1,10 @@
 // ZPMRRT on a 3D robot: the planner, written against PerturbationMap and
 // ShapeValidity, plans on the six-row map of a spatial tree as on a planar
 // chain, and the base's attitude, integrated afresh along the returned path
-// with fine substeps, does not change.
+// with fine substeps, does not change anywhere along it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "zpm/planning.hpp"
@@ -54,15 +55,21 @@ TEST(SpatialPlanning, ExactPlansKeepTheBasesAttitude) {
   request.starts = RowMatrix(4, n);
   for (Eigen::Index r = 0; r < request.starts.rows(); ++r)
     request.starts.row(r) = request.goal.transpose() + 0.6 * RowMatrix::NullaryExpr(1, n, [&] { return unit(rng); });
-  request.params = {{"connection", "exact"}};
+  // Steps of 0.05 rad: a step's drift is O(dt^5), and single 0.1-rad steps of
+  // this chain turn the base by up to 1.7e-8 rad (measured), so that a path
+  // of a few dozen could reach the bound; at 0.05 they turn it by < 1e-9.
+  request.params = {{"connection", "exact"}, {"dt", "0.05"}};
   request.time_limit = 20.0;  // the sanitized build is several times slower
   const PlanOutcome outcome = plan_once(request);
   ASSERT_TRUE(outcome.solved) << outcome.status;
   EXPECT_TRUE(outcome.exact);
   EXPECT_EQ((outcome.path.row(0) - request.starts.row(outcome.start_index)).norm(), 0.0);
   EXPECT_LT((outcome.path.bottomRows<1>().transpose() - request.goal).norm(), 1e-12);
+  // Along the whole path, not only at its end.
   const std::vector<Pose3> poses = integrate_base(*model, outcome.path, Pose3::identity(), 2e-4);
-  EXPECT_LT(log(poses.back()).tail<3>().norm(), 1e-7);
+  double turned = 0.0;
+  for (const Pose3& pose : poses) turned = std::max(turned, log(pose).tail<3>().norm());
+  EXPECT_LT(turned, 1e-7);
   // Its position is not held (the arm moves the centre of mass): it does move.
   EXPECT_GT(poses.back().translation.norm(), 1e-3);
 }

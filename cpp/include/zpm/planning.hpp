@@ -27,7 +27,7 @@ struct PlanRequest {
   std::map<std::string, std::string> params;  // planner parameters by their declared names (planner_parameters)
   std::uint32_t seed = 0;
   double time_limit = 10.0;                   // seconds
-  double resolution = 0.0;                    // rad; straight segments are cut to this length (0: ZPM-RRT's dt)
+  double resolution = 0.0;                    // rad; segments off the ZPM are cut to this length (0: ZPM-RRT's dt)
   std::function<bool()> interrupt;            // polled by the planner; true stops it
 };
 
