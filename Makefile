@@ -37,15 +37,19 @@ $(VENV)/.test-deps: $(VENV)/.deps
 	$(PY) -m pip install -q pytest pytest-xdist scipy hypothesis pin example-robot-data "mujoco>=3.3,<4"
 	touch $@
 
+# One Release build serves the package and the C++ tests: make ctest adds the
+# tests to the build pip made, so the core compiles once, not twice.
+BUILD := build/release
 install: $(VENV)/.installed
 $(VENV)/.installed: $(VENV)/.deps $(SOURCES)
-	$(PY) -m pip install -q --no-build-isolation --no-deps -Ccmake.define.CMAKE_BUILD_PARALLEL_LEVEL=$(JOBS) .
+	$(PY) -m pip install -q --no-build-isolation --no-deps -Cbuild-dir=$(BUILD) \
+	  -Ccmake.define.CMAKE_BUILD_PARALLEL_LEVEL=$(JOBS) .
 	touch $@
 
-ctest: $(VENV)/.deps
-	cmake -S . -B build/ctest -DCMAKE_BUILD_TYPE=Release -DZPM_BUILD_TESTS=ON -DZPM_BUILD_PYTHON=OFF
-	cmake --build build/ctest -j $(JOBS)
-	cd build/ctest && ctest --output-on-failure -j $(JOBS)
+ctest: install
+	cmake -S . -B $(BUILD) -DZPM_BUILD_TESTS=ON
+	cmake --build $(BUILD) -j $(JOBS)
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # The tests in parallel (pytest-xdist), then the few that time themselves alone.
 pytest: install $(VENV)/.test-deps
@@ -60,6 +64,11 @@ test: ctest pytest sanitize
 # needs it loaded first); leak checking is off there, CPython keeps objects at
 # exit. -O1 -g1: AddressSanitizer's advice, with line tables for its stack
 # traces, and a faster build than -O2 -g.
+# Not sanitized: the bench and examples, and the three slowest tests (120 of the
+# 165 s of sanitized ctest): the connector's statistics over 20 and 40 random
+# pairs, through the paths its other tests take once, and the hop test, whose
+# time goes to its own Euler reference, not to the planner.
+SANITIZE_SKIP := bench|example|ConnectsRandomPairs|AbandonsCurvesThatCollide|HopModeTakesTheHop
 SAN_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 sanitize: $(VENV)/.deps
 	cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
@@ -67,7 +76,7 @@ sanitize: $(VENV)/.deps
 	  -DZPM_BUILD_PYTHON=ON -DPython_EXECUTABLE=$(abspath $(PY)) \
 	  -Dpybind11_DIR=$$($(PY) -m pybind11 --cmakedir)
 	cmake --build build/sanitize -j $(JOBS) --target zpm_tests zpm_allocation_tests _core  # not the bench or examples
-	cd build/sanitize && $(SAN_ENV) ctest --output-on-failure -j $(JOBS) -E 'bench|example'
+	cd build/sanitize && $(SAN_ENV) ctest --output-on-failure -j $(JOBS) -E '$(SANITIZE_SKIP)'
 	rm -rf build/sanitize/python && mkdir -p build/sanitize/python && cp -r python/zpm build/sanitize/python/ && \
 	  cp build/sanitize/_core*.so build/sanitize/python/zpm/
 	ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
@@ -78,7 +87,7 @@ demo: install
 	$(PY) -m zpm demo
 
 bench: install ctest $(VENV)/.test-deps
-	$(PY) -m zpm bench --binary build/ctest/zpm_bench --out bench/results
+	$(PY) -m zpm bench --binary $(BUILD)/zpm_bench --out bench/results
 
 clean:
 	rm -rf build $(VENV) zpm-out

@@ -44,7 +44,7 @@ def bench_target(n_joints: int) -> np.ndarray:
 
 def find_binary(explicit: str | None) -> Path:
     """zpm_bench: the given path, the copy installed with the package, or a source-tree build."""
-    candidates = [Path(explicit)] if explicit else [Path(__file__).with_name("zpm_bench"), Path("build/ctest/zpm_bench")]
+    candidates = [Path(explicit)] if explicit else [Path(__file__).with_name("zpm_bench"), Path("build/release/zpm_bench")]
     for path in candidates:
         if path.is_file() and os.access(path, os.X_OK):
             return path

@@ -149,7 +149,7 @@ def run_all(args) -> int:
     begin = time.monotonic()
     lines = [one_line("tracking", experiments.run_tracking(out))]
     lines.append(one_line("emplacement", experiments.run_emplacement(
-        out, trials=args.trials, seed=args.seed, time_limit=args.time_limit, attempts=args.attempts, jobs=args.jobs)))
+        out, obstacles=tuple(args.obstacles), trials=args.trials, seed=args.seed, time_limit=args.time_limit, attempts=args.attempts, jobs=args.jobs)))
     lines.append(one_line("tvlqr", experiments.run_tvlqr(
         out, trials=args.trials, seed=args.seed, time_limit=args.time_limit, attempts=args.attempts,
         iterations=args.iterations, samples=args.samples, sweep_seeds=args.sweep_seeds, jobs=args.jobs)))
@@ -283,17 +283,21 @@ def build_parser() -> argparse.ArgumentParser:
     command("demo", "ZPM-RRT and RRT on the 3-obstacle emplacement: table, data, figures", run_demo, trials=3,
             planning=True)
     command("tracking", "Section IV / Fig. 1: hand tracking with pinv(J) and with pinv([J; P])", run_tracking)
-    emplacement = command("emplacement", "Section VI / Figs. 2-3: ZPM-RRT and RRT emplacement trials",
-                          run_emplacement, trials=30, planning=True)
-    emplacement.add_argument("--obstacles", type=obstacle_count, nargs="+", default=[1, 2, 3],
-                             help="obstacle layouts (default: 1 2 3)")
+    def layouts_option(sub: argparse.ArgumentParser) -> None:
+        sub.add_argument("--obstacles", type=obstacle_count, nargs="+", default=[1, 2, 3],
+                         help="emplacement obstacle layouts (default: 1 2 3)")
+
+    layouts_option(command("emplacement", "Section VI / Figs. 2-3: ZPM-RRT and RRT emplacement trials",
+                           run_emplacement, trials=30, planning=True))
     tvlqr = command("tvlqr", "Section VI / Figs. 4-6: iterative TVLQR against ZPM-RRT, no obstacles, and TVLQR's "
                     "base-weight sweep", run_tvlqr, trials=30, planning=True)
     tvlqr_options(tvlqr)
     figures = commands.add_parser("figures", help="redraw every figure and animation from saved results")
     figures.add_argument("--out", default="zpm-out", help="results directory (default: zpm-out)")
     figures.set_defaults(run=run_figures)
-    tvlqr_options(command("all", "every experiment at the paper's size", run_all, trials=30, planning=True))
+    every = command("all", "every experiment at the paper's size", run_all, trials=30, planning=True)
+    layouts_option(every)
+    tvlqr_options(every)
     layouts = commands.add_parser("layouts", help="picture of the emplacement layouts (goal, starts, obstacles)")
     layouts.add_argument("--out", default="zpm-out", help="output directory (default: zpm-out)")
     layouts.set_defaults(run=run_layouts)
@@ -344,7 +348,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     bench = commands.add_parser("bench", help="zpm_bench kernels, numpy comparison, planning trials")
     bench.add_argument("--out", default="bench/results", help="output directory (default: bench/results)")
-    bench.add_argument("--binary", help="path of zpm_bench (default: the installed copy, else build/ctest/zpm_bench)")
+    bench.add_argument("--binary", help="path of zpm_bench (default: the installed copy, else build/release/zpm_bench)")
     bench.add_argument("--planning-seeds", type=non_negative_int, default=30,
                        help="planning seeds per scenario and planner (default 30; 0 skips)")
     bench.add_argument("--time-limit", type=positive_float, default=10.0, help="seconds per planning attempt (default 10)")
