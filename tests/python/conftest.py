@@ -35,12 +35,10 @@ def golden():
 
 @pytest.fixture(scope="session")
 def smoke_results(tmp_path_factory):
-    """One folder with tiny runs of `zpm emplacement` (1 obstacle, 2 seeds) and `zpm tvlqr` (2 seeds, 1 swept)."""
+    """One folder with a tiny run of `zpm all`: tracking, emplacement (1 obstacle, 2 seeds), TVLQR (2 seeds, 1 swept)."""
     from zpm.cli import main
 
     out = tmp_path_factory.mktemp("smoke")
-    assert main(["emplacement", "--out", str(out), "--obstacles", "1", "--trials", "2", "--time-limit", "5",
-                 "--jobs", "2"]) == 0
-    assert main(["tvlqr", "--out", str(out), "--trials", "2", "--iterations", "3", "--samples", "30",
-                 "--sweep-seeds", "1", "--time-limit", "5", "--attempts", "1", "--jobs", "2"]) == 0
+    assert main(["all", "--out", str(out), "--obstacles", "1", "--trials", "2", "--time-limit", "5", "--attempts", "1",
+                 "--iterations", "3", "--samples", "30", "--sweep-seeds", "1", "--jobs", "2"]) == 0
     return out

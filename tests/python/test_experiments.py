@@ -47,14 +47,13 @@ def test_tvlqr_command_and_its_sweep(smoke_results):
     assert "| tvlqr | tvlqr |" in summary and "TVLQR base-weight sweep" in summary
 
 
-def test_tracking_command_reports_bare_and_damped(tmp_path):
-    assert main(["tracking", "--out", str(tmp_path)]) == 0
-    tracking = json.loads((tmp_path / "tracking.json").read_text())
+def test_tracking_command_reports_bare_and_damped(smoke_results):
+    tracking = json.loads((smoke_results / "tracking.json").read_text())
     assert {t["method"] for t in tracking["trials"]} == {"kinematic", "dynamics-aware"}
     assert {t["inverse"] for t in tracking["trials"]} == {"bare", "damped"}
     for name in ("fig1_tracking.png", "tracking.gif"):
-        assert (tmp_path / name).stat().st_size > 500
-    assert "| dynamics-aware | bare | off | 0.45 |" in (tmp_path / "summary.md").read_text()
+        assert (smoke_results / name).stat().st_size > 500
+    assert "| dynamics-aware | bare | off | 0.45 |" in (smoke_results / "summary.md").read_text()
 
 
 def test_tvlqr_reaches_the_goal_and_a_base_weight_buys_less_drift():
@@ -136,13 +135,13 @@ def test_an_interrupted_run_leaves_an_incomplete_marker(tmp_path, monkeypatch):
     assert main(["figures", "--out", str(tmp_path)]) == 2
 
 
-def test_all_command_at_a_tiny_size(tmp_path):
-    # Seed 1: seed 0 draws the one U-shape no ZPM curve reaches (README, Measured performance).
-    assert main(["all", "--out", str(tmp_path), "--trials", "1", "--seed", "1", "--time-limit", "1", "--attempts", "1",
-                 "--iterations", "3", "--samples", "30", "--sweep-seeds", "1"]) == 0
-    for name in ("tracking.json", "emplacement.json", "tvlqr.json", "summary.md", "fig1_tracking.png",
+def test_all_command_writes_every_experiment(smoke_results):
+    # smoke_results is `zpm all`; one summary holds the three experiments.
+    summary = (smoke_results / "summary.md").read_text()
+    assert "dynamics-aware" in summary and "emplacement, 1 obstacle" in summary and "| tvlqr | tvlqr |" in summary
+    for name in ("tracking.json", "emplacement.json", "tvlqr.json", "fig1_tracking.png",
                  "fig3_emplacement_displacement.png", "fig5_tvlqr_displacement.png"):
-        assert (tmp_path / name).exists(), name
+        assert (smoke_results / name).exists(), name
 
 
 def test_bench_command_at_a_tiny_size(tmp_path):
