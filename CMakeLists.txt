@@ -34,6 +34,9 @@ find_package(fcl REQUIRED)
 find_package(ompl REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(urdfdom REQUIRED)
+# qhull (reentrant), for the convex hulls of collision meshes: Debian ships no CMake config for it.
+find_library(QHULL_R_LIBRARY qhull_r REQUIRED)
+find_path(QHULL_INCLUDE_DIR libqhull_r/qhull_ra.h REQUIRED)
 
 add_library(zpm_core STATIC
   cpp/src/chain.cpp
@@ -46,6 +49,8 @@ add_library(zpm_core STATIC
   cpp/src/urdf_robot.cpp
   cpp/src/base_integration.cpp
   cpp/src/shape_validity.cpp
+  cpp/src/collision_shape.cpp
+  cpp/src/spatial_collision_world.cpp
   cpp/src/collision_world.cpp
   cpp/src/ompl_space.cpp
   cpp/src/parameters.cpp
@@ -60,15 +65,17 @@ add_library(zpm_core STATIC
 target_include_directories(zpm_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include
   ${OMPL_INCLUDE_DIRS})
-target_include_directories(zpm_core PRIVATE ${urdfdom_INCLUDE_DIRS})
-target_link_libraries(zpm_core PUBLIC Eigen3::Eigen fcl ${OMPL_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json ${urdfdom_LIBRARIES})
+target_include_directories(zpm_core PRIVATE ${urdfdom_INCLUDE_DIRS} ${QHULL_INCLUDE_DIR})
+target_link_libraries(zpm_core PUBLIC Eigen3::Eigen fcl ${OMPL_LIBRARIES}
+                      PRIVATE nlohmann_json::nlohmann_json ${urdfdom_LIBRARIES} ${QHULL_R_LIBRARY})
 target_compile_options(zpm_core PRIVATE -Wall -Wextra)
 
 if(ZPM_BUILD_PYTHON)
   find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
   find_package(pybind11 CONFIG REQUIRED)
   pybind11_add_module(_core cpp/bindings/module.cpp cpp/bindings/bind_models.cpp cpp/bindings/bind_collision.cpp
-                      cpp/bindings/bind_planning.cpp cpp/bindings/bind_scenarios.cpp cpp/bindings/bind_spatial.cpp)
+                      cpp/bindings/bind_planning.cpp cpp/bindings/bind_scenarios.cpp cpp/bindings/bind_spatial.cpp
+                      cpp/bindings/bind_spatial_collision.cpp)
   target_link_libraries(_core PRIVATE zpm_core)
   install(TARGETS _core LIBRARY DESTINATION zpm)
 endif()
@@ -100,6 +107,7 @@ if(ZPM_BUILD_TESTS)
     tests/cpp/test_spatial_tree.cpp
     tests/cpp/test_spatial_planning.cpp
     tests/cpp/test_spatial_connection.cpp
+    tests/cpp/test_spatial_collision.cpp
     tests/cpp/test_chain.cpp
     tests/cpp/test_connection.cpp
     tests/cpp/test_null_space.cpp

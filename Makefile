@@ -9,7 +9,7 @@ JOBS ?= $(shell nproc)
 DEBIAN_PACKAGES := g++ make cmake pkg-config python3-venv python3-dev \
   libeigen3-dev libompl-dev libfcl-dev libboost-serialization-dev \
   libboost-filesystem-dev libboost-system-dev libgtest-dev libbenchmark-dev \
-  nlohmann-json3-dev liburdfdom-dev
+  nlohmann-json3-dev liburdfdom-dev libqhull-dev
 SOURCES := $(shell find cpp python -type f -not -name '*.pyc') CMakeLists.txt pyproject.toml
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 

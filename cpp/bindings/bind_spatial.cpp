@@ -1,4 +1,5 @@
 // Spatial trees on a floating base (3D robots) and URDF input.
+#include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
 #include <memory>
@@ -152,12 +153,22 @@ void bind_spatial(py::module_& m) {
       },
       py::arg("tree"), py::arg("lengths"), py::arg("drag_ratio"), py::arg("radius"), py::arg("components"),
       "Resistive-force theory for bodies that are rods along their x axes (see zpm/spatial_connection.hpp).");
+  m.def(
+      "with_base_body",
+      [](const SpatialTree& tree, double mass, const Eigen::Vector3d& com, const Eigen::Matrix3d& inertia) {
+        return std::make_shared<SpatialTree>(with_base_body(tree, BodyInertia{mass, com, inertia}));
+      },
+      py::arg("tree"), py::arg("mass"), py::arg("com"), py::arg("inertia"),
+      "The tree with a body (mass, centre of mass in the base frame, inertia about it) fixed to its base.");
   py::class_<UrdfRobot>(m, "UrdfRobot", "A SpatialTree read from a URDF file, with its joint and body names.")
       .def_property_readonly("tree", [](const UrdfRobot& robot) { return std::make_shared<SpatialTree>(robot.tree); },
                              "The tree.")
       .def_readonly("joint_names", &UrdfRobot::joint_names, "Name of each planned joint, in q's order.")
-      .def_readonly("body_names", &UrdfRobot::body_names, "URDF link of each body (0: the root).");
+      .def_readonly("body_names", &UrdfRobot::body_names, "URDF link of each body (0: the root).")
+      .def_readonly("joint_limits", &UrdfRobot::joint_limits, "(lower, upper) per planned joint, (n_joints, 2).")
+      .def_readonly("collision", &UrdfRobot::collision, "Collision shapes of the links, on their bodies.");
   m.def("load_urdf", &load_urdf, py::arg("path"), py::arg("base_link"), py::arg("joints"),
+        py::arg("with_collision") = false, py::arg("package_dirs") = std::vector<std::string>{},
         "Read a URDF file into a floating-base SpatialTree (see zpm/urdf_robot.hpp).");
 }
 

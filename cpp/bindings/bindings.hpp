@@ -10,5 +10,6 @@ void bind_collision(pybind11::module_& m);   // the collision world
 void bind_planning(pybind11::module_& m);    // planning, parameters, steering, connections
 void bind_scenarios(pybind11::module_& m);   // the Scenario type and the paper's scenes
 void bind_spatial(pybind11::module_& m);     // 3D floating-base trees and URDF input
+void bind_spatial_collision(pybind11::module_& m);  // 3D collision shapes and worlds
 
 }  // namespace zpm::bindings

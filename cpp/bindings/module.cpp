@@ -14,4 +14,5 @@ PYBIND11_MODULE(_core, m) {
   zpm::bindings::bind_planning(m);
   zpm::bindings::bind_scenarios(m);
   zpm::bindings::bind_spatial(m);
+  zpm::bindings::bind_spatial_collision(m);
 }

@@ -228,28 +228,12 @@ int CollisionWorld::certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, 
   return verdict;
 }
 
-bool CollisionWorld::certify_recursive(const Eigen::VectorXd& a, const Eigen::VectorXd& b, int depth, Query& query,
-                                       double from, double to, double* last_valid) const {
-  const int verdict = certify(a, b, query);
-  if (verdict == 1) {
-    if (last_valid) *last_valid = to;
-    return true;
-  }
-  if (verdict == 0 || depth == kMaxBisections) return false;
-  const Eigen::VectorXd mid = 0.5 * (a + b);
-  const double middle = 0.5 * (from + to);
-  return certify_recursive(a, mid, depth + 1, query, from, middle, last_valid) &&
-         certify_recursive(mid, b, depth + 1, query, middle, to, last_valid);
-}
-
 bool CollisionWorld::is_motion_valid(const Eigen::Ref<const Eigen::VectorXd>& a,
                                      const Eigen::Ref<const Eigen::VectorXd>& b, ShapeValidity::Query& scratch,
                                      double* last_valid) const {
   auto& query = static_cast<Query&>(scratch);
-  if (last_valid) *last_valid = 0.0;
-  // Joint limits: the box is convex, so valid ends bound the whole motion.
-  if (!is_valid(a, query) || !is_valid(b, query)) return false;
-  return certify_recursive(a, b, 0, query, 0.0, 1.0, last_valid);
+  auto part = [&](const Eigen::VectorXd& from, const Eigen::VectorXd& to) { return certify(from, to, query); };
+  return certify_motion(*this, a, b, query, part, kMaxBisections, last_valid);
 }
 
 }  // namespace zpm

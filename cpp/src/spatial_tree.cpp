@@ -118,4 +118,27 @@ void zero_momentum_map(const SpatialTree& tree, const Eigen::Ref<const Eigen::Ve
   metric_connection_map(tree, tree.spatial_inertias(), q, data, p);
 }
 
+BodyInertia combined(const BodyInertia& a, const BodyInertia& b) {
+  BodyInertia out;
+  out.mass = a.mass + b.mass;
+  if (out.mass <= 0.0) return out;
+  out.com = (a.mass * a.com + b.mass * b.com) / out.mass;
+  auto shifted = [&](const BodyInertia& body) {
+    const Eigen::Vector3d d = body.com - out.com;
+    return Eigen::Matrix3d(body.inertia + body.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose()));
+  };
+  out.inertia = shifted(a) + shifted(b);
+  return out;
+}
+
+SpatialTree with_base_body(const SpatialTree& tree, const BodyInertia& extra) {
+  std::vector<RevoluteJoint> joints;
+  std::vector<BodyInertia> bodies;
+  for (int j = 0; j < tree.n_joints(); ++j) {
+    joints.push_back(tree.joint(j));
+    bodies.push_back(tree.body(j + 1));
+  }
+  return SpatialTree(combined(tree.body(0), extra), std::move(joints), std::move(bodies));
+}
+
 }  // namespace zpm

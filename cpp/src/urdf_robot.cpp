@@ -2,6 +2,9 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
 #include <set>
 #include <stdexcept>
 #include <urdf_parser/urdf_parser.h>
@@ -31,19 +34,26 @@ BodyInertia link_inertia(const urdf::Link& link, const Pose3& frame) {
   return out;
 }
 
-// Two rigidly joined bodies as one: masses add, the centre of mass is the
-// weighted mean, each inertia moved to it by the parallel-axis theorem.
-BodyInertia merge(const BodyInertia& a, const BodyInertia& b) {
-  BodyInertia out;
-  out.mass = a.mass + b.mass;
-  if (out.mass <= 0.0) return out;
-  out.com = (a.mass * a.com + b.mass * b.com) / out.mass;
-  auto shifted = [&](const BodyInertia& body) {
-    const Eigen::Vector3d d = body.com - out.com;
-    return Eigen::Matrix3d(body.inertia + body.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose()));
-  };
-  out.inertia = shifted(a) + shifted(b);
-  return out;
+namespace fs = std::filesystem;
+
+// The file a URDF mesh name refers to (see load_urdf).
+fs::path mesh_file(const std::string& name, const fs::path& urdf, const std::vector<std::string>& package_dirs) {
+  const std::string package = "package://", file = "file://";
+  if (name.compare(0, file.size(), file) == 0) return name.substr(file.size());
+  if (name.compare(0, package.size(), package) != 0) return fs::path(name).is_absolute() ? fs::path(name) : urdf.parent_path() / name;
+  const std::string rest = name.substr(package.size());
+  const std::size_t slash = rest.find('/');
+  const std::string pkg = rest.substr(0, slash), inside = slash == std::string::npos ? "" : rest.substr(slash + 1);
+  std::vector<fs::path> roots(package_dirs.begin(), package_dirs.end());
+  for (fs::path dir = fs::absolute(urdf).parent_path(); !dir.empty(); dir = dir.parent_path()) {
+    roots.push_back(dir);
+    if (dir == dir.root_path()) break;
+  }
+  for (const fs::path& root : roots) {
+    if (fs::exists(root / pkg / inside)) return root / pkg / inside;
+    if (root.filename() == pkg && fs::exists(root / inside)) return root / inside;
+  }
+  throw std::invalid_argument("mesh: '" + name + "' not found (package_dirs, or the folders above " + urdf.string() + ")");
 }
 
 struct Builder {
@@ -51,40 +61,103 @@ struct Builder {
   std::vector<RevoluteJoint> joints;
   std::vector<BodyInertia> bodies;  // bodies[0] the base
   std::vector<std::string> joint_names, body_names;
+  std::vector<std::array<double, 2>> limits;
+  const fs::path* urdf;  // null: no collision geometry
+  const std::vector<std::string>& package_dirs;
+  std::vector<CollisionShape> collision;
 
-  // Adds `link` (at `frame` in body `body`) and, depth first, what hangs from it.
-  void add(const urdf::Link& link, int body, const Pose3& frame) {
-    bodies[body] = merge(bodies[body], link_inertia(link, frame));
-    for (std::size_t k = 0; k < link.child_joints.size(); ++k) {
-      const urdf::JointSharedPtr& joint = link.child_joints[k];
-      const urdf::Link& child = *link.child_links[k];  // urdfdom pushes both together
-      const Pose3 origin = compose(frame, pose(joint->parent_to_joint_origin_transform));
-      if (joint->type == urdf::Joint::FLOATING || joint->type == urdf::Joint::PLANAR)
-        throw std::invalid_argument("joint '" + joint->name + "' is floating or planar; only the root floats");
-      if (planned.count(joint->name)) {
-        const Eigen::Vector3d axis(joint->axis.x, joint->axis.y, joint->axis.z);
-        if (axis.norm() < 1e-12) throw std::invalid_argument("joint '" + joint->name + "' has no axis");
-        joints.push_back({body, origin, axis.normalized()});
-        bodies.emplace_back();
-        joint_names.push_back(joint->name);
-        body_names.push_back(child.name);
-        add(child, static_cast<int>(bodies.size()) - 1, Pose3::identity());
-      } else {
-        add(child, body, origin);  // locked at 0: the joint frame is the child's
+  void add_collision(const urdf::Link& link, int body, const Pose3& frame) {
+    for (const urdf::CollisionSharedPtr& element : link.collision_array) {
+      if (!element || !element->geometry) continue;
+      CollisionShape shape;
+      shape.body = body;
+      shape.placement = compose(frame, pose(element->origin));
+      const urdf::Geometry& g = *element->geometry;
+      switch (g.type) {
+        case urdf::Geometry::SPHERE:
+          shape.kind = CollisionShape::Kind::kSphere;
+          shape.size.x() = static_cast<const urdf::Sphere&>(g).radius;
+          break;
+        case urdf::Geometry::BOX: {
+          const auto& box = static_cast<const urdf::Box&>(g);
+          shape.kind = CollisionShape::Kind::kBox;
+          shape.size = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
+          break;
+        }
+        case urdf::Geometry::CYLINDER: {
+          const auto& cylinder = static_cast<const urdf::Cylinder&>(g);
+          shape.kind = CollisionShape::Kind::kCylinder;
+          shape.size = Eigen::Vector3d(cylinder.radius, cylinder.length, 0.0);
+          break;
+        }
+        case urdf::Geometry::MESH: {
+          const auto& mesh = static_cast<const urdf::Mesh&>(g);
+          shape.kind = CollisionShape::Kind::kMesh;
+          shape.mesh = std::make_shared<TriangleMesh>(load_stl(mesh_file(mesh.filename, *urdf, package_dirs).string(),
+                                                               Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z)));
+          break;
+        }
       }
+      check_shape(shape, "collision geometry of link '" + link.name + "'");
+      collision.push_back(std::move(shape));
     }
+  }
+
+  // Adds `link` (at `frame` in body `body`) and, depth first, every link
+  // joined to it but through `from`: its children, and its parent when the
+  // tree is re-rooted below the URDF's root.
+  void add(const urdf::Link& link, int body, const Pose3& frame, const urdf::Joint* from) {
+    bodies[body] = combined(bodies[body], link_inertia(link, frame));
+    if (urdf) add_collision(link, body, frame);
+    for (std::size_t k = 0; k < link.child_joints.size(); ++k) {
+      const urdf::Joint& joint = *link.child_joints[k];
+      if (&joint == from) continue;
+      // Down: the joint frame sits at its origin in this link; the child's frame is it, turned.
+      const Pose3 origin = compose(frame, pose(joint.parent_to_joint_origin_transform));
+      cross(joint, *link.child_links[k], body, origin, 1.0, Pose3::identity());  // urdfdom pushes both together
+    }
+    const urdf::Joint* up = link.parent_joint.get();
+    if (up && up != from) {
+      // Up: this link's frame is the joint frame turned by q, so the parent
+      // turns about the same axis by -q relative to it; its frame is the
+      // joint frame's inverse origin.
+      cross(*up, *link.getParent(), body, frame, -1.0, inverse(pose(up->parent_to_joint_origin_transform)));
+    }
+  }
+
+  // Crosses `joint` to `next`: at `at` (the joint frame in body `body`, at
+  // q = 0), turning by sign q about its axis; `next` sits at `beyond` in the
+  // frame that turns.
+  void cross(const urdf::Joint& joint, const urdf::Link& next, int body, const Pose3& at, double sign,
+             const Pose3& beyond) {
+    if (joint.type == urdf::Joint::FLOATING || joint.type == urdf::Joint::PLANAR)
+      throw std::invalid_argument("joint '" + joint.name + "' is floating or planar; only the base floats");
+    if (!planned.count(joint.name)) {
+      add(next, body, compose(at, beyond), &joint);  // locked at 0
+      return;
+    }
+    const Eigen::Vector3d axis(joint.axis.x, joint.axis.y, joint.axis.z);
+    if (axis.norm() < 1e-12) throw std::invalid_argument("joint '" + joint.name + "' has no axis");
+    joints.push_back({body, at, sign * axis.normalized()});
+    bodies.emplace_back();
+    joint_names.push_back(joint.name);
+    body_names.push_back(next.name);
+    if (joint.type == urdf::Joint::REVOLUTE && joint.limits)
+      limits.push_back({joint.limits->lower, joint.limits->upper});
+    else
+      limits.push_back({-M_PI, M_PI});
+    add(next, static_cast<int>(bodies.size()) - 1, beyond, &joint);
   }
 };
 
 }  // namespace
 
-UrdfRobot load_urdf(const std::string& path, const std::string& base_link, const std::vector<std::string>& joints) {
+UrdfRobot load_urdf(const std::string& path, const std::string& base_link, const std::vector<std::string>& joints,
+                    bool with_collision, const std::vector<std::string>& package_dirs) {
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(path);
   if (!model) throw std::invalid_argument("path: urdfdom could not parse '" + path + "'");
-  const urdf::LinkConstSharedPtr root = model->getRoot();
-  if (!base_link.empty() && base_link != root->name)
-    throw std::invalid_argument("base_link must be the URDF root '" + root->name + "' (re-rooting is not supported), got '" +
-                                base_link + "'");
+  const urdf::LinkConstSharedPtr root = base_link.empty() ? model->getRoot() : model->getLink(base_link);
+  if (!root) throw std::invalid_argument("base_link: no link '" + base_link + "' in " + path);
   std::set<std::string> planned;
   for (const auto& [name, joint] : model->joints_) {
     const bool rotates = joint->type == urdf::Joint::REVOLUTE || joint->type == urdf::Joint::CONTINUOUS;
@@ -97,10 +170,14 @@ UrdfRobot load_urdf(const std::string& path, const std::string& base_link, const
       throw std::invalid_argument("joints: '" + name + "' is not a revolute or continuous joint");
     if (!planned.insert(name).second) throw std::invalid_argument("joints: '" + name + "' is named twice");
   }
-  Builder builder{planned, {}, {BodyInertia{}}, {}, {root->name}};
-  builder.add(*root, 0, Pose3::identity());
+  const fs::path urdf(path);
+  Builder builder{planned, {}, {BodyInertia{}}, {}, {root->name}, {}, with_collision ? &urdf : nullptr, package_dirs, {}};
+  builder.add(*root, 0, Pose3::identity(), nullptr);
   std::vector<BodyInertia> carried(builder.bodies.begin() + 1, builder.bodies.end());
-  return {SpatialTree(builder.bodies[0], builder.joints, carried), builder.joint_names, builder.body_names};
+  RowMatrix limits(builder.limits.size(), 2);
+  for (std::size_t j = 0; j < builder.limits.size(); ++j) limits.row(j) << builder.limits[j][0], builder.limits[j][1];
+  return {SpatialTree(builder.bodies[0], builder.joints, carried), builder.joint_names, builder.body_names, limits,
+          std::move(builder.collision)};
 }
 
 }  // namespace zpm

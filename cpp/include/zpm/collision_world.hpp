@@ -88,8 +88,6 @@ class CollisionWorld final : public ShapeValidity {
   void place_links(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const;
   // Certifies a -> b (see is_motion_valid); 1 certified, 0 contact, -1 split needed.
   int certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, Query& query) const;
-  bool certify_recursive(const Eigen::VectorXd& a, const Eigen::VectorXd& b, int depth, Query& query,
-                         double from, double to, double* last_valid) const;
   std::pair<Eigen::Vector2d, Eigen::Vector2d> link_axis(int i, const Query& query) const;  // ends, base frame
   double pair_distance(int i, int k, Query& query) const;      // link i, link k (narrow phase)
   double obstacle_distance(int i, Eigen::Index k, Query& query) const;

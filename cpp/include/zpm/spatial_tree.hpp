@@ -64,6 +64,15 @@ class SpatialTree {
   std::vector<Matrix6> spatial_;
 };
 
+// Two rigidly joined bodies as one (both in the same frame): masses add, the
+// centre of mass is the weighted mean, inertias move to it by the
+// parallel-axis theorem.
+BodyInertia combined(const BodyInertia& a, const BodyInertia& b);
+
+// The tree with `extra` fixed to its base (in the base's frame): a satellite's
+// bus under an arm read from a URDF, say.
+SpatialTree with_base_body(const SpatialTree& tree, const BodyInertia& extra);
+
 // Per-query scratch, sized once for a tree: no allocation per query.
 struct SpatialTreeData {
   explicit SpatialTreeData(const SpatialTree& tree);
