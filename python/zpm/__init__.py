@@ -2,10 +2,10 @@
 
 from importlib.metadata import PackageNotFoundError, version
 
-from .collision import CollisionWorld, JointLimits
+from .collision import CollisionWorld, JointLimits, SpatialCollisionWorld
 from .exact_connection import ZpmConnection, connect_on_zpm
 from .integration import DEFAULT_MAX_STEP, integrate_base
-from . import scenarios
+from . import scenarios, shapes
 from .models import COMPONENTS, ChainModel, CustomChain, FreeFloatingChain, ViscousChain
 from .planning import (PLANNERS, PlannerParameter, PlanResult, SteeredPath, check_parameters, plan, planner_parameters,
                        steer_along_zpm)
@@ -40,6 +40,7 @@ __all__ = [
     "ViscousChain",
     "integrate_base",
     "JointLimits",
+    "SpatialCollisionWorld",
     "PLANNERS",
     "PlannerParameter",
     "PlanResult",
@@ -47,6 +48,7 @@ __all__ = [
     "planner_parameters",
     "Scenario",
     "scenarios",
+    "shapes",
     "SPATIAL_COMPONENTS",
     "SteeredPath",
     "steer_along_zpm",

@@ -3,18 +3,19 @@
 Planning, steering and exact connections take any robot zpm models, planar
 chains (:class:`~zpm.models.ChainModel`) or 3D trees
 (:class:`~zpm.robots.FreeFloatingRobot`), and any scene
-(:class:`~zpm.collision.CollisionWorld`, :class:`~zpm.collision.JointLimits`);
+(:class:`~zpm.collision.CollisionWorld`, :class:`~zpm.collision.JointLimits`,
+:class:`~zpm.collision.SpatialCollisionWorld`);
 the core sees them through one interface each.
 """
 
 from __future__ import annotations
 
-from .collision import CollisionWorld, JointLimits
+from .collision import CollisionWorld, JointLimits, SpatialCollisionWorld
 from .models import ChainModel
 from .robots import FreeFloatingRobot
 
 Robot = ChainModel | FreeFloatingRobot
-Scene = CollisionWorld | JointLimits
+Scene = CollisionWorld | JointLimits | SpatialCollisionWorld
 
 
 def perturbation_core(model, name: str = "model"):
@@ -28,8 +29,9 @@ def perturbation_core(model, name: str = "model"):
 
 def scene_core(world, n_joints: int, name: str = "world"):
     """The compiled scene of ``world`` for a robot of ``n_joints``; TypeError naming ``name`` otherwise."""
-    if not isinstance(world, (CollisionWorld, JointLimits)):
-        raise TypeError(f"{name} must be a zpm.CollisionWorld or zpm.JointLimits, got {type(world).__name__}")
+    if not isinstance(world, (CollisionWorld, JointLimits, SpatialCollisionWorld)):
+        raise TypeError(f"{name} must be a zpm.CollisionWorld, zpm.JointLimits or zpm.SpatialCollisionWorld, "
+                        f"got {type(world).__name__}")
     if world.n_joints != n_joints:
         raise TypeError(f"{name} has {world.n_joints} joints, the robot {n_joints}")
     return world._core

@@ -1,6 +1,6 @@
 """Three-dimensional floating-base robots: trees of rigid bodies on a free base, from arrays or URDF.
 
-The base (body 0, the URDF root) floats freely and the total momentum stays
+The base (body 0, by default the URDF root) floats freely and the total momentum stays
 zero, so the base's body twist is a linear map of the joint rates,
 ``xi_b = P(q) q_dot`` with ``P`` 6 x n. Rows are ``(v_x, v_y, v_z, omega_x,
 omega_y, omega_z)`` of the base's body twist in its own frame (Pinocchio's
@@ -80,7 +80,7 @@ class FreeFloatingRobot:
         an inertia that is not symmetric positive semi-definite, or no mass.
     """
 
-    __slots__ = ("_core", "_map", "_joint_names", "_body_names")
+    __slots__ = ("_core", "_map", "_joint_names", "_body_names", "_collision", "_urdf_limits")
 
     def __init__(self, parents, placements, axes, masses, coms, inertias,
                  joint_names: Sequence[str] | None = None, body_names: Sequence[str] | None = None,
@@ -96,9 +96,11 @@ class FreeFloatingRobot:
                    body_names or [f"body_{i}" for i in range(n + 1)],
                    _core.spatial_zero_momentum(tree, _component_mask(components, SPATIAL_COMPONENTS)))
 
-    def _init(self, tree, joint_names, body_names, connection):
+    def _init(self, tree, joint_names, body_names, connection, collision=(), joint_limits=None):
         if len(joint_names) != tree.n_joints or len(body_names) != tree.n_bodies:
             raise ValueError(f"joint_names and body_names must have {tree.n_joints} and {tree.n_bodies} entries")
+        object.__setattr__(self, "_collision", tuple(collision))
+        object.__setattr__(self, "_urdf_limits", joint_limits)
         object.__setattr__(self, "_core", tree)
         object.__setattr__(self, "_map", connection)
         object.__setattr__(self, "_joint_names", tuple(joint_names))
@@ -110,33 +112,80 @@ class FreeFloatingRobot:
     @classmethod
     def from_urdf(cls, path: str | os.PathLike, base_link: str | None = None,
                   joints: Sequence[str] | None = None,
-                  components: Sequence[str] = SPATIAL_COMPONENTS) -> "FreeFloatingRobot":
-        """Read a robot from a URDF file (urdfdom's parser, in the compiled core).
+                  components: Sequence[str] = SPATIAL_COMPONENTS, collision: bool = True,
+                  package_dirs: Sequence[str | os.PathLike] = ()) -> "FreeFloatingRobot":
+        """Read a robot from a URDF file (urdfdom's parser, in the compiled core), with its
+        collision geometry and joint limits.
 
         Parameters
         ----------
         path : path
             The URDF file.
         base_link : str, optional
-            The floating base; it must be the URDF root (the default).
+            The floating base link (default the URDF root). Below another
+            link the tree is re-rooted there: a joint crossed from child to
+            parent turns the parent by -q, q keeping the URDF's sign and limits.
         joints : sequence of str, optional
             Names of the joints to plan, revolute or continuous (default: all
             of those). Every other joint is locked at 0 and the link it carries
             merged into its parent, inertia included.
         components : sequence of str
             As for the constructor.
+        collision : bool
+            Read the links' collision geometry (boxes, spheres, cylinders, STL
+            meshes; :attr:`collision_shapes`). False skips it, and the mesh files.
+        package_dirs : sequence of path
+            Where ``package://name/...`` mesh names are looked up: folders
+            holding the package folder ``name``, or that folder itself; then
+            the folders above the URDF's.
 
         Raises
         ------
         ValueError
-            For a file that does not parse, a base_link that is not the root, an
-            unknown or non-revolute joint name, or a floating joint below the root.
+            For a file that does not parse, a base_link that is not a link, an
+            unknown or non-revolute joint name, a floating joint below the root,
+            or a mesh that cannot be found or is not STL.
         """
-        robot = _core.load_urdf(os.fspath(path), base_link or "", list(joints or []))
+        robot = _core.load_urdf(os.fspath(path), base_link or "", list(joints or []), bool(collision),
+                                [os.fspath(d) for d in package_dirs])
         self = cls.__new__(cls)
         self._init(robot.tree, robot.joint_names, robot.body_names,
-                   _core.spatial_zero_momentum(robot.tree, _component_mask(components, SPATIAL_COMPONENTS)))
+                   _core.spatial_zero_momentum(robot.tree, _component_mask(components, SPATIAL_COMPONENTS)),
+                   robot.collision, robot.joint_limits)
         return self
+
+    def with_base_body(self, mass: float, com, inertia, shapes: Sequence = ()) -> "FreeFloatingRobot":
+        """This robot with a rigid body fixed to its base: a satellite's bus under an arm.
+
+        Parameters
+        ----------
+        mass : float
+            Its mass (kg), positive.
+        com : array_like, shape (3,)
+            Its centre of mass in the base frame.
+        inertia : array_like, shape (3, 3)
+            Its rotational inertia about its centre of mass, base axes.
+        shapes : sequence of zpm.shapes
+            Its collision shapes, placed in the base frame (see :mod:`zpm.shapes`).
+        """
+        tree = _core.with_base_body(self._core, as_positive(mass, "mass"), as_array(com, "com", (3,)),
+                                    as_array(inertia, "inertia", (3, 3)))
+        placed = [_core.CollisionShape(s.kind, 0, s.placement, s.size, s.vertices, s.triangles) for s in shapes]
+        robot = type(self).__new__(type(self))
+        robot._init(tree, self._joint_names, self._body_names,
+                    _core.spatial_zero_momentum(tree, self._map.components),
+                    self._collision + tuple(placed), self._urdf_limits)
+        return robot
+
+    @property
+    def collision_shapes(self) -> tuple:
+        """The robot's collision shapes on its bodies (from the URDF, and :meth:`with_base_body`)."""
+        return self._collision
+
+    @property
+    def urdf_joint_limits(self) -> np.ndarray | None:
+        """``(lower, upper)`` of each planned joint from the URDF (continuous: +-pi); None if not from a URDF."""
+        return self._urdf_limits
 
     @property
     def n_joints(self) -> int:
@@ -197,6 +246,16 @@ class FreeFloatingRobot:
     def coms(self) -> np.ndarray:
         """Centre of mass of each body in its own frame, shape (n_bodies, 3)."""
         return self._core.coms
+
+    def centre_of_mass(self, q) -> np.ndarray:
+        """The whole robot's centre of mass (3,) in the base frame at shape ``q``.
+
+        With zero momentum it stays put in the world, so the base's position
+        between two shapes follows from this alone, whatever the path.
+        """
+        poses = self.body_poses(q)
+        weighted = self.masses[:, None] * (np.einsum("bij,bj->bi", poses[:, :3, :3], self.coms) + poses[:, :3, 3])
+        return weighted.sum(axis=0) / self.masses.sum()
 
     def body_poses(self, q) -> np.ndarray:
         """Homogeneous poses of the bodies in the base frame, shape (n_bodies, 4, 4)."""

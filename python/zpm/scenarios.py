@@ -374,3 +374,4 @@ def _reach(model: ChainModel, world: CollisionWorld, targets: np.ndarray, initia
 SpatialScenario = spatial_scenarios.SpatialScenario
 swimmer_3d = spatial_scenarios.swimmer_3d
 free_floating_arm = spatial_scenarios.free_floating_arm
+satellite_arm = spatial_scenarios.satellite_arm

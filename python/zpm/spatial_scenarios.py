@@ -1,8 +1,9 @@
-"""Planning problems for 3D floating-base robots: swimmers and free-floating arms in free space.
+"""Planning problems for 3D floating-base robots: swimmers and free-floating arms, and a satellite's arm.
 
-Re-exported by :mod:`zpm.scenarios`. The scenes have joint limits but no
-obstacles: zpm has no 3D collision geometry yet, so these measure what the
-ZPM itself costs in three dimensions, the paper's open question.
+Re-exported by :mod:`zpm.scenarios`. The swimmers and rod arms have joint
+limits but no obstacles: they measure what the ZPM itself costs in three
+dimensions, the paper's open question. :func:`satellite_arm` is a URDF arm
+among obstacles, with collision geometry.
 """
 
 from __future__ import annotations
@@ -11,9 +12,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._validation import as_int, as_positive
-from .collision import JointLimits
-from .robots import FreeFloatingRobot, rod_chain, viscous_rod_chain
+from . import shapes
+from ._validation import as_array, as_int, as_positive
+from .collision import JointLimits, Scene, SpatialCollisionWorld
+from .robots import FreeFloatingRobot, example_robot_urdf, rod_chain, viscous_rod_chain
 
 JOINT_LIMIT = 2.5
 """Joint limits of the 3D scenes, +-rad."""
@@ -31,7 +33,7 @@ class SpatialScenario:
 
     name: str
     model: FreeFloatingRobot
-    world: JointLimits
+    world: Scene
     goal: np.ndarray
     starts: np.ndarray
 
@@ -80,3 +82,95 @@ def free_floating_arm(n_joints: int, seed: int = 0, n_starts: int = 5, spread: f
     goal, starts = _shapes(n_joints, seed, n_starts, spread)
     return SpatialScenario(f"free-floating-arm-{n_joints}-seed{seed}", robot,
                            JointLimits(np.tile([-JOINT_LIMIT, JOINT_LIMIT], (n_joints, 1))), goal, starts)
+
+
+PANDA_URDF = "panda_description/urdf/panda.urdf"
+"""example-robot-data's Franka Panda, the default arm of :func:`satellite_arm`."""
+
+SATELLITE_GOAL = (0.0, -0.4, 0.0, -2.52, 0.54, 1.79, -0.38)
+"""The Panda's goal shape in :func:`satellite_arm` (rad): link 7 0.15 m from the target's centre,
+inside the truss, reached from the last stowed shape by the elbow and wrist mostly. Shoulder
+motions turn the bus 10 to 200 times more per radian than the wrist's (the columns of P), so
+a goal that turns the shoulder by a radian takes wrist loops of many radians to keep the
+attitude: one such goal was not reached in exact mode in 120 s."""
+
+SATELLITE_STOWED = (
+    (0.0, -1.2, 0.0, -2.8, 0.0, 1.7, 0.785),
+    (0.5, -1.0, 0.3, -2.6, 0.2, 1.9, 0.3),
+    (-0.5, -1.1, -0.3, -2.7, -0.2, 1.6, 1.2),
+    (0.0, -0.4, 0.0, -2.9, 0.0, 2.6, 0.785),
+)
+"""Nominal stowed shapes of the Panda in :func:`satellite_arm` (rad), folded over the bus; the
+scenario's starts are these moved onto the goal's centre of mass (see there)."""
+
+
+def _onto_centre_of_mass(robot: FreeFloatingRobot, shape: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """The shape nearest ``shape`` (Gauss-Newton, least-norm steps) whose base-frame centre of mass is ``target``."""
+    q = shape.copy()
+    for _ in range(30):
+        gap = robot.centre_of_mass(q) - target
+        if np.linalg.norm(gap) < 1e-13:
+            return q
+        h = 1e-6
+        jacobian = np.column_stack([(robot.centre_of_mass(q + h * e) - robot.centre_of_mass(q - h * e)) / (2 * h)
+                                    for e in np.eye(len(q))])
+        q = q - np.linalg.pinv(jacobian) @ gap
+    raise ValueError("a stowed shape could not be moved onto the goal's centre of mass")
+
+
+def satellite_arm(base_mass: float = 100.0, base_size: float = 0.6, base_inertia=None, urdf=None) -> SpatialScenario:
+    """A 7-joint arm on a free-flying satellite reaching, from a stowed shape, for a target inside a truss.
+
+    The satellite's bus is a cube of ``base_mass`` (kg) and edge
+    ``base_size`` (m) under the arm's root link, of rotational inertia
+    ``base_inertia`` (3 x 3 about its centre; default a solid cube's); the
+    arm is read from
+    ``urdf`` (default example-robot-data's Panda, :data:`PANDA_URDF`) with
+    its collision meshes and joint limits. Obstacles, in the world frame with
+    the base at the identity: a truss of three square beams (two uprights
+    and a crossbar at x = 0.55 m) and the target, a sphere of radius 0.08 m
+    between the uprights. The goal is :data:`SATELLITE_GOAL`.
+
+    The base's position and attitude must end unchanged. Its attitude is a
+    path property, held by planning on the ZPM of the rows wx, wy, wz of P.
+    Its position is not: with zero momentum the system's centre of mass
+    stays put in the world, so the base ends where the shape's base-frame
+    centre of mass puts it, whatever the path. The starts are therefore the
+    shapes of :data:`SATELLITE_STOWED` each moved, by least-norm
+    Gauss-Newton steps, onto the goal's centre of mass (to 1e-13 m; by up
+    to 0.8 rad per joint): between them an exact plan leaves the base's
+    pose unchanged, position included.
+
+    Raises
+    ------
+    FileNotFoundError
+        Without ``urdf``, if example-robot-data is not installed.
+    """
+    mass = as_positive(base_mass, "base_mass")
+    edge = as_positive(base_size, "base_size", 10.0)
+    path = example_robot_urdf(PANDA_URDF) if urdf is None else urdf
+    arm = FreeFloatingRobot.from_urdf(path, components=("wx", "wy", "wz"))
+    if arm.n_joints != 7:
+        raise ValueError(f"urdf must describe a 7-joint arm, got {arm.n_joints} joints")
+    below = [0.0, 0.0, -0.5 * edge]
+    if base_inertia is None:
+        inertia = mass * edge * edge / 6.0 * np.eye(3)
+    else:
+        inertia = as_array(base_inertia, "base_inertia", (3, 3))
+    robot = arm.with_base_body(mass, below, inertia, [shapes.box([edge] * 3, below)])
+    beam = 0.04
+    obstacles = [
+        shapes.box([beam, beam, 1.6], [0.55, 0.45, 0.2]),
+        shapes.box([beam, beam, 1.6], [0.55, -0.45, 0.2]),
+        shapes.box([beam, 0.9 + beam, beam], [0.55, 0.0, 1.0]),
+        shapes.sphere(0.08, [0.55, 0.0, 0.45]),
+    ]
+    world = SpatialCollisionWorld(robot, obstacles)
+    goal = np.array(SATELLITE_GOAL)
+    target = robot.centre_of_mass(goal)
+    starts = np.array([_onto_centre_of_mass(robot, np.array(q), target) for q in SATELLITE_STOWED])
+    if not all(world.is_valid(q) for q in starts):
+        raise ValueError("a stowed shape on the goal's centre of mass collides or leaves the joint limits; "
+                         "try another base_mass or base_size")
+    goal.flags.writeable = starts.flags.writeable = False
+    return SpatialScenario("satellite-arm", robot, world, goal, starts)

@@ -124,8 +124,8 @@ def test_urdf_input_refuses_what_it_cannot_model(tmp_path):
     urdf = robot_urdf(PANDA)
     with pytest.raises(ValueError, match="path"):
         FreeFloatingRobot.from_urdf(tmp_path / "missing.urdf")
-    with pytest.raises(ValueError, match="base_link must be the URDF root"):
-        FreeFloatingRobot.from_urdf(urdf, base_link="panda_link3")
+    with pytest.raises(ValueError, match="base_link: no link 'panda_link9'"):
+        FreeFloatingRobot.from_urdf(urdf, base_link="panda_link9")
     with pytest.raises(ValueError, match="no joint 'elbow'"):
         FreeFloatingRobot.from_urdf(urdf, joints=["elbow"])
     with pytest.raises(ValueError, match="not a revolute"):
@@ -154,3 +154,51 @@ def test_a_viscous_rod_chain_in_a_plane_reproduces_the_planar_swimmer():
         at_centre = np.array([p[0], p[1] + 0.5 * length * p[5], p[5]])
         np.testing.assert_allclose(at_centre, planar.perturbation_map(theta), atol=1e-12)
         np.testing.assert_allclose(p[[2, 3, 4]], 0.0, atol=1e-12)
+
+
+def _inverse_adjoint(g: np.ndarray) -> np.ndarray:
+    """Ad of g^-1 for twists (v, omega): [[R^T, -R^T hat(p)], [0, R^T]]."""
+    r, p = g[:3, :3], g[:3, 3]
+    hat = np.array([[0, -p[2], p[1]], [p[2], 0, -p[0]], [-p[1], p[0], 0]])
+    return np.block([[r.T, -r.T @ hat], [np.zeros((3, 3)), r.T]])
+
+
+@pytest.mark.parametrize("base", ["panda_link3", "panda_link7"])
+def test_a_robot_rooted_at_an_inner_link_moves_as_the_same_robot(base):
+    # Re-rooted at link k, P gives link k's body twist; the root-based model
+    # gives link 0's, from which link k's follows by the kinematics alone:
+    # xi_k = Ad(g_0k^-1) xi_0 + (g_0k^-1 g_0k_dot), the pose by finite differences.
+    urdf = robot_urdf(PANDA)
+    rooted = FreeFloatingRobot.from_urdf(urdf, collision=False)
+    inner = FreeFloatingRobot.from_urdf(urdf, base_link=base, collision=False)
+    assert inner.body_names[0] == base and sorted(inner.joint_names) == sorted(rooted.joint_names)
+    assert inner.masses.sum() == pytest.approx(rooted.masses.sum())
+    order = [rooted.joint_names.index(name) for name in inner.joint_names]
+    body = rooted.body_names.index(base)
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        q, q_dot = rng.uniform(-1.0, 1.0, 7), rng.uniform(-1.0, 1.0, 7)
+        h = 1e-6
+        g = rooted.body_poses(q)[body]
+        g_dot = (rooted.body_poses(q + h * q_dot)[body] - rooted.body_poses(q - h * q_dot)[body]) / (2 * h)
+        relative = np.linalg.inv(g) @ g_dot
+        own = np.concatenate([relative[:3, 3], [relative[2, 1], relative[0, 2], relative[1, 0]]])
+        expected = _inverse_adjoint(g) @ (rooted.perturbation_map(q) @ q_dot) + own
+        np.testing.assert_allclose(inner.perturbation_map(q[order]) @ q_dot[order], expected, atol=1e-8)
+
+
+def test_collision_geometry_follows_the_rerooted_bodies():
+    # Self-collision does not depend on which link floats: same verdicts and clearances.
+    urdf = robot_urdf(PANDA)
+    rooted, inner = FreeFloatingRobot.from_urdf(urdf), FreeFloatingRobot.from_urdf(urdf, base_link="panda_link4")
+    order = [rooted.joint_names.index(name) for name in inner.joint_names]
+    first, second = zpm.SpatialCollisionWorld(rooted), zpm.SpatialCollisionWorld(inner)
+    limits = rooted.urdf_joint_limits
+    np.testing.assert_array_equal(inner.urdf_joint_limits, limits[order])
+    verdicts = []
+    for q in np.random.default_rng(4).uniform(limits[:, 0], limits[:, 1], (100, 7)):
+        verdicts.append(first.is_valid(q))
+        assert second.is_valid(q[order]) == verdicts[-1]
+        if verdicts[-1]:
+            assert second.clearance(q[order]) == pytest.approx(first.clearance(q), abs=1e-9)
+    assert 0 < sum(verdicts) < 100
