@@ -47,7 +47,9 @@ def test_threads_reproduce_single_thread_results():
     seeds = [0, 1, 2, 3]
 
     def digest(seed):
-        return zpm.plan(scene, seed=seed).path
+        # Smoothing stops at the time limit, so a plan cut short there differs:
+        # these take 1-5 s alone, and three on two cores hit 10 s in a CI run.
+        return zpm.plan(scene, seed=seed, time_limit=60.0).path
 
     alone = [digest(s) for s in seeds]
     with ThreadPoolExecutor(max_workers=2) as pool:
