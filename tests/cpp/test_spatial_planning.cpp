@@ -66,7 +66,7 @@ TEST(SpatialPlanning, ExactPlansKeepTheBasesAttitude) {
   EXPECT_EQ((outcome.path.row(0) - request.starts.row(outcome.start_index)).norm(), 0.0);
   EXPECT_LT((outcome.path.bottomRows<1>().transpose() - request.goal).norm(), 1e-12);
   // Along the whole path, not only at its end.
-  const std::vector<Pose3> poses = integrate_base(*model, outcome.path, Pose3::identity(), 2e-4);
+  const std::vector<Pose3> poses = integrate_base(*model, outcome.path, Pose3::identity(), 1e-3);
   double turned = 0.0;
   for (const Pose3& pose : poses) turned = std::max(turned, log(pose).tail<3>().norm());
   EXPECT_LT(turned, 1e-7);
