@@ -34,7 +34,7 @@ void bind_collision(py::module_& m) {
             const DoubleArray theta = as_double_array(theta_in, "theta");
             return w.clearance(shape_arg(w, theta, "theta"), *w.make_query());
           },
-          py::arg("theta"), "Distance to the nearest invalid shape in the scene's measure (negative inside).")
+          py::arg("theta"), "Distance to the nearest invalid shape in the scene's measure (zero or negative inside).")
       .def(
           "is_motion_valid",
           [](const ShapeValidity& w, const py::handle& start_in, const py::handle& end_in) {

@@ -59,13 +59,15 @@ class Scene:
         return self._core.is_motion_valid(start, end)
 
     def clearance(self, theta) -> float:
-        """Signed distance to the nearest invalid shape, negative inside.
+        """Distance to the nearest invalid shape, zero or negative inside.
 
         Collision world: the least gap to an obstacle or non-adjacent link
         (penetration depth when overlapping, exact unless two link axes cross,
         where it is ``-2 link_radius``; joint limits not part of it; ``inf``
-        with nothing to touch). Joint limits alone: the least distance (rad)
-        to a limit.
+        with nothing to touch). Spatial collision world: the least gap (m)
+        between shapes that may not touch, 0 when some touch (no penetration
+        depth for meshes). Joint limits alone: the least distance (rad) to a
+        limit.
         """
         return self._core.clearance(theta)
 

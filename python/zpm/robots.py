@@ -170,7 +170,11 @@ class FreeFloatingRobot:
         """
         tree = _core.with_base_body(self._core, as_positive(mass, "mass"), as_array(com, "com", (3,)),
                                     as_array(inertia, "inertia", (3, 3)))
-        placed = [_core.CollisionShape(s.kind, 0, s.placement, s.size, s.vertices, s.triangles) for s in shapes]
+        placed = []
+        for k, s in enumerate(shapes):
+            if not isinstance(s, _core.CollisionShape):
+                raise TypeError(f"shapes[{k}] must be a zpm.shapes shape, got {type(s).__name__}")
+            placed.append(_core.CollisionShape(s.kind, 0, s.placement, s.size, s.vertices, s.triangles))
         robot = type(self).__new__(type(self))
         robot._init(tree, self._joint_names, self._body_names,
                     _core.spatial_zero_momentum(tree, self._map.components),

@@ -140,6 +140,10 @@ def test_bad_scene_arguments_are_named(panda):
         zpm.SpatialCollisionWorld(robot, joint_limits=np.zeros((6, 2)))
     with pytest.raises(ValueError, match="mesh"):
         FreeFloatingRobot.from_urdf(_urdf_with_missing_mesh())
+    with pytest.raises(TypeError, match=r"shapes\[0\]"):
+        robot.with_base_body(10.0, np.zeros(3), np.eye(3), ["box"])
+    with pytest.raises(ValueError, match="mass"):
+        robot.with_base_body(-1.0, np.zeros(3), np.eye(3))
 
 
 def _urdf_with_missing_mesh():

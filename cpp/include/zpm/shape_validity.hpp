@@ -32,7 +32,7 @@ class ShapeValidity {
   // finite vector of n_joints values.
   virtual bool is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const = 0;
   // A distance to the nearest invalid shape's boundary, in the scene's own
-  // measure (negative inside), +inf with nothing to measure against.
+  // measure (zero or negative inside), +inf with nothing to measure against.
   virtual double clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const = 0;
   // Valid throughout, not only at samples; last_valid, if given, receives the
   // fraction of the motion certified from a when it is not.
