@@ -109,14 +109,16 @@ bool ZPMRRT::motionValid(const Eigen::VectorXd& from, const Eigen::VectorXd& to)
   return si_->checkMotion(scratch_from_, scratch_to_);
 }
 
-ZPMRRT::Motion* ZPMRRT::nearestFresh(const Motion* sample, std::size_t goal) {
+ZPMRRT::Motion* ZPMRRT::nearestFresh(const Motion* sample, std::size_t goal,
+                                     const ob::PlannerTerminationCondition& ptc) {
   std::vector<Motion*> near;
-  for (std::size_t k = 8;; k *= 2) {
+  for (std::size_t k = 8; !ptc; k *= 2) {
     nn_->nearestK(const_cast<Motion*>(sample), k, near);
     for (Motion* motion : near)
       if (!motion->exhausted[goal]) return motion;
     if (near.size() < k) return nullptr;  // every vertex tried
   }
+  return nullptr;
 }
 
 ZPMRRT::Motion* ZPMRRT::addVertex(Tree& tree, Motion* parent, std::vector<Eigen::VectorXd>& arc,
@@ -292,7 +294,7 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     } else {
       sampler_->sampleUniform(sample_motion.state);
     }
-    Motion* parent = towards < 0 ? nn_->nearest(&sample_motion) : nearestFresh(&sample_motion, towards);
+    Motion* parent = towards < 0 ? nn_->nearest(&sample_motion) : nearestFresh(&sample_motion, towards, ptc);
     if (parent == nullptr) continue;
     if (towards >= 0) parent->exhausted[towards] = true;
     sample = as_vector(sample_motion.state, n);

@@ -42,11 +42,13 @@ class ShapeValidity {
 
 // Certifies the motion a -> b (the part [from, to] of a longer one) by
 // bisection: certify(a, b) returns 1 (certified valid), 0 (contact) or -1
-// (undecided: split in halves), at most depth_left times. last_valid, if
-// given, receives the end of the part certified from the start.
+// (undecided: split in halves), at most depth_left levels deep and budget
+// calls in all. last_valid, if given, receives the end of the part certified
+// from the start.
 template <class Certify>
 bool certify_by_bisection(Certify& certify, const Eigen::VectorXd& a, const Eigen::VectorXd& b, int depth_left,
-                          double from, double to, double* last_valid) {
+                          int& budget, double from, double to, double* last_valid) {
+  if (budget-- <= 0) return false;
   const int verdict = certify(a, b);
   if (verdict == 1) {
     if (last_valid) *last_valid = to;
@@ -55,9 +57,15 @@ bool certify_by_bisection(Certify& certify, const Eigen::VectorXd& a, const Eige
   if (verdict == 0 || depth_left == 0) return false;
   const Eigen::VectorXd mid = 0.5 * (a + b);
   const double middle = 0.5 * (from + to);
-  return certify_by_bisection(certify, a, mid, depth_left - 1, from, middle, last_valid) &&
-         certify_by_bisection(certify, mid, b, depth_left - 1, middle, to, last_valid);
+  return certify_by_bisection(certify, a, mid, depth_left - 1, budget, from, middle, last_valid) &&
+         certify_by_bisection(certify, mid, b, depth_left - 1, budget, middle, to, last_valid);
 }
+
+// Calls of certify one motion check may make: a motion that grazes a
+// contact along its length splits into ever more parts (a planar emplacement
+// step once took 18 ms, past the planner's time limit); beyond this many it
+// counts as contact, like one still undecided at the deepest level.
+inline constexpr int kMaxCertifications = 256;
 
 // The body of a collision world's is_motion_valid: both ends valid (the
 // joint box is convex, so its limits hold throughout), then certify_by_bisection.
@@ -67,7 +75,8 @@ bool certify_motion(const ShapeValidity& world, const Eigen::Ref<const Eigen::Ve
                     int max_depth, double* last_valid) {
   if (last_valid) *last_valid = 0.0;
   if (!world.is_valid(a, query) || !world.is_valid(b, query)) return false;
-  return certify_by_bisection(certify, a, b, max_depth, 0.0, 1.0, last_valid);
+  int budget = kMaxCertifications;
+  return certify_by_bisection(certify, a, b, max_depth, budget, 0.0, 1.0, last_valid);
 }
 
 // A scene of joint limits alone (free space, no self-collision): for robots

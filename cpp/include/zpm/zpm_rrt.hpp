@@ -167,8 +167,10 @@ class ZPMRRT : public ompl::base::Planner {
   // in_main_tree, else of a goal-state tree) to the nearest vertices of the
   // other trees; on success records the pair and the connection.
   bool joinTrees(Motion* motion, bool in_main_tree, const ompl::base::PlannerTerminationCondition& ptc);
-  // The nearest vertex to goal state `goal` (held in sample) not yet exhausted for it.
-  Motion* nearestFresh(const Motion* sample, std::size_t goal);
+  // The nearest vertex to goal state `goal` (held in sample) not yet exhausted
+  // for it; null if none is, or if ptc fires first (the search widens by
+  // doubling k, and a wide one over a large tree takes milliseconds).
+  Motion* nearestFresh(const Motion* sample, std::size_t goal, const ompl::base::PlannerTerminationCondition& ptc);
   // Hop mode: the goal state within alpha of shape whose valid hop moves the base least, or -1.
   int hopWithLeastDisplacement(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals) const;
   bool motionValid(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const;
