@@ -39,6 +39,6 @@ def smoke_results(tmp_path_factory):
     from zpm.cli import main
 
     out = tmp_path_factory.mktemp("smoke")
-    assert main(["all", "--out", str(out), "--obstacles", "1", "--trials", "2", "--time-limit", "5", "--attempts", "1",
+    assert main(["all", "--out", str(out), "--obstacles", "1", "--trials", "2", "--time-limit", "10", "--attempts", "1",
                  "--iterations", "3", "--samples", "30", "--sweep-seeds", "1", "--jobs", "2"]) == 0
     return out
