@@ -1,6 +1,7 @@
 #include "zpm/zpm_connector.hpp"
 #include "zpm/checks.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -211,9 +212,11 @@ bool ZpmConnector::valid(const MotionCheck& motion_valid) {
 }
 
 Connection ZpmConnector::connect(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const MotionCheck& motion_valid,
-                                 const std::function<bool()>& stop) {
+                                 const std::function<bool()>& stop, double max_arc) {
   if (a.size() != n_ || !a.allFinite()) throw std::invalid_argument("a must have n_joints finite entries");
   if (b.size() != n_ || !b.allFinite()) throw std::invalid_argument("b must have n_joints finite entries");
+  if (std::isnan(max_arc)) throw std::invalid_argument("max_arc must not be NaN");
+  const double longest_arc = std::min(max_arc, settings_.max_arc);
   Connection out;
   bool invalid = false, too_long = false, every_step_failed = true, interrupted = false;
   out.endpoint_error = std::numeric_limits<double>::infinity();
@@ -229,7 +232,7 @@ Connection ZpmConnector::connect(const Eigen::VectorXd& a, const Eigen::VectorXd
     bool step_failed = false;
     double error = 0.0;
     const auto acceptable = [&] {
-      return !step_failed && error <= settings_.tolerance && arc_length() <= settings_.max_arc && valid(motion_valid);
+      return !step_failed && error <= settings_.tolerance && arc_length() <= longest_arc && valid(motion_valid);
     };
     use_steps(settings_.steps);
     bool collided = false;
@@ -260,7 +263,7 @@ Connection ZpmConnector::connect(const Eigen::VectorXd& a, const Eigen::VectorXd
     if (collided)
       invalid = true;
     else if (error <= settings_.tolerance)
-      (arc > settings_.max_arc ? too_long : invalid) = true;
+      (arc > longest_arc ? too_long : invalid) = true;
     if (stop && stop()) {
       interrupted = true;
       break;

@@ -265,6 +265,15 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
   // generator, so that a seed fixes the connections too.
   ConnectorSettings connector_settings;
   connector_settings.guesses = 1;
+  // Most attempts end colliding: a coarser solve (16 steps; a connected
+  // curve is refined to steps of 0.05 rad all the same) and an earlier
+  // collision check (iteration 4, not 8) make them cheaper. Measured, 30 seeds
+  // in one attempt of 10 s, alone on this machine: emplacement-3 28/30 solved,
+  // median 2.47 s with the connector's defaults, 29/30, 1.87 s with these; and
+  // from the single U-shape 13/30 and 17/30. A check at iteration 2 loses
+  // connections (emplacement-3 median 2.27 s against 1.10 s at 4).
+  connector_settings.steps = 16;
+  connector_settings.check_iteration = 4;
   connector_ = std::make_unique<ZpmConnector>(model_, connector_settings,
                                               static_cast<std::uint_fast32_t>(rng_.uniformInt(0, 1 << 30)));
   connection_path_.resize(0, 0);

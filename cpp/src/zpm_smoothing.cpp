@@ -1,5 +1,9 @@
 #include "zpm/zpm_smoothing.hpp"
 
+#include <algorithm>
+#include <utility>
+#include <vector>
+
 namespace zpm {
 
 namespace {
@@ -48,12 +52,25 @@ class Smoother {
   bool shortcut(const ZpmPath& path, std::size_t i, std::size_t j, std::vector<Eigen::VectorXd>& arc) {
     double old_length = 0.0;
     for (std::size_t k = i; k < j; ++k) old_length += polyline_length(path.vertices[k], path.arcs[k], path.vertices[k + 1]);
-    const Connection connection = connector_.connect(path.vertices[i], path.vertices[j], motion_valid_, stop_);
-    if (!connection.connected() || connection.arc_length >= old_length) return false;
+    if (refused(path.vertices[i], path.vertices[j])) return false;
+    const Connection connection =
+        connector_.connect(path.vertices[i], path.vertices[j], motion_valid_, stop_, old_length);
+    if (!connection.connected() || connection.arc_length >= old_length) {
+      // Not tried again in a later pass: the stretch between the same two
+      // vertices is then no longer, and the planner's connector (one initial
+      // guess, the chord) answers the same two ends the same way.
+      if (connection.status != ConnectionStatus::kInterrupted) refused_.emplace_back(path.vertices[i], path.vertices[j]);
+      return false;
+    }
     // Interior rows only: the ends are the vertices themselves (the last row
     // is within the connector's tolerance of vertex j).
     for (Eigen::Index r = 1; r + 1 < connection.path.rows(); ++r) arc.emplace_back(connection.path.row(r).transpose());
     return true;
+  }
+
+  bool refused(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const {
+    return std::any_of(refused_.begin(), refused_.end(),
+                       [&](const auto& pair) { return pair.first == from && pair.second == to; });
   }
 
   ZpmConnector& connector_;
@@ -61,6 +78,8 @@ class Smoother {
   ompl::RNG& rng_;
   const std::function<bool()>& stop_;
   int kept_ = 0;
+  // Pairs of vertices whose shortcut was refused (failed, or not shorter).
+  std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> refused_;
 };
 
 }  // namespace

@@ -183,6 +183,25 @@ TEST(ZpmConnector, HonoursItsTerminationConditionAndChecksSizes) {
   EXPECT_THROW(zpm::ZpmConnector(model, settings), std::invalid_argument);
 }
 
+// A caller's bound on the arc refuses a curve the connector would otherwise
+// return, with the status saying why; the bound is checked, like the ends.
+TEST(ZpmConnector, RefusesCurvesLongerThanTheCallersBound) {
+  const auto model = swimmer(13);
+  zpm::ConnectorSettings settings;
+  settings.guesses = 1;  // the chord only: other guesses might find a shorter curve
+  zpm::ZpmConnector connector(model, settings);
+  const auto [a, b] = random_pairs(model->chain().n_joints(), 1, 0.3, 2).front();
+  const zpm::Connection free = connector.connect(a, b, {});
+  ASSERT_TRUE(free.connected()) << zpm::to_string(free.status);
+  // The refused curve is the coarse one, within a few percent of the refined arc.
+  const zpm::Connection bounded = connector.connect(a, b, {}, {}, 0.8 * free.arc_length);
+  EXPECT_EQ(bounded.status, zpm::ConnectionStatus::kTooLong) << zpm::to_string(bounded.status);
+  const zpm::Connection loose = connector.connect(a, b, {}, {}, 1.2 * free.arc_length);
+  EXPECT_TRUE(loose.connected()) << zpm::to_string(loose.status);
+  EXPECT_NEAR(loose.arc_length, free.arc_length, 1e-9);
+  EXPECT_THROW(connector.connect(a, b, {}, {}, NAN), std::invalid_argument);
+}
+
 namespace {
 
 // A 7-link swimmer without obstacles: goal 0.5 rad per joint, its 9 U-shapes.

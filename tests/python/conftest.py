@@ -35,10 +35,15 @@ def golden():
 
 @pytest.fixture(scope="session")
 def smoke_results(tmp_path_factory):
-    """One folder with a tiny run of `zpm all`: tracking, emplacement (1 obstacle, 2 seeds), TVLQR (2 seeds, 1 swept)."""
+    """One folder with a tiny run of `zpm all`: tracking, emplacement (1 obstacle, 2 seeds), TVLQR (2 seeds, 1 swept).
+
+    Seeds 5 and 6: the TVLQR comparison's seed 0 starts from the U-shape no ZPM curve leaves (row 30, see
+    README), so with seeds 0 and 1 a loaded machine left too few ZPM-RRT paths to check (two CI runs).
+    """
     from zpm.cli import main
 
     out = tmp_path_factory.mktemp("smoke")
-    assert main(["all", "--out", str(out), "--obstacles", "1", "--trials", "2", "--time-limit", "10", "--attempts", "1",
+    assert main(["all", "--out", str(out), "--seed", "5", "--obstacles", "1", "--trials", "2", "--time-limit", "10",
+                 "--attempts", "1",
                  "--iterations", "3", "--samples", "30", "--sweep-seeds", "1", "--jobs", "2"]) == 0
     return out

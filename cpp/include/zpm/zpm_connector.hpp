@@ -51,6 +51,7 @@
 #include <Eigen/LU>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 
 #include "zpm/perturbation_map.hpp"
@@ -103,10 +104,15 @@ class ZpmConnector {
                std::uint_fast32_t seed = 0);
 
   // Joins a to b on the ZPM. motion_valid may be empty (no obstacles, no
-  // limits); stop is polled once per iteration and may be empty. Throws
-  // std::invalid_argument if a or b do not have n_joints finite entries.
+  // limits); stop is polled once per iteration and may be empty. Curves
+  // longer than max_arc (when below settings.max_arc) are refused too, judged
+  // on the coarse curve before its refinement: a caller that wants only a
+  // connection shorter than a path it has (a smoothing shortcut) does not
+  // pay for refining one that is not. Throws std::invalid_argument if a or b
+  // do not have n_joints finite entries.
   Connection connect(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const MotionCheck& motion_valid,
-                     const std::function<bool()>& stop = {});
+                     const std::function<bool()>& stop = {},
+                     double max_arc = std::numeric_limits<double>::infinity());
 
   // Integrates the curve of coefficients c (modes * n, mode-major: c_m is
   // c.segment(m n, n)) from a, into shot_states(); with jacobian, also

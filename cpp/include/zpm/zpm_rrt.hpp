@@ -183,7 +183,7 @@ class ZPMRRT : public ompl::base::Planner {
   std::unique_ptr<ZpmSteering> steering_;
   std::unique_ptr<ZpmConnector> connector_;
   std::string connection_{"exact"};
-  double connect_radius_{0.6};
+  double connect_radius_{0.5};
   // Exact mode: the connection found, from joined_main_ (main tree) to joined_goal_ (a goal-state tree).
   RowMatrix connection_path_;
   Motion* joined_main_{nullptr};
