@@ -27,11 +27,20 @@ if(ZPM_SANITIZE)
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
-  # The tests' and the bindings' own code is thin: at -O0 they compile in half
-  # the time they take at -O1 under the sanitizers; the core keeps the build
-  # type's level, where the tests spend their time.
-  set(ZPM_THIN_CODE_OPTIONS -O0)
 endif()
+
+# The tests' and the bindings' own code is thin: under the sanitizers they
+# compile at -O0 (half the time they take at -O1) and as unity builds, where
+# parsing the same Eigen, OMPL and pybind11 headers once per batch instead of
+# once per file cuts their compile time by 2-3x (measured: the bindings 370 ->
+# 126 CPU-s, the tests 450 -> 250). The core keeps the build type's level,
+# where the tests spend their time; as a unity build it compiled no faster.
+function(zpm_thin_code target)
+  if(ZPM_SANITIZE)
+    target_compile_options(${target} PRIVATE -O0)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON)
+  endif()
+endfunction()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl REQUIRED)
@@ -81,7 +90,7 @@ if(ZPM_BUILD_PYTHON)
                       cpp/bindings/bind_planning.cpp cpp/bindings/bind_scenarios.cpp cpp/bindings/bind_spatial.cpp
                       cpp/bindings/bind_spatial_collision.cpp)
   target_link_libraries(_core PRIVATE zpm_core)
-  target_compile_options(_core PRIVATE ${ZPM_THIN_CODE_OPTIONS})
+  zpm_thin_code(_core)
   install(TARGETS _core LIBRARY DESTINATION zpm)
 endif()
 
@@ -123,14 +132,14 @@ if(ZPM_BUILD_TESTS)
     tests/cpp/test_argument_checks.cpp
   )
   target_link_libraries(zpm_tests PRIVATE zpm_core GTest::gtest_main)
-  target_compile_options(zpm_tests PRIVATE ${ZPM_THIN_CODE_OPTIONS})
+  zpm_thin_code(zpm_tests)
   target_compile_definitions(zpm_tests PRIVATE ZPM_DATA_DIR="${ZPM_DATA_DIR}")
   include(GoogleTest)
   gtest_discover_tests(zpm_tests)
 
   add_executable(zpm_allocation_tests tests/cpp/test_allocation.cpp)
   target_link_libraries(zpm_allocation_tests PRIVATE zpm_core GTest::gtest_main)
-  target_compile_options(zpm_allocation_tests PRIVATE ${ZPM_THIN_CODE_OPTIONS})
+  zpm_thin_code(zpm_allocation_tests)
   target_compile_definitions(zpm_allocation_tests PRIVATE ZPM_DATA_DIR="${ZPM_DATA_DIR}")
   gtest_discover_tests(zpm_allocation_tests)
 

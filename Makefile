@@ -9,7 +9,7 @@ JOBS ?= $(shell nproc)
 DEBIAN_PACKAGES := g++ make cmake pkg-config python3-venv python3-dev \
   libeigen3-dev libompl-dev libfcl-dev libboost-serialization-dev \
   libboost-filesystem-dev libboost-system-dev libgtest-dev libbenchmark-dev \
-  nlohmann-json3-dev liburdfdom-dev libqhull-dev
+  nlohmann-json3-dev liburdfdom-dev libqhull-dev ninja-build
 SOURCES := $(shell find cpp python -type f -not -name '*.pyc') CMakeLists.txt pyproject.toml
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
@@ -70,8 +70,11 @@ test: ctest pytest sanitize
 # time goes to its own Euler reference, not to the planner.
 SANITIZE_SKIP := bench|example|ConnectsRandomPairs|AbandonsCurvesThatCollide|HopModeTakesTheHop
 SAN_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+# Ninja, not make: it compiles the tests' and the bindings' objects beside the
+# core's, where make builds one target after another.
 sanitize: $(VENV)/.deps
-	cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+	grep -qs 'CMAKE_GENERATOR:INTERNAL=Ninja' build/sanitize/CMakeCache.txt || rm -rf build/sanitize
+	cmake -S . -B build/sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
 	  -DZPM_SANITIZE=ON -DZPM_BUILD_TESTS=ON \
 	  -DZPM_BUILD_PYTHON=ON -DPython_EXECUTABLE=$(abspath $(PY)) \
 	  -Dpybind11_DIR=$$($(PY) -m pybind11 --cmakedir)

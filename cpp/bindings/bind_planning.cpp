@@ -17,7 +17,7 @@ namespace zpm::bindings {
 
 namespace {
 
-using ModelPtr = std::shared_ptr<const PerturbationMap>;
+using MapPtr = std::shared_ptr<const PerturbationMap>;
 using WorldPtr = std::shared_ptr<const ShapeValidity>;
 
 MotionCheck motion_check(const WorldPtr& world, std::unique_ptr<ShapeValidity::Query>& query) {
@@ -55,7 +55,7 @@ void bind_planning(py::module_& m) {
       .def_readonly("params", &PlanOutcome::params, "Every planner parameter as used.");
   m.def(
       "plan_once",
-      [](ModelPtr model, WorldPtr world, const Eigen::VectorXd& goal, const RowMatrix& starts,
+      [](MapPtr model, WorldPtr world, const Eigen::VectorXd& goal, const RowMatrix& starts,
          const std::string& planner, const std::map<std::string, std::string>& params, std::uint32_t seed,
          double time_limit) {
         // Ctrl-C: the planner polls this; every 20 ms it takes the GIL and lets
@@ -92,7 +92,7 @@ void bind_planning(py::module_& m) {
           "arc_length", [](const SteeredPath& s) { return s.result.arc_length; }, "Arc length travelled (rad).");
   m.def(
       "steer",
-      [](ModelPtr model, WorldPtr world, const Eigen::VectorXd& start, const Eigen::VectorXd& target, double dt,
+      [](MapPtr model, WorldPtr world, const Eigen::VectorXd& start, const Eigen::VectorXd& target, double dt,
          double max_arc, double tolerance) {
         SteeringSettings settings;
         settings.dt = dt;
@@ -114,7 +114,7 @@ void bind_planning(py::module_& m) {
       .def_readonly("guesses", &Connection::guesses, "Initial guesses tried.");
   m.def(
       "connect",
-      [](ModelPtr model, WorldPtr world, const Eigen::VectorXd& a, const Eigen::VectorXd& b, int modes, int steps,
+      [](MapPtr model, WorldPtr world, const Eigen::VectorXd& a, const Eigen::VectorXd& b, int modes, int steps,
          double max_step, int max_iterations, int guesses, double spread, double tolerance, double max_arc,
          std::uint32_t seed) {
         ConnectorSettings settings;

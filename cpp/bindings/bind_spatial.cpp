@@ -65,7 +65,7 @@ struct TreeScratch {
   }
 };
 
-DoubleArray perturbation_map(const SpatialConnection& connection, const py::handle& q_in) {
+DoubleArray spatial_perturbation_map(const SpatialConnection& connection, const py::handle& q_in) {
   const DoubleArray q = as_double_array(q_in, "q");
   const int n = connection.n_joints();
   const ConstVectorMap shape = vector_arg(q, "q", n);
@@ -86,7 +86,7 @@ DoubleArray body_poses(const SpatialTree& tree, const py::handle& q_in) {
   return out;
 }
 
-DoubleArray integrate(const SpatialConnection& connection, const py::handle& path_in, const py::handle& start_in,
+DoubleArray integrate_base(const SpatialConnection& connection, const py::handle& path_in, const py::handle& start_in,
                       double max_step) {
   const DoubleArray path = as_double_array(path_in, "path"), start = as_double_array(start_in, "start");
   const ConstRowMap rows = matrix_arg(path, "path", connection.n_joints(), 1);
@@ -135,8 +135,8 @@ void bind_spatial(py::module_& m) {
       .def_property_readonly("length_scale", &SpatialConnection::length_scale,
                              "The robot's reach: the longest sum of joint offsets to the root.")
       .def_property_readonly("parameters", &SpatialConnection::parameters, "Physical constants, by name.")
-      .def("perturbation_map", &perturbation_map, py::arg("q"), "P(q), (6, n): base body twist (v, omega) per joint rate.")
-      .def("integrate_base", &integrate, py::arg("path"), py::arg("start"), py::arg("max_step"),
+      .def("perturbation_map", &spatial_perturbation_map, py::arg("q"), "P(q), (6, n): base body twist (v, omega) per joint rate.")
+      .def("integrate_base", &integrate_base, py::arg("path"), py::arg("start"), py::arg("max_step"),
            "(k, 4, 4) world poses of the base along the joint path (k, n) from start (4, 4).");
   m.def(
       "spatial_zero_momentum",

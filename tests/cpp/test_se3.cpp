@@ -16,7 +16,7 @@ using namespace zpm;
 
 namespace {
 
-Twist3 vee(const Eigen::Matrix4d& m) {
+Twist3 vee_se3(const Eigen::Matrix4d& m) {
   Twist3 xi;
   xi << m(0, 3), m(1, 3), m(2, 3), m(2, 1), m(0, 2), m(1, 0);
   return xi;
@@ -63,7 +63,7 @@ TEST(SE3, LogarithmInvertsTheExponential) {
       if (angle < 3.0) {
         EXPECT_LT((back - xi).norm(), 1e-9 * (1.0 + xi.norm())) << "angle " << angle;
         // Against Eigen's matrix logarithm, away from pi where it is unique.
-        EXPECT_LT((vee(g.matrix().log()) - back).norm(), 1e-9) << "angle " << angle;
+        EXPECT_LT((vee_se3(g.matrix().log()) - back).norm(), 1e-9) << "angle " << angle;
       }
     }
   }
@@ -82,8 +82,8 @@ TEST(SE3, AdjointConjugatesAndBracketIsTheCommutator) {
     const Pose3 g = exp(random_twist(rng, 0.3 * trial));
     const Twist3 xi = random_twist(rng, 0.9), eta = random_twist(rng, 1.7);
     const Eigen::Matrix4d conjugated = g.matrix() * hat(xi) * g.matrix().inverse();
-    EXPECT_LT((adjoint(g) * xi - vee(conjugated)).norm(), 1e-12);
-    EXPECT_LT((bracket(xi, eta) - vee(hat(xi) * hat(eta) - hat(eta) * hat(xi))).norm(), 1e-12);
+    EXPECT_LT((adjoint(g) * xi - vee_se3(conjugated)).norm(), 1e-12);
+    EXPECT_LT((bracket(xi, eta) - vee_se3(hat(xi) * hat(eta) - hat(eta) * hat(xi))).norm(), 1e-12);
     EXPECT_LT((ad(xi) * eta - bracket(xi, eta)).norm(), 1e-12);
     // Ad_exp(xi) = exp(ad_xi): the group and algebra adjoints agree.
     const Matrix6 exponential = ad(xi).exp();
