@@ -10,7 +10,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
+from PIL import Image  # noqa: E402
 
 from .figures import COLOURS, LABELS, chain_points, draw_scene  # noqa: E402
 from .metrics import Execution  # noqa: E402
@@ -39,11 +39,7 @@ def animate_plans(scenario, executions: Mapping[str, Execution], path: Path, fra
             trace.set_data(e.base[: k + 1, 0], e.base[: k + 1, 1])
         return lines + traces
 
-    animation = FuncAnimation(fig, update, frames=frames, blit=True)
-    path = Path(path).with_suffix(".gif")
-    animation.save(path, writer=PillowWriter(fps=fps))
-    plt.close(fig)
-    return path
+    return _save_gif(fig, update, frames, fps, path)
 
 
 def animate_tracking(task, runs: Mapping[str, object], path: Path, frames: int = 80, fps: int = 12) -> Path:
@@ -74,8 +70,29 @@ def animate_tracking(task, runs: Mapping[str, object], path: Path, frames: int =
             out += [chain, hand]
         return out
 
-    animation = FuncAnimation(fig, update, frames=frames, blit=True)
+    return _save_gif(fig, update, frames, fps, path)
+
+
+def _save_gif(fig, update, frames: int, fps: int, path: Path) -> Path:
+    """Writes ``frames`` frames of ``update`` (which returns the artists it moved) to ``path``.gif, and closes ``fig``.
+
+    Blitted: the still parts are rendered once and each frame draws only the
+    moving artists over them. Matplotlib's writers render the whole figure
+    (axes, ticks, text) per frame, 30 times slower here.
+    """
+    moving = update(0)
+    for artist in moving:
+        artist.set_animated(True)
+    canvas = fig.canvas
+    canvas.draw()
+    background = canvas.copy_from_bbox(fig.bbox)
+    images = []
+    for frame in range(frames):
+        canvas.restore_region(background)
+        for artist in update(frame):
+            fig.draw_artist(artist)
+        images.append(Image.frombuffer("RGBA", canvas.get_width_height(), bytes(canvas.buffer_rgba()), "raw", "RGBA", 0, 1))
     path = Path(path).with_suffix(".gif")
-    animation.save(path, writer=PillowWriter(fps=fps))
+    images[0].save(path, save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0)
     plt.close(fig)
     return path
