@@ -137,9 +137,10 @@ def robot_timings(repeat: int = 7) -> dict | None:
         import pinocchio as pin
     except ImportError:
         return None
-    if panda_urdf() is None:
+    urdf_path = panda_urdf()
+    if urdf_path is None:
         return None
-    urdf = str(panda_urdf())
+    urdf = str(urdf_path)
     robot = FreeFloatingRobot.from_urdf(urdf)
     model = pin.buildModelFromUrdf(urdf, pin.JointModelFreeFlyer())
     locked = [model.getJointId(name) for name in model.names[2:] if name not in robot.joint_names]

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__, benchmark, dof_study, experiments, scaling, scenarios, sweeps
+from . import __version__, benchmark, dof_study, experiments, scaling, scenarios, sweeps, tvlqr
 from .drawing import draw
 from .protocol import SHAPE_TOLERANCE
 from .summary import one_line
@@ -256,7 +256,8 @@ def grid_options(sub: argparse.ArgumentParser, links, obstacles, seeds: int, tim
 
 def tvlqr_options(sub: argparse.ArgumentParser) -> None:
     sub.add_argument("--iterations", type=positive_int, default=100, help="TVLQR iterations at most (default 100)")
-    sub.add_argument("--samples", type=positive_int, default=100, help="TVLQR trajectory samples (default 100)")
+    sub.add_argument("--samples", type=positive_int, default=tvlqr.SAMPLES,
+                     help=f"TVLQR trajectory samples (default {tvlqr.SAMPLES})")
     sub.add_argument("--sweep-seeds", type=non_negative_int, default=10,
                      help="seeds of TVLQR's base-weight sweep (default 10; 0 skips)")
 
@@ -289,9 +290,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     layouts_option(command("emplacement", "Section VI / Figs. 2-3: ZPM-RRT and RRT emplacement trials",
                            run_emplacement, trials=30, planning=True))
-    tvlqr = command("tvlqr", "Section VI / Figs. 4-6: iterative TVLQR against ZPM-RRT, no obstacles, and TVLQR's "
-                    "base-weight sweep", run_tvlqr, trials=30, planning=True)
-    tvlqr_options(tvlqr)
+    tvlqr_command = command("tvlqr", "Section VI / Figs. 4-6: iterative TVLQR against ZPM-RRT, no obstacles, and TVLQR's "
+                            "base-weight sweep", run_tvlqr, trials=30, planning=True)
+    tvlqr_options(tvlqr_command)
     figures = commands.add_parser("figures", help="redraw every figure and animation from saved results")
     figures.add_argument("--out", default="zpm-out", help="results directory (default: zpm-out)")
     figures.set_defaults(run=run_figures)

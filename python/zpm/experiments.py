@@ -23,7 +23,7 @@ from .planning import plan
 from .protocol import SHAPE_TOLERANCE, measure
 from .results import begin, metadata, path_key, write
 from .tracking import CONTROLLERS, paper_task, track
-from .tvlqr import BASE_WEIGHT, BASE_WEIGHTS, Tvlqr
+from .tvlqr import BASE_WEIGHT, BASE_WEIGHTS, SAMPLES, Tvlqr
 
 CURVE_SAMPLES = 101
 """Path fractions at which displacement curves are stored."""
@@ -120,7 +120,7 @@ def _tvlqr_trial(scene, index: int, seed: int, weight: float, samples: int, iter
 
 
 def run_tvlqr(out: Path, trials: int = 30, seed: int = 0, time_limit: float = 10.0, attempts: int = 5,
-              iterations: int = 100, samples: int = 100, sweep_seeds: int = 10, jobs: int = 1) -> dict:
+              iterations: int = 100, samples: int = SAMPLES, sweep_seeds: int = 10, jobs: int = 1) -> dict:
     """Obstacle-free: iterative TVLQR and ZPM-RRT (exact and hop) from the same random U-shape, per seed.
 
     TVLQR runs with its default base weight for the comparison, and for the

@@ -202,7 +202,7 @@ def plan(
     """
     if planner not in PLANNERS:
         raise ValueError(f"planner must be one of {PLANNERS}, got {planner!r}")
-    model, model_core, world = _scenario_parts(scenario)
+    model, model_core, world, world_core = _scenario_parts(scenario)
     seed = as_int(seed, "seed", minimum=0, maximum=2**32 - 1)
     time_limit = as_positive(time_limit, "time_limit", MAX_TIME_LIMIT)
     attempts = as_int(attempts, "attempts", minimum=1, maximum=10_000)
@@ -221,7 +221,7 @@ def plan(
     for attempt in range(attempts):
         outcome = _core.plan_once(
             model_core,
-            world._core,
+            world_core,
             goal,
             np.ascontiguousarray(starts[usable]),
             planner,
@@ -331,9 +331,8 @@ def _scenario_parts(scenario):
         if not hasattr(scenario, name):
             raise TypeError(f"scenario must have a {name!r} attribute (see zpm.scenarios)")
     model, world = scenario.model, scenario.world
-    model_core = perturbation_core(model, "scenario.model")
-    scene_core(world, model.n_joints, "scenario.world")
-    return model, model_core, world
+    return (model, perturbation_core(model, "scenario.model"), world,
+            scene_core(world, model.n_joints, "scenario.world"))
 
 
 # What each declared parameter means, for plan's docstring; its default and

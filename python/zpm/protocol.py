@@ -35,7 +35,7 @@ from __future__ import annotations
 import numpy as np
 
 from .collision import CollisionWorld
-from .metrics import Execution, body_length, execute, to_world
+from .metrics import SIMULATION_STEP, Execution, body_length, execute, to_world
 from .robots import FreeFloatingRobot, rotation_vector
 
 SHAPE_TOLERANCE = 1e-3
@@ -106,7 +106,7 @@ def measure(scenario, path, planning_time: float | None, claimed: bool = True, z
 
 def _measure_spatial(scenario, path: np.ndarray, row: dict) -> dict:
     robot = scenario.model
-    poses = robot.integrate_base(path, max_step=1e-3)
+    poses = robot.integrate_base(path, max_step=SIMULATION_STEP)  # the planar rows' step
     displacement = np.linalg.norm(poses[:, :3, 3] - poses[0, :3, 3], axis=1) / robot.length_scale
     rotation = np.array([np.linalg.norm(rotation_vector(poses[0, :3, :3].T @ pose[:3, :3])) for pose in poses])
     row.update(

@@ -54,6 +54,9 @@ BASE_WEIGHTS = (0.0, 1.0, 10.0, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7)
 BASE_WEIGHT = 1e6
 """Default base-drift weight (see the module docstring)."""
 
+SAMPLES = 100
+"""Default trajectory samples (see the module docstring)."""
+
 LIMIT_MARGIN = 0.05
 """Distance (rad) from a joint limit at which the constraint penalty starts."""
 
@@ -150,7 +153,7 @@ class Tvlqr:
         ``c``, per unit time, >= 0.
     """
 
-    def __init__(self, model: ChainModel, start, goal, samples: int = 50, duration: float = 1.0,
+    def __init__(self, model: ChainModel, start, goal, samples: int = SAMPLES, duration: float = 1.0,
                  base_weight: float = BASE_WEIGHT, shape_weight: float = 1e5, effort_weight: float = 1e-2,
                  world: CollisionWorld | None = None, clearance_margin: float = 0.04, clearance_weight: float = 1e6):
         self.model = model
