@@ -28,6 +28,16 @@ CollisionShape::Kind kind_arg(const std::string& kind) {
   throw py::value_error("kind must be one of sphere, box, cylinder, capsule, mesh; got '" + kind + "'");
 }
 
+// A mesh's list of 3-vectors (vertices or triangles) as a (k, 3) array; empty without a mesh.
+template <typename Scalar>
+Eigen::Matrix<Scalar, Eigen::Dynamic, 3, Eigen::RowMajor> stacked(const CollisionShape& shape,
+                                                                  std::vector<Eigen::Matrix<Scalar, 3, 1>> TriangleMesh::*rows) {
+  const Eigen::Index k = shape.mesh ? static_cast<Eigen::Index>(((*shape.mesh).*rows).size()) : 0;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 3, Eigen::RowMajor> out(k, 3);
+  for (Eigen::Index r = 0; r < k; ++r) out.row(r) = ((*shape.mesh).*rows)[r].transpose();
+  return out;
+}
+
 const char* kind_name(CollisionShape::Kind kind) {
   switch (kind) {
     case CollisionShape::Kind::kSphere: return "sphere";
@@ -72,20 +82,10 @@ void bind_spatial_collision(py::module_& m) {
                              "(4, 4) pose in its body's frame.")
       .def_readonly("size", &CollisionShape::size, "Sizes (see the constructor).")
       .def_property_readonly(
-          "vertices",
-          [](const CollisionShape& s) {
-            Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> v(s.mesh ? s.mesh->vertices.size() : 0, 3);
-            for (Eigen::Index r = 0; r < v.rows(); ++r) v.row(r) = s.mesh->vertices[r].transpose();
-            return v;
-          },
+          "vertices", [](const CollisionShape& s) { return stacked(s, &TriangleMesh::vertices); },
           "A mesh's vertices (k, 3); empty for the primitives.")
       .def_property_readonly(
-          "triangles",
-          [](const CollisionShape& s) {
-            Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor> t(s.mesh ? s.mesh->triangles.size() : 0, 3);
-            for (Eigen::Index r = 0; r < t.rows(); ++r) t.row(r) = s.mesh->triangles[r].transpose();
-            return t;
-          },
+          "triangles", [](const CollisionShape& s) { return stacked(s, &TriangleMesh::triangles); },
           "A mesh's triangles (m, 3); empty for the primitives.");
   m.def(
       "load_stl",
