@@ -12,6 +12,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from PIL import Image  # noqa: E402
 
+from ._validation import as_int  # noqa: E402
 from .figures import COLOURS, LABELS, chain_points, draw_scene  # noqa: E402
 from .metrics import Execution  # noqa: E402
 
@@ -78,8 +79,10 @@ def _save_gif(fig, update, frames: int, fps: int, path: Path) -> Path:
 
     Blitted: the still parts are rendered once and each frame draws only the
     moving artists over them. Matplotlib's writers render the whole figure
-    (axes, ticks, text) per frame, 30 times slower here.
+    (axes, ticks, text) per frame: with them, ``zpm all`` at the test suite's
+    size took 81 s, 37 s blitted.
     """
+    frames = as_int(frames, "frames", minimum=1)
     moving = update(0)
     for artist in moving:
         artist.set_animated(True)
