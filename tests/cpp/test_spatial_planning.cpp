@@ -59,7 +59,10 @@ TEST(SpatialPlanning, ExactPlansKeepTheBasesAttitude) {
   // this chain turn the base by up to 1.7e-8 rad (measured), so that a path
   // of a few dozen could reach the bound; at 0.05 they turn it by < 1e-9.
   request.params = {{"connection", "exact"}, {"dt", "0.05"}};
-  request.time_limit = 20.0;  // the sanitized build is several times slower
+  // A bound, not a speed test: Release plans this seed in under a second; the
+  // sanitized build, on a loaded 2-core machine, once timed out at 20 s (the
+  // plan is the same whatever the time, until a timeout).
+  request.time_limit = 300.0;
   const PlanOutcome outcome = plan_once(request);
   ASSERT_TRUE(outcome.solved) << outcome.status;
   EXPECT_TRUE(outcome.exact);

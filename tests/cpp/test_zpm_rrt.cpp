@@ -105,7 +105,10 @@ TEST(Planning, RefusesUnknownAndOutOfRangeParametersForEveryPlanner) {
 
 TEST(ZPMRRT, SolvesEmplacementOnTheManifold) {
   Problem problem;
-  ASSERT_EQ(problem.setup.solve(60.0), ob::PlannerStatus::EXACT_SOLUTION);
+  // A bound, not a speed test: Release plans this seed in under a second; the
+  // sanitized test took 62-64 s with a 60 s bound on a loaded 2-core machine
+  // (the plan is the same whatever the time, until a timeout).
+  ASSERT_EQ(problem.setup.solve(300.0), ob::PlannerStatus::EXACT_SOLUTION);
   const og::PathGeometric& path = problem.setup.getSolutionPath();
   const int n = problem.scene.model->chain().n_joints();
   // OMPL order: the goal shape first, a start shape last.
