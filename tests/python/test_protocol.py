@@ -75,9 +75,9 @@ def test_no_trial_is_a_success_beyond_the_tolerance_or_through_an_obstacle(smoke
 
 @pytest.mark.parametrize("name", ["emplacement", "tvlqr"])
 def test_columns_agree_with_an_independent_recomputation_from_the_saved_paths(smoke_results, name):
-    # One trial per method, each method once over both experiments: the ODE solver is slow (the TVLQR case took
-    # 77 s in a loaded run when it checked the ZPM-RRT rows too, which the emplacement case checks; 1.2 s alone now).
-    expected = {"zpm-rrt", "zpm-rrt-hop", "rrt"} if name == "emplacement" else {"tvlqr"}
+    # One trial per method: the ODE solver is slow. The TVLQR case leaves out the exact-mode rows, which the
+    # emplacement case checks: with them it took 77 s in a loaded run.
+    expected = {"zpm-rrt", "zpm-rrt-hop", "rrt"} if name == "emplacement" else {"zpm-rrt-hop", "tvlqr"}
     checked = set()
     for row, path in saved_trials(smoke_results, name):
         if path is None or row["method"] in checked or row["method"] not in expected:
