@@ -70,6 +70,7 @@ add_library(zpm_core STATIC
   cpp/src/zero_perturbation_step.cpp
   cpp/src/zpm_steering.cpp
   cpp/src/zpm_connector.cpp
+  cpp/src/zpm_singularity.cpp
   cpp/src/zpm_smoothing.cpp
   cpp/src/zpm_rrt.cpp
   cpp/src/planning.cpp
@@ -129,6 +130,7 @@ if(ZPM_BUILD_TESTS)
     tests/cpp/test_collision_world.cpp
     tests/cpp/test_zpm_rrt.cpp
     tests/cpp/test_zpm_connector.cpp
+    tests/cpp/test_zpm_singularity.cpp
     tests/cpp/test_argument_checks.cpp
   )
   target_link_libraries(zpm_tests PRIVATE zpm_core GTest::gtest_main)

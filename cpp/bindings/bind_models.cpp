@@ -9,6 +9,7 @@
 #include "zpm/chain.hpp"
 #include "zpm/connection.hpp"
 #include "zpm/null_space.hpp"
+#include "zpm/zpm_singularity.hpp"
 
 namespace zpm::bindings {
 
@@ -204,6 +205,13 @@ void bind_models(py::module_& m) {
             return null_space_at(model, theta, rank_tolerance, basis);
           },
           py::arg("theta"), py::arg("rank_tolerance"), "Numerical rank of the selected rows of P(theta).")
+      .def(
+          "isolated_on_zpm",
+          [](const Model& model, const py::handle& theta, double rank_tolerance) {
+            const DoubleArray q = as_double_array(theta, "theta");
+            return isolated_on_zpm(model, vector_arg(q, "theta", model.chain().n_joints()), rank_tolerance);
+          },
+          py::arg("theta"), py::arg("rank_tolerance"), "Whether no zero-perturbation motion reaches theta.")
       .def(
           "project_onto_zpm",
           [](const Model& model, const py::handle& theta_in, const py::handle& delta_in, double rank_tolerance) {

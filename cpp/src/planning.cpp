@@ -129,6 +129,11 @@ PlanOutcome plan_once(const PlanRequest& request) {
   PlanOutcome outcome;
   outcome.planning_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   outcome.status = status.asString();
+  // OMPL's start is our goal shape and its goal states our start shapes.
+  if (status == ob::PlannerStatus::INVALID_GOAL)
+    outcome.status = "No start shape is valid and, for an exact plan, reachable on the ZPM";
+  else if (status == ob::PlannerStatus::INVALID_START)
+    outcome.status = "The goal shape is not valid or, for an exact plan, not reachable on the ZPM";
   planner->params().getParams(outcome.params);
   ob::PlannerData data(si);
   planner->getPlannerData(data);

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "zpm/ompl_space.hpp"
+#include "zpm/zpm_singularity.hpp"
 #include "zpm/zpm_smoothing.hpp"
 
 namespace zpm {
@@ -236,8 +237,18 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
   std::vector<Eigen::VectorXd> goals;
   for (std::size_t i = 0; i < goal->getStateCount(); ++i) goals.emplace_back(as_vector(goal->getState(i), n));
 
+  // No exact plan starts or ends on an isolated point of the ZPM (see
+  // zpm_singularity.hpp): refused here, or the trees would grow for the
+  // whole time limit without a chance of joining there.
+  const auto isolated = [&](const ob::State* state, const char* role) {
+    if (!exact || !isolated_on_zpm(*model_, as_vector(state, n), steering_settings_.rank_tolerance)) return false;
+    OMPL_WARN("%s: skipping a %s state that is an isolated point of the ZPM: no zero-perturbation motion reaches it",
+              getName().c_str(), role);
+    return true;
+  };
   std::vector<Motion*> new_roots;
   while (const ob::State* st = pis_.nextStart()) {
+    if (isolated(st, "start")) continue;
     auto* motion = new Motion(si_);
     si_->copyState(motion->state, st);
     motion->exhausted.assign(goals.size(), false);
@@ -245,17 +256,22 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     new_roots.push_back(motion);
   }
   if (nn_->size() == 0) {
-    OMPL_ERROR("%s: there are no valid initial states", getName().c_str());
+    OMPL_ERROR("%s: there are no valid initial states (isolated points of the ZPM are not, in exact mode)",
+               getName().c_str());
     return ob::PlannerStatus::INVALID_START;
   }
   if (exact && goal_trees_->size() == 0)
     for (std::size_t i = 0; i < goals.size(); ++i) {
-      if (!si_->isValid(goal->getState(i))) continue;
+      if (!si_->isValid(goal->getState(i)) || isolated(goal->getState(i), "goal")) continue;
       auto* root = new Motion(si_);
       si_->copyState(root->state, goal->getState(i));
       root->root_goal = static_cast<int>(i);
       goal_trees_->add(root);
     }
+  if (exact && goal_trees_->size() == 0) {
+    OMPL_ERROR("%s: no goal state is valid and reachable on the ZPM", getName().c_str());
+    return ob::PlannerStatus::INVALID_GOAL;
+  }
   if (!sampler_) sampler_ = si_->allocStateSampler();
   if (!steering_ || steering_->settings().dt != steering_settings_.dt ||
       steering_->settings().max_arc != steering_settings_.max_arc)

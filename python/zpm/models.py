@@ -152,6 +152,19 @@ class ChainModel:
         """Numerical rank of the selected rows of P(theta); below their count at singular shapes."""
         return self._core.zpm_rank(theta, self._tolerance(rank_tolerance))
 
+    def isolated_on_zpm(self, theta, rank_tolerance: float = DEFAULT_RANK_TOLERANCE) -> bool:
+        """Whether ``theta`` is an isolated point of the ZPM: no zero-perturbation motion reaches it.
+
+        At a singular shape (see :meth:`zpm_rank`) with left null vector y of
+        the selected rows S, a motion leaving along v needs ``v`` in the ZPM
+        and ``v^T Q v = 0``, ``Q_ij = y^T dS[:, j]/dtheta_i``; where Q is
+        definite on the ZPM, no motion does, and an exact plan cannot start
+        there (ZPM-RRT's exact mode refuses such start shapes). The swimmer's
+        U-shape folded at both ends of its base link is one; the straight
+        shape is singular but not isolated.
+        """
+        return self._core.isolated_on_zpm(theta, self._tolerance(rank_tolerance))
+
     def project_onto_zpm(self, theta, delta, rank_tolerance: float = DEFAULT_RANK_TOLERANCE) -> np.ndarray:
         """Orthogonal projection of a joint displacement onto the ZPM at ``theta``.
 

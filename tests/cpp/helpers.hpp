@@ -4,6 +4,8 @@
 #include <Eigen/Core>
 
 #include "zpm/connection.hpp"
+#include "zpm/planning.hpp"
+#include "zpm/scenario.hpp"
 
 namespace zpm::testing {
 
@@ -19,6 +21,16 @@ inline Eigen::MatrixXd selected_rows(const PerturbationModel& model, const Eigen
   Eigen::MatrixXd rows(model.n_selected(), model.chain().n_joints());
   model.select_rows(evaluate(model, theta), rows);
   return rows;
+}
+
+// A planning request for scene: its model, world, goal and starts.
+inline PlanRequest scene_request(const Scenario& scene) {
+  PlanRequest request;
+  request.model = scene.model;
+  request.world = scene.world;
+  request.goal = scene.goal;
+  request.starts = scene.starts;
+  return request;
 }
 
 }  // namespace zpm::testing

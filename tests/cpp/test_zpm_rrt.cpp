@@ -5,11 +5,13 @@
 #include <ompl/base/goals/GoalStates.h>
 #include <ompl/geometric/SimpleSetup.h>
 
+#include "helpers.hpp"
 #include "zpm/base_integration.hpp"
 #include "zpm/ompl_space.hpp"
 #include "zpm/scenario.hpp"
 #include "zpm/planning.hpp"
 #include "zpm/zpm_rrt.hpp"
+#include "zpm/zpm_singularity.hpp"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -70,11 +72,7 @@ TEST(ZPMRRT, SettersRefuseValuesOutsideTheirDeclaredRanges) {
 
 TEST(Planning, RefusesUnknownAndOutOfRangeParametersForEveryPlanner) {
   const zpm::Scenario scene = zpm::load_emplacement(ZPM_DATA_DIR "/emplacement.json", 1);
-  zpm::PlanRequest request;
-  request.model = scene.model;
-  request.world = scene.world;
-  request.goal = scene.goal;
-  request.starts = scene.starts;
+  zpm::PlanRequest request = zpm::testing::scene_request(scene);
   request.time_limit = 0.01;
   const auto refuses = [&](const std::string& planner, const std::string& name, const std::string& value,
                            const std::string& says) {
@@ -132,8 +130,14 @@ TEST(ZPMRRT, SolvesEmplacementOnTheManifold) {
   problem.planner->getPlannerData(data);
   EXPECT_GT(data.numVertices(), 2u);
   EXPECT_EQ(data.numStartVertices(), 1u);
-  // Exact mode grows a tree from every (valid) goal state: their roots are the goal vertices.
-  EXPECT_EQ(data.numGoalVertices(), static_cast<unsigned>(problem.scene.starts.rows()));
+  // Exact mode grows a tree from every valid goal state that is not an isolated
+  // point of the ZPM (this set holds one: test_zpm_singularity.cpp): their
+  // roots are the goal vertices.
+  unsigned reachable = 0;
+  for (Eigen::Index r = 0; r < problem.scene.starts.rows(); ++r)
+    reachable += !zpm::isolated_on_zpm(*problem.scene.model, problem.scene.starts.row(r).transpose());
+  EXPECT_EQ(reachable, static_cast<unsigned>(problem.scene.starts.rows()) - 1);
+  EXPECT_EQ(data.numGoalVertices(), reachable);
 
   problem.setup.clear();
   ob::PlannerData empty(problem.setup.getSpaceInformation());

@@ -74,3 +74,21 @@ def test_orientation_only_components(rng):
     assert np.abs(model.perturbation_map(theta)[:2] @ basis).max() > 1e-4  # translation is free to move
     xy = zpm.FreeFloatingChain(7, components=["y", "x"])
     assert xy.components == ("x", "y") and xy.zpm_basis(theta).shape == (6, 4)
+
+
+def test_isolated_points_of_the_zpm_are_told_apart_and_refused_by_exact_planning():
+    # Folded at both ends of its base link (link 6), the swimmer is singular and
+    # no zero-perturbation motion leaves it (tests/cpp/test_zpm_singularity.cpp
+    # shows why by integrating the base); motions do leave the straight shape.
+    scene = zpm.scenarios.obstacle_free()
+    model = scene.model
+    folded = np.zeros(12)
+    folded[[5, 6]] = np.pi / 2
+    assert model.zpm_rank(folded) == 2 and model.isolated_on_zpm(folded)
+    assert model.zpm_rank(np.zeros(12)) == 2 and not model.isolated_on_zpm(np.zeros(12))
+    assert not model.isolated_on_zpm(scene.goal)
+    with pytest.raises(ValueError, match="theta"):
+        model.isolated_on_zpm(np.zeros(11))
+    result = zpm.plan(scene.replace(starts=folded[None]), connection="exact", time_limit=30.0, attempts=1)
+    assert not result.solved
+    assert "reachable on the ZPM" in result.message
