@@ -37,6 +37,8 @@ ZPMRRT::ZPMRRT(const ob::SpaceInformationPtr& si, std::shared_ptr<const Perturba
   declareParam<std::string>("connection", this, &ZPMRRT::setConnection, &ZPMRRT::getConnection, "exact,hop");
   declareParam<double>("connect_radius", this, &ZPMRRT::setConnectRadius, &ZPMRRT::getConnectRadius,
                        kConnectRadiusRange.suggestion());
+  declareParam<double>("connect_gap", this, &ZPMRRT::setConnectGap, &ZPMRRT::getConnectGap,
+                       kConnectGapRange.suggestion());
   declareParam<double>("alpha", this, &ZPMRRT::setAlpha, &ZPMRRT::getAlpha, kAlphaRange.suggestion());
   declareParam<double>("max_extension", this, &ZPMRRT::setMaxExtension, &ZPMRRT::getMaxExtension,
                        kMaxArcRange.suggestion());
@@ -192,6 +194,25 @@ bool ZPMRRT::joinTrees(Motion* motion, bool in_main_tree, const ob::PlannerTermi
   Tree& other = in_main_tree ? *goal_trees_ : *nn_;
   std::vector<Motion*> near;
   other.nearestR(motion, connect_radius_, near);
+  // Pairs whose chord leaves the ZPM by more than connect_gap are not tried:
+  // most of exact mode's time went into connections that end colliding, and
+  // those mostly had wide gaps. `make bench` without and with a gap of 0.12,
+  // one run after the other (BM_ConnectorShoot 226 and 223 us): median
+  // planning time on emplacement-1/2/3 0.42/0.33/0.43 -> 0.23/0.24/0.34 s,
+  // p90 0.80/0.89/1.68 -> 0.70/0.60/0.92 s, all 30/30; from the single
+  // U-shape 22/30 -> 21/30, median 1.20 -> 0.76 s. Gaps of 0.1 and 0.15 did
+  // about as well on the obstacle layouts (scratch runs, 30 seeds); 0.1 with
+  // one attempt per vertex solved 18/30 from the single U-shape, where
+  // connections with gaps up to 0.2 succeed.
+  const Eigen::VectorXd here = as_vector(motion->state, n);
+  near.erase(std::remove_if(near.begin(), near.end(),
+                            [&](const Motion* m) {
+                              chord_end_ = as_vector(m->state, n);
+                              chord_mid_ = 0.5 * (here + chord_end_);
+                              model_->selected_rows(chord_mid_, *map_scratch_, chord_rows_);
+                              return (chord_rows_ * (chord_end_ - here)).norm() > connect_gap_;
+                            }),
+             near.end());
   std::sort(near.begin(), near.end(), [&](const Motion* a, const Motion* b) {
     return distanceFunction(a, motion) < distanceFunction(b, motion);
   });
@@ -242,8 +263,9 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
   // whole time limit without a chance of joining there.
   const auto isolated = [&](const ob::State* state, const char* role) {
     if (!exact || !isolated_on_zpm(*model_, as_vector(state, n), steering_settings_.rank_tolerance)) return false;
-    OMPL_WARN("%s: skipping a %s state that is an isolated point of the ZPM: no zero-perturbation motion reaches it",
-              getName().c_str(), role);
+    // Informational: a start set may hold such a shape among others (emplacement-1 does), on every solve.
+    OMPL_INFORM("%s: skipping a %s state that is an isolated point of the ZPM: no zero-perturbation motion reaches it",
+                getName().c_str(), role);
     return true;
   };
   std::vector<Motion*> new_roots;
@@ -294,6 +316,8 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
                                               static_cast<std::uint_fast32_t>(rng_.uniformInt(0, 1 << 30)));
   connection_path_.resize(0, 0);
   joined_main_ = joined_goal_ = nullptr;
+  if (!map_scratch_) map_scratch_ = model_->make_scratch();
+  chord_rows_.resize(model_->n_selected(), n);
   OMPL_INFORM("%s: starting planning with %u states already in datastructure", getName().c_str(), nn_->size());
 
   Motion* solution = nullptr;  // hop mode: the vertex that hops to goals[goal_index]

@@ -340,6 +340,7 @@ def _scenario_parts(scenario):
 _MEANINGS = {
     "alpha": "hop mode: distance (rad) to a start shape at which the search hops over",
     "connect_radius": "exact mode: distance (rad) at which two trees try an exact connection",
+    "connect_gap": "exact mode: largest first-order base motion of the chord between two vertices that try one",
     "connection": '"exact" (the path is on the ZPM throughout) or "hop" (the paper\'s straight hop)',
     "dt": "steering step (rad), also the resolution of the returned path off the ZPM",
     "goal_bias": "probability of sampling one of the planner's goal states (a start shape)",

@@ -37,7 +37,7 @@ struct Problem {
 TEST(ZPMRRT, DeclaresItsParameters) {
   Problem problem;
   for (const char* name : {"dt", "vertex_spacing", "goal_bias", "alpha", "max_extension", "smoothing_passes",
-                           "connection", "connect_radius"})
+                           "connection", "connect_radius", "connect_gap"})
     EXPECT_TRUE(problem.planner->params().hasParam(name)) << name;
   EXPECT_TRUE(problem.planner->params().setParam("alpha", "0.4"));
   EXPECT_DOUBLE_EQ(problem.planner->getAlpha(), 0.4);

@@ -51,7 +51,10 @@ namespace zpm {
      trees is steered along the ZPM towards the main tree's newest vertex,
      and every new vertex of either tree tries exact connections to the
      vertices of the other tree within connect_radius (nearest first, at
-     most two). Every edge of every tree lies on the ZPM, so the whole
+     most two) whose chord's first-order base motion, the gap
+     |S((a + b) / 2) (b - a)| off the ZPM, is at most connect_gap: the
+     connection has to cancel that gap by loops whose size grows with it,
+     and wide loops collide. Every edge of every tree lies on the ZPM, so the whole
      solution path does: nothing perturbs the base. The tree keeps growing
      while attempts fail.
    - "hop" (the paper's): the search succeeds when a vertex lies within
@@ -108,6 +111,10 @@ class ZPMRRT : public ompl::base::Planner {
   /** Distance (rad) from a vertex to a goal state at which an exact connection is tried. */
   void setConnectRadius(double radius) { connect_radius_ = checked(kConnectRadiusRange, "connect_radius", radius); }
   double getConnectRadius() const { return connect_radius_; }
+  /** Largest first-order base motion |S((a + b) / 2) (b - a)| of the chord
+      (model length scale and rad) between two vertices that try an exact connection. */
+  void setConnectGap(double gap) { connect_gap_ = checked(kConnectGapRange, "connect_gap", gap); }
+  double getConnectGap() const { return connect_gap_; }
   /** Distance (rad) from a vertex to a goal state at which the search hops over ("hop" mode). */
   void setAlpha(double alpha) { alpha_ = checked(kAlphaRange, "alpha", alpha); }
   double getAlpha() const { return alpha_; }
@@ -133,6 +140,7 @@ class ZPMRRT : public ompl::base::Planner {
   static constexpr ParameterRange kVertexSpacingRange{0.01, 0.01, 2.0};
   static constexpr ParameterRange kGoalBiasRange{0.0, 0.05, 1.0};
   static constexpr ParameterRange kConnectRadiusRange{0.01, 0.01, 3.0};
+  static constexpr ParameterRange kConnectGapRange{0.01, 0.01, 10.0};
   static constexpr ParameterRange kAlphaRange{0.01, 0.01, 3.0};
   static constexpr ParameterRange kSmoothingPassesRange{0, 1, 10};
 
@@ -184,6 +192,11 @@ class ZPMRRT : public ompl::base::Planner {
   std::unique_ptr<ZpmConnector> connector_;
   std::string connection_{"exact"};
   double connect_radius_{0.5};
+  double connect_gap_{0.12};
+  // Exact mode: rows of P at a chord's midpoint, for connect_gap.
+  std::unique_ptr<PerturbationMap::Scratch> map_scratch_;
+  Eigen::MatrixXd chord_rows_;
+  Eigen::VectorXd chord_mid_, chord_end_;
   // Exact mode: the connection found, from joined_main_ (main tree) to joined_goal_ (a goal-state tree).
   RowMatrix connection_path_;
   Motion* joined_main_{nullptr};
