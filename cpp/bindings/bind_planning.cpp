@@ -45,6 +45,7 @@ void bind_planning(py::module_& m) {
   py::class_<PlanOutcome>(m, "PlanOutcome", "One planning attempt's result.")
       .def_readonly("solved", &PlanOutcome::solved, "Whether a start shape was joined to the goal shape.")
       .def_readonly("status", &PlanOutcome::status, "OMPL's status, or why a solution was refused.")
+      .def_readonly("refused", &PlanOutcome::refused, "Whether the planner refused the problem (no retry can help).")
       .def_readonly("path", &PlanOutcome::path, "(k, n_joints) from starts[start_index] to the goal.")
       .def_readonly("start_index", &PlanOutcome::start_index, "Row of starts the path begins at, -1 if unsolved.")
       .def_readonly("zpm_entry", &PlanOutcome::zpm_entry, "path[zpm_entry:] lies on the ZPM.")

@@ -130,6 +130,7 @@ PlanOutcome plan_once(const PlanRequest& request) {
   outcome.planning_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   outcome.status = status.asString();
   // OMPL's start is our goal shape and its goal states our start shapes.
+  outcome.refused = status == ob::PlannerStatus::INVALID_GOAL || status == ob::PlannerStatus::INVALID_START;
   if (status == ob::PlannerStatus::INVALID_GOAL)
     outcome.status = "No start shape is valid and, for an exact plan, reachable on the ZPM";
   else if (status == ob::PlannerStatus::INVALID_START)

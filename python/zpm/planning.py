@@ -230,7 +230,7 @@ def plan(
             time_limit,
         )
         total_time += outcome.planning_time
-        if outcome.solved:
+        if outcome.solved or outcome.refused:  # a refusal (e.g. only isolated start shapes) repeats
             break
     common = dict(planning_time=total_time, attempts=attempt + 1, tree_size=outcome.tree_size,
                   params=dict(outcome.params), planner=planner, seed=seed)
@@ -244,7 +244,8 @@ def plan(
     return PlanResult(solved=False, path=np.zeros((0, n)), start_index=-1, zpm_entry=0, exact=False,
                       base_displacement=np.full(6 if isinstance(model, FreeFloatingRobot) else 3, np.nan),
                       smoothing_reduction=0.0,
-                      message=f"no start shape reached in {attempts} attempt(s) of {time_limit:g} s ({outcome.status})",
+                      message=f"refused: {outcome.status}" if outcome.refused else
+                      f"no start shape reached in {attempt + 1} attempt(s) of {time_limit:g} s ({outcome.status})",
                       **common)
 
 

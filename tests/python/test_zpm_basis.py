@@ -89,6 +89,6 @@ def test_isolated_points_of_the_zpm_are_told_apart_and_refused_by_exact_planning
     assert not model.isolated_on_zpm(scene.goal)
     with pytest.raises(ValueError, match="theta"):
         model.isolated_on_zpm(np.zeros(11))
-    result = zpm.plan(scene.replace(starts=folded[None]), connection="exact", time_limit=30.0, attempts=1)
-    assert not result.solved
-    assert "reachable on the ZPM" in result.message
+    result = zpm.plan(scene.replace(starts=folded[None]), connection="exact", time_limit=30.0, attempts=3)
+    assert not result.solved and result.attempts == 1  # a refusal is not retried
+    assert result.message.startswith("refused") and "reachable on the ZPM" in result.message

@@ -34,6 +34,7 @@ struct PlanRequest {
 struct PlanOutcome {
   bool solved = false;
   std::string status;       // OMPL's status ("Exact solution", "Timeout", ...), or why a solution was refused
+  bool refused = false;     // the planner refused the problem (no usable goal or start shape): no retry can help
   RowMatrix path;           // k x n, from starts.row(start_index) to goal
   int start_index = -1;
   int zpm_entry = 0;        // path.row(zpm_entry) onwards lies on the ZPM (0 for RRT, which does not claim it)
