@@ -196,11 +196,12 @@ bool ZPMRRT::joinTrees(Motion* motion, bool in_main_tree, const ob::PlannerTermi
   other.nearestR(motion, connect_radius_, near);
   // Pairs whose chord leaves the ZPM by more than connect_gap are not tried:
   // most of exact mode's time went into connections that end colliding, and
-  // those mostly had wide gaps. `make bench` without and with a gap of 0.12,
-  // one run after the other (BM_ConnectorShoot 226 and 223 us): median
-  // planning time on emplacement-1/2/3 0.42/0.33/0.43 -> 0.23/0.24/0.34 s,
-  // p90 0.80/0.89/1.68 -> 0.70/0.60/0.92 s, all 30/30; from the single
-  // U-shape 22/30 -> 21/30, median 1.20 -> 0.76 s. Gaps of 0.1 and 0.15 did
+  // those mostly had wide gaps. `make bench` without it (385d38b) and with a
+  // gap of 0.12 (2bc8165, bench/results), one run after the other
+  // (BM_ConnectorShoot 226 and 238 us): median planning time on
+  // emplacement-1/2/3 0.42/0.33/0.43 -> 0.23/0.24/0.35 s, p90 0.80/0.89/1.68
+  // -> 0.72/0.59/0.93 s, all 30/30; from the single U-shape 22/30 -> 21/30,
+  // median 1.20 -> 0.78 s. Gaps of 0.1 and 0.15 did
   // about as well on the obstacle layouts (scratch runs, 30 seeds); 0.1 with
   // one attempt per vertex solved 18/30 from the single U-shape, where
   // connections with gaps up to 0.2 succeed.
