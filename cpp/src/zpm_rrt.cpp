@@ -205,13 +205,13 @@ bool ZPMRRT::joinTrees(Motion* motion, bool in_main_tree, const ob::PlannerTermi
   // about as well on the obstacle layouts (scratch runs, 30 seeds); 0.1 with
   // one attempt per vertex solved 18/30 from the single U-shape, where
   // connections with gaps up to 0.2 succeed.
-  const Eigen::VectorXd here = as_vector(motion->state, n);
+  const auto here = as_vector(motion->state, n);
   near.erase(std::remove_if(near.begin(), near.end(),
                             [&](const Motion* m) {
-                              chord_end_ = as_vector(m->state, n);
-                              chord_mid_ = 0.5 * (here + chord_end_);
+                              const auto there = as_vector(m->state, n);
+                              chord_mid_ = 0.5 * (here + there);
                               model_->selected_rows(chord_mid_, *map_scratch_, chord_rows_);
-                              return (chord_rows_ * (chord_end_ - here)).norm() > connect_gap_;
+                              return (chord_rows_ * (there - here)).norm() > connect_gap_;
                             }),
              near.end());
   std::sort(near.begin(), near.end(), [&](const Motion* a, const Motion* b) {

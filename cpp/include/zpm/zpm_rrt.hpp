@@ -196,7 +196,7 @@ class ZPMRRT : public ompl::base::Planner {
   // Exact mode: rows of P at a chord's midpoint, for connect_gap.
   std::unique_ptr<PerturbationMap::Scratch> map_scratch_;
   Eigen::MatrixXd chord_rows_;
-  Eigen::VectorXd chord_mid_, chord_end_;
+  Eigen::VectorXd chord_mid_;
   // Exact mode: the connection found, from joined_main_ (main tree) to joined_goal_ (a goal-state tree).
   RowMatrix connection_path_;
   Motion* joined_main_{nullptr};
