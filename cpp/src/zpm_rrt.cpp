@@ -39,6 +39,8 @@ ZPMRRT::ZPMRRT(const ob::SpaceInformationPtr& si, std::shared_ptr<const Perturba
                        kConnectRadiusRange.suggestion());
   declareParam<double>("connect_gap", this, &ZPMRRT::setConnectGap, &ZPMRRT::getConnectGap,
                        kConnectGapRange.suggestion());
+  declareParam<double>("bridge_radius", this, &ZPMRRT::setBridgeRadius, &ZPMRRT::getBridgeRadius,
+                       kBridgeRadiusRange.suggestion());
   declareParam<double>("alpha", this, &ZPMRRT::setAlpha, &ZPMRRT::getAlpha, kAlphaRange.suggestion());
   declareParam<double>("max_extension", this, &ZPMRRT::setMaxExtension, &ZPMRRT::getMaxExtension,
                        kMaxArcRange.suggestion());
@@ -139,7 +141,7 @@ ZPMRRT::Motion* ZPMRRT::addVertex(Tree& tree, Motion* parent, std::vector<Eigen:
 
 ZPMRRT::Motion* ZPMRRT::extendTree(Tree& tree, Motion* from, const Eigen::VectorXd& target, int towards,
                                    const std::function<bool(Motion*)>& on_vertex,
-                                   const ob::PlannerTerminationCondition& ptc) {
+                                   const ob::PlannerTerminationCondition& ptc, SteeringStop* stop) {
   const int n = model_->n_joints();
   Eigen::VectorXd current = as_vector(from->state, n), last = current;
   std::vector<Eigen::VectorXd> arc;
@@ -162,7 +164,8 @@ ZPMRRT::Motion* ZPMRRT::extendTree(Tree& tree, Motion* from, const Eigen::Vector
       add(shape);
     return !done && !ptc;
   };
-  steering_->extend(current, target, 1e-9, motion_valid_, on_step);
+  const SteeringStop stopped = steering_->extend(current, target, 1e-9, motion_valid_, on_step).stop;
+  if (stop) *stop = stopped;
   if (!done && !arc.empty()) {  // the extension's end becomes a vertex too
     const Eigen::VectorXd end = arc.back();
     arc.pop_back();
@@ -187,6 +190,17 @@ std::vector<std::pair<double, int>> goals_within(const Eigen::VectorXd& shape, c
 // Exact connections a new vertex tries: each costs one shooting solve (tens
 // of milliseconds), and the nearest candidates are the likeliest to connect.
 constexpr std::size_t kConnectionsPerVertex = 2;
+
+// Bridges (about 15 ms each) are for trees that do not meet. Where they do,
+// amid obstacles, they mostly collide: bridging at every stall within 1 rad
+// solved 28/30 from the single U-shape (21/30 without) but took
+// emplacement-3's median from 0.52 to 1.37 s. Allowed only while the search
+// has made fewer than one join attempt per 100 extensions (scratch build, 30
+// seeds each, one 10 s attempt, one run after the other): single U-shape
+// 27/30, emplacement-1 median 0.41 s against 0.37 s without bridges (p90
+// 1.25 against 1.13 s); one per 50: emplacement-1/2 median 0.43/0.43 s
+// against 0.37/0.37 s, p90 1.39/1.51 against 1.13/0.96 s, single U 27/30.
+constexpr std::size_t kBridgeExtensionsPerJoin = 100;
 }  // namespace
 
 bool ZPMRRT::joinTrees(Motion* motion, bool in_main_tree, const ob::PlannerTerminationCondition& ptc) {
@@ -220,6 +234,7 @@ bool ZPMRRT::joinTrees(Motion* motion, bool in_main_tree, const ob::PlannerTermi
   for (std::size_t k = 0; k < std::min(near.size(), kConnectionsPerVertex) && !ptc; ++k) {
     Motion* main = in_main_tree ? motion : near[k];
     Motion* goal_side = in_main_tree ? near[k] : motion;
+    ++join_attempts_;
     Connection connection =
         connector_->connect(as_vector(main->state, n), as_vector(goal_side->state, n), motion_valid_,
                             [&ptc] { return ptc.eval(); });
@@ -231,6 +246,29 @@ bool ZPMRRT::joinTrees(Motion* motion, bool in_main_tree, const ob::PlannerTermi
     }
   }
   return false;
+}
+
+ZPMRRT::Motion* ZPMRRT::bridgeTowards(Motion* from, const Eigen::VectorXd& target,
+                                      const ob::PlannerTerminationCondition& ptc) {
+  const int n = model_->n_joints();
+  const auto here = as_vector(from->state, n);
+  const Eigen::VectorXd chord = target - here;
+  chord_mid_ = here + 0.5 * chord;
+  model_->selected_rows(chord_mid_, *map_scratch_, chord_rows_);
+  const double gap = (chord_rows_ * chord).norm();
+  // The part of the chord a join could cross: a gap of at most connect_gap.
+  const double fraction = gap > connect_gap_ ? connect_gap_ / gap : 1.0;
+  as_vector(scratch_to_, n) = here + fraction * chord;
+  if (!si_->isValid(scratch_to_)) return nullptr;
+  Connection connection =
+      connector_->connect(here, as_vector(scratch_to_, n), motion_valid_, [&ptc] { return ptc.eval(); });
+  if (!connection.connected()) return nullptr;
+  // The vertex is the curve's own end (within 1e-10 rad of the point aimed
+  // at), so that the tree's edges stay exactly on the ZPM.
+  const Eigen::Index last = connection.path.rows() - 1;
+  std::vector<Eigen::VectorXd> arc;
+  for (Eigen::Index r = 1; r < last; ++r) arc.emplace_back(connection.path.row(r).transpose());
+  return addVertex(*goal_trees_, from, arc, connection.path.row(last).transpose());
 }
 
 int ZPMRRT::hopWithLeastDisplacement(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals) const {
@@ -317,6 +355,7 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
                                               static_cast<std::uint_fast32_t>(rng_.uniformInt(0, 1 << 30)));
   connection_path_.resize(0, 0);
   joined_main_ = joined_goal_ = nullptr;
+  join_attempts_ = 0;
   if (!map_scratch_) map_scratch_ = model_->make_scratch();
   chord_rows_.resize(model_->n_selected(), n);
   OMPL_INFORM("%s: starting planning with %u states already in datastructure", getName().c_str(), nn_->size());
@@ -336,7 +375,9 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
 
   Motion sample_motion(si_), target_motion(si_);
   Eigen::VectorXd sample(n);
+  std::size_t extensions = 0;
   while (!solved && !ptc) {
+    ++extensions;
     int towards = -1;  // the goal state sampled, if any
     if (rng_.uniform01() < goal_bias_) {
       towards = rng_.uniformInt(0, static_cast<int>(goals.size()) - 1);
@@ -353,8 +394,17 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     // RRT-Connect's second half: the goal-state trees grow towards the main tree's newest vertex.
     si_->copyState(target_motion.state, newest ? newest->state : sample_motion.state);
     Motion* from = goal_trees_->nearest(&target_motion);
-    extendTree(*goal_trees_, from, as_vector(target_motion.state, n), -1,
-               [&](Motion* w) { return solved = joinTrees(w, false, ptc); }, ptc);
+    const auto target = as_vector(target_motion.state, n);
+    const auto join = [&](Motion* w) { return solved = joinTrees(w, false, ptc); };
+    SteeringStop stop = SteeringStop::kReached;
+    Motion* end = extendTree(*goal_trees_, from, target, -1, join, ptc, &stop);
+    if (solved || ptc || stop != SteeringStop::kNoProgress || bridge_radius_ <= 0.0 ||
+        (join_attempts_ + 1) * kBridgeExtensionsPerJoin > extensions)
+      continue;
+    if (end == nullptr) end = from;
+    if ((target - as_vector(end->state, n)).norm() >= bridge_radius_) continue;
+    Motion* bridged = bridgeTowards(end, target, ptc);
+    if (bridged != nullptr && !join(bridged) && !ptc) extendTree(*goal_trees_, bridged, target, -1, join, ptc);
   }
   si_->freeState(sample_motion.state);
   si_->freeState(target_motion.state);

@@ -342,6 +342,7 @@ _MEANINGS = {
     "alpha": "hop mode: distance (rad) to a start shape at which the search hops over",
     "connect_radius": "exact mode: distance (rad) at which two trees try an exact connection",
     "connect_gap": "exact mode: largest first-order base motion of the chord between two vertices that try one",
+    "bridge_radius": "exact mode: distance (rad) within which a stalled tree bridges towards the other (0: never)",
     "connection": '"exact" (the path is on the ZPM throughout) or "hop" (the paper\'s straight hop)',
     "dt": "steering step (rad), also the resolution of the returned path off the ZPM",
     "goal_bias": "probability of sampling one of the planner's goal states (a start shape)",

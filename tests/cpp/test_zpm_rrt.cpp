@@ -37,7 +37,7 @@ struct Problem {
 TEST(ZPMRRT, DeclaresItsParameters) {
   Problem problem;
   for (const char* name : {"dt", "vertex_spacing", "goal_bias", "alpha", "max_extension", "smoothing_passes",
-                           "connection", "connect_radius", "connect_gap"})
+                           "connection", "connect_radius", "connect_gap", "bridge_radius"})
     EXPECT_TRUE(problem.planner->params().hasParam(name)) << name;
   EXPECT_TRUE(problem.planner->params().setParam("alpha", "0.4"));
   EXPECT_DOUBLE_EQ(problem.planner->getAlpha(), 0.4);
@@ -143,6 +143,29 @@ TEST(ZPMRRT, SolvesEmplacementOnTheManifold) {
   ob::PlannerData empty(problem.setup.getSpaceInformation());
   problem.planner->getPlannerData(empty);
   EXPECT_EQ(empty.numVertices(), 0u);
+}
+
+// From one U-shape in open space (the single-U bench scene, seed 14) the
+// trees come within 0.6 rad of each other but only across gaps off the ZPM:
+// without bridges no pair ever tries a join (18,000 vertices in 10 s on
+// this machine, closest pair 0.58 rad); with them the plan is found, and its
+// bridges are on the ZPM like every other edge.
+TEST(ZPMRRT, BridgesTreesThatMeetOnlyAcrossGaps) {
+  const zpm::Scenario scene = zpm::load_emplacement(ZPM_DATA_DIR "/emplacement.json", 0);
+  zpm::PlanRequest request = zpm::testing::scene_request(scene);
+  request.starts = scene.starts.row(5);
+  request.seed = 14;
+  request.params = {{"connection", "exact"}, {"bridge_radius", "0"}};
+  request.time_limit = 3.0;
+  EXPECT_FALSE(zpm::plan_once(request).solved);
+
+  request.params.erase("bridge_radius");
+  request.time_limit = 300.0;  // a bound, not a speed test (the sanitized build is slow)
+  const zpm::PlanOutcome outcome = zpm::plan_once(request);
+  ASSERT_TRUE(outcome.solved) << outcome.status;
+  EXPECT_TRUE(outcome.exact);
+  const zpm::RowMatrix poses = zpm::integrate_base(*scene.model, outcome.path, zpm::Pose2::Zero(), 1e-3);
+  EXPECT_LT(poses.cwiseAbs().maxCoeff(), 1e-7);
 }
 
 TEST(ZPMRRT, RefusesAGoalThatIsNotAStateSet) {

@@ -139,7 +139,7 @@ def test_defaults_and_ranges_come_from_the_planner_itself(scene3, plans):
 def test_result_records_parameters(scene3, plans):
     result = plans["zpm-rrt"][0]
     assert {"dt", "vertex_spacing", "goal_bias", "alpha", "connection", "connect_radius",
-            "connect_gap", "smoothing_passes"} <= set(result.params)
+            "connect_gap", "bridge_radius", "smoothing_passes"} <= set(result.params)
     assert float(result.params["alpha"]) == 0.5 and result.params["connection"] == "exact"
     assert result.planning_time > 0 and result.tree_size > 1 and result.attempts >= 1
 

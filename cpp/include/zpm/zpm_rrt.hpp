@@ -57,6 +57,16 @@ namespace zpm {
      and wide loops collide. Every edge of every tree lies on the ZPM, so the whole
      solution path does: nothing perturbs the base. The tree keeps growing
      while attempts fail.
+     Where the trees approach each other only across such gaps (in open
+     space, from a single goal state), steering both towards each other
+     stalls where what is left between them is off the ZPM, and no pair
+     passes connect_gap. So while join attempts are rare (fewer than one per
+     kBridgeExtensionsPerJoin extensions so far), a goal-state tree whose
+     extension stalled within bridge_radius of its target bridges towards
+     it: an exact connection to the point of the chord whose first-order
+     gap is connect_gap (the whole chord if it is less), which adds that
+     point, off the reach of plain steering, as a vertex, and the
+     extension resumes from there.
    - "hop" (the paper's): the search succeeds when a vertex lies within
      alpha of a goal state and the straight hop to it is valid. The hop is
      off the ZPM, the one place the plan perturbs the base (the paper's
@@ -115,6 +125,9 @@ class ZPMRRT : public ompl::base::Planner {
       (model length scale and rad) between two vertices that try an exact connection. */
   void setConnectGap(double gap) { connect_gap_ = checked(kConnectGapRange, "connect_gap", gap); }
   double getConnectGap() const { return connect_gap_; }
+  /** Distance (rad) within which a stalled goal-state tree bridges towards its target (exact mode; 0: never). */
+  void setBridgeRadius(double radius) { bridge_radius_ = checked(kBridgeRadiusRange, "bridge_radius", radius); }
+  double getBridgeRadius() const { return bridge_radius_; }
   /** Distance (rad) from a vertex to a goal state at which the search hops over ("hop" mode). */
   void setAlpha(double alpha) { alpha_ = checked(kAlphaRange, "alpha", alpha); }
   double getAlpha() const { return alpha_; }
@@ -141,6 +154,7 @@ class ZPMRRT : public ompl::base::Planner {
   static constexpr ParameterRange kGoalBiasRange{0.0, 0.05, 1.0};
   static constexpr ParameterRange kConnectRadiusRange{0.01, 0.01, 3.0};
   static constexpr ParameterRange kConnectGapRange{0.01, 0.01, 10.0};
+  static constexpr ParameterRange kBridgeRadiusRange{0.0, 0.05, 3.0};
   static constexpr ParameterRange kAlphaRange{0.01, 0.01, 3.0};
   static constexpr ParameterRange kSmoothingPassesRange{0, 1, 10};
 
@@ -168,9 +182,15 @@ class ZPMRRT : public ompl::base::Planner {
   // ExtendAlongZPM from `from` towards target, adding vertices to tree every
   // vertex_spacing of arc and at the extension's end (marked exhausted for
   // goal state `towards` if >= 0); on_vertex is called for each and stops the
-  // extension by returning true. Returns the last vertex added, or nullptr.
+  // extension by returning true. Returns the last vertex added, or nullptr,
+  // and sets *stop (if given) to why steering stopped.
   Motion* extendTree(Tree& tree, Motion* from, const Eigen::VectorXd& target, int towards,
-                     const std::function<bool(Motion*)>& on_vertex, const ompl::base::PlannerTerminationCondition& ptc);
+                     const std::function<bool(Motion*)>& on_vertex, const ompl::base::PlannerTerminationCondition& ptc,
+                     SteeringStop* stop = nullptr);
+  // Exact mode: the vertex a goal-state tree gains by an exact connection
+  // from `from` towards target (see bridge_radius), or nullptr if the
+  // connection fails or its end is invalid.
+  Motion* bridgeTowards(Motion* from, const Eigen::VectorXd& target, const ompl::base::PlannerTerminationCondition& ptc);
   // Exact mode: tries exact connections from motion (of the main tree if
   // in_main_tree, else of a goal-state tree) to the nearest vertices of the
   // other trees; on success records the pair and the connection.
@@ -193,6 +213,8 @@ class ZPMRRT : public ompl::base::Planner {
   std::string connection_{"exact"};
   double connect_radius_{0.5};
   double connect_gap_{0.12};
+  double bridge_radius_{1.0};
+  std::size_t join_attempts_{0};  // exact connections joinTrees tried in this solve
   // Exact mode: rows of P at a chord's midpoint, for connect_gap.
   std::unique_ptr<PerturbationMap::Scratch> map_scratch_;
   Eigen::MatrixXd chord_rows_;
