@@ -194,13 +194,14 @@ constexpr std::size_t kConnectionsPerVertex = 2;
 // Bridges (about 15 ms each) are for trees that do not meet. Where they do,
 // amid obstacles, they mostly collide: bridging at every stall within 1 rad
 // solved 28/30 from the single U-shape (21/30 without) but took
-// emplacement-3's median from 0.52 to 1.37 s. Allowed only while the search
-// has made fewer than one join attempt per 100 extensions (scratch build, 30
-// seeds each, one 10 s attempt, one run after the other): single U-shape
-// 27/30, emplacement-1 median 0.41 s against 0.37 s without bridges (p90
-// 1.25 against 1.13 s); one per 50: emplacement-1/2 median 0.43/0.43 s
-// against 0.37/0.37 s, p90 1.39/1.51 against 1.13/0.96 s, single U 27/30.
-constexpr std::size_t kBridgeExtensionsPerJoin = 100;
+// emplacement-3's median from 0.52 to 1.37 s. So they are allowed only while
+// the search has made fewer than one join attempt per 200 extensions.
+// Scratch build, 30 seeds each, one 10 s attempt, each run beside one
+// without bridges: single U-shape 27/30 at one per 50, 100 or 200;
+// emplacement-1 median 0.43, 0.46 and 0.37 s against 0.37, 0.36 and 0.36 s
+// without; at one per 200, emplacement-2/3 median 0.44/0.60 s against
+// 0.45/0.59 s without (p90 1.12/1.87 against 1.04/1.76 s).
+constexpr std::size_t kBridgeExtensionsPerJoin = 200;
 }  // namespace
 
 bool ZPMRRT::joinTrees(Motion* motion, bool in_main_tree, const ob::PlannerTerminationCondition& ptc) {
