@@ -21,6 +21,12 @@ constexpr double kSlowProgress = 0.9;
 const double kPi = std::acos(-1.0);
 }  // namespace
 
+std::vector<Eigen::VectorXd> interior_states(const RowMatrix& path) {
+  std::vector<Eigen::VectorXd> states;
+  for (Eigen::Index r = 1; r + 1 < path.rows(); ++r) states.emplace_back(path.row(r).transpose());
+  return states;
+}
+
 const char* to_string(ConnectionStatus status) {
   switch (status) {
     case ConnectionStatus::kConnected: return "connected";

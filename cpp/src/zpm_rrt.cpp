@@ -222,12 +222,7 @@ bool ZPMRRT::joinTrees(Motion* motion, bool in_main_tree, const ob::PlannerTermi
   // connections with gaps up to 0.2 succeed.
   const auto here = as_vector(motion->state, n);
   near.erase(std::remove_if(near.begin(), near.end(),
-                            [&](const Motion* m) {
-                              const auto there = as_vector(m->state, n);
-                              chord_mid_ = 0.5 * (here + there);
-                              model_->selected_rows(chord_mid_, *map_scratch_, chord_rows_);
-                              return (chord_rows_ * (there - here)).norm() > connect_gap_;
-                            }),
+                            [&](const Motion* m) { return chordGap(here, as_vector(m->state, n)) > connect_gap_; }),
              near.end());
   std::sort(near.begin(), near.end(), [&](const Motion* a, const Motion* b) {
     return distanceFunction(a, motion) < distanceFunction(b, motion);
@@ -249,27 +244,28 @@ bool ZPMRRT::joinTrees(Motion* motion, bool in_main_tree, const ob::PlannerTermi
   return false;
 }
 
+double ZPMRRT::chordGap(const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b) {
+  chord_mid_ = 0.5 * (a + b);
+  model_->selected_rows(chord_mid_, *map_scratch_, chord_rows_);
+  return (chord_rows_ * (b - a)).norm();
+}
+
 ZPMRRT::Motion* ZPMRRT::bridgeTowards(Motion* from, const Eigen::VectorXd& target,
                                       const ob::PlannerTerminationCondition& ptc) {
   const int n = model_->n_joints();
   const auto here = as_vector(from->state, n);
-  const Eigen::VectorXd chord = target - here;
-  chord_mid_ = here + 0.5 * chord;
-  model_->selected_rows(chord_mid_, *map_scratch_, chord_rows_);
-  const double gap = (chord_rows_ * chord).norm();
+  const double gap = chordGap(here, target);
   // The part of the chord a join could cross: a gap of at most connect_gap.
   const double fraction = gap > connect_gap_ ? connect_gap_ / gap : 1.0;
-  as_vector(scratch_to_, n) = here + fraction * chord;
+  as_vector(scratch_to_, n) = here + fraction * (target - here);
   if (!si_->isValid(scratch_to_)) return nullptr;
   Connection connection =
       connector_->connect(here, as_vector(scratch_to_, n), motion_valid_, [&ptc] { return ptc.eval(); });
   if (!connection.connected()) return nullptr;
   // The vertex is the curve's own end (within 1e-10 rad of the point aimed
   // at), so that the tree's edges stay exactly on the ZPM.
-  const Eigen::Index last = connection.path.rows() - 1;
-  std::vector<Eigen::VectorXd> arc;
-  for (Eigen::Index r = 1; r < last; ++r) arc.emplace_back(connection.path.row(r).transpose());
-  return addVertex(*goal_trees_, from, arc, connection.path.row(last).transpose());
+  std::vector<Eigen::VectorXd> arc = interior_states(connection.path);
+  return addVertex(*goal_trees_, from, arc, connection.path.row(connection.path.rows() - 1).transpose());
 }
 
 int ZPMRRT::hopWithLeastDisplacement(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals) const {
@@ -426,9 +422,7 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
   }
   if (exact) {
     // The connection ends within 1e-10 rad of the joined vertex: end on the vertex itself.
-    std::vector<Eigen::VectorXd> arc;
-    for (Eigen::Index r = 1; r + 1 < connection_path_.rows(); ++r) arc.emplace_back(connection_path_.row(r).transpose());
-    zpm_path.arcs.push_back(std::move(arc));
+    zpm_path.arcs.push_back(interior_states(connection_path_));
     zpm_path.vertices.emplace_back(as_vector(joined_goal_->state, n));
     for (Motion* m = joined_goal_; m->parent != nullptr; m = m->parent) {
       zpm_path.arcs.emplace_back(m->arc.rbegin(), m->arc.rend());  // travelled from the vertex to its parent

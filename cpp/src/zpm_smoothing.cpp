@@ -62,9 +62,7 @@ class Smoother {
       if (connection.status != ConnectionStatus::kInterrupted) refused_.emplace_back(path.vertices[i], path.vertices[j]);
       return false;
     }
-    // Interior rows only: the ends are the vertices themselves (the last row
-    // is within the connector's tolerance of vertex j).
-    for (Eigen::Index r = 1; r + 1 < connection.path.rows(); ++r) arc.emplace_back(connection.path.row(r).transpose());
+    arc = interior_states(connection.path);  // the ends are the vertices themselves
     return true;
   }
 

@@ -53,6 +53,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <vector>
 
 #include "zpm/perturbation_map.hpp"
 #include "zpm/types.hpp"
@@ -97,6 +98,11 @@ struct Connection {
   int guesses = 0;              // initial guesses tried
   bool connected() const { return status == ConnectionStatus::kConnected; }
 };
+
+// The states of a connection's curve strictly between its ends, in order: a
+// caller that joins two shapes it holds ends on the shapes themselves (the
+// last row is within the connector's tolerance of b).
+std::vector<Eigen::VectorXd> interior_states(const RowMatrix& path);
 
 class ZpmConnector {
  public:

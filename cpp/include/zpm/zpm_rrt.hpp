@@ -215,7 +215,9 @@ class ZPMRRT : public ompl::base::Planner {
   double connect_gap_{0.12};
   double bridge_radius_{1.0};
   std::size_t join_attempts_{0};  // exact connections joinTrees tried in this solve
-  // Exact mode: rows of P at a chord's midpoint, for connect_gap.
+  // Exact mode: the chord's first-order base motion |S((a + b) / 2) (b - a)|, compared with connect_gap.
+  double chordGap(const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b);
+  // Exact mode: rows of P at a chord's midpoint, for chordGap.
   std::unique_ptr<PerturbationMap::Scratch> map_scratch_;
   Eigen::MatrixXd chord_rows_;
   Eigen::VectorXd chord_mid_;
