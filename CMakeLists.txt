@@ -130,6 +130,7 @@ if(ZPM_BUILD_TESTS)
     tests/cpp/test_collision_world.cpp
     tests/cpp/test_zpm_rrt.cpp
     tests/cpp/test_zpm_connector.cpp
+    tests/cpp/test_zero_perturbation_step.cpp
     tests/cpp/test_zpm_singularity.cpp
     tests/cpp/test_argument_checks.cpp
   )

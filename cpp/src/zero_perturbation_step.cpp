@@ -1,6 +1,8 @@
 #include "zpm/zero_perturbation_step.hpp"
 #include "zpm/checks.hpp"
 
+#include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -11,6 +13,9 @@ namespace {
 const double kGaussOffset = std::sqrt(3.0) / 6.0;
 // A projection at rounding level of the vector projected is "perpendicular to the ZPM".
 constexpr double kPerpendicular = 1e-12;
+// Keeps the least-squares problem of Anderson mixing solvable when the
+// residual changes are parallel (relative to their Gram matrix's trace).
+constexpr double kGramRegularisation = 1e-14;
 }  // namespace
 
 ZeroPerturbationStep::ZeroPerturbationStep(std::shared_ptr<const PerturbationMap> model, int max_iterations,
@@ -28,6 +33,12 @@ ZeroPerturbationStep::ZeroPerturbationStep(std::shared_ptr<const PerturbationMap
   probe_.resize(n);
   direction_.resize(n);
   unit_.resize(n);
+  image_.resize(n);
+  residual_.resize(n);
+  previous_image_.resize(n);
+  previous_residual_.resize(n);
+  residual_changes_.resize(n, kAndersonMemory);
+  image_changes_.resize(n, kAndersonMemory);
 }
 
 bool ZeroPerturbationStep::project(const Eigen::Ref<const Eigen::VectorXd>& shape,
@@ -70,11 +81,17 @@ bool ZeroPerturbationStep::solve(const Eigen::Ref<const Eigen::VectorXd>& curren
   } else if (!project(current, u, direction_)) {
     return false;
   }
+  stored_ = slot_ = 0;
+  has_previous_ = false;
   for (int it = 0;; ++it) {
     if (length > 0.0)
-      d = (length / direction_.norm()) * direction_;
+      image_ = (length / direction_.norm()) * direction_;
     else
-      d = direction_;
+      image_ = direction_;
+    if (it == 0)
+      d = image_;
+    else
+      accelerate(d, length);
     mean_rows(current, d);
     const double size = d.norm();
     if ((rows_ * d).norm() <= residual_tolerance_ * size) return size > 0.0 && d.allFinite();
@@ -82,6 +99,33 @@ bool ZeroPerturbationStep::solve(const Eigen::Ref<const Eigen::VectorXd>& curren
     projector_.project(rows_, u, direction_);
     if (!(direction_.norm() > kPerpendicular * u.norm())) return false;
   }
+}
+
+void ZeroPerturbationStep::accelerate(Eigen::Ref<Eigen::VectorXd> d, double length) {
+  // Anderson mixing of the fixed point d = G(d), image_ = G(d): the next d
+  // is image_ - dG gamma, with gamma minimising |f - dF gamma| over the last
+  // changes dF, dG of the residual f = G(d) - d and of the image.
+  residual_ = image_ - d;
+  if (has_previous_) {
+    residual_changes_.col(slot_) = residual_ - previous_residual_;
+    image_changes_.col(slot_) = image_ - previous_image_;
+    slot_ = (slot_ + 1) % kAndersonMemory;
+    stored_ = std::min(stored_ + 1, kAndersonMemory);
+  }
+  has_previous_ = true;
+  previous_residual_ = residual_;
+  previous_image_ = image_;
+  d = image_;
+  if (stored_ == 0) return;
+  const auto changes = residual_changes_.leftCols(stored_);
+  Gram gram;
+  gram.noalias() = changes.transpose() * changes;
+  gram.diagonal().array() += kGramRegularisation * gram.trace();
+  const GramVector gamma = gram.ldlt().solve(changes.transpose() * residual_);
+  if (!gamma.allFinite()) return;
+  d.noalias() -= image_changes_.leftCols(stored_) * gamma;
+  if (length > 0.0) d *= length / d.norm();
+  if (!d.allFinite()) d = image_;
 }
 
 }  // namespace zpm

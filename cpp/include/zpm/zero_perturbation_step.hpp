@@ -41,7 +41,9 @@ class ZeroPerturbationStep {
   // Found by fixed-point iteration from the projection at current, or with
   // the rows warm (r x n) if given: the mean rows of a nearby step, which
   // cut the iterations when a curve is integrated again after a small
-  // change. Returns false if the ZPM offers no direction along u or the
+  // change. The iteration is accelerated by Anderson mixing over the last
+  // kAndersonMemory iterates; the result is accepted by the same residual
+  // test as a plain iteration's. Returns false if the ZPM offers no direction along u or the
   // iteration does not converge within max_iterations; d is then unspecified.
   // Throws std::invalid_argument naming current, u or d if not n_joints long.
   bool solve(const Eigen::Ref<const Eigen::VectorXd>& current, const Eigen::Ref<const Eigen::VectorXd>& u,
@@ -52,6 +54,17 @@ class ZeroPerturbationStep {
   const Eigen::MatrixXd& last_mean_rows() const { return rows_; }
 
  private:
+  // Anderson mixing over this many past iterates. Fixed-point iterations
+  // (two evaluations of P each) per step, emplacement-3, 30 seeds, scratch
+  // build: 6.6 plain, 5.7 with a memory of 1, 5.4 with 2, 5.3 with 3 to 8;
+  // the tail shrinks most (steps that take 10 or more: 11% -> 2%).
+  static constexpr int kAndersonMemory = 2;
+  using Gram = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kAndersonMemory, kAndersonMemory>;
+  using GramVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kAndersonMemory, 1>;
+
+  // d = the next iterate from d, the last one, and image_ = G(d).
+  void accelerate(Eigen::Ref<Eigen::VectorXd> d, double length);
+
   // rows_ = the selected rows of P averaged over the Gauss points of current -> current + d.
   void mean_rows(const Eigen::Ref<const Eigen::VectorXd>& current, const Eigen::Ref<const Eigen::VectorXd>& d);
 
@@ -62,6 +75,12 @@ class ZeroPerturbationStep {
   NullSpaceProjector projector_;
   Eigen::MatrixXd rows_, rows_second_;  // selected rows of P; rows_second_ at the second Gauss point
   Eigen::VectorXd probe_, direction_, unit_;
+  // Anderson mixing: the image G(d) and residual G(d) - d of the last
+  // iterate and of the one before, and the ring of their changes (n x memory).
+  Eigen::VectorXd image_, residual_, previous_image_, previous_residual_;
+  Eigen::MatrixXd residual_changes_, image_changes_;
+  int stored_ = 0, slot_ = 0;  // changes in the ring, and the column the next one goes to
+  bool has_previous_ = false;
 };
 
 }  // namespace zpm

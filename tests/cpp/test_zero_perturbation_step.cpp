@@ -1,0 +1,89 @@
+// The zero-perturbation step is the fixed point d = scale(Proj_null(S_mean(d)) u)
+// that ZeroPerturbationStep finds by accelerated iteration. Checked here
+// against the definition: the rows of P at the two Gauss points evaluated
+// afresh, the projection by the SVD null-space basis (the paper's method, not
+// the step's Gram-matrix projector), and a plain fixed-point iteration.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "helpers.hpp"
+#include "zpm/connection.hpp"
+#include "zpm/null_space.hpp"
+#include "zpm/zero_perturbation_step.hpp"
+#include "zpm/zpm_connector.hpp"
+
+namespace zpm {
+namespace {
+
+const double kGaussOffset = std::sqrt(3.0) / 6.0;
+
+std::shared_ptr<MetricConnection> swimmer() {
+  return std::make_shared<MetricConnection>(viscous_connection(Chain(13, 6, 1.0 / 13), 10.0, kAllComponents));
+}
+
+Eigen::MatrixXd mean_rows(const PerturbationModel& model, const Eigen::VectorXd& c, const Eigen::VectorXd& d) {
+  return 0.5 * (testing::selected_rows(model, c + (0.5 - kGaussOffset) * d) +
+                testing::selected_rows(model, c + (0.5 + kGaussOffset) * d));
+}
+
+Eigen::VectorXd svd_projection(const Eigen::MatrixXd& rows, const Eigen::VectorXd& u) {
+  Eigen::MatrixXd basis;
+  null_space_basis(rows, kDefaultRankTolerance, basis);
+  return basis * (basis.transpose() * u);
+}
+
+// d -> scale(Proj_null(S_mean(d)) u), iterated plainly until it stops moving.
+Eigen::VectorXd plain_fixed_point(const PerturbationModel& model, const Eigen::VectorXd& c, const Eigen::VectorXd& u,
+                                  double length) {
+  const auto scaled = [&](Eigen::VectorXd v) { return length > 0.0 ? Eigen::VectorXd(length / v.norm() * v) : v; };
+  Eigen::VectorXd d = scaled(svd_projection(testing::selected_rows(model, c), u));
+  for (int it = 0; it < 200; ++it) {
+    const Eigen::VectorXd next = scaled(svd_projection(mean_rows(model, c, d), u));
+    const double change = (next - d).norm();
+    d = next;
+    if (change < 1e-15) break;
+  }
+  return d;
+}
+
+class ZeroPerturbationStepTest : public ::testing::TestWithParam<double> {};
+
+// length > 0: a steering step of that length; 0: a shooting step, u sets its size.
+TEST_P(ZeroPerturbationStepTest, IsTheFixedPointOfTheMeanRowsProjection) {
+  const double length = GetParam();
+  const auto model = swimmer();
+  const ConnectorSettings settings;  // the stricter residual of the two users of the step
+  ZeroPerturbationStep step(model, settings.step_iterations, settings.step_residual, settings.rank_tolerance);
+  std::mt19937 generator(5);
+  std::uniform_real_distribution<double> shape(-1.5, 1.5);
+  std::normal_distribution<double> normal;
+  const int n = model->n_joints();
+  int solved = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    Eigen::VectorXd c(n), u(n), d(n);
+    for (int j = 0; j < n; ++j) c(j) = shape(generator), u(j) = normal(generator);
+    u *= 0.3 / u.norm();
+    if (!step.solve(c, u, length, d)) continue;
+    ++solved;
+    const Eigen::MatrixXd rows = mean_rows(*model, c, d);
+    EXPECT_LE((rows * d).norm(), settings.step_residual * d.norm()) << "trial " << trial;
+    const Eigen::VectorXd projection = svd_projection(rows, u);
+    if (length > 0.0) {
+      EXPECT_NEAR(d.norm(), length, 1e-12 * length) << "trial " << trial;
+      EXPECT_LT((d / length - projection.normalized()).norm(), 1e-9) << "trial " << trial;
+    } else {
+      EXPECT_LT((d - projection).norm(), 1e-9 * u.norm()) << "trial " << trial;
+    }
+    EXPECT_LT((d - plain_fixed_point(*model, c, u, length)).norm(), 1e-10 * d.norm()) << "trial " << trial;
+  }
+  EXPECT_GE(solved, 36);
+}
+
+INSTANTIATE_TEST_SUITE_P(SteeringAndShooting, ZeroPerturbationStepTest, ::testing::Values(0.1, 0.0));
+
+}  // namespace
+}  // namespace zpm
