@@ -82,7 +82,7 @@ enum class ConnectionStatus {
   kConnected,     // on b to within tolerance, valid throughout
   kInvalid,       // every curve collided or left the joint limits (converged, or abandoned while converging)
   kTooLong,       // converged, but longer than max_arc
-  kNotConverged,  // no initial guess reached b within max_iterations
+  kNotConverged,  // no initial guess reached b (within max_iterations, or before its error stalled)
   kStepFailed,    // the ZPM step failed along every curve tried (singular shapes)
   kInterrupted,   // the termination condition fired
 };
@@ -160,6 +160,7 @@ class ZpmConnector {
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
   Eigen::VectorXd coefficients_, trial_, control_, step_, mid_, probe_, base_rate_, probe_rate_, residual_;
   Eigen::VectorXd from_, to_, step_coefficients_, step_end_;
+  Eigen::VectorXd errors_;  // endpoint error at the start of each iteration of a solve
   Eigen::MatrixXd normal_;        // n x n, J J^T + mu I
   Eigen::LDLT<Eigen::MatrixXd> ldlt_;
   Eigen::VectorXd multiplier_;
