@@ -86,7 +86,9 @@ def connect_on_zpm(
     max_step : float
         Longest step (rad) of the returned curve.
     max_iterations : int
-        Levenberg-Marquardt iterations per initial guess.
+        Levenberg-Marquardt iterations per initial guess. A solve stops
+        earlier once it stalls: its endpoint error still above 3e-2 rad and
+        down by less than a tenth over its last 6 iterations.
     guesses : int
         Initial guesses: the chord first, then random cosine modes of standard
         deviation ``spread`` (rad).
