@@ -43,8 +43,9 @@ class ZeroPerturbationStep {
   // cut the iterations when a curve is integrated again after a small
   // change. The iteration is accelerated by Anderson mixing over the last
   // kAndersonMemory iterates; the result is accepted by the same residual
-  // test as a plain iteration's. Returns false if the ZPM offers no direction along u or the
-  // iteration does not converge within max_iterations; d is then unspecified.
+  // test as a plain iteration's. Returns false if the ZPM offers no
+  // direction along u or the iteration does not converge within
+  // max_iterations; d is then unspecified.
   // Throws std::invalid_argument naming current, u or d if not n_joints long.
   bool solve(const Eigen::Ref<const Eigen::VectorXd>& current, const Eigen::Ref<const Eigen::VectorXd>& u,
              double length, Eigen::Ref<Eigen::VectorXd> d,
