@@ -145,16 +145,15 @@ TEST(ZPMRRT, SolvesEmplacementOnTheManifold) {
   EXPECT_EQ(empty.numVertices(), 0u);
 }
 
-// From one U-shape in open space (the single-U bench scene, seed 14) the
-// trees come within 0.6 rad of each other but only across gaps off the ZPM:
-// without bridges no pair ever tries a join (18,000 vertices in 10 s on
-// this machine, closest pair 0.58 rad); with them the plan is found, and its
-// bridges are on the ZPM like every other edge.
+// From U-shape 1 of the obstacle-free layout (seed 11) the trees meet only
+// across gaps off the ZPM: without bridges no plan in 30 s (26,000 vertices,
+// Release build on this machine), with them one in 0.7 s (1,716 vertices),
+// and its bridges are on the ZPM like every other edge.
 TEST(ZPMRRT, BridgesTreesThatMeetOnlyAcrossGaps) {
   const zpm::Scenario scene = zpm::load_emplacement(ZPM_DATA_DIR "/emplacement.json", 0);
   zpm::PlanRequest request = zpm::testing::scene_request(scene);
-  request.starts = scene.starts.row(5);
-  request.seed = 14;
+  request.starts = scene.starts.row(1);
+  request.seed = 11;
   request.params = {{"connection", "exact"}, {"bridge_radius", "0"}};
   request.time_limit = 3.0;
   EXPECT_FALSE(zpm::plan_once(request).solved);
