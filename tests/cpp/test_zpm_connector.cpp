@@ -202,6 +202,30 @@ TEST(ZpmConnector, RefusesCurvesLongerThanTheCallersBound) {
   EXPECT_THROW(connector.connect(a, b, {}, {}, NAN), std::invalid_argument);
 }
 
+// Far apart (1.5 rad), some pairs are out of the shooting's reach from the
+// chord: their endpoint error crawls and the solve is abandoned once it
+// stalls, long before its iteration budget; the rest connect as usual.
+TEST(ZpmConnector, AbandonsSolvesThatStall) {
+  const auto model = swimmer(13);
+  zpm::ConnectorSettings settings;
+  settings.guesses = 1;
+  settings.max_iterations = 60;
+  zpm::ZpmConnector connector(model, settings, 3);
+  int not_converged = 0, abandoned = 0;
+  for (const auto& [a, b] : random_pairs(model->chain().n_joints(), 16, 1.5, 11)) {
+    const zpm::Connection connection = connector.connect(a, b, {});
+    if (connection.connected()) continue;
+    EXPECT_EQ(connection.status, zpm::ConnectionStatus::kNotConverged) << zpm::to_string(connection.status);
+    ++not_converged;
+    if (connection.iterations < settings.max_iterations) {
+      ++abandoned;
+      EXPECT_GT(connection.endpoint_error, 1e-2);  // stalled far from b, not crawling in at the end
+    }
+  }
+  ASSERT_GE(not_converged, 2);  // else this draw says nothing
+  EXPECT_GE(abandoned, not_converged - 1);
+}
+
 namespace {
 
 // A 7-link swimmer without obstacles: goal 0.5 rad per joint, its 9 U-shapes.
