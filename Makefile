@@ -64,11 +64,11 @@ test: ctest pytest sanitize
 # needs it loaded first); leak checking is off there, CPython keeps objects at
 # exit. -O1 -g1: AddressSanitizer's advice, with line tables for its stack
 # traces, and a faster build than -O2 -g.
-# Not sanitized: the bench and examples, and the three slowest tests (120 of the
-# 165 s of sanitized ctest): the connector's statistics over 20 and 40 random
-# pairs, through the paths its other tests take once, and the hop test, whose
-# time goes to its own Euler reference, not to the planner.
-SANITIZE_SKIP := bench|example|ConnectsRandomPairs|AbandonsCurvesThatCollide|HopModeTakesTheHop
+# Not sanitized: the bench and examples, and four slow tests: the connector's
+# statistics over 16, 20 and 40 random pairs, through the paths its other
+# tests take once, and the hop test, whose time goes to its own Euler
+# reference, not to the planner.
+SANITIZE_SKIP := bench|example|ConnectsRandomPairs|AbandonsCurvesThatCollide|AbandonsSolvesThatStall|HopModeTakesTheHop
 SAN_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # Ninja, not make: it compiles the tests' and the bindings' objects beside the
 # core's, where make builds one target after another.
