@@ -145,10 +145,10 @@ TEST(ZPMRRT, SolvesEmplacementOnTheManifold) {
   EXPECT_EQ(empty.numVertices(), 0u);
 }
 
-// From U-shape 1 of the obstacle-free layout (seed 11) the trees meet only
-// across gaps off the ZPM: without bridges no plan in 30 s (26,000 vertices,
-// Release build on this machine), with them one in 0.7 s (1,716 vertices),
-// and its bridges are on the ZPM like every other edge.
+// From U-shape 1 of the obstacle-free layout (seed 11) exact mode needs its
+// bridges: without them no plan in 30 s (26,000 vertices, Release build on
+// this machine), with them one in 0.7 s (1,716 vertices), and its bridges
+// are on the ZPM like every other edge.
 TEST(ZPMRRT, BridgesTreesThatMeetOnlyAcrossGaps) {
   const zpm::Scenario scene = zpm::load_emplacement(ZPM_DATA_DIR "/emplacement.json", 0);
   zpm::PlanRequest request = zpm::testing::scene_request(scene);
