@@ -128,6 +128,41 @@ void bind_spatial(py::module_& m) {
             return out;
           },
           "(n_bodies, 3) centre of mass of each body in its frame.")
+      .def_property_readonly(
+          "inertias",
+          [](const SpatialTree& tree) {
+            DoubleArray out = new_array({tree.n_bodies(), 3, 3});
+            for (int i = 0; i < tree.n_bodies(); ++i)
+              Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(out.mutable_data() + 9 * i) = tree.body(i).inertia;
+            return out;
+          },
+          "(n_bodies, 3, 3) rotational inertia of each body about its centre of mass, body axes.")
+      .def_property_readonly(
+          "parents",
+          [](const SpatialTree& tree) {
+            py::array_t<int> out(tree.n_joints());
+            for (int j = 0; j < tree.n_joints(); ++j) out.mutable_data()[j] = tree.joint(j).parent;
+            return out;
+          },
+          "(n_joints,) body each joint hangs from.")
+      .def_property_readonly(
+          "placements",
+          [](const SpatialTree& tree) {
+            DoubleArray out = new_array({tree.n_joints(), 4, 4});
+            for (int j = 0; j < tree.n_joints(); ++j)
+              Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(out.mutable_data() + 16 * j) =
+                  tree.joint(j).placement.matrix();
+            return out;
+          },
+          "(n_joints, 4, 4) pose of each joint's frame in its parent body's frame at q = 0.")
+      .def_property_readonly(
+          "axes",
+          [](const SpatialTree& tree) {
+            DoubleArray out = new_array({tree.n_joints(), 3});
+            for (int j = 0; j < tree.n_joints(); ++j) as_rows(out, tree.n_joints(), 3).row(j) = tree.joint(j).axis.transpose();
+            return out;
+          },
+          "(n_joints, 3) unit axis of each joint in its frame.")
       .def("body_poses", &body_poses, py::arg("q"), "(n_bodies, 4, 4) poses of the bodies in the base frame.");
 
   py::class_<SpatialConnection, PerturbationMap, std::shared_ptr<SpatialConnection>>(
@@ -166,6 +201,8 @@ void bind_spatial(py::module_& m) {
       .def_readonly("joint_names", &UrdfRobot::joint_names, "Name of each planned joint, in q's order.")
       .def_readonly("body_names", &UrdfRobot::body_names, "URDF link of each body (0: the root).")
       .def_readonly("joint_limits", &UrdfRobot::joint_limits, "(lower, upper) per planned joint, (n_joints, 2).")
+      .def_readonly("velocity_limits", &UrdfRobot::velocity_limits, "(n_joints,) rad/s; inf where the URDF gives none.")
+      .def_readonly("effort_limits", &UrdfRobot::effort_limits, "(n_joints,) N m; inf where the URDF gives none.")
       .def_readonly("collision", &UrdfRobot::collision, "Collision shapes of the links, on their bodies.");
   m.def("load_urdf", &load_urdf, py::arg("path"), py::arg("base_link"), py::arg("joints"),
         py::arg("with_collision") = false, py::arg("package_dirs") = std::vector<std::string>{},

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <set>
 #include <stdexcept>
 #include <urdf_parser/urdf_parser.h>
@@ -62,6 +63,7 @@ struct Builder {
   std::vector<BodyInertia> bodies;  // bodies[0] the base
   std::vector<std::string> joint_names, body_names;
   std::vector<std::array<double, 2>> limits;
+  std::vector<double> velocity_limits, effort_limits;
   const fs::path* urdf;  // null: no collision geometry
   const std::vector<std::string>& package_dirs;
   std::vector<CollisionShape> collision;
@@ -146,6 +148,12 @@ struct Builder {
       limits.push_back({joint.limits->lower, joint.limits->upper});
     else
       limits.push_back({-M_PI, M_PI});
+    // urdfdom reads a missing velocity or effort as 0, which no joint means.
+    const auto positive_or_inf = [](double value) {
+      return value > 0.0 ? value : std::numeric_limits<double>::infinity();
+    };
+    velocity_limits.push_back(joint.limits ? positive_or_inf(joint.limits->velocity) : positive_or_inf(0.0));
+    effort_limits.push_back(joint.limits ? positive_or_inf(joint.limits->effort) : positive_or_inf(0.0));
     add(next, static_cast<int>(bodies.size()) - 1, beyond, &joint);
   }
 };
@@ -171,13 +179,17 @@ UrdfRobot load_urdf(const std::string& path, const std::string& base_link, const
     if (!planned.insert(name).second) throw std::invalid_argument("joints: '" + name + "' is named twice");
   }
   const fs::path urdf(path);
-  Builder builder{planned, {}, {BodyInertia{}}, {}, {root->name}, {}, with_collision ? &urdf : nullptr, package_dirs, {}};
+  Builder builder{planned, {}, {BodyInertia{}}, {}, {root->name}, {}, {}, {},
+                  with_collision ? &urdf : nullptr, package_dirs, {}};
   builder.add(*root, 0, Pose3::identity(), nullptr);
   std::vector<BodyInertia> carried(builder.bodies.begin() + 1, builder.bodies.end());
   RowMatrix limits(builder.limits.size(), 2);
   for (std::size_t j = 0; j < builder.limits.size(); ++j) limits.row(j) << builder.limits[j][0], builder.limits[j][1];
+  const auto vector = [](const std::vector<double>& values) {
+    return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size())).eval();
+  };
   return {SpatialTree(builder.bodies[0], builder.joints, carried), builder.joint_names, builder.body_names, limits,
-          std::move(builder.collision)};
+          vector(builder.velocity_limits), vector(builder.effort_limits), std::move(builder.collision)};
 }
 
 }  // namespace zpm

@@ -24,6 +24,8 @@ struct UrdfRobot {
   std::vector<std::string> joint_names;  // joint j of the tree
   std::vector<std::string> body_names;   // body 0 the root link, body j + 1 the link joint j carries
   RowMatrix joint_limits;                // n_joints x 2 (lower, upper); [-pi, pi] for a continuous joint
+  Eigen::VectorXd velocity_limits;       // per planned joint (rad/s); +inf where the URDF gives none
+  Eigen::VectorXd effort_limits;         // per planned joint (N m); +inf where the URDF gives none
   // The collision geometry of every link, in its body's frame: boxes,
   // spheres and cylinders as such, meshes read from STL files.
   std::vector<CollisionShape> collision;
