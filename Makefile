@@ -31,10 +31,11 @@ $(VENV)/.deps:
 	touch $@
 
 # Test-only: the oracles (Pinocchio, MuJoCo; MuJoCo 4's wheel is a shell around
-# separate mujoco-core/studio wheels, so 3.x) and the test runners.
+# separate mujoco-core/studio wheels, so 3.x), the test runners, and TOPP-RA
+# (the [trajectory] and [sim] extras, which zpm execute needs with MuJoCo).
 test-deps: $(VENV)/.test-deps
 $(VENV)/.test-deps: $(VENV)/.deps
-	$(PY) -m pip install -q pytest pytest-xdist scipy hypothesis pin example-robot-data "mujoco>=3.3,<4"
+	$(PY) -m pip install -q pytest pytest-xdist scipy hypothesis pin example-robot-data "mujoco>=3.3,<4" toppra
 	touch $@
 
 # One Release build serves the package and the C++ tests: make ctest adds the

@@ -11,6 +11,7 @@ from .planning import (PLANNERS, PlannerParameter, PlanResult, SteeredPath, chec
                        steer_along_zpm)
 from .robots import SPATIAL_COMPONENTS, FreeFloatingRobot
 from .scenarios import Scenario
+from .trajectory import Trajectory, time_parametrize
 
 
 def __getattr__(name: str):
@@ -19,6 +20,11 @@ def __getattr__(name: str):
         from .sweeps import sweep
 
         return sweep
+    # zpm.simulate and its controllers are imported on first use: they need MuJoCo (the [sim] extra).
+    if name in ("simulate", "mujoco_model", "PDServo", "Tracker", "Execution", "SimulationDiverged"):
+        from . import simulation
+
+        return getattr(simulation, name)
     raise AttributeError(f"module 'zpm' has no attribute {name!r}")
 
 
@@ -35,11 +41,14 @@ __all__ = [
     "connect_on_zpm",
     "CustomChain",
     "DEFAULT_MAX_STEP",
+    "Execution",
     "FreeFloatingChain",
     "FreeFloatingRobot",
     "ViscousChain",
     "integrate_base",
     "JointLimits",
+    "mujoco_model",
+    "PDServo",
     "SpatialCollisionWorld",
     "PLANNERS",
     "PlannerParameter",
@@ -49,10 +58,15 @@ __all__ = [
     "Scenario",
     "scenarios",
     "shapes",
+    "simulate",
+    "SimulationDiverged",
     "SPATIAL_COMPONENTS",
     "SteeredPath",
     "steer_along_zpm",
     "sweep",
+    "time_parametrize",
+    "Tracker",
+    "Trajectory",
     "ZpmConnection",
     "__version__",
 ]

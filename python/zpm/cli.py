@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__, benchmark, dof_study, experiments, scaling, scenarios, sweeps, tvlqr
+from . import __version__, benchmark, dof_study, execution_study, experiments, scaling, scenarios, sweeps, tvlqr
 from .drawing import draw
 from .protocol import SHAPE_TOLERANCE
 from .summary import one_line
@@ -226,6 +226,18 @@ def run_scaling(args) -> int:
     return 0
 
 
+def run_execute(args) -> int:
+    out = output_dir(args.out)
+    try:
+        rows = execution_study.run_study(out, robots=args.robots, seeds=args.seeds, first_seed=args.seed,
+                                         time_limit=args.time_limit, workers=args.workers,
+                                         command="zpm " + " ".join(args.argv))
+    except (ValueError, ImportError) as error:
+        raise CommandError(str(error)) from error
+    print(f"{len(rows)} runs; wrote {out}/execution.md, execution.csv, execution_cells.csv, execution.png")
+    return 0
+
+
 def run_dof_study(args) -> int:
     out = output_dir(args.out)
     try:
@@ -346,6 +358,21 @@ def build_parser() -> argparse.ArgumentParser:
                      help="address of a running Dask scheduler (default: a local cluster on this machine)")
     dof.add_argument("--workers", type=positive_int, help="local cluster workers (default: one per core)")
     dof.set_defaults(run=run_dof_study)
+
+    execute = commands.add_parser("execute", help="the execution study: plans timed and executed by servos in MuJoCo",
+                                  description="Exact, hop and RRT plans of the satellite arm and a 10-joint "
+                                  "free-floating arm, timed by TOPP-RA and executed in MuJoCo under servo "
+                                  "bandwidths, timings, sensor noise, delay and the base-feedback tracker.")
+    execute.add_argument("--out", default="zpm-out/execution", help="output directory (default: zpm-out/execution)")
+    execute.add_argument("--robots", nargs="+", default=list(execution_study.ROBOTS),
+                         choices=list(execution_study.ROBOTS), help="robots (default: both)")
+    execute.add_argument("--seeds", type=positive_int, default=execution_study.SEEDS,
+                         help=f"plans per robot and method (default {execution_study.SEEDS})")
+    execute.add_argument("--seed", type=non_negative_int, default=0, help="first seed (default 0)")
+    execute.add_argument("--time-limit", type=positive_float, default=execution_study.TIME_LIMIT,
+                         help=f"seconds per plan, one attempt (default {execution_study.TIME_LIMIT:g})")
+    execute.add_argument("--workers", type=positive_int, default=2, help="processes (default 2)")
+    execute.set_defaults(run=run_execute)
 
     bench = commands.add_parser("bench", help="zpm_bench kernels, numpy comparison, planning trials")
     bench.add_argument("--out", default="bench/results", help="output directory (default: bench/results)")

@@ -80,7 +80,7 @@ class FreeFloatingRobot:
         an inertia that is not symmetric positive semi-definite, or no mass.
     """
 
-    __slots__ = ("_core", "_map", "_joint_names", "_body_names", "_collision", "_urdf_limits")
+    __slots__ = ("_core", "_map", "_joint_names", "_body_names", "_collision", "_urdf_limits", "_urdf_rates")
 
     def __init__(self, parents, placements, axes, masses, coms, inertias,
                  joint_names: Sequence[str] | None = None, body_names: Sequence[str] | None = None,
@@ -96,11 +96,12 @@ class FreeFloatingRobot:
                    body_names or [f"body_{i}" for i in range(n + 1)],
                    _core.spatial_zero_momentum(tree, _component_mask(components, SPATIAL_COMPONENTS)))
 
-    def _init(self, tree, joint_names, body_names, connection, collision=(), joint_limits=None):
+    def _init(self, tree, joint_names, body_names, connection, collision=(), joint_limits=None, rate_limits=None):
         if len(joint_names) != tree.n_joints or len(body_names) != tree.n_bodies:
             raise ValueError(f"joint_names and body_names must have {tree.n_joints} and {tree.n_bodies} entries")
         object.__setattr__(self, "_collision", tuple(collision))
         object.__setattr__(self, "_urdf_limits", joint_limits)
+        object.__setattr__(self, "_urdf_rates", rate_limits)
         object.__setattr__(self, "_core", tree)
         object.__setattr__(self, "_map", connection)
         object.__setattr__(self, "_joint_names", tuple(joint_names))
@@ -151,7 +152,7 @@ class FreeFloatingRobot:
         self = cls.__new__(cls)
         self._init(robot.tree, robot.joint_names, robot.body_names,
                    _core.spatial_zero_momentum(robot.tree, _component_mask(components, SPATIAL_COMPONENTS)),
-                   robot.collision, robot.joint_limits)
+                   robot.collision, robot.joint_limits, (robot.velocity_limits, robot.effort_limits))
         return self
 
     def with_base_body(self, mass: float, com, inertia, shapes: Sequence = ()) -> "FreeFloatingRobot":
@@ -178,7 +179,7 @@ class FreeFloatingRobot:
         robot = type(self).__new__(type(self))
         robot._init(tree, self._joint_names, self._body_names,
                     _core.spatial_zero_momentum(tree, self._map.components),
-                    self._collision + tuple(placed), self._urdf_limits)
+                    self._collision + tuple(placed), self._urdf_limits, self._urdf_rates)
         return robot
 
     @property
@@ -190,6 +191,23 @@ class FreeFloatingRobot:
     def urdf_joint_limits(self) -> np.ndarray | None:
         """``(lower, upper)`` of each planned joint from the URDF (continuous: +-pi); None if not from a URDF."""
         return self._urdf_limits
+
+    @property
+    def urdf_velocity_limits(self) -> np.ndarray | None:
+        """Velocity limit of each planned joint from the URDF (rad/s; inf where it gives none); None if not from a URDF."""
+        return None if self._urdf_rates is None else self._urdf_rates[0]
+
+    @property
+    def urdf_effort_limits(self) -> np.ndarray | None:
+        """Effort (torque) limit of each planned joint from the URDF (N m; inf where it gives none); None if not
+        from a URDF."""
+        return None if self._urdf_rates is None else self._urdf_rates[1]
+
+    @property
+    def tree(self):
+        """The compiled description of the bodies and joints (``zpm._core.SpatialTree``): ``parents``,
+        ``placements``, ``axes``, ``masses``, ``coms``, ``inertias``, with body 0 the base."""
+        return self._core
 
     @property
     def n_joints(self) -> int:

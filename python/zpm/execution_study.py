@@ -1,0 +1,301 @@
+"""The execution study: do zero-perturbation plans keep the base still once servos execute them?
+
+The paper's open question ("How easy is it to execute trajectories along
+this manifold with conventional hardware?"), measured in MuJoCo. Per robot
+(:func:`zpm.scenarios.satellite_arm`, :func:`zpm.scenarios.free_floating_arm`
+with 10 joints), method (ZPM-RRT exact and hop, RRT) and seed, the plan is
+timed by :func:`zpm.time_parametrize` and executed by :func:`zpm.simulate`
+under each condition of :data:`CONDITIONS`: one factor at a time around the
+default (PD servos at :data:`~zpm.simulation.DEFAULT_BANDWIDTH`, the
+time-optimal timing, exact sensors, no delay). ``zpm execute`` runs it and
+writes ``execution.csv`` (every run), ``execution_cells.csv`` (medians per
+robot, method and condition), ``execution.md`` and ``execution.png``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import platform
+import time
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from ._io import write_text
+from ._revision import git_revision
+from .experiments import METHODS
+from .results import write_csv
+
+MEASURES = ("final_rotation", "max_rotation", "final_displacement", "max_displacement", "tracking_error",
+            "final_joint_error", "simulation_seconds")
+"""What each run measures (NaN where the simulation diverged)."""
+
+SEEDS = 10
+TIME_LIMIT = 20.0
+"""Plans per robot and method, and seconds per plan (one attempt)."""
+
+PANDA_ACCELERATION = (15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0)
+"""The Panda's joint acceleration limits (rad/s^2, Franka's datasheet); its velocity limits come from the URDF."""
+
+ROBOTS = ("satellite-arm", "free-floating-arm-10")
+"""The robots: the Panda on a 100 kg bus (attitude and, by its starts, position unchanged), and a 10-joint rod
+arm on a base of ten link masses (attitude held), joint rates 2 rad/s and accelerations 10 rad/s^2 at most."""
+
+
+@dataclass(frozen=True)
+class Condition:
+    """One way of executing a plan."""
+
+    name: str
+    controller: str = "pd"  # "pd", "pd+ff" (inverse-dynamics feed-forward) or "tracker" (on pd+ff servos)
+    bandwidth: float = 10.0
+    slowdown: float = 1.0
+    noise: float = 0.0
+    delay: int = 0
+    base_gain: float = 5.0
+
+
+CONDITIONS = (
+    *(Condition(f"pd-{b:g}hz", bandwidth=b) for b in (0.2, 0.5, 2.0, 5.0, 10.0, 20.0)),
+    Condition("pd-slow2", slowdown=2.0), Condition("pd-slow5", slowdown=5.0),
+    Condition("pd-noise", noise=1e-4), Condition("pd-delay", delay=1), Condition("pd-noise-delay", noise=1e-4, delay=1),
+    Condition("pd+ff-noise-delay", controller="pd+ff", noise=1e-4, delay=1),
+    *(Condition(f"tracker-noise-delay-k{k:g}", controller="tracker", noise=1e-4, delay=1, base_gain=k)
+      for k in (1.0, 5.0)),
+)
+"""The conditions every plan is executed under; noise in rad, delay in control periods."""
+
+
+def scene(robot: str, seed: int):
+    """The scenario and its (velocity, acceleration) limits."""
+    from . import scenarios
+
+    if robot == "satellite-arm":
+        satellite = scenarios.satellite_arm()
+        return satellite, satellite.model, np.array(PANDA_ACCELERATION)
+    if robot == "free-floating-arm-10":
+        return scenarios.free_floating_arm(10, seed=seed), 2.0, 10.0
+    raise ValueError(f"robot must be one of {ROBOTS}, got {robot!r}")
+
+
+def _controller(condition: Condition):
+    from .simulation import PDServo, Tracker
+
+    servo = PDServo(bandwidth=condition.bandwidth, feedforward=condition.controller != "pd")
+    return Tracker(servo=servo, base_gain=condition.base_gain) if condition.controller == "tracker" else servo
+
+
+def _slowed(trajectory, factor: float):
+    from .trajectory import Trajectory
+
+    if factor == 1.0:
+        return trajectory
+    t = np.arange(int(np.ceil(trajectory.duration * factor * trajectory.rate)) + 1) / trajectory.rate
+    s = np.minimum(t / factor, trajectory.duration)
+    q = np.column_stack([np.interp(s, trajectory.t, trajectory.q[:, j]) for j in range(trajectory.n_joints)])
+    qd = np.column_stack([np.interp(s, trajectory.t, trajectory.qd[:, j]) for j in range(trajectory.n_joints)])
+    qdd = np.column_stack([np.interp(s, trajectory.t, trajectory.qdd[:, j]) for j in range(trajectory.n_joints)])
+    return Trajectory(t, q, qd / factor, qdd / factor**2, trajectory.joint_names)
+
+
+def run_task(robot: str, method: str, seed: int, conditions: Sequence[Condition] = CONDITIONS,
+             time_limit: float = TIME_LIMIT) -> list[dict]:
+    """Plan once, time the plan, execute it under every condition: one row per condition (one row with
+    ``solved`` False if the plan failed)."""
+    from .planning import plan
+    from .simulation import SimulationDiverged, simulate
+    from .trajectory import time_parametrize
+
+    scenario, velocity, acceleration = scene(robot, seed)
+    result = plan(scenario, seed=seed, time_limit=time_limit, attempts=1, **METHODS[method])
+    base = {"robot": robot, "method": method, "seed": seed, "solved": bool(result.solved),
+            "planning_time": result.planning_time}
+    if not result.solved:
+        return [base]
+    robot_model = scenario.model
+    trajectory = time_parametrize(result.path, velocity, acceleration)
+    plan_rotation = float(np.linalg.norm(result.base_displacement[3:]))
+    promised = robot_model.base_displacement(trajectory.q, max_step=1e-3)
+    rows = []
+    for condition in conditions:
+        timed = _slowed(trajectory, condition.slowdown)
+        start = time.perf_counter()
+        row = {**base, "condition": condition.name, "controller": condition.controller,
+               "bandwidth": condition.bandwidth, "slowdown": condition.slowdown, "noise": condition.noise,
+               "delay": condition.delay, "base_gain": condition.base_gain, "duration": timed.duration,
+               "plan_rotation": plan_rotation, "promised_rotation": float(np.linalg.norm(promised[3:]))}
+        try:
+            run = simulate(scenario, timed, _controller(condition), noise=condition.noise, delay=condition.delay,
+                           seed=seed)
+        except SimulationDiverged:
+            rows.append({**row, "diverged": True, **{m: math.nan for m in MEASURES}})
+            continue
+        rows.append({**row, "diverged": False, "final_rotation": run.final_rotation, "max_rotation": float(run.rotation.max()),
+                     "final_displacement": run.final_displacement, "max_displacement": float(run.displacement.max()),
+                     "tracking_error": run.tracking_error,
+                     "final_joint_error": float(np.linalg.norm(run.q[-1] - run.reference[-1])),
+                     "simulation_seconds": time.perf_counter() - start})
+    return rows
+
+
+def _task(args):
+    return run_task(*args)
+
+
+def machine() -> dict:
+    """What made the results: CPU model and cores."""
+    cpu = platform.processor()
+    try:
+        with open("/proc/cpuinfo") as info:
+            cpu = next(line.split(":", 1)[1].strip() for line in info if line.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    import os
+
+    return {"cpu": cpu, "cores": os.cpu_count()}
+
+
+def run_study(out: Path, robots: Sequence[str] = ROBOTS, methods: Sequence[str] = tuple(METHODS),
+              seeds: int = SEEDS, first_seed: int = 0, time_limit: float = TIME_LIMIT,
+              conditions: Sequence[Condition] = CONDITIONS, workers: int = 2, command: str = "") -> list[dict]:
+    """Every (robot, method, seed) task on ``workers`` processes, then the report (:func:`write_report`)."""
+    tasks = [(r, m, s, tuple(conditions), time_limit) for r in robots for m in methods
+             for s in range(first_seed, first_seed + seeds)]
+    started = time.time()
+    if workers > 1:
+        with ProcessPoolExecutor(workers) as pool:
+            rows = [row for rows in pool.map(_task, tasks) for row in rows]
+    else:
+        rows = [row for task in tasks for row in _task(task)]
+    meta = {"experiment": "execution", "git_revision": git_revision(), "command": command,
+            "date": datetime.now(timezone.utc).isoformat(timespec="seconds"), **machine(),
+            "wall_seconds": round(time.time() - started, 1)}
+    write_report(Path(out), rows, meta)
+    return rows
+
+
+def cells(rows: list[dict]) -> list[dict]:
+    """Per (robot, method, condition): runs, and medians over them of the measures."""
+    measures = ("final_rotation", "max_rotation", "final_displacement", "tracking_error", "final_joint_error",
+                "promised_rotation", "duration")
+    table = []
+    keys = sorted({(r["robot"], r["method"], r["condition"]) for r in rows if r["solved"]},
+                  key=lambda k: (k[0], list(METHODS).index(k[1]), [c.name for c in CONDITIONS].index(k[2])
+                                 if k[2] in [c.name for c in CONDITIONS] else 99))
+    for robot, method, condition in keys:
+        every = [r for r in rows if r["solved"] and (r["robot"], r["method"], r["condition"]) == (robot, method,
+                                                                                                  condition)]
+        runs = [r for r in every if not r["diverged"]]
+        table.append({"robot": robot, "method": method, "condition": condition, "runs": len(runs),
+                      "diverged": len(every) - len(runs),
+                      **{f"median_{m}": float(np.median([r[m] for r in runs])) if runs else math.nan
+                         for m in measures}})
+    return table
+
+
+def findings(table: list[dict]) -> dict:
+    """The numbers the issue asks for, per robot: exact against RRT at the default, the bandwidth at which
+    the exact plans' median final rotation falls to 1e-3 rad, and the tracker under noise and delay."""
+    answer = {}
+    for robot in sorted({c["robot"] for c in table}):
+        cell = {(c["method"], c["condition"]): c for c in table if c["robot"] == robot}
+        default = "pd-10hz"
+        exact, rrt = cell.get(("zpm-rrt", default)), cell.get(("rrt", default))
+        bandwidths = sorted((c.bandwidth, cell[("zpm-rrt", c.name)]["median_final_rotation"]) for c in CONDITIONS
+                            if c.name.startswith("pd-") and c.name.endswith("hz") and ("zpm-rrt", c.name) in cell)
+        reached = [b for b, value in bandwidths if value <= 1e-3]
+        trackers = [cell[key] for key in cell if key[0] == "zpm-rrt" and key[1].startswith("tracker-noise-delay")]
+        tracker = min(trackers, key=lambda c: c["median_final_rotation"], default=None)
+        pd_noisy = cell.get(("zpm-rrt", "pd-noise-delay"))
+        answer[robot] = {
+            "exact_default": exact["median_final_rotation"] if exact else math.nan,
+            "rrt_default": rrt["median_final_rotation"] if rrt else math.nan,
+            "rrt_over_exact": (rrt["median_final_rotation"] / exact["median_final_rotation"]) if exact and rrt
+            else math.nan,
+            "bandwidth_for_1e-3": min(reached) if reached else math.nan,
+            "tracker_noise_delay": tracker["median_final_rotation"] if tracker else math.nan,
+            "tracker_condition": tracker["condition"] if tracker else "",
+            "pd_noise_delay": pd_noisy["median_final_rotation"] if pd_noisy else math.nan,
+        }
+    return answer
+
+
+def write_report(out: Path, rows: list[dict], meta: dict) -> list[Path]:
+    """``execution.csv``, ``execution_cells.csv``, ``execution.json`` (what ran, and the findings),
+    ``execution.md`` and the figure ``execution.png``."""
+    table = cells(rows)
+    answer = findings(table)
+    written = [write_csv(out / "execution.csv", rows), write_csv(out / "execution_cells.csv", table),
+               write_text(out / "execution.json", json.dumps({**meta, "findings": answer}, indent=1))]
+    written.append(write_text(out / "execution.md", markdown(table, answer, meta)))
+    written += figure(rows, out / "execution")
+    return written
+
+
+def markdown(table: list[dict], answer: dict, meta: dict) -> str:
+    lines = ["# Executing plans in MuJoCo", "",
+             f"Made by `{meta.get('command') or 'zpm execute'}` at {meta.get('git_revision')} on "
+             f"{meta.get('date')}, {meta.get('cpu')} ({meta.get('cores')} cores), {meta.get('wall_seconds')} s.",
+             "Median final base rotation (rad) over the plans of each cell, executed in MuJoCo "
+             "(`zpm.simulate`, 1 kHz control, RK4 at 0.25 ms); 'promised' is zpm's integration of the timed "
+             "trajectory itself.", ""]
+    for robot, found in answer.items():
+        lines += [f"## {robot}", "",
+                  f"- Default PD servos (10 Hz): exact {found['exact_default']:.2g} rad, RRT "
+                  f"{found['rrt_default']:.2g} rad ({found['rrt_over_exact']:.3g}x).",
+                  f"- Lowest bandwidth at which the exact plans' median falls to 1e-3 rad: "
+                  f"{found['bandwidth_for_1e-3']:g} Hz.",
+                  f"- Under 1e-4 rad noise and a one-period delay: PD {found['pd_noise_delay']:.2g} rad, "
+                  f"tracker at its best gain ({found['tracker_condition']}) {found['tracker_noise_delay']:.2g} "
+                  "rad.", "",
+                  "| condition | " + " | ".join(METHODS) + " |", "|---|" + "---|" * len(METHODS)]
+        for condition in CONDITIONS:
+            cell = {c["method"]: c for c in table if c["robot"] == robot and c["condition"] == condition.name}
+            if cell:
+                lines.append(f"| {condition.name} | " + " | ".join(
+                    f"{cell[m]['median_final_rotation']:.2g} (track {cell[m]['median_tracking_error']:.1g}, "
+                    f"joints {cell[m]['median_final_joint_error']:.1g}"
+                    + (f", {cell[m]['diverged']} diverged" if cell[m]["diverged"] else "") + ")"
+                    if m in cell else "-" for m in METHODS)
+                    + " |")
+        lines += ["", "Each cell: median final rotation (rad), with the median largest joint tracking error "
+                  "and final joint error (rad).", ""]
+    return "\n".join(lines)
+
+
+def figure(rows: list[dict], stem: Path) -> list[Path]:
+    """Final rotation against servo bandwidth, per robot and method (medians and every run)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    robots = sorted({r["robot"] for r in rows if r["solved"]})
+    fig, axes = plt.subplots(1, max(1, len(robots)), figsize=(5.5 * max(1, len(robots)), 4), squeeze=False)
+    sweep = [c for c in CONDITIONS if c.name.startswith("pd-") and c.name.endswith("hz")]
+    for ax, robot in zip(axes[0], robots):
+        for method, colour in zip(METHODS, ("C0", "C1", "C3")):
+            points = [(c.bandwidth, r["final_rotation"]) for c in sweep for r in rows
+                      if r["solved"] and not r["diverged"] and r["robot"] == robot and r["method"] == method and r["condition"] == c.name]
+            if not points:
+                continue
+            b, value = np.array(points).T
+            ax.scatter(b, np.maximum(value, 1e-12), s=6, color=colour, alpha=0.3)
+            medians = [np.median(value[b == x]) for x in sorted(set(b))]
+            ax.plot(sorted(set(b)), np.maximum(medians, 1e-12), color=colour, label=method)
+        ax.set(xscale="log", yscale="log", xlabel="servo bandwidth (Hz)", ylabel="final base rotation (rad)",
+               title=robot)
+        ax.axhline(1e-3, color="grey", lw=0.5, ls="--")
+        ax.legend()
+    fig.tight_layout()
+    written = []
+    for suffix in (".png",):
+        fig.savefig(stem.with_suffix(suffix), dpi=120)
+        written.append(stem.with_suffix(suffix))
+    plt.close(fig)
+    return written

@@ -1,0 +1,477 @@
+"""Executing a timed trajectory in MuJoCo: joint servos on a free-floating robot, and the base it moves.
+
+:func:`mujoco_model` builds MuJoCo's model of a robot (a spatial
+:class:`~zpm.FreeFloatingRobot` on a free joint, or a planar
+:class:`~zpm.FreeFloatingChain` in its plane) in zero gravity;
+:func:`simulate` runs a controller on it at the trajectory's rate and
+records the joints as executed and the base's world pose. MuJoCo integrates
+the full rigid-body dynamics, so the base moves by what the executed joint
+motion does to it, tracking errors included: nothing of zpm's perturbation
+map is used but by the :class:`Tracker`, which feeds the base's measured
+error back through it. Needs ``mujoco`` (``pip install zpm[sim]``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ._validation import as_array, as_int, as_positive, as_real
+from .models import FreeFloatingChain
+from .robots import FreeFloatingRobot, rotation_vector
+from .trajectory import Trajectory
+
+PHYSICS_SUBSTEPS = 4
+"""MuJoCo RK4 steps per control period: the base pose agrees with zpm's integration of the executed path to
+about 1e-9 at 0.25 ms steps (``tests/python/test_mujoco_oracle.py``)."""
+
+DEFAULT_BANDWIDTH = 10.0
+"""Default servo bandwidth (Hz): a stock arm's joint position loop; Franka's example joint-impedance gains on
+the Panda of :func:`zpm.scenarios.satellite_arm` give 5.6 to 14 Hz at its goal shape."""
+
+
+def _mujoco():
+    try:
+        import mujoco
+    except ImportError:
+        raise ImportError("zpm.simulate needs MuJoCo 3 (pip install 'zpm[sim]')") from None
+    return mujoco
+
+
+def _robot(scene_or_robot):
+    robot = getattr(scene_or_robot, "model", scene_or_robot)
+    if not isinstance(robot, (FreeFloatingRobot, FreeFloatingChain)):
+        raise ValueError("scene_or_robot must be a FreeFloatingRobot, a FreeFloatingChain or a scenario of one, "
+                         f"got {type(robot).__name__}")
+    return robot
+
+
+def _inertial(body, mass: float, com, inertia: np.ndarray) -> None:
+    body.mass = max(float(mass), 1e-9)
+    body.ipos = np.asarray(com, dtype=float)
+    # MuJoCo needs a positive definite inertia; a thin rod's about its own axis is floored.
+    floor = 1e-9 * max(1.0, float(np.trace(inertia)))
+    i = inertia + floor * np.eye(3)
+    body.fullinertia = [i[0, 0], i[1, 1], i[2, 2], i[0, 1], i[0, 2], i[1, 2]]
+    body.explicitinertial = True
+
+
+def _add_geometry(spec, body, shape, name: str) -> None:
+    mujoco = _mujoco()
+    kinds = {"box": mujoco.mjtGeom.mjGEOM_BOX, "sphere": mujoco.mjtGeom.mjGEOM_SPHERE,
+             "cylinder": mujoco.mjtGeom.mjGEOM_CYLINDER, "mesh": mujoco.mjtGeom.mjGEOM_MESH}
+    kind = str(shape.kind).split(".")[-1].lower()
+    placement = np.asarray(shape.placement)
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, placement[:3, :3].flatten())
+    geom = body.add_geom(type=kinds[kind], pos=placement[:3, 3], quat=quat, contype=0, conaffinity=0,
+                         mass=0.0, group=1, name=name)
+    size = np.asarray(shape.size)
+    if kind == "box":
+        geom.size = 0.5 * size
+    elif kind == "sphere":
+        geom.size = [size[0], 0.0, 0.0]
+    elif kind == "cylinder":
+        geom.size = [size[0], 0.5 * size[1], 0.0]
+    else:
+        spec.add_mesh(name=name, uservert=np.asarray(shape.vertices).flatten(),
+                      userface=np.asarray(shape.triangles).astype(np.int32).flatten())
+        geom.meshname = name
+
+
+def mujoco_model(robot, *, time_step: float = 2.5e-4):
+    """MuJoCo's model of ``robot`` on a free base in zero gravity, integrated by RK4 at ``time_step`` (s).
+
+    A :class:`~zpm.FreeFloatingRobot` becomes bodies with its inertias
+    (URDF links merged as zpm merges them, a satellite's bus included) and
+    its collision shapes as geometry that does not collide (meshes as
+    zpm holds them); the base on a free joint. A planar
+    :class:`~zpm.FreeFloatingChain` becomes rods in the z = 0 plane (body
+    length units, its link masses and inertias), the base link on x and y
+    slides and a z hinge. Joints are unlimited and undamped; ``qpos[-n:]`` are
+    the robot's joint angles in zpm's order and sign.
+
+    Returns
+    -------
+    mujoco.MjModel
+    """
+    mujoco = _mujoco()
+    time_step = as_positive(time_step, "time_step", 1.0)
+    spec = mujoco.MjSpec()
+    spec.option.gravity = [0.0, 0.0, 0.0]
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_RK4
+    spec.option.timestep = time_step
+    spec.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
+    if isinstance(robot, FreeFloatingRobot):
+        tree = robot.tree
+        bodies = [spec.worldbody.add_body(name=robot.body_names[0])]
+        bodies[0].add_freejoint(name="base")
+        for j, parent in enumerate(tree.parents):
+            placement = tree.placements[j]
+            quat = np.zeros(4)
+            mujoco.mju_mat2Quat(quat, placement[:3, :3].flatten())
+            body = bodies[parent].add_body(name=robot.body_names[j + 1], pos=placement[:3, 3], quat=quat)
+            body.add_joint(name=robot.joint_names[j], type=mujoco.mjtJoint.mjJNT_HINGE, axis=tree.axes[j])
+            bodies.append(body)
+        for i, body in enumerate(bodies):
+            _inertial(body, tree.masses[i], tree.coms[i], tree.inertias[i])
+        for k, shape in enumerate(robot.collision_shapes):
+            _add_geometry(spec, bodies[shape.body], shape, f"shape_{k}")
+    elif isinstance(robot, FreeFloatingChain):
+        _planar_chain(spec, robot)
+    else:
+        raise ValueError(f"robot must be a FreeFloatingRobot or a FreeFloatingChain, got {type(robot).__name__}")
+    return spec.compile()
+
+
+def _planar_chain(spec, chain: FreeFloatingChain) -> None:
+    mujoco = _mujoco()
+    l, b = chain.link_length, chain.base_link
+    base = spec.worldbody.add_body(name="link_%d" % b)
+    for axis, name in (((1, 0, 0), "base_x"), ((0, 1, 0), "base_y")):
+        base.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=axis)
+    base.add_joint(name="base_psi", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])
+
+    def rod(body, mass: float, inertia: float, centre: float) -> None:
+        _inertial(body, mass, [centre, 0.0, 0.0], np.diag([1e-9 * inertia, inertia, inertia]))
+        body.add_geom(type=mujoco.mjtGeom.mjGEOM_CAPSULE, fromto=[centre - l / 2, 0, 0, centre + l / 2, 0, 0],
+                      size=[0.02 * l * chain.n_links, 0, 0], contype=0, conaffinity=0, mass=0.0)
+
+    rod(base, chain.base_mass, chain.base_inertia, 0.0)
+    link_inertia = chain.link_mass * l * l / 12.0
+    parent = base
+    for i in range(b + 1, chain.n_links):  # joint i - 1 at the right end of link i - 1 turns link i by +theta
+        parent = parent.add_body(name=f"link_{i}", pos=[l / 2 if i - 1 == b else l, 0, 0])
+        parent.add_joint(name=f"joint_{i - 1}", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])
+        rod(parent, chain.link_mass, link_inertia, l / 2)
+    parent = base
+    for i in range(b - 1, -1, -1):  # joint i at the left end of link i + 1 turns link i by -theta
+        parent = parent.add_body(name=f"link_{i}", pos=[-l / 2 if i + 1 == b else -l, 0, 0])
+        parent.add_joint(name=f"joint_{i}", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, -1])
+        rod(parent, chain.link_mass, link_inertia, -l / 2)
+
+
+class SimulationDiverged(RuntimeError):
+    """MuJoCo's state blew up: the controller is unstable (too high a bandwidth or gain for the control rate
+    and delay)."""
+
+
+class _Plant:
+    """A MuJoCo model and data of a robot, with its joints' addresses in zpm's order."""
+
+    def __init__(self, robot, substeps: int, rate: float):
+        mujoco = _mujoco()
+        self.mujoco = mujoco
+        self.robot = robot
+        self.model = mujoco_model(robot, time_step=1.0 / (rate * substeps))
+        self.data = mujoco.MjData(self.model)
+        self.spatial = isinstance(robot, FreeFloatingRobot)
+        self.n_base = 6 if self.spatial else 3
+        names = robot.joint_names if self.spatial else tuple(f"joint_{j}" for j in range(robot.n_joints))
+        self.qpos = np.array([self.model.joint(name).qposadr[0] for name in names])
+        self.dof = np.array([self.model.joint(name).dofadr[0] for name in names])
+        self.base_dof = np.arange(self.n_base)
+        self.mass = np.zeros((self.model.nv, self.model.nv))
+
+    def base_pose(self, data=None) -> np.ndarray:
+        data = self.data if data is None else data
+        pose = np.eye(4)
+        if self.spatial:
+            rotation = np.zeros(9)
+            self.mujoco.mju_quat2Mat(rotation, data.qpos[3:7])
+            pose[:3, :3] = rotation.reshape(3, 3)
+            pose[:3, 3] = data.qpos[:3]
+        else:
+            c, s = np.cos(data.qpos[2]), np.sin(data.qpos[2])
+            pose[:2, :2] = [[c, -s], [s, c]]
+            pose[:2, 3] = data.qpos[:2]
+        return pose
+
+    def joint_inertia(self, data) -> np.ndarray:
+        """The joints' inertia with the base free to move (its Schur complement in MuJoCo's mass matrix)."""
+        self.mujoco.mj_fullM(self.model, data, self.mass)
+        m = self.mass
+        b, j = self.base_dof, self.dof
+        return m[np.ix_(j, j)] - m[np.ix_(j, b)] @ np.linalg.solve(m[np.ix_(b, b)], m[np.ix_(b, j)])
+
+    def free_base_torque(self, data, acceleration: np.ndarray) -> np.ndarray:
+        """Joint torques that give the joints ``acceleration`` with the base free, at ``data``'s state."""
+        self.mujoco.mj_fullM(self.model, data, self.mass)
+        m, bias = self.mass, data.qfrc_bias - data.qfrc_passive
+        b, j = self.base_dof, self.dof
+        base = -np.linalg.solve(m[np.ix_(b, b)], m[np.ix_(b, j)] @ acceleration + bias[b])
+        return m[np.ix_(j, b)] @ base + m[np.ix_(j, j)] @ acceleration + bias[j]
+
+
+@dataclass(frozen=True)
+class PDServo:
+    """Joint position servos: ``tau = kp (q_ref - q) + kd (qd_ref - qd)`` per joint, plus optionally the
+    inverse-dynamics feed-forward of the reference acceleration.
+
+    Gains follow from a bandwidth: ``kp = M w^2`` and ``kd = 2 zeta M w`` with
+    ``w = 2 pi bandwidth`` and ``M`` each joint's inertia with the base free
+    (the diagonal of the Schur complement of MuJoCo's mass matrix at the
+    start shape), so every joint responds like a second-order system of that
+    bandwidth however light the base. Explicit ``kp`` and ``kd`` override them.
+
+    Parameters
+    ----------
+    bandwidth : float
+        Hz (default :data:`DEFAULT_BANDWIDTH`).
+    damping : float
+        Damping ratio zeta (1: critically damped).
+    feedforward : bool
+        Add the torque MuJoCo's inverse dynamics gives for the reference
+        acceleration, base free, at the measured state.
+    kp, kd : array_like, shape (n,), optional
+        Gains (N m/rad, N m s/rad).
+    """
+
+    bandwidth: float = DEFAULT_BANDWIDTH
+    damping: float = 1.0
+    feedforward: bool = False
+    kp: np.ndarray | None = None
+    kd: np.ndarray | None = None
+
+    def __post_init__(self):
+        as_positive(self.bandwidth, "bandwidth", 1e4)
+        as_positive(self.damping, "damping", 100.0)
+
+    def gains(self, plant: _Plant, n: int) -> tuple[np.ndarray, np.ndarray]:
+        inertia = 1.0 / np.diag(np.linalg.inv(plant.joint_inertia(plant.data)))
+        w = 2 * np.pi * self.bandwidth
+        kp = inertia * w * w if self.kp is None else as_array(self.kp, "kp", (n,))
+        kd = 2 * self.damping * inertia * w if self.kd is None else as_array(self.kd, "kd", (n,))
+        return kp, kd
+
+
+@dataclass(frozen=True)
+class Tracker:
+    """Servos (``servo``) following the plan, with the base's measured error fed back through P.
+
+    The servos' reference rate is ``qd_plan + joint_gain N N^T (q_plan - q) -
+    P^+ (base_gain e)``: the plan's rate, a correction towards the plan
+    projected onto the ZPM at the measured shape (``N N^T = I - P^+ P``, P the
+    held rows of the robot's perturbation map there, so it moves the base
+    only to second order), and the motion that turns the base back at rate
+    ``base_gain`` (``e`` the measured rotation vector of the base, and its
+    position in the base frame where the robot holds it). The reference
+    angle integrates that rate. Driving ``e`` back changes the shape in P's
+    row space: that trade is the price of a still base.
+
+    Parameters
+    ----------
+    servo : PDServo
+        The joint servos that track the reference.
+    base_gain : float
+        1/s; at most a fraction of the servos' bandwidth.
+    joint_gain : float
+        1/s.
+    """
+
+    servo: PDServo = field(default_factory=lambda: PDServo(feedforward=True))
+    base_gain: float = 5.0
+    joint_gain: float = 5.0
+
+    def __post_init__(self):
+        if not isinstance(self.servo, PDServo):
+            raise ValueError(f"servo must be a PDServo, got {type(self.servo).__name__}")
+        as_positive(self.base_gain, "base_gain", 1e4)
+        as_positive(self.joint_gain, "joint_gain", 1e4)
+
+
+@dataclass(frozen=True)
+class Execution:
+    """What :func:`simulate` returns: one row per control period, from the trajectory's start to the end of
+    the settling time.
+
+    Attributes
+    ----------
+    t : numpy.ndarray, shape (k,)
+    q, qd : numpy.ndarray, shape (k, n)
+        Joint angles and rates as executed (MuJoCo's state, not the measurements).
+    reference : numpy.ndarray, shape (k, n)
+        The planned joint angles at ``t`` (the trajectory's, held at its end).
+    torque : numpy.ndarray, shape (k, n)
+        Joint torques applied over the period that starts at ``t``.
+    base_pose : numpy.ndarray, shape (k, 4, 4)
+        World pose of the base (the identity at the start); planar robots in the z = 0 plane.
+    length_scale : float
+        The robot's size (reach, or body length for a planar chain): the unit of :attr:`final_displacement`.
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    reference: np.ndarray
+    torque: np.ndarray
+    base_pose: np.ndarray
+    length_scale: float
+
+    @property
+    def rotation(self) -> np.ndarray:
+        """Angle (rad) the base has turned by at each row."""
+        return np.array([np.linalg.norm(rotation_vector(g[:3, :3])) for g in self.base_pose])
+
+    @property
+    def displacement(self) -> np.ndarray:
+        """Distance the base has moved at each row, in :attr:`length_scale` units."""
+        return np.linalg.norm(self.base_pose[:, :3, 3], axis=1) / self.length_scale
+
+    @property
+    def final_rotation(self) -> float:
+        return float(self.rotation[-1])
+
+    @property
+    def final_displacement(self) -> float:
+        return float(self.displacement[-1])
+
+    @property
+    def tracking_error(self) -> float:
+        """Largest joint-space distance (rad) between the executed and the planned angles."""
+        return float(np.linalg.norm(self.q - self.reference, axis=1).max())
+
+
+def _held_rows(robot) -> np.ndarray:
+    names = ("vx", "vy", "vz", "wx", "wy", "wz") if isinstance(robot, FreeFloatingRobot) else ("vx", "vy", "omega")
+    return np.array([i for i, name in enumerate(names) if name in robot.components])
+
+
+def _base_error(plant: _Plant, pose: np.ndarray) -> np.ndarray:
+    """The base's pose error in the order of P's rows: position in the base frame, then rotation vector."""
+    if plant.spatial:
+        return np.concatenate([pose[:3, :3].T @ pose[:3, 3], rotation_vector(pose[:3, :3])])
+    return np.array([*(pose[:2, :2].T @ pose[:2, 3]), np.arctan2(pose[1, 0], pose[0, 0])])
+
+
+def simulate(scene_or_robot, trajectory: Trajectory, controller: PDServo | Tracker | None = None, *,
+             noise: float = 0.0, delay: int = 0, settle: float = 0.5, torque_limits=None, seed: int = 0,
+             substeps: int = PHYSICS_SUBSTEPS) -> Execution:
+    """Execute ``trajectory`` on the robot in MuJoCo, from rest at its first row, base at the identity.
+
+    The controller runs once per sample of the trajectory (its rate), holding
+    its torques over the period; MuJoCo integrates ``substeps`` RK4 steps per
+    period. After the trajectory, the controller holds its last row for
+    ``settle`` seconds.
+
+    Parameters
+    ----------
+    scene_or_robot : FreeFloatingRobot, FreeFloatingChain, or a scenario of one
+    trajectory : Trajectory
+        For this robot: one column per joint, named as the robot's joints (or ``joint_<j>``).
+    controller : PDServo or Tracker
+        Default ``PDServo()``.
+    noise : float
+        Standard deviation (rad) of Gaussian noise on every joint angle
+        measured; the measured rates carry the noise of its backward
+        difference. The base's attitude and position are measured exactly.
+    delay : int
+        Control periods by which every measurement reaches the controller late.
+    settle : float
+        Seconds simulated after the trajectory.
+    torque_limits : float or array_like, shape (n,), optional
+        N m; default the URDF's effort limits (none for robots without them).
+    seed : int
+        Of the noise.
+    substeps : int
+        Physics steps per control period.
+
+    Raises
+    ------
+    ValueError
+        Naming the argument: a trajectory for another robot (other joint
+        count or names), noise or settle negative, delay not a whole number >= 0.
+    ImportError
+        Without MuJoCo.
+    SimulationDiverged
+        If MuJoCo's state blows up (an unstable controller).
+    """
+    robot = _robot(scene_or_robot)
+    if not isinstance(trajectory, Trajectory):
+        raise ValueError(f"trajectory must be a zpm.Trajectory, got {type(trajectory).__name__}")
+    n = robot.n_joints
+    default_names = tuple(f"joint_{j}" for j in range(n))
+    names = robot.joint_names if isinstance(robot, FreeFloatingRobot) else default_names
+    if trajectory.n_joints != n or trajectory.joint_names not in (names, default_names):
+        raise ValueError(f"trajectory is for another robot: joints {trajectory.joint_names}, the robot's {names}")
+    if len(trajectory.t) < 2:
+        raise ValueError("trajectory must have at least two samples")
+    controller = PDServo() if controller is None else controller
+    if not isinstance(controller, (PDServo, Tracker)):
+        raise ValueError(f"controller must be a PDServo or a Tracker, got {type(controller).__name__}")
+    noise = as_real(noise, "noise")
+    settle = as_real(settle, "settle")
+    if noise < 0 or settle < 0:
+        raise ValueError(f"noise and settle must be >= 0, got {noise} and {settle}")
+    delay = as_int(delay, "delay", minimum=0, maximum=10_000)
+    substeps = as_int(substeps, "substeps", minimum=1, maximum=1000)
+    rng = np.random.default_rng(as_int(seed, "seed", minimum=0))
+    if torque_limits is None:
+        effort = getattr(robot, "urdf_effort_limits", None)
+        limit = np.full(n, np.inf) if effort is None else np.asarray(effort)
+    else:
+        limit = as_array(np.broadcast_to(torque_limits, (n,)) if np.ndim(torque_limits) == 0 else torque_limits,
+                         "torque_limits", (n,))
+        if not np.all(limit > 0):
+            raise ValueError("torque_limits must be positive")
+
+    rate = trajectory.rate
+    plant = _Plant(robot, substeps, rate)
+    mujoco, model, data = plant.mujoco, plant.model, plant.data
+    data.qpos[plant.qpos] = trajectory.q[0]
+    mujoco.mj_forward(model, data)
+    servo = controller.servo if isinstance(controller, Tracker) else controller
+    kp, kd = servo.gains(plant, n)
+    belief = mujoco.MjData(model)  # the controller's model state, set from the measurements
+    rows = _held_rows(robot)
+
+    extra = int(round(settle * rate))
+    k = len(trajectory.t) + extra
+    t = np.arange(k) / rate
+    plan_q = np.vstack([trajectory.q, np.repeat(trajectory.q[-1:], extra, axis=0)])
+    plan_qd, plan_qdd = (np.vstack([values, np.zeros((extra, n))]) for values in (trajectory.qd, trajectory.qdd))
+
+    unstable = [mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQPOS]
+    q_out, qd_out, torque_out = np.zeros((k, n)), np.zeros((k, n)), np.zeros((k, n))
+    poses = np.zeros((k, 4, 4))
+    previous_noise = np.zeros(n)
+    history: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = []
+    reference = trajectory.q[0].copy()
+    for i in range(k):
+        q_true, qd_true = data.qpos[plant.qpos].copy(), data.qvel[plant.dof].copy()
+        q_out[i], qd_out[i], poses[i] = q_true, qd_true, plant.base_pose()
+        sample = rng.normal(0.0, noise, n) if noise > 0 else np.zeros(n)
+        history.append((q_true + sample, qd_true + (sample - previous_noise) * rate, data.qpos.copy(),
+                        data.qvel.copy()))
+        previous_noise = sample
+        q_meas, qd_meas, qpos_meas, qvel_meas = history[max(0, len(history) - 1 - delay)]
+        if len(history) > delay + 1:
+            history.pop(0)
+        q_plan, qd_plan, qdd_plan = plan_q[i], plan_qd[i], plan_qdd[i]
+        if isinstance(controller, Tracker):
+            p = robot.perturbation_map(q_meas)[rows]
+            pinv = np.linalg.pinv(p)
+            error = _base_error(plant, poses[max(0, i - delay)])[rows]
+            rate_ref = (qd_plan + controller.joint_gain * (q_plan - q_meas - pinv @ (p @ (q_plan - q_meas)))
+                        - controller.base_gain * pinv @ error)
+            reference = reference + rate_ref / rate
+            q_ref, qd_ref = reference, rate_ref
+        else:
+            q_ref, qd_ref = q_plan, qd_plan
+        tau = kp * (q_ref - q_meas) + kd * (qd_ref - qd_meas)
+        if servo.feedforward:
+            belief.qpos[:], belief.qvel[:] = qpos_meas, qvel_meas
+            belief.qpos[plant.qpos], belief.qvel[plant.dof] = q_meas, qd_meas
+            mujoco.mj_forward(model, belief)
+            tau = tau + plant.free_base_torque(belief, qdd_plan)
+        tau = np.clip(tau, -limit, limit)
+        torque_out[i] = tau
+        data.qfrc_applied[plant.dof] = tau
+        for _ in range(substeps):
+            mujoco.mj_step(model, data)
+        if any(data.warning[w].number for w in unstable):
+            raise SimulationDiverged(f"the simulation diverged at t = {t[i]:.4g} s: the controller is unstable "
+                                     "at this bandwidth, gain or delay")
+    length = robot.length_scale if isinstance(robot, FreeFloatingRobot) else robot.link_length * robot.n_links
+    return Execution(t, q_out, qd_out, plan_q, torque_out, poses, float(length))
