@@ -52,7 +52,7 @@ class Condition:
     """One way of executing a plan."""
 
     name: str
-    controller: str = "pd"  # "pd", "pd+ff" (inverse-dynamics feed-forward) or "tracker" (on pd+ff servos)
+    controller: str = "pd"  # "pd", "pd+ff" (computed torque) or "tracker" (on pd+ff servos)
     bandwidth: float = 10.0
     slowdown: float = 1.0
     noise: float = 0.0
@@ -64,9 +64,10 @@ CONDITIONS = (
     *(Condition(f"pd-{b:g}hz", bandwidth=b) for b in (0.2, 0.5, 2.0, 5.0, 10.0, 20.0)),
     Condition("pd-slow2", slowdown=2.0), Condition("pd-slow5", slowdown=5.0),
     Condition("pd-noise", noise=1e-4), Condition("pd-delay", delay=1), Condition("pd-noise-delay", noise=1e-4, delay=1),
-    Condition("pd+ff-noise-delay", controller="pd+ff", noise=1e-4, delay=1),
+    Condition("pd+ff", controller="pd+ff"), Condition("pd+ff-noise-delay", controller="pd+ff", noise=1e-4, delay=1),
+    Condition("tracker", controller="tracker"),
     *(Condition(f"tracker-noise-delay-k{k:g}", controller="tracker", noise=1e-4, delay=1, base_gain=k)
-      for k in (1.0, 5.0)),
+      for k in (1.0, 5.0, 20.0)),
 )
 """The conditions every plan is executed under; noise in rad, delay in control periods."""
 

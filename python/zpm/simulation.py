@@ -206,14 +206,21 @@ class _Plant:
 
 @dataclass(frozen=True)
 class PDServo:
-    """Joint position servos: ``tau = kp (q_ref - q) + kd (qd_ref - qd)`` per joint, plus optionally the
-    inverse-dynamics feed-forward of the reference acceleration.
+    """Joint position servos of a given bandwidth, per joint or through MuJoCo's inverse dynamics.
 
-    Gains follow from a bandwidth: ``kp = M w^2`` and ``kd = 2 zeta M w`` with
-    ``w = 2 pi bandwidth`` and ``M`` each joint's inertia with the base free
-    (the diagonal of the Schur complement of MuJoCo's mass matrix at the
-    start shape), so every joint responds like a second-order system of that
-    bandwidth however light the base. Explicit ``kp`` and ``kd`` override them.
+    With ``w = 2 pi bandwidth`` and damping ratio ``zeta``:
+
+    - ``feedforward=False``, stock servos, one per joint:
+      ``tau_j = M_j (w^2 (q_ref - q) + 2 zeta w (qd_ref - qd))``, with ``M_j``
+      the inertia joint j meets with the base and the other joints free
+      (``1 / (M^-1)_jj`` of the Schur complement of MuJoCo's mass matrix over
+      the base, at the start shape), so every joint alone responds like a
+      second-order system of that bandwidth however light the base.
+    - ``feedforward=True``, computed torque: the torques MuJoCo's inverse
+      dynamics gives, base free, at the measured state, for the joint
+      acceleration ``qdd_ref + w^2 (q_ref - q) + 2 zeta w (qd_ref - qd)``:
+      the reference's feed-forward, and the same error dynamics on every joint
+      whatever the coupling.
 
     Parameters
     ----------
@@ -222,28 +229,23 @@ class PDServo:
     damping : float
         Damping ratio zeta (1: critically damped).
     feedforward : bool
-        Add the torque MuJoCo's inverse dynamics gives for the reference
-        acceleration, base free, at the measured state.
-    kp, kd : array_like, shape (n,), optional
-        Gains (N m/rad, N m s/rad).
+        Computed torque instead of independent joint servos.
     """
 
     bandwidth: float = DEFAULT_BANDWIDTH
     damping: float = 1.0
     feedforward: bool = False
-    kp: np.ndarray | None = None
-    kd: np.ndarray | None = None
 
     def __post_init__(self):
         as_positive(self.bandwidth, "bandwidth", 1e4)
         as_positive(self.damping, "damping", 100.0)
 
-    def gains(self, plant: _Plant, n: int) -> tuple[np.ndarray, np.ndarray]:
-        inertia = 1.0 / np.diag(np.linalg.inv(plant.joint_inertia(plant.data)))
+    def gains(self, plant: "_Plant") -> tuple[np.ndarray, np.ndarray]:
+        """Position and rate gains as joint accelerations per unit error: ``(w^2, 2 zeta w)``, scaled by each
+        joint's inertia for the independent servos (torques)."""
         w = 2 * np.pi * self.bandwidth
-        kp = inertia * w * w if self.kp is None else as_array(self.kp, "kp", (n,))
-        kd = 2 * self.damping * inertia * w if self.kd is None else as_array(self.kd, "kd", (n,))
-        return kp, kd
+        scale = 1.0 if self.feedforward else 1.0 / np.diag(np.linalg.inv(plant.joint_inertia(plant.data)))
+        return scale * w * w, scale * 2 * self.damping * w
 
 
 @dataclass(frozen=True)
@@ -422,7 +424,7 @@ def simulate(scene_or_robot, trajectory: Trajectory, controller: PDServo | Track
     data.qpos[plant.qpos] = trajectory.q[0]
     mujoco.mj_forward(model, data)
     servo = controller.servo if isinstance(controller, Tracker) else controller
-    kp, kd = servo.gains(plant, n)
+    kp, kd = servo.gains(plant)
     belief = mujoco.MjData(model)  # the controller's model state, set from the measurements
     rows = _held_rows(robot)
 
@@ -459,12 +461,14 @@ def simulate(scene_or_robot, trajectory: Trajectory, controller: PDServo | Track
             q_ref, qd_ref = reference, rate_ref
         else:
             q_ref, qd_ref = q_plan, qd_plan
-        tau = kp * (q_ref - q_meas) + kd * (qd_ref - qd_meas)
+        correction = kp * (q_ref - q_meas) + kd * (qd_ref - qd_meas)
         if servo.feedforward:
             belief.qpos[:], belief.qvel[:] = qpos_meas, qvel_meas
             belief.qpos[plant.qpos], belief.qvel[plant.dof] = q_meas, qd_meas
             mujoco.mj_forward(model, belief)
-            tau = tau + plant.free_base_torque(belief, qdd_plan)
+            tau = plant.free_base_torque(belief, qdd_plan + correction)
+        else:
+            tau = correction
         tau = np.clip(tau, -limit, limit)
         torque_out[i] = tau
         data.qfrc_applied[plant.dof] = tau
