@@ -73,14 +73,14 @@ CONDITIONS = (
 
 
 def scene(robot: str, seed: int):
-    """The scenario and its (velocity, acceleration) limits."""
+    """The scenario and its joint (velocity, acceleration) limits."""
     from . import scenarios
 
     if robot == "satellite-arm":
         satellite = scenarios.satellite_arm()
-        return satellite, satellite.model, np.array(PANDA_ACCELERATION)
+        return satellite, satellite.model.urdf_velocity_limits, np.array(PANDA_ACCELERATION)
     if robot == "free-floating-arm-10":
-        return scenarios.free_floating_arm(10, seed=seed), 2.0, 10.0
+        return scenarios.free_floating_arm(10, seed=seed), np.full(10, 2.0), np.full(10, 10.0)
     raise ValueError(f"robot must be one of {ROBOTS}, got {robot!r}")
 
 
@@ -89,19 +89,6 @@ def _controller(condition: Condition):
 
     servo = PDServo(bandwidth=condition.bandwidth, feedforward=condition.controller != "pd")
     return Tracker(servo=servo, base_gain=condition.base_gain) if condition.controller == "tracker" else servo
-
-
-def _slowed(trajectory, factor: float):
-    from .trajectory import Trajectory
-
-    if factor == 1.0:
-        return trajectory
-    t = np.arange(int(np.ceil(trajectory.duration * factor * trajectory.rate)) + 1) / trajectory.rate
-    s = np.minimum(t / factor, trajectory.duration)
-    q = np.column_stack([np.interp(s, trajectory.t, trajectory.q[:, j]) for j in range(trajectory.n_joints)])
-    qd = np.column_stack([np.interp(s, trajectory.t, trajectory.qd[:, j]) for j in range(trajectory.n_joints)])
-    qdd = np.column_stack([np.interp(s, trajectory.t, trajectory.qdd[:, j]) for j in range(trajectory.n_joints)])
-    return Trajectory(t, q, qd / factor, qdd / factor**2, trajectory.joint_names)
 
 
 def run_task(robot: str, method: str, seed: int, conditions: Sequence[Condition] = CONDITIONS,
@@ -119,12 +106,15 @@ def run_task(robot: str, method: str, seed: int, conditions: Sequence[Condition]
     if not result.solved:
         return [base]
     robot_model = scenario.model
-    trajectory = time_parametrize(result.path, velocity, acceleration)
+    trajectory = time_parametrize(result.path, velocity, acceleration, joint_names=robot_model.joint_names)
     plan_rotation = float(np.linalg.norm(result.base_displacement[3:]))
     promised = robot_model.base_displacement(trajectory.q, max_step=1e-3)
     rows = []
     for condition in conditions:
-        timed = _slowed(trajectory, condition.slowdown)
+        # Limits divided by s and s^2 time the same path s times slower, uniformly.
+        timed = trajectory if condition.slowdown == 1.0 else time_parametrize(
+            result.path, velocity / condition.slowdown, acceleration / condition.slowdown**2,
+            joint_names=robot_model.joint_names)
         start = time.perf_counter()
         row = {**base, "condition": condition.name, "controller": condition.controller,
                "bandwidth": condition.bandwidth, "slowdown": condition.slowdown, "noise": condition.noise,

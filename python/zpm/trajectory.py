@@ -172,11 +172,9 @@ def time_parametrize(path, velocity_limits, acceleration_limits, *, rate: float 
     times a cubic spline through the path's rows, parametrized by arc length.
     The spline passes through every row and is refined (knots inserted at
     chord midpoints) until it strays from every chord of the polyline by at
-    most ``tolerance``. That stray is the only motion off the plan: on
-    ``satellite_arm``'s exact plans a stray of 2e-4 rad (the spline through
-    the rows alone) turned the bus by 5e-7 rad, against 2e-11 for the
-    polyline; the default keeps it about twenty times smaller (the
-    execution study measures it for every plan it runs).
+    most ``tolerance``. That stray is the only departure from the plan, and
+    it moves the base: ``zpm execute`` records what it costs for every plan
+    it times (``promised_rotation`` in ``docs/results/execution``).
 
     Parameters
     ----------
