@@ -228,6 +228,13 @@ def run_scaling(args) -> int:
 
 def run_execute(args) -> int:
     out = output_dir(args.out)
+    if args.report:
+        try:
+            execution_study.rewrite_report(out)
+        except (OSError, ValueError) as error:
+            raise CommandError(f"no results to report in {out}: {error}") from error
+        print(f"wrote {out}/execution.md, execution_cells.csv, execution.png from {out}/execution.csv")
+        return 0
     try:
         rows = execution_study.run_study(out, robots=args.robots, seeds=args.seeds, first_seed=args.seed,
                                          time_limit=args.time_limit, workers=args.workers,
@@ -372,6 +379,8 @@ def build_parser() -> argparse.ArgumentParser:
     execute.add_argument("--time-limit", type=positive_float, default=execution_study.TIME_LIMIT,
                          help=f"seconds per plan, one attempt (default {execution_study.TIME_LIMIT:g})")
     execute.add_argument("--workers", type=positive_int, default=2, help="processes (default 2)")
+    execute.add_argument("--report", action="store_true",
+                         help="only redraw the tables and figure from OUT/execution.csv")
     execute.set_defaults(run=run_execute)
 
     bench = commands.add_parser("bench", help="zpm_bench kernels, numpy comparison, planning trials")

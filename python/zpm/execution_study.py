@@ -14,6 +14,7 @@ robot, method and condition), ``execution.md`` and ``execution.png``.
 
 from __future__ import annotations
 
+import csv
 import json
 import math
 import platform
@@ -172,8 +173,8 @@ def run_study(out: Path, robots: Sequence[str] = ROBOTS, methods: Sequence[str] 
 
 def cells(rows: list[dict]) -> list[dict]:
     """Per (robot, method, condition): runs, and medians over them of the measures."""
-    measures = ("final_rotation", "max_rotation", "final_displacement", "tracking_error", "final_joint_error",
-                "promised_rotation", "duration")
+    measures = ("final_rotation", "max_rotation", "final_displacement", "max_displacement", "tracking_error",
+                "final_joint_error", "promised_rotation", "plan_rotation", "duration")
     table = []
     keys = sorted({(r["robot"], r["method"], r["condition"]) for r in rows if r["solved"]},
                   key=lambda k: (k[0], list(METHODS).index(k[1]), [c.name for c in CONDITIONS].index(k[2])
@@ -182,10 +183,12 @@ def cells(rows: list[dict]) -> list[dict]:
         every = [r for r in rows if r["solved"] and (r["robot"], r["method"], r["condition"]) == (robot, method,
                                                                                                   condition)]
         runs = [r for r in every if not r["diverged"]]
+        ratios = [r["final_rotation"] / r["promised_rotation"] for r in runs if r["promised_rotation"] > 0]
         table.append({"robot": robot, "method": method, "condition": condition, "runs": len(runs),
                       "diverged": len(every) - len(runs),
                       **{f"median_{m}": float(np.median([r[m] for r in runs])) if runs else math.nan
-                         for m in measures}})
+                         for m in measures},
+                      "median_ratio_to_promised": float(np.median(ratios)) if ratios else math.nan})
     return table
 
 
@@ -216,11 +219,39 @@ def findings(table: list[dict]) -> dict:
     return answer
 
 
+def load_rows(out: Path) -> list[dict]:
+    """The rows of ``out/execution.csv`` with their types back (numbers, booleans; None where empty)."""
+    def value(text: str):
+        if text == "":
+            return None
+        if text in ("True", "False"):
+            return text == "True"
+        try:
+            number = float(text)
+        except ValueError:
+            return text
+        return int(number) if number.is_integer() and "." not in text and "e" not in text else number
+
+    with open(Path(out) / "execution.csv", newline="") as stream:
+        return [{key: value(text) for key, text in row.items()} for row in csv.DictReader(stream)]
+
+
+def rewrite_report(out: Path) -> list[Path]:
+    """The tables, findings and figure again from ``out/execution.csv``, keeping what ran (``execution.json``)."""
+    meta = json.loads((Path(out) / "execution.json").read_text())
+    meta.pop("findings", None)
+    return write_report(Path(out), load_rows(out), meta)
+
+
 def write_report(out: Path, rows: list[dict], meta: dict) -> list[Path]:
     """``execution.csv``, ``execution_cells.csv``, ``execution.json`` (what ran, and the findings),
     ``execution.md`` and the figure ``execution.png``."""
     table = cells(rows)
     answer = findings(table)
+    for robot in answer:
+        plans = {(r["method"], r["seed"]): r["solved"] for r in rows if r["robot"] == robot}
+        answer[robot]["solved"] = {m: f"{sum(v for (k, _), v in plans.items() if k == m)}/"
+                                      f"{sum(1 for (k, _) in plans if k == m)}" for m in METHODS}
     written = [write_csv(out / "execution.csv", rows), write_csv(out / "execution_cells.csv", table),
                write_text(out / "execution.json", json.dumps({**meta, "findings": answer}, indent=1))]
     written.append(write_text(out / "execution.md", markdown(table, answer, meta)))
@@ -232,11 +263,19 @@ def markdown(table: list[dict], answer: dict, meta: dict) -> str:
     lines = ["# Executing plans in MuJoCo", "",
              f"Made by `{meta.get('command') or 'zpm execute'}` at {meta.get('git_revision')} on "
              f"{meta.get('date')}, {meta.get('cpu')} ({meta.get('cores')} cores), {meta.get('wall_seconds')} s.",
-             "Median final base rotation (rad) over the plans of each cell, executed in MuJoCo "
-             "(`zpm.simulate`, 1 kHz control, RK4 at 0.25 ms); 'promised' is zpm's integration of the timed "
-             "trajectory itself.", ""]
+             "",
+             "Each plan (one attempt) is timed by `zpm.time_parametrize` (TOPP-RA, time-optimal, tolerance "
+             "1e-5 rad) and executed in MuJoCo by `zpm.simulate` (1 kHz control, four RK4 steps per period, "
+             "0.5 s held at the goal), under one condition at a time: PD servos of 0.2 to 20 Hz bandwidth "
+             "(`pd-<f>hz`; the default is 10 Hz), the time-optimal timing 2x and 5x slower (`pd-slow<s>`), "
+             "1e-4 rad joint-sensor noise (`noise`) and a one-period delay (`delay`), computed-torque servos "
+             "(`pd+ff`) and the base-feedback tracker on them (`tracker`, base gain `k<g>` per second). "
+             "`satellite-arm`: the Panda on a 100 kg bus, URDF velocity limits, Franka's acceleration limits; "
+             "`free-floating-arm-10`: 10 rods of 0.1 m and 1 kg on a 10 kg base, 2 rad/s and 10 rad/s^2.",
+             ""]
     for robot, found in answer.items():
-        lines += [f"## {robot}", "",
+        solved = ", ".join(f"{m} {k}" for m, k in found["solved"].items())
+        lines += [f"## {robot}", "", f"Plans solved: {solved}.", "",
                   f"- Default PD servos (10 Hz): exact {found['exact_default']:.2g} rad, RRT "
                   f"{found['rrt_default']:.2g} rad ({found['rrt_over_exact']:.3g}x).",
                   f"- Lowest bandwidth at which the exact plans' median falls to 1e-3 rad: "
@@ -244,18 +283,22 @@ def markdown(table: list[dict], answer: dict, meta: dict) -> str:
                   f"- Under 1e-4 rad noise and a one-period delay: PD {found['pd_noise_delay']:.2g} rad, "
                   f"tracker at its best gain ({found['tracker_condition']}) {found['tracker_noise_delay']:.2g} "
                   "rad.", "",
-                  "| condition | " + " | ".join(METHODS) + " |", "|---|" + "---|" * len(METHODS)]
+                  "| condition | method | runs | final rotation | largest rotation | final displacement | "
+                  "tracking error | final joint error | final / promised |", "|---|---|---:|---:|---:|---:|---:|---:|---:|"]
         for condition in CONDITIONS:
-            cell = {c["method"]: c for c in table if c["robot"] == robot and c["condition"] == condition.name}
-            if cell:
-                lines.append(f"| {condition.name} | " + " | ".join(
-                    f"{cell[m]['median_final_rotation']:.2g} (track {cell[m]['median_tracking_error']:.1g}, "
-                    f"joints {cell[m]['median_final_joint_error']:.1g}"
-                    + (f", {cell[m]['diverged']} diverged" if cell[m]["diverged"] else "") + ")"
-                    if m in cell else "-" for m in METHODS)
-                    + " |")
-        lines += ["", "Each cell: median final rotation (rad), with the median largest joint tracking error "
-                  "and final joint error (rad).", ""]
+            for method in METHODS:
+                c = next((c for c in table if (c["robot"], c["method"], c["condition"]) == (robot, method,
+                                                                                            condition.name)), None)
+                if c is None:
+                    continue
+                diverged = f" ({c['diverged']} diverged)" if c["diverged"] else ""
+                lines.append(f"| {condition.name} | {method} | {c['runs']}{diverged} | "
+                             f"{c['median_final_rotation']:.2g} | {c['median_max_rotation']:.2g} | "
+                             f"{c['median_final_displacement']:.2g} | {c['median_tracking_error']:.2g} | "
+                             f"{c['median_final_joint_error']:.2g} | {c['median_ratio_to_promised']:.3g} |")
+        lines += ["", "Medians over the plans of each cell: rotation in rad, displacement in reach units, joint "
+                  "errors in rad (largest along the run, and at its end); 'promised' is the rotation zpm "
+                  "integrates along the timed trajectory itself.", ""]
     return "\n".join(lines)
 
 

@@ -194,3 +194,7 @@ def test_execution_study_writes_its_report(tmp_path):
     assert errors[0] < errors[1]
     for name in ("execution.csv", "execution_cells.csv", "execution.json", "execution.md", "execution.png"):
         assert (tmp_path / name).stat().st_size > 0
+    # The report drawn again from the CSV alone is the same.
+    first = [(tmp_path / name).read_text() for name in ("execution_cells.csv", "execution.md", "execution.json")]
+    execution_study.rewrite_report(tmp_path)
+    assert [(tmp_path / name).read_text() for name in ("execution_cells.csv", "execution.md", "execution.json")] == first
