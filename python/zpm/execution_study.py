@@ -62,7 +62,7 @@ class Condition:
 
 
 CONDITIONS = (
-    *(Condition(f"pd-{b:g}hz", bandwidth=b) for b in (0.2, 0.5, 2.0, 5.0, 10.0, 20.0)),
+    *(Condition(f"pd-{b:g}hz", bandwidth=b) for b in (0.2, 0.5, 2.0, 5.0, 10.0, 20.0, 50.0)),
     Condition("pd-slow2", slowdown=2.0), Condition("pd-slow5", slowdown=5.0),
     Condition("pd-noise", noise=1e-4), Condition("pd-delay", delay=1), Condition("pd-noise-delay", noise=1e-4, delay=1),
     Condition("pd+ff", controller="pd+ff"), Condition("pd+ff-noise-delay", controller="pd+ff", noise=1e-4, delay=1),
@@ -266,7 +266,7 @@ def markdown(table: list[dict], answer: dict, meta: dict) -> str:
              "",
              "Each plan (one attempt) is timed by `zpm.time_parametrize` (TOPP-RA, time-optimal, tolerance "
              "1e-5 rad) and executed in MuJoCo by `zpm.simulate` (1 kHz control, four RK4 steps per period, "
-             "0.5 s held at the goal), under one condition at a time: PD servos of 0.2 to 20 Hz bandwidth "
+             "0.5 s held at the goal), under one condition at a time: PD servos of 0.2 to 50 Hz bandwidth "
              "(`pd-<f>hz`; the default is 10 Hz), the time-optimal timing 2x and 5x slower (`pd-slow<s>`), "
              "1e-4 rad joint-sensor noise (`noise`) and a one-period delay (`delay`), computed-torque servos "
              "(`pd+ff`) and the base-feedback tracker on them (`tracker`, base gain `k<g>` per second). "
@@ -278,8 +278,9 @@ def markdown(table: list[dict], answer: dict, meta: dict) -> str:
         lines += [f"## {robot}", "", f"Plans solved: {solved}.", "",
                   f"- Default PD servos (10 Hz): exact {found['exact_default']:.2g} rad, RRT "
                   f"{found['rrt_default']:.2g} rad ({found['rrt_over_exact']:.3g}x).",
-                  f"- Lowest bandwidth at which the exact plans' median falls to 1e-3 rad: "
-                  f"{found['bandwidth_for_1e-3']:g} Hz.",
+                  "- Lowest bandwidth at which the exact plans' median falls to 1e-3 rad: "
+                  + ("none of the bandwidths swept." if math.isnan(found["bandwidth_for_1e-3"])
+                     else f"{found['bandwidth_for_1e-3']:g} Hz."),
                   f"- Under 1e-4 rad noise and a one-period delay: PD {found['pd_noise_delay']:.2g} rad, "
                   f"tracker at its best gain ({found['tracker_condition']}) {found['tracker_noise_delay']:.2g} "
                   "rad.", "",
