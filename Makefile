@@ -27,15 +27,16 @@ $(VENV)/.deps:
 	fi
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q "scikit-build-core>=0.8" "pybind11>=2.11" numpy matplotlib tqdm dask distributed pyarrow
+	$(PY) -m pip install -q "scikit-build-core>=0.8" "pybind11>=2.11" numpy matplotlib tqdm dask distributed pyarrow \
+	  toppra "mujoco>=3.3,<4"
 	touch $@
 
 # Test-only: the oracles (Pinocchio, MuJoCo; MuJoCo 4's wheel is a shell around
-# separate mujoco-core/studio wheels, so 3.x), the test runners, and TOPP-RA
-# (the [trajectory] and [sim] extras, which zpm execute needs with MuJoCo).
+# separate mujoco-core/studio wheels, so 3.x) and the test runners. TOPP-RA and
+# MuJoCo are also the [sim] extra, which deps installs for the README's examples.
 test-deps: $(VENV)/.test-deps
 $(VENV)/.test-deps: $(VENV)/.deps
-	$(PY) -m pip install -q pytest pytest-xdist scipy hypothesis pin example-robot-data "mujoco>=3.3,<4" toppra
+	$(PY) -m pip install -q pytest pytest-xdist scipy hypothesis pin example-robot-data
 	touch $@
 
 # One Release build serves the package and the C++ tests: make ctest adds the
