@@ -21,7 +21,7 @@ def __getattr__(name: str):
 
         return sweep
     # zpm.simulate and its controllers are imported on first use: they need MuJoCo (the [sim] extra).
-    if name in ("simulate", "mujoco_model", "PDServo", "Tracker", "Execution", "SimulationDiverged"):
+    if name in ("simulate", "mujoco_model", "PDServo", "Tracker", "Execution", "SimulationDiverged", "Fluid"):
         from . import simulation
 
         return getattr(simulation, name)
@@ -43,6 +43,7 @@ __all__ = [
     "DEFAULT_MAX_STEP",
     "Execution",
     "FreeFloatingChain",
+    "Fluid",
     "FreeFloatingRobot",
     "ViscousChain",
     "integrate_base",

@@ -11,7 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__, benchmark, dof_study, execution_study, experiments, scaling, scenarios, sweeps, tvlqr
+from . import (__version__, benchmark, dof_study, execution_study, experiments, reynolds_study, scaling, scenarios,
+               sweeps, tvlqr)
 from .drawing import draw
 from .protocol import SHAPE_TOLERANCE
 from .summary import one_line
@@ -245,6 +246,25 @@ def run_execute(args) -> int:
     return 0
 
 
+def run_reynolds(args) -> int:
+    out = output_dir(args.out)
+    if args.report:
+        try:
+            reynolds_study.rewrite_report(out)
+        except (OSError, ValueError) as error:
+            raise CommandError(f"no results to report in {out}: {error}") from error
+        print(f"wrote {out}/reynolds.md, reynolds_cells.csv, reynolds.png from {out}/reynolds.csv")
+        return 0
+    try:
+        rows = reynolds_study.run_study(out, scenes=args.scenes, seeds=args.seeds, first_seed=args.seed,
+                                        reynolds=args.reynolds, time_limit=args.time_limit, workers=args.workers,
+                                        command="zpm " + " ".join(args.argv))
+    except (ValueError, ImportError) as error:
+        raise CommandError(str(error)) from error
+    print(f"{len(rows)} runs; wrote {out}/reynolds.md, reynolds.csv, reynolds_cells.csv, reynolds.png")
+    return 0
+
+
 def run_dof_study(args) -> int:
     out = output_dir(args.out)
     try:
@@ -382,6 +402,25 @@ def build_parser() -> argparse.ArgumentParser:
     execute.add_argument("--report", action="store_true",
                          help="only redraw the tables and figure from OUT/execution.csv")
     execute.set_defaults(run=run_execute)
+
+    reynolds = commands.add_parser("reynolds", help="the Reynolds study: swimming plans executed in MuJoCo with inertia",
+                                   description="Exact, hop and RRT plans of the 13-link swimmer (emplacement 1-3, "
+                                   "the obstacle-free scene), executed in MuJoCo by computed-torque servos on links "
+                                   "with mass in resistive-force drag, over Reynolds-like numbers; exact plans also "
+                                   "with the base-feedback tracker.")
+    reynolds.add_argument("--out", default="zpm-out/reynolds", help="output directory (default: zpm-out/reynolds)")
+    reynolds.add_argument("--scenes", nargs="+", default=list(reynolds_study.SCENES),
+                          choices=list(reynolds_study.SCENES), help="scenes (default: all four)")
+    reynolds.add_argument("--reynolds", type=positive_float, nargs="+", default=list(reynolds_study.REYNOLDS),
+                          help=f"Reynolds-like numbers (default {' '.join(f'{r:g}' for r in reynolds_study.REYNOLDS)})")
+    reynolds.add_argument("--seeds", type=positive_int, default=reynolds_study.SEEDS,
+                          help=f"plans per scene and method (default {reynolds_study.SEEDS})")
+    reynolds.add_argument("--seed", type=non_negative_int, default=0, help="first seed (default 0)")
+    reynolds.add_argument("--time-limit", type=positive_float, default=reynolds_study.TIME_LIMIT,
+                          help=f"seconds per plan, one attempt (default {reynolds_study.TIME_LIMIT:g})")
+    reynolds.add_argument("--workers", type=positive_int, default=2, help="processes (default 2)")
+    reynolds.add_argument("--report", action="store_true", help="only redraw the tables and figure from OUT/reynolds.csv")
+    reynolds.set_defaults(run=run_reynolds)
 
     bench = commands.add_parser("bench", help="zpm_bench kernels, numpy comparison, planning trials")
     bench.add_argument("--out", default="bench/results", help="output directory (default: bench/results)")

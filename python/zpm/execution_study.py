@@ -14,21 +14,17 @@ robot, method and condition), ``execution.md`` and ``execution.png``.
 
 from __future__ import annotations
 
-import csv
 import json
 import math
-import platform
 import time
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
-from datetime import datetime, timezone
 from pathlib import Path
 from typing import Sequence
 
 import numpy as np
 
 from ._io import write_text
-from ._revision import git_revision
+from ._study import load_rows, run_tasks, study_metadata
 from .experiments import METHODS
 from .results import write_csv
 
@@ -139,19 +135,6 @@ def _task(args):
     return run_task(*args)
 
 
-def machine() -> dict:
-    """What made the results: CPU model and cores."""
-    cpu = platform.processor()
-    try:
-        with open("/proc/cpuinfo") as info:
-            cpu = next(line.split(":", 1)[1].strip() for line in info if line.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
-    import os
-
-    return {"cpu": cpu, "cores": os.cpu_count()}
-
-
 def run_study(out: Path, robots: Sequence[str] = ROBOTS, methods: Sequence[str] = tuple(METHODS),
               seeds: int = SEEDS, first_seed: int = 0, time_limit: float = TIME_LIMIT,
               conditions: Sequence[Condition] = CONDITIONS, workers: int = 2, command: str = "") -> list[dict]:
@@ -159,15 +142,8 @@ def run_study(out: Path, robots: Sequence[str] = ROBOTS, methods: Sequence[str] 
     tasks = [(r, m, s, tuple(conditions), time_limit) for r in robots for m in methods
              for s in range(first_seed, first_seed + seeds)]
     started = time.time()
-    if workers > 1:
-        with ProcessPoolExecutor(workers) as pool:
-            rows = [row for rows in pool.map(_task, tasks) for row in rows]
-    else:
-        rows = [row for task in tasks for row in _task(task)]
-    meta = {"experiment": "execution", "git_revision": git_revision(), "command": command,
-            "date": datetime.now(timezone.utc).isoformat(timespec="seconds"), **machine(),
-            "wall_seconds": round(time.time() - started, 1)}
-    write_report(Path(out), rows, meta)
+    rows = run_tasks(_task, tasks, workers)
+    write_report(Path(out), rows, study_metadata("execution", command, started))
     return rows
 
 
@@ -219,28 +195,11 @@ def findings(table: list[dict]) -> dict:
     return answer
 
 
-def load_rows(out: Path) -> list[dict]:
-    """The rows of ``out/execution.csv`` with their types back (numbers, booleans; None where empty)."""
-    def value(text: str):
-        if text == "":
-            return None
-        if text in ("True", "False"):
-            return text == "True"
-        try:
-            number = float(text)
-        except ValueError:
-            return text
-        return int(number) if number.is_integer() and "." not in text and "e" not in text else number
-
-    with open(Path(out) / "execution.csv", newline="") as stream:
-        return [{key: value(text) for key, text in row.items()} for row in csv.DictReader(stream)]
-
-
 def rewrite_report(out: Path) -> list[Path]:
     """The tables, findings and figure again from ``out/execution.csv``, keeping what ran (``execution.json``)."""
     meta = json.loads((Path(out) / "execution.json").read_text())
     meta.pop("findings", None)
-    return write_report(Path(out), load_rows(out), meta)
+    return write_report(Path(out), load_rows(Path(out) / "execution.csv"), meta)
 
 
 def write_report(out: Path, rows: list[dict], meta: dict) -> list[Path]:

@@ -1,8 +1,9 @@
-"""Executing a timed trajectory in MuJoCo: joint servos on a free-floating robot, and the base it moves.
+"""Executing a timed trajectory in MuJoCo: joint servos on a floating-base robot, and the base it moves.
 
 :func:`mujoco_model` builds MuJoCo's model of a robot (a spatial
 :class:`~zpm.FreeFloatingRobot` on a free joint, or a planar
-:class:`~zpm.FreeFloatingChain` in its plane) in zero gravity;
+:class:`~zpm.FreeFloatingChain` in its plane, or a planar
+:class:`~zpm.ViscousChain` with link masses in a :class:`Fluid`) in zero gravity;
 :func:`simulate` runs a controller on it at the trajectory's rate and
 records the joints as executed and the base's world pose. MuJoCo integrates
 the full rigid-body dynamics, so the base moves by what the executed joint
@@ -18,8 +19,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._validation import as_array, as_int, as_positive, as_real
-from .models import FreeFloatingChain
-from .robots import FreeFloatingRobot, rotation_vector
+from .models import COMPONENTS, FreeFloatingChain, ViscousChain
+from .robots import SPATIAL_COMPONENTS, FreeFloatingRobot, rotation_vector
 from .trajectory import Trajectory
 
 PHYSICS_SUBSTEPS = 4
@@ -41,10 +42,88 @@ def _mujoco():
 
 def _robot(scene_or_robot):
     robot = getattr(scene_or_robot, "model", scene_or_robot)
-    if not isinstance(robot, (FreeFloatingRobot, FreeFloatingChain)):
-        raise ValueError("scene_or_robot must be a FreeFloatingRobot, a FreeFloatingChain or a scenario of one, "
-                         f"got {type(robot).__name__}")
+    if not isinstance(robot, (FreeFloatingRobot, FreeFloatingChain, ViscousChain)):
+        raise ValueError("scene_or_robot must be a FreeFloatingRobot, a FreeFloatingChain, a ViscousChain or a "
+                         f"scenario of one, got {type(robot).__name__}")
     return robot
+
+
+@dataclass(frozen=True)
+class Fluid:
+    """The fluid a :class:`~zpm.ViscousChain` swims in, and the links' mass, for :func:`simulate`.
+
+    Each link is a uniform rod of ``link_mass`` (inertia ``m l^2 / 12``); the
+    fluid acts on it with the chain's resistive-force drag,
+    ``-c diag(l, k l, k l^3 / 12)`` times the link's body velocity at its
+    centre (along, across, turning), ``c = drag_coefficient`` and ``k`` the
+    chain's drag ratio: zpm's viscous connection, which holds where the
+    links' inertia vanishes. The Reynolds-like number of an execution
+    (:meth:`reynolds`) weighs that inertia against the drag.
+    """
+
+    link_mass: float
+    drag_coefficient: float = 1.0
+
+    def __post_init__(self):
+        as_positive(self.link_mass, "link_mass")
+        as_positive(self.drag_coefficient, "drag_coefficient")
+
+    def reynolds(self, chain: ViscousChain, joint_rate: float) -> float:
+        """``m U / (c l)``: a link's velocity relaxation time under along-body drag, ``m / (c l)``, over the
+        time the execution takes to turn a joint by a radian, ``1 / U`` (``U = joint_rate``, rad/s)."""
+        return self.link_mass * as_positive(joint_rate, "joint_rate") / (self.drag_coefficient * chain.link_length)
+
+    @classmethod
+    def at_reynolds(cls, chain: ViscousChain, reynolds: float, joint_rate: float,
+                    drag_coefficient: float = 1.0) -> "Fluid":
+        """The link mass that gives ``reynolds`` at ``joint_rate`` (see :meth:`reynolds`)."""
+        return cls(as_positive(reynolds, "reynolds") * drag_coefficient * chain.link_length
+                   / as_positive(joint_rate, "joint_rate"), drag_coefficient)
+
+    def relaxation_time(self, chain: ViscousChain) -> float:
+        """``m / (c k l)``: the fastest a link's velocity relaxes, across the body (s)."""
+        return self.link_mass / (self.drag_coefficient * chain.drag_ratio * chain.link_length)
+
+
+class _ResistiveDrag:
+    """The fluid's drag on every link of a planar chain as generalized forces, for MuJoCo's passive-force
+    callback (evaluated at every RK4 stage)."""
+
+    def __init__(self, model, chain: ViscousChain, fluid: Fluid):
+        n, b = chain.n_links, chain.base_link
+        self.l, self.k, self.c = chain.link_length, chain.drag_ratio, fluid.drag_coefficient
+        self.site = np.array([model.site(f"centre_{i}").id for i in range(n)])
+        self.body = model.site_bodyid[self.site]
+        self.root = model.body_rootid[self.body[0]]
+        self.base_body = model.joint("base_psi").bodyid[0]
+        self.base_dof = np.array([model.joint(name).dofadr[0] for name in ("base_x", "base_y", "base_psi")])
+        self.joint_body = np.array([model.joint(f"joint_{j}").bodyid[0] for j in range(n - 1)])
+        self.joint_dof = np.array([model.joint(f"joint_{j}").dofadr[0] for j in range(n - 1)])
+        # turns_t[j, i]: how joint j turns link i (+1 right of the base, -1 left of it, 0 if not between them).
+        i, j = np.arange(n)[:, None], np.arange(n - 1)[None, :]
+        self.turns_t = (np.where((b <= j) & (j < i), 1.0, 0.0) - np.where((i <= j) & (j < b), 1.0, 0.0)).T
+        self.spin = -self.c * self.k * self.l**3 / 12.0
+
+    def __call__(self, model, data) -> None:
+        # Component by component: this runs at every RK4 stage, where numpy's call overhead dominates.
+        px, py = data.site_xpos[self.site, 0], data.site_xpos[self.site, 1]
+        xmat = data.site_xmat[self.site]
+        cos, sin = xmat[:, 0], xmat[:, 3]
+        cvel = data.cvel[self.body]
+        w = cvel[:, 2]
+        centre = data.subtree_com[self.root]  # cvel's linear part is at the root's centre of mass
+        vx, vy = cvel[:, 3] - w * (py - centre[1]), cvel[:, 4] + w * (px - centre[0])
+        along, across = vx * cos + vy * sin, self.k * (vy * cos - vx * sin)
+        cl = self.c * self.l
+        fx, fy = -cl * (along * cos - across * sin), -cl * (along * sin + across * cos)
+        moment = self.spin * w + px * fy - py * fx  # about the world origin
+        base = data.xpos[self.base_body]
+        total_x, total_y = fx.sum(), fy.sum()
+        data.qfrc_passive[self.base_dof] += (total_x, total_y,
+                                             moment.sum() - (base[0] * total_y - base[1] * total_x))
+        arm = self.turns_t @ np.array((fx, fy, moment)).T
+        at = data.xpos[self.joint_body]  # joint j sits at the origin of the body it turns
+        data.qfrc_passive[self.joint_dof] += arm[:, 2] - (at[:, 0] * arm[:, 1] - at[:, 1] * arm[:, 0])
 
 
 def _inertial(body, mass: float, com, inertia: np.ndarray) -> None:
@@ -80,7 +159,7 @@ def _add_geometry(spec, body, shape, name: str) -> None:
         geom.meshname = name
 
 
-def mujoco_model(robot, *, time_step: float = 2.5e-4):
+def mujoco_model(robot, *, time_step: float = 2.5e-4, fluid: Fluid | None = None):
     """MuJoCo's model of ``robot`` on a free base in zero gravity, integrated by RK4 at ``time_step`` (s).
 
     A :class:`~zpm.FreeFloatingRobot` becomes bodies with its inertias
@@ -89,8 +168,10 @@ def mujoco_model(robot, *, time_step: float = 2.5e-4):
     zpm holds them); the base on a free joint. A planar
     :class:`~zpm.FreeFloatingChain` becomes rods in the z = 0 plane (body
     length units, its link masses and inertias), the base link on x and y
-    slides and a z hinge. Joints are unlimited and undamped; ``qpos[-n:]`` are
-    the robot's joint angles in zpm's order and sign.
+    slides and a z hinge; a :class:`~zpm.ViscousChain` likewise, every link of
+    ``fluid.link_mass`` (the drag itself is applied by :func:`simulate`).
+    Joints are unlimited and undamped; ``qpos[-n:]`` are the robot's joint
+    angles in zpm's order and sign.
 
     Returns
     -------
@@ -119,13 +200,19 @@ def mujoco_model(robot, *, time_step: float = 2.5e-4):
         for k, shape in enumerate(robot.collision_shapes):
             _add_geometry(spec, bodies[shape.body], shape, f"shape_{k}")
     elif isinstance(robot, FreeFloatingChain):
-        _planar_chain(spec, robot)
+        _planar_chain(spec, robot, robot.link_mass, robot.base_mass, robot.base_inertia)
+    elif isinstance(robot, ViscousChain):
+        if not isinstance(fluid, Fluid):
+            raise ValueError("fluid: a ViscousChain needs a zpm.Fluid (its links' mass and the drag on them)")
+        mass = fluid.link_mass
+        _planar_chain(spec, robot, mass, mass, mass * robot.link_length**2 / 12.0)
     else:
-        raise ValueError(f"robot must be a FreeFloatingRobot or a FreeFloatingChain, got {type(robot).__name__}")
+        raise ValueError("robot must be a FreeFloatingRobot, a FreeFloatingChain or a ViscousChain, got "
+                         f"{type(robot).__name__}")
     return spec.compile()
 
 
-def _planar_chain(spec, chain: FreeFloatingChain) -> None:
+def _planar_chain(spec, chain, link_mass: float, base_mass: float, base_inertia: float) -> None:
     mujoco = _mujoco()
     l, b = chain.link_length, chain.base_link
     base = spec.worldbody.add_body(name="link_%d" % b)
@@ -133,23 +220,24 @@ def _planar_chain(spec, chain: FreeFloatingChain) -> None:
         base.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=axis)
     base.add_joint(name="base_psi", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])
 
-    def rod(body, mass: float, inertia: float, centre: float) -> None:
+    def rod(body, index: int, mass: float, inertia: float, centre: float) -> None:
         _inertial(body, mass, [centre, 0.0, 0.0], np.diag([1e-9 * inertia, inertia, inertia]))
         body.add_geom(type=mujoco.mjtGeom.mjGEOM_CAPSULE, fromto=[centre - l / 2, 0, 0, centre + l / 2, 0, 0],
                       size=[0.02 * l * chain.n_links, 0, 0], contype=0, conaffinity=0, mass=0.0)
+        body.add_site(name=f"centre_{index}", pos=[centre, 0.0, 0.0])
 
-    rod(base, chain.base_mass, chain.base_inertia, 0.0)
-    link_inertia = chain.link_mass * l * l / 12.0
+    rod(base, b, base_mass, base_inertia, 0.0)
+    link_inertia = link_mass * l * l / 12.0
     parent = base
     for i in range(b + 1, chain.n_links):  # joint i - 1 at the right end of link i - 1 turns link i by +theta
         parent = parent.add_body(name=f"link_{i}", pos=[l / 2 if i - 1 == b else l, 0, 0])
         parent.add_joint(name=f"joint_{i - 1}", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])
-        rod(parent, chain.link_mass, link_inertia, l / 2)
+        rod(parent, i, link_mass, link_inertia, l / 2)
     parent = base
     for i in range(b - 1, -1, -1):  # joint i at the left end of link i + 1 turns link i by -theta
         parent = parent.add_body(name=f"link_{i}", pos=[-l / 2 if i + 1 == b else -l, 0, 0])
         parent.add_joint(name=f"joint_{i}", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, -1])
-        rod(parent, chain.link_mass, link_inertia, -l / 2)
+        rod(parent, i, link_mass, link_inertia, -l / 2)
 
 
 class SimulationDiverged(RuntimeError):
@@ -160,11 +248,12 @@ class SimulationDiverged(RuntimeError):
 class _Plant:
     """A MuJoCo model and data of a robot, with its joints' addresses in zpm's order."""
 
-    def __init__(self, robot, substeps: int, rate: float):
+    def __init__(self, robot, substeps: int, rate: float, fluid: Fluid | None = None):
         mujoco = _mujoco()
         self.mujoco = mujoco
         self.robot = robot
-        self.model = mujoco_model(robot, time_step=1.0 / (rate * substeps))
+        self.model = mujoco_model(robot, time_step=1.0 / (rate * substeps), fluid=fluid)
+        self.drag = _ResistiveDrag(self.model, robot, fluid) if isinstance(robot, ViscousChain) else None
         self.data = mujoco.MjData(self.model)
         self.spatial = isinstance(robot, FreeFloatingRobot)
         self.n_base = 6 if self.spatial else 3
@@ -336,8 +425,8 @@ class Execution:
 
 
 def _held_rows(robot) -> np.ndarray:
-    names = ("vx", "vy", "vz", "wx", "wy", "wz") if isinstance(robot, FreeFloatingRobot) else ("vx", "vy", "omega")
-    return np.array([i for i, name in enumerate(names) if name in robot.components])
+    names = SPATIAL_COMPONENTS if isinstance(robot, FreeFloatingRobot) else COMPONENTS
+    return np.array([i for i, name in enumerate(names) if name in robot.components], dtype=int)
 
 
 def _base_error(plant: _Plant, pose: np.ndarray) -> np.ndarray:
@@ -349,7 +438,7 @@ def _base_error(plant: _Plant, pose: np.ndarray) -> np.ndarray:
 
 def simulate(scene_or_robot, trajectory: Trajectory, controller: PDServo | Tracker | None = None, *,
              noise: float = 0.0, delay: int = 0, settle: float = 0.5, torque_limits=None, seed: int = 0,
-             substeps: int = PHYSICS_SUBSTEPS) -> Execution:
+             substeps: int = PHYSICS_SUBSTEPS, fluid: Fluid | None = None) -> Execution:
     """Execute ``trajectory`` on the robot in MuJoCo, from rest at its first row, base at the identity.
 
     The controller runs once per sample of the trajectory (its rate), holding
@@ -359,7 +448,7 @@ def simulate(scene_or_robot, trajectory: Trajectory, controller: PDServo | Track
 
     Parameters
     ----------
-    scene_or_robot : FreeFloatingRobot, FreeFloatingChain, or a scenario of one
+    scene_or_robot : FreeFloatingRobot, FreeFloatingChain, ViscousChain, or a scenario of one
     trajectory : Trajectory
         For this robot: one column per joint, named as the robot's joints (or ``joint_<j>``).
     controller : PDServo or Tracker
@@ -378,6 +467,11 @@ def simulate(scene_or_robot, trajectory: Trajectory, controller: PDServo | Track
         Of the noise.
     substeps : int
         Physics steps per control period.
+    fluid : Fluid
+        For a ViscousChain (required there): its links' mass and the drag on
+        them, applied at every RK4 stage. The controller holds its torques
+        over a period, so the trajectory's period must not exceed the links'
+        fastest velocity relaxation time (:meth:`Fluid.relaxation_time`).
 
     Raises
     ------
@@ -419,7 +513,27 @@ def simulate(scene_or_robot, trajectory: Trajectory, controller: PDServo | Track
             raise ValueError("torque_limits must be positive")
 
     rate = trajectory.rate
-    plant = _Plant(robot, substeps, rate)
+    if isinstance(robot, ViscousChain):
+        if not isinstance(fluid, Fluid):
+            raise ValueError("fluid: a ViscousChain needs a zpm.Fluid (its links' mass and the drag on them)")
+        if fluid.relaxation_time(robot) * rate < 1.0 - 1e-6:
+            raise ValueError(f"trajectory: its rate ({rate:g} Hz) is below the fluid's relaxation rate; time it at "
+                             f"rate >= {1.0 / fluid.relaxation_time(robot):.4g}")
+    elif fluid is not None:
+        raise ValueError("fluid: only a ViscousChain swims; this robot floats in vacuum")
+    plant = _Plant(robot, substeps, rate, fluid)
+    if plant.drag is not None:
+        previous = plant.mujoco.get_mjcb_passive()
+        plant.mujoco.set_mjcb_passive(plant.drag)
+    try:
+        return _run(plant, robot, trajectory, controller, noise, delay, settle, limit, rng, substeps, rate)
+    finally:
+        if plant.drag is not None:
+            plant.mujoco.set_mjcb_passive(previous)
+
+
+def _run(plant, robot, trajectory, controller, noise, delay, settle, limit, rng, substeps, rate) -> Execution:
+    n = robot.n_joints
     mujoco, model, data = plant.mujoco, plant.model, plant.data
     data.qpos[plant.qpos] = trajectory.q[0]
     mujoco.mj_forward(model, data)

@@ -177,8 +177,12 @@ def test_simulate_refuses_a_trajectory_for_another_robot():
         zpm.simulate(chain, good, noise=-1.0)
     with pytest.raises(ValueError, match="delay"):
         zpm.simulate(chain, good, delay=-1)
-    with pytest.raises(ValueError, match="scene_or_robot"):
+    with pytest.raises(ValueError, match="fluid"):
         zpm.simulate(zpm.ViscousChain(5), good)
+    with pytest.raises(ValueError, match="fluid"):
+        zpm.simulate(chain, good, fluid=zpm.Fluid(1e-3))
+    with pytest.raises(ValueError, match="scene_or_robot"):
+        zpm.simulate(zpm.CustomChain(5, lambda theta: np.zeros((3, 4))), good)
 
 
 def test_execution_study_writes_its_report(tmp_path):

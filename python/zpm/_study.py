@@ -1,0 +1,58 @@
+"""What the execution and Reynolds studies share: tasks on processes, what made the results, rows read back."""
+
+from __future__ import annotations
+
+import csv
+import os
+import platform
+import time
+from concurrent.futures import ProcessPoolExecutor
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Callable, Sequence
+
+from ._revision import git_revision
+
+
+def run_tasks(function: Callable[[tuple], list[dict]], tasks: Sequence[tuple], workers: int) -> list[dict]:
+    """``function(task)`` for every task, on ``workers`` processes (in this one for 1): their rows, in order."""
+    if workers > 1:
+        with ProcessPoolExecutor(workers) as pool:
+            return [row for rows in pool.map(function, tasks) for row in rows]
+    return [row for task in tasks for row in function(task)]
+
+
+def machine() -> dict:
+    """The CPU model and core count of this machine."""
+    cpu = platform.processor()
+    try:
+        with open("/proc/cpuinfo") as info:
+            cpu = next(line.split(":", 1)[1].strip() for line in info if line.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    return {"cpu": cpu, "cores": os.cpu_count()}
+
+
+def study_metadata(experiment: str, command: str, started: float) -> dict:
+    """The head of a study's JSON: what ran, with which code, when, where and how long."""
+    return {"experiment": experiment, "git_revision": git_revision(), "command": command,
+            "date": datetime.now(timezone.utc).isoformat(timespec="seconds"), **machine(),
+            "wall_seconds": round(time.time() - started, 1)}
+
+
+def load_rows(path: Path) -> list[dict]:
+    """The rows of a CSV that :func:`zpm.results.write_csv` wrote, with their types back (numbers and
+    booleans; None where empty)."""
+    def value(text: str):
+        if text == "":
+            return None
+        if text in ("True", "False"):
+            return text == "True"
+        try:
+            number = float(text)
+        except ValueError:
+            return text
+        return int(number) if number.is_integer() and "." not in text and "e" not in text else number
+
+    with open(path, newline="") as stream:
+        return [{key: value(text) for key, text in row.items()} for row in csv.DictReader(stream)]
