@@ -14,6 +14,15 @@ from typing import Callable, Sequence
 from ._revision import git_revision
 
 
+def run_study(out: Path, experiment: str, function: Callable[[tuple], list[dict]], tasks: Sequence[tuple],
+              workers: int, command: str, report: Callable[[Path, list[dict], dict], object]) -> list[dict]:
+    """The rows of every task (:func:`run_tasks`), written by ``report(out, rows, metadata)``."""
+    started = time.time()
+    rows = run_tasks(function, tasks, workers)
+    report(Path(out), rows, study_metadata(experiment, command, started))
+    return rows
+
+
 def run_tasks(function: Callable[[tuple], list[dict]], tasks: Sequence[tuple], workers: int) -> list[dict]:
     """``function(task)`` for every task, on ``workers`` processes (in this one for 1): their rows, in order."""
     if workers > 1:

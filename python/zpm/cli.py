@@ -228,40 +228,27 @@ def run_scaling(args) -> int:
 
 
 def run_execute(args) -> int:
-    out = output_dir(args.out)
-    if args.report:
-        try:
-            execution_study.rewrite_report(out)
-        except (OSError, ValueError) as error:
-            raise CommandError(f"no results to report in {out}: {error}") from error
-        print(f"wrote {out}/execution.md, execution_cells.csv, execution.png from {out}/execution.csv")
-        return 0
-    try:
-        rows = execution_study.run_study(out, robots=args.robots, seeds=args.seeds, first_seed=args.seed,
-                                         time_limit=args.time_limit, workers=args.workers,
-                                         command="zpm " + " ".join(args.argv))
-    except (ValueError, ImportError) as error:
-        raise CommandError(str(error)) from error
-    print(f"{len(rows)} runs; wrote {out}/execution.md, execution.csv, execution_cells.csv, execution.png")
-    return 0
+    return _study_command(args, execution_study, "execution", robots=args.robots, seeds=args.seeds,
+                          first_seed=args.seed, time_limit=args.time_limit)
 
 
 def run_reynolds(args) -> int:
+    return _study_command(args, reynolds_study, "reynolds", scenes=args.scenes, seeds=args.seeds,
+                          first_seed=args.seed, reynolds=args.reynolds, time_limit=args.time_limit)
+
+
+def _study_command(args, study, name: str, **options) -> int:
+    """Run ``study`` into ``args.out``, or with ``--report`` only redraw its report from the CSV there."""
     out = output_dir(args.out)
-    if args.report:
-        try:
-            reynolds_study.rewrite_report(out)
-        except (OSError, ValueError) as error:
-            raise CommandError(f"no results to report in {out}: {error}") from error
-        print(f"wrote {out}/reynolds.md, reynolds_cells.csv, reynolds.png from {out}/reynolds.csv")
-        return 0
     try:
-        rows = reynolds_study.run_study(out, scenes=args.scenes, seeds=args.seeds, first_seed=args.seed,
-                                        reynolds=args.reynolds, time_limit=args.time_limit, workers=args.workers,
-                                        command="zpm " + " ".join(args.argv))
-    except (ValueError, ImportError) as error:
+        if args.report:
+            study.rewrite_report(out)
+        else:
+            rows = study.run_study(out, **options, workers=args.workers, command="zpm " + " ".join(args.argv))
+            print(f"{len(rows)} runs")
+    except (OSError, ValueError, ImportError) as error:
         raise CommandError(str(error)) from error
-    print(f"{len(rows)} runs; wrote {out}/reynolds.md, reynolds.csv, reynolds_cells.csv, reynolds.png")
+    print(f"wrote {out}/{name}.md, {name}.csv, {name}_cells.csv, {name}.json, {name}.png")
     return 0
 
 

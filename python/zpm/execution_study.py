@@ -24,7 +24,8 @@ from typing import Sequence
 import numpy as np
 
 from ._io import write_text
-from ._study import load_rows, run_tasks, study_metadata
+from . import _study
+from ._study import load_rows
 from .experiments import METHODS
 from .results import write_csv
 
@@ -141,10 +142,7 @@ def run_study(out: Path, robots: Sequence[str] = ROBOTS, methods: Sequence[str] 
     """Every (robot, method, seed) task on ``workers`` processes, then the report (:func:`write_report`)."""
     tasks = [(r, m, s, tuple(conditions), time_limit) for r in robots for m in methods
              for s in range(first_seed, first_seed + seeds)]
-    started = time.time()
-    rows = run_tasks(_task, tasks, workers)
-    write_report(Path(out), rows, study_metadata("execution", command, started))
-    return rows
+    return _study.run_study(out, "execution", _task, tasks, workers, command, write_report)
 
 
 def cells(rows: list[dict]) -> list[dict]:

@@ -26,7 +26,8 @@ from typing import Sequence
 import numpy as np
 
 from ._io import write_text
-from ._study import load_rows, run_tasks, study_metadata
+from . import _study
+from ._study import load_rows
 from .experiments import METHODS
 from .results import write_csv
 
@@ -109,10 +110,7 @@ def run_study(out: Path, scenes: Sequence[str] = SCENES, methods: Sequence[str] 
         scene(name)
     tasks = [(s, m, k, tuple(reynolds), time_limit) for s in scenes for m in methods
              for k in range(first_seed, first_seed + seeds)]
-    started = time.time()
-    rows = run_tasks(_task, tasks, workers)
-    write_report(Path(out), rows, study_metadata("reynolds", command, started))
-    return rows
+    return _study.run_study(out, "reynolds", _task, tasks, workers, command, write_report)
 
 
 MEASURES = ("final_displacement", "max_displacement", "final_rotation", "max_rotation", "kinematic_displacement",
