@@ -10,7 +10,8 @@ settings.register_profile("ci", max_examples=25, deadline=None, suppress_health_
 settings.register_profile("long", max_examples=2000, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 settings.load_profile("ci")
 
-GOLDEN = pathlib.Path(__file__).resolve().parents[3] / "shared" / "data" / "golden_chain.json"
+# The conventions' reference values (a copy of shared/data/golden_chain.json), kept here so no clone lacks them.
+GOLDEN = pathlib.Path(__file__).resolve().parent / "data" / "golden_chain.json"
 
 
 def pytest_collection_modifyitems(items):
@@ -28,8 +29,6 @@ def rng():
 
 @pytest.fixture(scope="session")
 def golden():
-    if not GOLDEN.exists():
-        pytest.skip(f"{GOLDEN} not found")
     return json.loads(GOLDEN.read_text())
 
 

@@ -16,7 +16,7 @@ import zpm
 from zpm.robots import example_robot_urdf
 from zpm.trajectory import Trajectory, time_parametrize
 
-mujoco = pytest.importorskip("mujoco")  # a test dependency: make test installs it
+import mujoco  # a test dependency: make test installs it, and a missing one fails the run
 
 PANDA = "panda_description/urdf/panda.urdf"
 

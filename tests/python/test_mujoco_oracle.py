@@ -15,17 +15,14 @@ import pytest
 
 from zpm.robots import FreeFloatingRobot, example_robot_urdf
 
-mujoco = pytest.importorskip("mujoco")
+import mujoco  # an oracle: make test installs it, and a missing one fails the run
 
 DURATION = 2.0  # s
 TIME_STEP = 2.5e-4  # s; 8,000 RK4 steps: chords of ~1e-4 rad between recorded rows
 
 
 def robot_urdf(relative: str) -> str:
-    try:
-        return str(example_robot_urdf(relative))
-    except FileNotFoundError as error:
-        pytest.skip(str(error))
+    return str(example_robot_urdf(relative))
 
 
 def mujoco_model(urdf: str, planned: tuple[str, ...]):

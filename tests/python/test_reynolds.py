@@ -11,7 +11,7 @@ import pytest
 
 import zpm
 
-mujoco = pytest.importorskip("mujoco")  # a test dependency: make test installs it
+import mujoco  # a test dependency: make test installs it, and a missing one fails the run
 
 
 def test_drag_is_the_sum_of_each_links_resistive_force(rng):

@@ -6,14 +6,11 @@ import pytest
 import zpm
 from zpm.robots import FreeFloatingRobot, example_robot_urdf
 
-pin = pytest.importorskip("pinocchio")
+import pinocchio as pin  # an oracle: make test installs it, and a missing one fails the run
 
 
 def robot_urdf(relative: str) -> str:
-    try:
-        return str(example_robot_urdf(relative))
-    except FileNotFoundError as error:
-        pytest.skip(str(error))
+    return str(example_robot_urdf(relative))
 
 
 PANDA = "panda_description/urdf/panda.urdf"
