@@ -14,6 +14,7 @@ error back through it. Needs ``mujoco`` (``pip install zpm[sim]``).
 
 from __future__ import annotations
 
+import threading
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -22,6 +23,8 @@ from ._validation import as_array, as_int, as_positive, as_real
 from .models import COMPONENTS, FreeFloatingChain, ViscousChain
 from .robots import SPATIAL_COMPONENTS, FreeFloatingRobot, rotation_vector
 from .trajectory import Trajectory
+
+_PASSIVE_CALLBACK = threading.Lock()
 
 PHYSICS_SUBSTEPS = 4
 """MuJoCo RK4 steps per control period: the base pose agrees with zpm's integration of the executed path to
@@ -103,8 +106,11 @@ class _ResistiveDrag:
         i, j = np.arange(n)[:, None], np.arange(n - 1)[None, :]
         self.turns_t = (np.where((b <= j) & (j < i), 1.0, 0.0) - np.where((i <= j) & (j < b), 1.0, 0.0)).T
         self.spin = -self.c * self.k * self.l**3 / 12.0
+        self.address = model._address
 
     def __call__(self, model, data) -> None:
+        if model._address != self.address:  # the callback is process-wide: other models feel no fluid
+            return
         # Component by component: this runs at every RK4 stage, where numpy's call overhead dominates.
         px, py = data.site_xpos[self.site, 0], data.site_xpos[self.site, 1]
         xmat = data.site_xmat[self.site]
@@ -472,6 +478,8 @@ def simulate(scene_or_robot, trajectory: Trajectory, controller: PDServo | Track
         them, applied at every RK4 stage. The controller holds its torques
         over a period, so the trajectory's period must not exceed the links'
         fastest velocity relaxation time (:meth:`Fluid.relaxation_time`).
+        The drag goes through MuJoCo's process-wide passive-force callback:
+        swimmers in several threads are simulated one after the other.
 
     Raises
     ------
@@ -522,13 +530,14 @@ def simulate(scene_or_robot, trajectory: Trajectory, controller: PDServo | Track
     elif fluid is not None:
         raise ValueError("fluid: only a ViscousChain swims; this robot floats in vacuum")
     plant = _Plant(robot, substeps, rate, fluid)
-    if plant.drag is not None:
+    if plant.drag is None:
+        return _run(plant, robot, trajectory, controller, noise, delay, settle, limit, rng, substeps, rate)
+    with _PASSIVE_CALLBACK:  # MuJoCo has one passive-force callback per process: one swimmer at a time
         previous = plant.mujoco.get_mjcb_passive()
         plant.mujoco.set_mjcb_passive(plant.drag)
-    try:
-        return _run(plant, robot, trajectory, controller, noise, delay, settle, limit, rng, substeps, rate)
-    finally:
-        if plant.drag is not None:
+        try:
+            return _run(plant, robot, trajectory, controller, noise, delay, settle, limit, rng, substeps, rate)
+        finally:
             plant.mujoco.set_mjcb_passive(previous)
 
 

@@ -86,3 +86,23 @@ def test_reynolds_study_writes_its_report(tmp_path):
     assert (tmp_path / "reynolds.png").stat().st_size > 0
     reynolds_study.rewrite_report(tmp_path)
     assert [(tmp_path / name).read_text() for name in ("reynolds_cells.csv", "reynolds.md", "reynolds.json")] == first
+
+
+def test_the_fluid_stays_with_its_swimmer_across_threads():
+    from concurrent.futures import ThreadPoolExecutor
+
+    swimmer, floater = zpm.ViscousChain(7), zpm.FreeFloatingChain(7)
+    path = np.array([np.zeros(6), np.full(6, 0.4)])
+    fluid = zpm.Fluid.at_reynolds(swimmer, 0.1, joint_rate=1.0)
+    swim = zpm.time_parametrize(path, 1.0, 4.0, rate=max(1000.0, 1.0 / fluid.relaxation_time(swimmer)))
+    float_ = zpm.time_parametrize(path, 1.0, 4.0)
+    servo = zpm.PDServo(feedforward=True)
+    alone = [zpm.simulate(swimmer, swim, servo, fluid=fluid).base_pose[-1],
+             zpm.simulate(floater, float_, servo).base_pose[-1]]
+    with ThreadPoolExecutor(4) as pool:
+        swimmers = [pool.submit(zpm.simulate, swimmer, swim, servo, fluid=fluid) for _ in range(2)]
+        floaters = [pool.submit(zpm.simulate, floater, float_, servo) for _ in range(2)]
+        for future in swimmers:
+            np.testing.assert_array_equal(future.result().base_pose[-1], alone[0])
+        for future in floaters:
+            np.testing.assert_array_equal(future.result().base_pose[-1], alone[1])
