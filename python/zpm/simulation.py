@@ -24,7 +24,9 @@ from .models import COMPONENTS, FreeFloatingChain, ViscousChain
 from .robots import SPATIAL_COMPONENTS, FreeFloatingRobot, rotation_vector
 from .trajectory import Trajectory
 
-_PASSIVE_CALLBACK = threading.Lock()
+_PASSIVE_CALLBACK = threading.RLock()
+"""Held while a swimmer's drag is MuJoCo's (process-wide) passive-force callback, and while a model compiles:
+MuJoCo's Python callback fails on a model it is compiling."""
 
 PHYSICS_SUBSTEPS = 4
 """MuJoCo RK4 steps per control period: the base pose agrees with zpm's integration of the executed path to
@@ -215,7 +217,8 @@ def mujoco_model(robot, *, time_step: float = 2.5e-4, fluid: Fluid | None = None
     else:
         raise ValueError("robot must be a FreeFloatingRobot, a FreeFloatingChain or a ViscousChain, got "
                          f"{type(robot).__name__}")
-    return spec.compile()
+    with _PASSIVE_CALLBACK:
+        return spec.compile()
 
 
 def _planar_chain(spec, chain, link_mass: float, base_mass: float, base_inertia: float) -> None:
