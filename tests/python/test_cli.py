@@ -38,6 +38,10 @@ def run_cli(*args):
         ["emplacement", "--obstacles", "4"],
         ["tvlqr", "--trials", "-3"],
         ["emplacement", "--jobs", "zero"],
+        ["execute", "--seeds", "0"],
+        ["execute", "--robots", "mars-rover"],
+        ["reynolds", "--reynolds", "-1"],
+        ["reynolds", "--report", "--out", "/tmp/zpm-test-cli-no-results"],
     ],
 )
 def test_bad_arguments_exit_nonzero_without_traceback(args):
