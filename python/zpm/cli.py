@@ -288,6 +288,17 @@ def tvlqr_options(sub: argparse.ArgumentParser) -> None:
                      help="seeds of TVLQR's base-weight sweep (default 10; 0 skips)")
 
 
+def study_options(parser, study, name: str, cell: str) -> None:
+    """The options the execution and Reynolds studies share."""
+    parser.add_argument("--seeds", type=positive_int, default=study.SEEDS,
+                        help=f"plans per {cell} (default {study.SEEDS})")
+    parser.add_argument("--seed", type=non_negative_int, default=0, help="first seed (default 0)")
+    parser.add_argument("--time-limit", type=positive_float, default=study.TIME_LIMIT,
+                        help=f"seconds per plan, one attempt (default {study.TIME_LIMIT:g})")
+    parser.add_argument("--workers", type=positive_int, default=2, help="processes (default 2)")
+    parser.add_argument("--report", action="store_true", help=f"only redraw the tables and figure from OUT/{name}.csv")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = Parser(prog="zpm", description="Motion planning on zero-perturbation manifolds.")
     parser.add_argument("--version", action="version", version=f"zpm {__version__}")
@@ -380,14 +391,7 @@ def build_parser() -> argparse.ArgumentParser:
     execute.add_argument("--out", default="zpm-out/execution", help="output directory (default: zpm-out/execution)")
     execute.add_argument("--robots", nargs="+", default=list(execution_study.ROBOTS),
                          choices=list(execution_study.ROBOTS), help="robots (default: both)")
-    execute.add_argument("--seeds", type=positive_int, default=execution_study.SEEDS,
-                         help=f"plans per robot and method (default {execution_study.SEEDS})")
-    execute.add_argument("--seed", type=non_negative_int, default=0, help="first seed (default 0)")
-    execute.add_argument("--time-limit", type=positive_float, default=execution_study.TIME_LIMIT,
-                         help=f"seconds per plan, one attempt (default {execution_study.TIME_LIMIT:g})")
-    execute.add_argument("--workers", type=positive_int, default=2, help="processes (default 2)")
-    execute.add_argument("--report", action="store_true",
-                         help="only redraw the tables and figure from OUT/execution.csv")
+    study_options(execute, execution_study, "execution", "robot and method")
     execute.set_defaults(run=run_execute)
 
     reynolds = commands.add_parser("reynolds", help="the Reynolds study: swimming plans executed in MuJoCo with inertia",
@@ -400,13 +404,7 @@ def build_parser() -> argparse.ArgumentParser:
                           choices=list(reynolds_study.SCENES), help="scenes (default: all four)")
     reynolds.add_argument("--reynolds", type=positive_float, nargs="+", default=list(reynolds_study.REYNOLDS),
                           help=f"Reynolds-like numbers (default {' '.join(f'{r:g}' for r in reynolds_study.REYNOLDS)})")
-    reynolds.add_argument("--seeds", type=positive_int, default=reynolds_study.SEEDS,
-                          help=f"plans per scene and method (default {reynolds_study.SEEDS})")
-    reynolds.add_argument("--seed", type=non_negative_int, default=0, help="first seed (default 0)")
-    reynolds.add_argument("--time-limit", type=positive_float, default=reynolds_study.TIME_LIMIT,
-                          help=f"seconds per plan, one attempt (default {reynolds_study.TIME_LIMIT:g})")
-    reynolds.add_argument("--workers", type=positive_int, default=2, help="processes (default 2)")
-    reynolds.add_argument("--report", action="store_true", help="only redraw the tables and figure from OUT/reynolds.csv")
+    study_options(reynolds, reynolds_study, "reynolds", "scene and method")
     reynolds.set_defaults(run=run_reynolds)
 
     bench = commands.add_parser("bench", help="zpm_bench kernels, numpy comparison, planning trials")
