@@ -60,7 +60,10 @@ def test_dof_study_at_a_tiny_size(tmp_path):
         assert (tmp_path / name).exists(), name
     text = (tmp_path / "dof.md").read_text()
     assert "## arm-3d" in text and "| 7 |" in text
-    # Resumed: nothing runs again.
+    # Resumed: nothing runs again. A rerun would give the same task keys but other planning times, to the bit.
     again = dof_study.run_study(tmp_path, joints=(7,), seeds=1, time_limit=1.0, robots=("arm-3d",), workers=1,
                                 progress=False)
-    assert sorted(r["task"] for r in again) == sorted(r["task"] for r in rows)
+    by_task = {r["task"]: r for r in rows}
+    assert sorted(by_task) == sorted(r["task"] for r in again)
+    for r in again:
+        assert r["planning_time"] == by_task[r["task"]]["planning_time"], r["task"]
