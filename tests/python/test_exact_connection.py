@@ -68,7 +68,12 @@ def test_exact_plan_is_on_the_zpm_from_start_to_goal():
     # base_displacement against an independent ODE solve of the whole path.
     reference = world_frame_poses(scene.model.perturbation_map, result.path)[-1]
     np.testing.assert_allclose(result.base_displacement, reference, atol=1e-9)
-    assert result.smoothing_reduction >= 0.0
+    # Smoothing shortens the very path the tree gave (the same seed without smoothing), by what it reports.
+    raw = zpm.plan(scene, seed=2, connection="exact", smoothing_passes=0)
+    assert raw.smoothing_reduction == 0.0 and raw.tree_size == result.tree_size
+    arc = [np.linalg.norm(np.diff(p, axis=0), axis=1).sum() for p in (raw.path, result.path)]
+    assert result.smoothing_reduction > 0.1 * arc[0]
+    assert arc[0] - arc[1] == pytest.approx(result.smoothing_reduction, rel=1e-9)
 
 
 def test_hop_plan_pays_its_hop():
