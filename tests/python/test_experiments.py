@@ -153,8 +153,9 @@ def test_bench_command_at_a_tiny_size(tmp_path):
         pytest.skip("zpm_bench is not built here")
     code = main(["bench", "--out", str(tmp_path), "--planning-seeds", "1", "--min-time", "0.001", "--connection-pairs", "3",
                  "--repetitions", "1", "--time-limit", "2", "--sweep-plans", "4"])
-    assert code in (0, 1)  # 1: a target missed, which a run this short may well do
     results = json.loads((tmp_path / "latest.json").read_text())
+    # 1 says a target was missed, which a run this short may well do: it must say what the results say.
+    assert code == (0 if all(t["met"] for t in results["targets"]) else 1)
     assert {"kernels", "python", "planning", "targets", "machine"} <= set(results)
     assert all(np.isfinite(k["median_ns"]) and k["median_ns"] > 0 for k in results["kernels"])
     assert "| target | measured | met |" in (tmp_path / "latest.md").read_text()
