@@ -6,6 +6,8 @@ import zpm
 from zpm.metrics import execute
 from zpm.protocol import hand_error
 
+from oracle import viscous_p, world_frame_poses
+
 
 def test_execution_of_a_straight_path():
     model = zpm.ViscousChain()
@@ -14,8 +16,11 @@ def test_execution_of_a_straight_path():
     path = np.array([a, a + 0.3, a + 0.6])
     e = execute(model, path)
     np.testing.assert_allclose(e.fraction, [0, 0.5, 1])
-    np.testing.assert_allclose(e.displacement, np.hypot(*(e.base[:, :2] - e.base[0, :2]).T))  # body length 1
-    assert e.final_drift[0] > 0
+    # Against the oracle: P by quadrature, the world-frame ODE by DOP853 (body length 1).
+    reference = world_frame_poses(lambda t: viscous_p(t, model.base_link, model.link_length, 10.0), path)
+    np.testing.assert_allclose(e.base, reference, atol=1e-9)
+    np.testing.assert_allclose(e.displacement, np.hypot(*reference[:, :2].T), atol=1e-9)
+    assert np.hypot(*reference[-1, :2]) > 1e-3 and e.final_drift[0] > 0
     goal_hands = model.hand_positions(path[-1])
     assert hand_error(model, path[-1], np.zeros(3), goal_hands) == 0.0
     # A base moved by 0.1 along x moves both hands by 0.1.
