@@ -159,4 +159,10 @@ def test_planner_parameters_are_checked(params):
     except (ValueError, TypeError) as error:
         assert any(name in str(error) for name in params)
     else:
-        assert isinstance(result, zpm.PlanResult)
+        # Accepted: every name is declared, every value a finite number inside its declared range
+        # ("low:step:high"), and the plan ran with it.
+        declared = zpm.planner_parameters()
+        for name, value in params.items():
+            low, _, high = (float(x) for x in declared[name].range.split(":"))
+            assert not isinstance(value, str) and np.isfinite(value) and low <= value <= high, (name, value)
+            assert float(result.params[name]) == pytest.approx(value), name
