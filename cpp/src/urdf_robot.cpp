@@ -149,11 +149,9 @@ struct Builder {
     else
       limits.push_back({-M_PI, M_PI});
     // urdfdom reads a missing velocity or effort as 0, which no joint means.
-    const auto positive_or_inf = [](double value) {
-      return value > 0.0 ? value : std::numeric_limits<double>::infinity();
-    };
-    velocity_limits.push_back(joint.limits ? positive_or_inf(joint.limits->velocity) : positive_or_inf(0.0));
-    effort_limits.push_back(joint.limits ? positive_or_inf(joint.limits->effort) : positive_or_inf(0.0));
+    const double none = std::numeric_limits<double>::infinity();
+    velocity_limits.push_back(joint.limits && joint.limits->velocity > 0.0 ? joint.limits->velocity : none);
+    effort_limits.push_back(joint.limits && joint.limits->effort > 0.0 ? joint.limits->effort : none);
     add(next, static_cast<int>(bodies.size()) - 1, beyond, &joint);
   }
 };
