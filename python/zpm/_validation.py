@@ -32,6 +32,14 @@ def as_array(value, name: str, shape: Sequence[int | None]) -> np.ndarray:
     return np.ascontiguousarray(array)
 
 
+def as_positive_per_joint(value, name: str, n: int) -> np.ndarray:
+    """``value`` (a number, or an array of ``n``) as ``n`` finite positive floats, one per joint."""
+    array = as_array(np.broadcast_to(value, (n,)) if np.ndim(value) == 0 else value, name, (n,))
+    if not np.all(array > 0.0):
+        raise ValueError(f"{name} must be positive, got {array.tolist()}")
+    return array
+
+
 def as_int(value, name: str, minimum: int | None = None, maximum: int | None = None) -> int:
     """Return ``value`` as an int within [minimum, maximum]."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):

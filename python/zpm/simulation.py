@@ -19,7 +19,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._validation import as_array, as_int, as_positive, as_real
+from ._validation import as_int, as_positive, as_positive_per_joint, as_real
+from .metrics import body_length
 from .models import COMPONENTS, FreeFloatingChain, ViscousChain
 from .robots import SPATIAL_COMPONENTS, FreeFloatingRobot, rotation_vector
 from .trajectory import Trajectory
@@ -518,10 +519,7 @@ def simulate(scene_or_robot, trajectory: Trajectory, controller: PDServo | Track
         effort = getattr(robot, "urdf_effort_limits", None)
         limit = np.full(n, np.inf) if effort is None else np.asarray(effort)
     else:
-        limit = as_array(np.broadcast_to(torque_limits, (n,)) if np.ndim(torque_limits) == 0 else torque_limits,
-                         "torque_limits", (n,))
-        if not np.all(limit > 0):
-            raise ValueError("torque_limits must be positive")
+        limit = as_positive_per_joint(torque_limits, "torque_limits", n)
 
     rate = trajectory.rate
     if isinstance(robot, ViscousChain):
@@ -603,5 +601,5 @@ def _run(plant, robot, trajectory, controller, noise, delay, settle, limit, rng,
         if any(data.warning[w].number for w in unstable):
             raise SimulationDiverged(f"the simulation diverged at t = {t[i]:.4g} s: the controller is unstable "
                                      "at this bandwidth, gain or delay")
-    length = robot.length_scale if isinstance(robot, FreeFloatingRobot) else robot.link_length * robot.n_links
+    length = robot.length_scale if isinstance(robot, FreeFloatingRobot) else body_length(robot)
     return Execution(t, q_out, qd_out, plan_q, torque_out, poses, float(length))
