@@ -23,13 +23,16 @@ from typing import Sequence
 import numpy as np
 
 from ._io import write_json, write_text
-from ._validation import as_array, as_positive
+from ._validation import as_array, as_positive, as_positive_per_joint
 
 DEFAULT_TOLERANCE = 1e-5
 """How far (rad) the timed spline may stray from the planned polyline by default."""
 
 MAX_REFINEMENTS = 24
 """Rounds of knot insertion :func:`time_parametrize` makes at most to meet its tolerance."""
+
+GRID_STEP = 0.05
+"""Largest arc length (rad) between TOPP-RA's grid points: the timing switches between its bounds only there."""
 
 _STRAY_SAMPLES = 8  # spline samples per knot interval at which the stray is measured
 
@@ -129,14 +132,6 @@ class Trajectory:
         return cls(values[:, 0], values[:, 1:1 + n], values[:, 1 + n:1 + 2 * n], values[:, 1 + 2 * n:], names)
 
 
-def _limits(value, name: str, n: int) -> np.ndarray:
-    """A positive finite limit per joint from a number or an array of ``n``."""
-    array = as_array(np.broadcast_to(value, (n,)) if np.ndim(value) == 0 else value, name, (n,))
-    if not np.all(array > 0.0):
-        raise ValueError(f"{name} must be positive, got {array.tolist()}")
-    return array
-
-
 def _stray(spline, knots: np.ndarray, rows: np.ndarray) -> np.ndarray:
     """Per knot interval, the spline's largest distance from the chord between its two rows."""
     u = (np.arange(1, _STRAY_SAMPLES) / _STRAY_SAMPLES)[None, :]
@@ -147,16 +142,16 @@ def _stray(spline, knots: np.ndarray, rows: np.ndarray) -> np.ndarray:
 
 def _spline_through(path: np.ndarray, tolerance: float):
     """A cubic spline in arc length through the rows of ``path``, with knots added on its chords (midpoints)
-    until it strays from every chord by at most ``tolerance``; the spline and its knots."""
+    until it strays from every chord by at most ``tolerance``: its knots and rows (natural end conditions;
+    two rows give their chord)."""
     from scipy.interpolate import CubicSpline
 
     rows = path
     for _ in range(MAX_REFINEMENTS + 1):
         knots = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(rows, axis=0), axis=1))])
-        spline = CubicSpline(knots, rows, bc_type="natural" if len(rows) > 2 else "clamped")
-        far = _stray(spline, knots, rows) > tolerance
+        far = _stray(CubicSpline(knots, rows, bc_type="natural"), knots, rows) > tolerance
         if not far.any():
-            return spline, knots
+            return knots, rows
         midpoints = 0.5 * (rows[:-1] + rows[1:])[far]
         rows = np.insert(rows, np.flatnonzero(far) + 1, midpoints, axis=0)
     raise ValueError(f"tolerance {tolerance:g} rad not met after {MAX_REFINEMENTS} refinements; the path has "
@@ -222,8 +217,8 @@ def time_parametrize(path, velocity_limits, acceleration_limits, *, rate: float 
             raise ValueError(f"velocity_limits: the robot has {robot.n_joints} joints, path has {n} columns")
         joint_names = robot.joint_names if joint_names is None else joint_names
         velocity_limits = robot.urdf_velocity_limits
-    velocity = _limits(velocity_limits, "velocity_limits", n)
-    acceleration = _limits(acceleration_limits, "acceleration_limits", n)
+    velocity = as_positive_per_joint(velocity_limits, "velocity_limits", n)
+    acceleration = as_positive_per_joint(acceleration_limits, "acceleration_limits", n)
     rate = as_positive(rate, "rate", 1e6)
     tolerance = as_positive(tolerance, "tolerance")
     names = tuple(f"joint_{j}" for j in range(n)) if joint_names is None else tuple(str(x) for x in joint_names)
@@ -243,12 +238,14 @@ def time_parametrize(path, velocity_limits, acceleration_limits, *, rate: float 
     except ImportError:
         raise ImportError("zpm.time_parametrize needs TOPP-RA (pip install 'zpm[trajectory]')") from None
 
-    spline, knots = _spline_through(rows, tolerance)
-    interpolator = toppra.SplineInterpolator(knots, spline(knots))
-    # Four grid points per knot interval; the limits hold at the grid points, and between them the
-    # timing is stretched uniformly (below) by the little they are exceeded there.
-    grid = np.unique(np.concatenate([knots[:-1, None] + np.arange(4)[None, :] / 4 * np.diff(knots)[:, None],
-                                     knots[-1:, None]], axis=None))
+    knots, waypoints = _spline_through(rows, tolerance)
+    # The very spline whose stray was checked: TOPP-RA's default boundary condition (not-a-knot) builds another.
+    interpolator = toppra.SplineInterpolator(knots, waypoints, bc_type="natural")
+    # At least four grid points per knot interval, at most GRID_STEP apart; the limits hold at the grid points,
+    # and between them the timing is stretched uniformly (below) by the little they are exceeded there.
+    pieces = np.maximum(4, np.ceil(np.diff(knots) / GRID_STEP)).astype(int)
+    grid = np.concatenate([np.linspace(a, b, p, endpoint=False) for a, b, p in zip(knots[:-1], knots[1:], pieces)]
+                          + [knots[-1:]])
     constraints = [toppra.constraint.JointVelocityConstraint(velocity),
                    toppra.constraint.JointAccelerationConstraint(acceleration)]
     solver = toppra.algorithm.TOPPRA(constraints, interpolator, gridpoints=grid, parametrizer="ParametrizeConstAccel")
