@@ -17,25 +17,32 @@ SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 all: install
 
-deps: $(VENV)/.deps
-$(VENV)/.deps:
-	@missing=$$(for p in $(DEBIAN_PACKAGES); do \
+# Installs the Debian packages of $(1) that are missing.
+define apt_install
+	@missing=$$(for p in $(1); do \
 	  dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
 	  echo "Installing Debian packages:" $$missing; \
 	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
 	fi
+endef
+
+deps: $(VENV)/.deps
+$(VENV)/.deps:
+	$(call apt_install,$(DEBIAN_PACKAGES))
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
 	$(PY) -m pip install -q "scikit-build-core>=0.8" "pybind11>=2.11" numpy matplotlib tqdm dask distributed pyarrow \
-	  toppra "mujoco>=3.3,<4"
+	  toppra "mujoco>=3.3,<4" viser
 	touch $@
 
 # Test-only: the oracles (Pinocchio, MuJoCo; MuJoCo 4's wheel is a shell around
-# separate mujoco-core/studio wheels, so 3.x) and the test runners. TOPP-RA and
-# MuJoCo are also the [sim] extra, which deps installs for the README's examples.
+# separate mujoco-core/studio wheels, so 3.x), the test runners, and Chromium,
+# whose headless screenshots check the viewer. TOPP-RA, MuJoCo and viser are
+# also the [sim] and [viewer] extras, which deps installs for the README's examples.
 test-deps: $(VENV)/.test-deps
 $(VENV)/.test-deps: $(VENV)/.deps
+	$(call apt_install,chromium)
 	$(PY) -m pip install -q pytest pytest-xdist scipy hypothesis pin example-robot-data
 	touch $@
 

@@ -25,6 +25,15 @@ def __getattr__(name: str):
         from . import simulation
 
         return getattr(simulation, name)
+    # zpm.view and zpm.render are imported on first use: they need viser (the [viewer] extra) and matplotlib.
+    if name in ("view", "Viewer"):
+        from . import viewer
+
+        return getattr(viewer, name)
+    if name == "render":
+        from .rendering import render
+
+        return render
     raise AttributeError(f"module 'zpm' has no attribute {name!r}")
 
 
@@ -45,11 +54,14 @@ __all__ = [
     "FreeFloatingChain",
     "Fluid",
     "FreeFloatingRobot",
+    "view",
+    "Viewer",
     "ViscousChain",
     "integrate_base",
     "JointLimits",
     "mujoco_model",
     "PDServo",
+    "render",
     "SpatialCollisionWorld",
     "PLANNERS",
     "PlannerParameter",

@@ -264,6 +264,80 @@ def run_dof_study(args) -> int:
     return 0
 
 
+def shown_motion(args):
+    """The scene and the path ``zpm view`` and ``zpm render`` show: read from ``--path``, or planned by ``--plan``."""
+    from .planning import plan
+    from .trajectory import Trajectory
+
+    try:
+        scene = scenarios.by_name(args.scene, seed=args.seed)
+    except (OSError, ValueError) as error:
+        raise CommandError(str(error)) from error
+    if args.path and args.plan:
+        raise CommandError("give --path or --plan, not both")
+    if args.plan:
+        result = plan(scene, seed=args.seed, time_limit=args.time_limit, attempts=1, **experiments.METHODS[args.plan])
+        if not result.solved:
+            raise CommandError(f"{args.plan} found no plan for {args.scene} in {args.time_limit:g} s (seed {args.seed})")
+        print(f"{args.plan}: {len(result.path)} rows, base moved by {np.linalg.norm(result.base_displacement):.3g}")
+        return scene, result.path
+    if not args.path:
+        return scene, None
+    path = Path(args.path)
+    try:
+        if path.suffix == ".json":
+            return scene, Trajectory.from_json(path)
+        if path.suffix == ".csv":
+            return scene, Trajectory.from_csv(path)
+        if path.suffix == ".npy":
+            return scene, np.load(path, allow_pickle=False)
+    except (OSError, ValueError, KeyError) as error:
+        raise CommandError(f"--path {path}: {error}") from error
+    raise CommandError(f"--path must be a trajectory (.json, .csv, from zpm.Trajectory) or rows (.npy), got {path}")
+
+
+def run_view(args) -> int:
+    from .viewer import view
+
+    scene, path = shown_motion(args)
+    try:
+        viewer = view(scene, path, port=args.port)
+    except (ImportError, ValueError) as error:
+        raise CommandError(str(error)) from error
+    with viewer:
+        print(f"zpm view: {args.scene} at {viewer.url} ({viewer.n_frames} frames); Ctrl-C stops", flush=True)
+        if args.seconds is None:
+            while True:
+                time.sleep(3600)
+        time.sleep(args.seconds)
+    return 0
+
+
+def run_render(args) -> int:
+    from .rendering import render
+
+    scene, path = shown_motion(args)
+    frames = args.frames
+    if frames is not None and len(frames) == 1 and float(frames[0]).is_integer() and frames[0] > 1:
+        frames = int(frames[0])
+    try:
+        written = render(scene, path, args.file, frames=frames)
+    except ValueError as error:
+        raise CommandError(str(error)) from error
+    print(f"wrote {written}")
+    return 0
+
+
+def motion_options(sub: argparse.ArgumentParser) -> None:
+    """The options zpm view and zpm render share: the scene, and the path from a file or planned now."""
+    sub.add_argument("scene", help=f"a scene: {', '.join(scenarios.NAMED)}")
+    sub.add_argument("--path", metavar="FILE", help="a saved result to show: a zpm.Trajectory (.json or .csv) "
+                     "or an array of joint rows (.npy)")
+    sub.add_argument("--plan", choices=list(experiments.METHODS), help="plan the path now with this method")
+    sub.add_argument("--seed", type=non_negative_int, default=0, help="seed of the scene and the plan (default 0)")
+    sub.add_argument("--time-limit", type=positive_float, default=20.0, help="seconds to plan, one attempt (default 20)")
+
+
 def grid_options(sub: argparse.ArgumentParser, links, obstacles, seeds: int, time_limit: float, per: str) -> None:
     """The options a sweep and the scaling study share: the grid's counts and seeds, the time limit, the cluster."""
     sub.add_argument("--links", type=positive_int, nargs="+", default=list(links),
@@ -406,6 +480,23 @@ def build_parser() -> argparse.ArgumentParser:
                           help=f"Reynolds-like numbers (default {' '.join(f'{r:g}' for r in reynolds_study.REYNOLDS)})")
     study_options(reynolds, reynolds_study, "reynolds", "scene and method")
     reynolds.set_defaults(run=run_reynolds)
+
+    viewing = commands.add_parser("view", help="show a scene and a path in the browser (viser)",
+                                  description="Serve an interactive 3D view of a scene playing a saved or newly "
+                                  "planned path, with play, pause and a time slider, until Ctrl-C.")
+    motion_options(viewing)
+    viewing.add_argument("--port", type=positive_int, help="the server's port (default: a free one)")
+    viewing.add_argument("--seconds", type=positive_float, help="stop after this many seconds (default: at Ctrl-C)")
+    viewing.set_defaults(run=run_view)
+    rendering = commands.add_parser("render", help="draw a scene and a path to PNG snapshots or an animated GIF",
+                                    description="Draw a scene moving along a saved or newly planned path: snapshots "
+                                    "side by side (.png, .pdf, .svg) or an animation (.gif).")
+    motion_options(rendering)
+    rendering.add_argument("file", help="the file to write (.png, .pdf, .svg or .gif)")
+    rendering.add_argument("--frames", type=float, nargs="+", metavar="F",
+                           help="fractions of the motion in [0, 1] to show, or one frame count (default: 0 0.5 1 "
+                           "for snapshots, 60 for a GIF)")
+    rendering.set_defaults(run=run_render)
 
     bench = commands.add_parser("bench", help="zpm_bench kernels, numpy comparison, planning trials")
     bench.add_argument("--out", default="bench/results", help="output directory (default: bench/results)")

@@ -47,11 +47,9 @@ DRIFT = 1e-3
 def scene(name: str):
     from . import scenarios
 
-    if name == "obstacle-free":
-        return scenarios.obstacle_free()
-    if name.startswith("emplacement-") and name[-1] in "123":
-        return scenarios.emplacement(int(name[-1]))
-    raise ValueError(f"scene must be one of {SCENES}, got {name!r}")
+    if name not in SCENES:
+        raise ValueError(f"scene must be one of {SCENES}, got {name!r}")
+    return scenarios.by_name(name)
 
 
 def run_task(name: str, method: str, seed: int, reynolds: Sequence[float] = REYNOLDS,

@@ -375,3 +375,26 @@ SpatialScenario = spatial_scenarios.SpatialScenario
 swimmer_3d = spatial_scenarios.swimmer_3d
 free_floating_arm = spatial_scenarios.free_floating_arm
 satellite_arm = spatial_scenarios.satellite_arm
+
+NAMED = ("emplacement-1", "emplacement-2", "emplacement-3", "obstacle-free", "small", "satellite-arm",
+         "free-floating-arm-N", "swimmer-3d-N")
+"""The scenes :func:`by_name` knows; N a joint count (arm) or link count (swimmer)."""
+
+
+def by_name(name: str, seed: int = 0):
+    """The scene called ``name`` (one of :data:`NAMED`), with ``seed`` for the 3D rod scenes' shapes.
+
+    Raises
+    ------
+    ValueError
+        For another name.
+    """
+    fixed = {"obstacle-free": obstacle_free, "small": small, "satellite-arm": satellite_arm,
+             **{f"emplacement-{k}": (lambda k=k: emplacement(k)) for k in EMPLACEMENT_LAYOUTS}}
+    if name in fixed:
+        return fixed[name]()
+    for prefix, build in (("free-floating-arm-", free_floating_arm), ("swimmer-3d-", swimmer_3d)):
+        count = name[len(prefix):] if isinstance(name, str) and name.startswith(prefix) else ""
+        if count.isdigit():
+            return build(int(count), seed=seed)
+    raise ValueError(f"scene must be one of {', '.join(NAMED)}, got {name!r}")
