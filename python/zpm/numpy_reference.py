@@ -1,10 +1,11 @@
-"""A pure-numpy reference of P(theta) and of one ZPM step.
+"""A pure-numpy baseline of P(theta) and of one ZPM step, for the benchmark.
 
-The same algorithm as zpm's core, written as a researcher would in Python:
-per-link adjoints and metrics, the sums of the README's formula ("Physics"), and the null
-space from numpy's SVD. It is what the compiled core is timed against
-(zpm bench, python/zpm/benchmark.py) and, being a separate implementation, a test oracle
-(tests/python/test_numpy_reference.py).
+The core's algorithm written as a researcher would in Python: per-link
+adjoints and metrics, the sums of the README's formula ("Physics"), and the
+null space from numpy's SVD. It is what the compiled core is timed against
+(zpm bench, python/zpm/benchmark.py). Being the same algorithm it is no test
+oracle: tests/python/test_numpy_reference.py checks it against the oracle's
+quadrature, as test_models.py checks the core.
 """
 
 from __future__ import annotations

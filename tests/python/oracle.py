@@ -59,14 +59,13 @@ def _link_samples(theta, base_link, l):
     s = 0.5 * l * GAUSS_NODES
     centres = 0.5 * (ends[:-1] + ends[1:])
     points = centres[:, None, :] + s[None, :, None] * tangents[:, None, :]
-    jac = np.zeros((n_links, s.size, 2, n), dtype=points.dtype)
-    for j in range(n):
-        # Raising theta[j] turns the links on the far side of joint j from the
-        # base about the joint: counter-clockwise on the right, clockwise on the left.
-        moved = range(j + 1, n_links) if j >= base_link else range(0, j + 1)
-        sign = 1.0 if j >= base_link else -1.0
-        for i in moved:
-            jac[i, :, :, j] = sign * _cross_z(points[i] - joints[j])
+    # Raising theta[j] turns the links on the far side of joint j from the
+    # base about the joint: counter-clockwise on the right, clockwise on the left.
+    i, j = np.arange(n_links)[:, None], np.arange(n)[None, :]
+    right = j >= base_link
+    moved = np.where(right, i > j, i <= j) * np.where(right, 1.0, -1.0)  # (N, n): sign where link i moves
+    arms = _cross_z(points[:, :, None, :] - joints[None, None, :, :])  # (N, q, n, 2)
+    jac = np.moveaxis(arms * moved[:, None, :, None], 2, 3)
     return points, tangents, 0.5 * l * GAUSS_WEIGHTS, jac
 
 
@@ -190,6 +189,7 @@ def world_frame_poses(p_of, path, start=(0.0, 0.0, 0.0), rtol=1e-12):
             c, s = np.cos(g[2]), np.sin(g[2])
             return [c * xi[0] - s * xi[1], s * xi[0] + c * xi[1], xi[2]]
 
-        state = solve_ivp(rhs, (0.0, 1.0), state, method="DOP853", rtol=rtol, atol=1e-2 * rtol).y[:, -1]
+        # A first step of the whole segment: the solver shortens it where its error estimate asks.
+        state = solve_ivp(rhs, (0.0, 1.0), state, method="DOP853", rtol=rtol, atol=1e-2 * rtol, first_step=1.0).y[:, -1]
         poses.append(state)
     return np.array(poses)

@@ -4,6 +4,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import zpm
+from oracle import world_frame_poses
 
 
 def u_shape(n_links=13, left=3, right=9):
@@ -30,9 +31,11 @@ def test_matches_a_world_frame_ode_solver():
 
 
 def test_convergence_is_fourth_order():
+    # Converging to the independent solver's answer: a self-convergence test would also pass for an
+    # integrator converging, at fourth order, to a wrong pose.
     model = zpm.ViscousChain(13)
     path = np.array([u_shape(), 0.3 * np.ones(12), -0.5 * np.cos(np.arange(12.0))])
-    reference = zpm.integrate_base(model, path, max_step=1e-3)[-1]
+    reference = world_frame_poses(model.perturbation_map, path, rtol=1e-13)[-1]
     steps = [0.8, 0.4, 0.2]
     errors = [np.linalg.norm(zpm.integrate_base(model, path, max_step=h)[-1] - reference) for h in steps]
     orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))

@@ -1,19 +1,26 @@
-"""The compiled core agrees with the pure-numpy reference (zpm.numpy_reference) to 1e-10."""
+"""The pure-numpy baseline the benchmark times the core against (zpm.numpy_reference) computes the same
+quantities: P against the oracle's resistive-force quadrature, and its ZPM step along the oracle P's null space.
+
+It is the core's algorithm ported to numpy, so it is checked, not used as a reference: the core itself is
+checked against the oracle in test_models.py.
+"""
 
 import numpy as np
 import pytest
 
-import zpm
-from zpm import numpy_reference as reference
+import oracle
+from zpm import numpy_reference as baseline
 
 
 @pytest.mark.parametrize("n_links", [5, 13, 25, 51])
-def test_perturbation_map_and_step_agree(rng, n_links):
-    model = zpm.ViscousChain(n_links)
+def test_perturbation_map_and_step_match_the_oracle(rng, n_links):
+    base, length = (n_links - 1) // 2, 1.0 / n_links
     for theta in rng.uniform(-1.0, 1.0, size=(5, n_links - 1)) * 13 / n_links:
-        expected = reference.perturbation_map(theta, model.base_link, model.link_length)
-        np.testing.assert_allclose(model.perturbation_map(theta), expected, atol=1e-10, rtol=0)
+        expected = oracle.viscous_p(theta, base, length, 10.0)
+        np.testing.assert_allclose(baseline.perturbation_map(theta, base, length), expected, atol=1e-10, rtol=0)
         target = theta + rng.normal(size=theta.size)
-        step = reference.zpm_step(theta, target, model.base_link, model.link_length, 0.01) - theta
-        projected = model.project_onto_zpm(theta, target - theta)
-        np.testing.assert_allclose(0.01 * projected / np.linalg.norm(projected), step, atol=1e-10, rtol=0)
+        _, _, vt = np.linalg.svd(expected)
+        null = vt[3:].T
+        direction = null @ (null.T @ (target - theta))
+        step = baseline.zpm_step(theta, target, base, length, 0.01) - theta
+        np.testing.assert_allclose(step, 0.01 * direction / np.linalg.norm(direction), atol=1e-10, rtol=0)

@@ -10,6 +10,7 @@ from zpm.experiments import METHODS
 from zpm.scenarios import Scenario, emplacement
 
 DRIFT_BOUND = 1e-4  # body lengths and rad, the bound on the ZPM part
+EXACT_DRIFT_BOUND = 1e-7  # body lengths and rad along exact plans, which achieve about 2e-9
 
 
 @pytest.fixture(scope="module")
@@ -46,12 +47,16 @@ def test_zpm_part_does_not_move_the_base(scene3, plans):
         poses = zpm.integrate_base(scene3.model, result.path[result.zpm_entry :], max_step=1e-3)
         drift = poses - poses[0]
         assert np.abs(drift[:, :2]).max() < DRIFT_BOUND and np.abs(drift[:, 2]).max() < DRIFT_BOUND
-    # Exact mode: the whole path, from the start shape on, lies on the ZPM.
+    # Exact mode: the whole path, from the start shape on, lies on the ZPM. Checked by the oracle's P
+    # (resistive-force quadrature) and scipy's DOP853 on the world-frame ODE, not by zpm's map or integrator;
+    # the plans achieve about 2e-9, the bound is 50 times that.
+    model = scene3.model
+    p_of = lambda theta: oracle.viscous_p(theta, model.base_link, model.link_length, model.drag_ratio)
     for result in plans["zpm-rrt"]:
         assert result.zpm_entry == 0 and result.exact
-        poses = zpm.integrate_base(scene3.model, result.path, max_step=1e-3)
-        assert np.abs(poses).max() < 1e-7
-        np.testing.assert_allclose(result.base_displacement, poses[-1], atol=1e-9)
+        poses = oracle.world_frame_poses(p_of, result.path, rtol=1e-11)
+        assert np.abs(poses).max() < EXACT_DRIFT_BOUND
+        np.testing.assert_allclose(result.base_displacement, poses[-1], atol=1e-10)
     # RRT, knowing nothing of the ZPM, moves the base on the same stretch.
     rrt = plans["rrt"][0]
     poses = zpm.integrate_base(scene3.model, rrt.path, max_step=1e-3)

@@ -8,6 +8,8 @@ import pytest
 import zpm
 from zpm.robots import rod_chain
 
+from pinocchio_oracle import CentroidalMap, attitude_change, world_poses
+
 ATTITUDE = ("wx", "wy", "wz")
 
 
@@ -36,9 +38,10 @@ def test_exact_plans_keep_the_bases_attitude(attitude_robot, seed):
     assert result.solved and result.exact and result.zpm_entry == 0
     np.testing.assert_allclose(result.path[0], problem.starts[result.start_index], atol=0)
     np.testing.assert_allclose(result.path[-1], problem.goal, atol=1e-12)
-    # The planner's own steps against a fine integration of the whole path.
-    rotation = attitude_robot.base_displacement(result.path, max_step=2e-4)[3:]
-    assert np.linalg.norm(rotation) < 1e-7, rotation
+    # The whole path by an independent oracle: Pinocchio's centroidal map for P and DOP853 on the SE(3)
+    # kinematics; the plans turn the base by about 1e-9 rad, the bound is 100 times that.
+    turned = attitude_change(world_poses(CentroidalMap(attitude_robot), result.path))
+    assert turned.max() < 1e-7, turned.max()
     # The base still moves: its position follows the centre of mass, which the arm shifts.
     assert result.base_displacement.shape == (6,)
     assert np.linalg.norm(result.base_displacement[:3]) > 1e-3

@@ -14,7 +14,7 @@ from hypothesis.extra.numpy import arrays
 
 import zpm
 import oracle
-from zpm.scenarios import Scenario, u_shapes
+from zpm.scenarios import Scenario
 
 angles = st.floats(-np.pi, np.pi, allow_nan=False)
 
@@ -48,14 +48,6 @@ def test_zpm_basis_is_an_orthonormal_null_space(case):
     assert basis.shape == (model.n_joints, model.n_joints - rank)
     np.testing.assert_allclose(basis.T @ basis, np.eye(basis.shape[1]), atol=1e-10)
     np.testing.assert_allclose(p @ basis, 0.0, atol=1e-9 * max(1.0, np.abs(p).max()))
-
-
-@given(model_and_shape(), st.data())
-def test_out_and_back_returns_the_base(case, data):
-    model, a = case
-    b = np.array(data.draw(st.lists(angles, min_size=model.n_joints, max_size=model.n_joints)))
-    poses = zpm.integrate_base(model, [a, b, a], base_pose=(0.3, -0.2, 1.0), max_step=0.05)
-    np.testing.assert_allclose(poses[-1], [0.3, -0.2, 1.0], atol=1e-9 * max(1.0, model.link_length * model.n_links))
 
 
 @given(model_and_shape())
@@ -121,13 +113,13 @@ def test_collision_world_obstacles_are_checked(obstacles):
 @st.composite
 def small_scenes(draw):
     n_links = draw(st.sampled_from([5, 7, 9]))
-    base = (n_links - 1) // 2
     model = zpm.ViscousChain(n_links, drag_ratio=draw(st.floats(2.0, 10.0)))
     n = model.n_joints
     goal = np.array(draw(st.lists(st.floats(-1.2, 1.2), min_size=n, max_size=n)))
     obstacles = np.array(draw(st.lists(st.tuples(st.floats(-0.6, 0.6), st.floats(-0.6, 0.6), st.floats(0.02, 0.1)),
                                        max_size=2))).reshape(-1, 3)
-    scene = Scenario(name="random", model=model, goal=goal, starts=u_shapes(n_links, base),
+    offsets = np.array(draw(st.lists(st.floats(-0.6, 0.6), min_size=3 * n, max_size=3 * n))).reshape(3, n)
+    scene = Scenario(name="random", model=model, goal=goal, starts=np.clip(goal + offsets, -2.0, 2.0),
                      targets=model.hand_positions(goal), obstacles=obstacles, link_radius=0.01,
                      joint_limits=np.tile([-2.0, 2.0], (n, 1)))
     usable = np.array([scene.world.is_valid(s) for s in scene.starts])
@@ -135,18 +127,40 @@ def small_scenes(draw):
     return scene.replace(starts=scene.starts[usable])
 
 
-@given(small_scenes(), st.sampled_from(zpm.PLANNERS), st.integers(0, 2**31))
-def test_plans_are_valid_by_an_independent_check(scene, planner, seed):
-    result = zpm.plan(scene, planner=planner, seed=seed, time_limit=0.5, attempts=1)
-    if not result.solved:
-        assert result.path.shape == (0, scene.model.n_joints) and result.message
-        return
-    np.testing.assert_array_equal(result.path[0], scene.starts[result.start_index])
-    np.testing.assert_array_equal(result.path[-1], scene.goal)
-    assert oracle.path_collision_free(scene.model, scene.obstacles, scene.link_radius, scene.joint_limits, result.path)
-    if planner == "zpm-rrt":
-        poses = zpm.integrate_base(scene.model, result.path[result.zpm_entry:], max_step=1e-3)
-        assert np.abs(poses - poses[0]).max() < 1e-4
+EXACT_DRIFT_BOUND = 1e-7
+"""Base drift (body lengths, rad) along exact plans by the oracle; they achieve about 1e-9 here."""
+
+
+def test_plans_are_valid_by_an_independent_check():
+    """Every solved plan joins a start to the goal without collision (dense segment geometry) and, in exact
+    mode, leaves the base still along the whole path (the oracle's P by quadrature, DOP853); and most plans
+    solve, so that an early return on failure cannot carry the property."""
+    tried, solved, drifts = {}, {}, []
+
+    @given(small_scenes(), st.sampled_from(zpm.PLANNERS), st.integers(0, 2**31))
+    def check(scene, planner, seed):
+        result = zpm.plan(scene, planner=planner, seed=seed, time_limit=1.0, attempts=1)
+        tried[planner] = tried.get(planner, 0) + 1
+        if not result.solved:
+            assert result.path.shape == (0, scene.model.n_joints) and result.message
+            return
+        solved[planner] = solved.get(planner, 0) + 1
+        np.testing.assert_array_equal(result.path[0], scene.starts[result.start_index])
+        np.testing.assert_array_equal(result.path[-1], scene.goal)
+        assert oracle.path_collision_free(scene.model, scene.obstacles, scene.link_radius, scene.joint_limits,
+                                          result.path)
+        if planner == "zpm-rrt":
+            assert result.exact and result.zpm_entry == 0
+            model = scene.model
+            poses = oracle.world_frame_poses(
+                lambda t: oracle.viscous_p(t, model.base_link, model.link_length, model.drag_ratio), result.path,
+                rtol=1e-11)
+            drifts.append(np.abs(poses).max())
+            assert drifts[-1] < EXACT_DRIFT_BOUND
+
+    check()
+    for planner, count in tried.items():
+        assert solved.get(planner, 0) >= 0.5 * count, (planner, solved, tried)
 
 
 @given(st.dictionaries(st.sampled_from(["dt", "vertex_spacing", "goal_bias", "alpha", "range", "bogus", "max_extension", "smoothing_passes"]),

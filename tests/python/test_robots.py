@@ -199,3 +199,40 @@ def test_collision_geometry_follows_the_rerooted_bodies():
         if verdicts[-1]:
             assert second.clearance(q[order]) == pytest.approx(first.clearance(q), abs=1e-9)
     assert 0 < sum(verdicts) < 100
+
+
+@pytest.mark.parametrize("robot", [PANDA, "ur_description/urdf/ur5_robot.urdf"])
+def test_body_frames_agree_with_pinocchios_frame_placements(robot):
+    """Forward kinematics: each body's pose in the base frame is Pinocchio's placement of the link of that name."""
+    urdf = robot_urdf(robot)
+    ours = FreeFloatingRobot.from_urdf(urdf)
+    model = pin.buildModelFromUrdf(urdf, pin.JointModelFreeFlyer())
+    data = model.createData()
+    rng = np.random.default_rng(11)
+    for _ in range(10):
+        q = rng.uniform(-2.5, 2.5, ours.n_joints)
+        configuration = pin.neutral(model)
+        for name, angle in zip(ours.joint_names, q):
+            joint = model.joints[model.getJointId(name)]
+            if joint.nq == 2:
+                configuration[joint.idx_q : joint.idx_q + 2] = np.cos(angle), np.sin(angle)
+            else:
+                configuration[joint.idx_q] = angle
+        pin.framesForwardKinematics(model, data, configuration)
+        poses = ours.body_poses(q)
+        for body, name in enumerate(ours.body_names):
+            expected = data.oMf[model.getFrameId(name, pin.FrameType.BODY)].homogeneous
+            np.testing.assert_allclose(poses[body], expected, rtol=0, atol=1e-12, err_msg=name)
+
+
+def test_the_satellites_exact_plan_leaves_the_base_still_by_pinocchios_map():
+    """The whole exact plan of the satellite arm (Panda and bus) by Pinocchio's centroidal map and DOP853: the
+    plan turns the bus by about 5e-11 rad and moves it by about 6e-12 m; the bounds are 100 times those."""
+    from pinocchio_oracle import CentroidalMap, attitude_change, world_poses
+
+    scene = zpm.scenarios.satellite_arm()
+    result = zpm.plan(scene, seed=0, time_limit=60.0, attempts=1)
+    assert result.solved and result.exact
+    poses = world_poses(CentroidalMap(scene.model), result.path)
+    assert attitude_change(poses).max() < 5e-9
+    assert np.abs(poses[-1][:3, 3]).max() < 1e-9
