@@ -1,4 +1,4 @@
-// Base reconstruction: reversibility and convergence order.
+// Base reconstruction: reversibility, and fourth-order convergence to an independent RK4 reference.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -31,10 +31,44 @@ TEST(BaseIntegration, ReversedPathUndoesTheMotion) {
   EXPECT_LT(poses.row(4).norm(), 1e-12);
 }
 
+namespace {
+
+// The world-frame ODE x' = R(psi) xi_xy, psi' = xi_psi by classical RK4 at
+// 20000 steps per segment: a reference that shares nothing with the Magnus
+// steps and SE(2) exponentials under test but P itself.
+Eigen::Vector3d world_frame_rk4(const PerturbationModel& model, const RowMatrix& path) {
+  ChainState state(model.chain());
+  Eigen::Matrix3Xd p(3, path.cols());
+  Eigen::Vector3d g = Eigen::Vector3d::Zero();
+  const int steps = 20000;
+  for (Eigen::Index r = 0; r + 1 < path.rows(); ++r) {
+    const Eigen::VectorXd a = path.row(r).transpose(), delta = (path.row(r + 1) - path.row(r)).transpose();
+    const auto rate = [&](double t, const Eigen::Vector3d& at) {
+      model.perturbation_map(a + t * delta, state, p);
+      const Eigen::Vector3d xi = p * delta;
+      return Eigen::Vector3d(std::cos(at.z()) * xi.x() - std::sin(at.z()) * xi.y(),
+                             std::sin(at.z()) * xi.x() + std::cos(at.z()) * xi.y(), xi.z());
+    };
+    const double h = 1.0 / steps;
+    for (int k = 0; k < steps; ++k) {
+      const double t = k * h;
+      const Eigen::Vector3d k1 = rate(t, g), k2 = rate(t + h / 2, g + h / 2 * k1), k3 = rate(t + h / 2, g + h / 2 * k2),
+                            k4 = rate(t + h, g + h * k3);
+      g += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    }
+  }
+  return g;
+}
+
+}  // namespace
+
+// Fourth-order convergence to the independent reference: a self-convergence
+// test would also pass for an integrator converging to a wrong pose.
 TEST(BaseIntegration, FourthOrder) {
   const auto model = viscous_connection(Chain(13, 6, 1.0 / 13), 10.0, kAllComponents);
   const RowMatrix path = three_shape_path();
-  const Eigen::Vector3d reference = integrate_base(model, path, Pose2::Zero(), 1e-3).row(2);
+  const Eigen::Vector3d reference = world_frame_rk4(model, path);
+  EXPECT_LT((Eigen::Vector3d(integrate_base(model, path, Pose2::Zero(), 1e-3).row(2)) - reference).norm(), 1e-11);
   double previous = 0.0;
   for (double h : {0.8, 0.4, 0.2}) {
     const double error = (Eigen::Vector3d(integrate_base(model, path, Pose2::Zero(), h).row(2)) - reference).norm();

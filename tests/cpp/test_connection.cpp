@@ -1,11 +1,12 @@
-// Perturbation maps: invariances and agreement between code paths.
+// Perturbation maps: invariances, agreement between code paths, and against
+// momentum and drag balances derived in the test from the links' motion.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cmath>
 
 #include "helpers.hpp"
 #include "zpm/connection.hpp"
-#include "zpm/se2.hpp"
 
 using namespace zpm;
 
@@ -63,25 +64,93 @@ TEST(Connection, RejectsBadParameters) {
   EXPECT_THROW(evaluate(wrong, Eigen::VectorXd::Zero(4)), std::invalid_argument);
 }
 
-TEST(Connection, LinkAdjointFromCachedDirectionsIsAdOfTheInverse) {
-  // The connection builds Ad(g_i^-1) from the cached (cos, sin); the metric it
-  // produces must equal the one from the SE(2) functions.
-  const Chain chain(5, 1, 0.2);
-  const auto model = mechanical_connection(chain, 1.0, 3.0, 0.05, kAllComponents);
-  const Eigen::VectorXd theta = Eigen::VectorXd::LinSpaced(4, 0.7, -1.2);
-  ChainState state(chain);
-  Eigen::Matrix3Xd p(3, 4);
-  model.perturbation_map(theta, state, p);
-  Eigen::Matrix3d total = Eigen::Matrix3d::Zero();
-  Eigen::Matrix3Xd coupling = Eigen::Matrix3Xd::Zero(3, 4);
-  for (int i = 0; i < chain.n_links; ++i) {
-    const Eigen::Matrix3d a = zpm::adjoint(zpm::inverse(state.link_poses.col(i)));
-    const Eigen::Matrix3d w = a.transpose() * model.metrics()[i] * a;
-    total += w;
-    for (int j = 0; j < 4; ++j)
-      if (chain.moves_with(j, i))
-        coupling.col(j) += w * (chain.joint_sign(j) * zpm::rotation_twist(state.joint_points(0, j), state.joint_points(1, j)));
+namespace {
+
+// Points along every link at Gauss nodes, base frame, from the joint angles by
+// planar forward kinematics written here (angles accumulate away from the
+// base link, which sits at the origin along x): rows (link, node), 2 columns.
+Eigen::MatrixX2d link_points(const Eigen::VectorXd& theta, int n_links, int base, double l,
+                             Eigen::VectorXd* angles_out = nullptr) {
+  Eigen::VectorXd angle(n_links);
+  Eigen::MatrixX2d centre(n_links, 2);
+  angle[base] = 0.0;
+  centre.row(base).setZero();
+  auto along = [&](int i) { return Eigen::RowVector2d(std::cos(angle[i]), std::sin(angle[i])); };
+  for (int i = base + 1; i < n_links; ++i) {
+    angle[i] = angle[i - 1] + theta[i - 1];
+    centre.row(i) = centre.row(i - 1) + 0.5 * l * (along(i - 1) + along(i));
   }
-  const Eigen::Matrix3Xd expected = -total.inverse() * coupling;
-  EXPECT_LT((p - expected).cwiseAbs().maxCoeff(), 1e-13);
+  for (int i = base - 1; i >= 0; --i) {
+    angle[i] = angle[i + 1] - theta[i];
+    centre.row(i) = centre.row(i + 1) - 0.5 * l * (along(i + 1) + along(i));
+  }
+  const double node = 0.5 * l * std::sqrt(3.0 / 5.0);
+  Eigen::MatrixX2d points(3 * n_links, 2);
+  for (int i = 0; i < n_links; ++i)
+    for (int k = 0; k < 3; ++k) points.row(3 * i + k) = centre.row(i) + (k - 1) * node * along(i);
+  if (angles_out) *angles_out = angle;
+  return points;
+}
+
+// P by balancing the totals (zero momentum, or zero drag force and torque) of
+// point velocities from finite differences of link_points: v = v_b + w z x p
+// + (dp/dtheta) theta_dot. density(i, t) maps a velocity on link i, tangent t,
+// to its momentum or force per unit length.
+template <class Density>
+Eigen::Matrix3Xd balanced_map(const Eigen::VectorXd& theta, int n_links, int base, double l, Density density) {
+  const int n = n_links - 1;
+  Eigen::VectorXd angle;
+  const Eigen::MatrixX2d points = link_points(theta, n_links, base, l, &angle);
+  const double weights[3] = {5.0 / 18.0 * l, 8.0 / 18.0 * l, 5.0 / 18.0 * l};
+  const auto totals = [&](const Eigen::MatrixX2d& velocities) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int i = 0; i < n_links; ++i)
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector2d t(std::cos(angle[i]), std::sin(angle[i]));
+        const Eigen::Vector2d f = weights[k] * density(i, t) * velocities.row(3 * i + k).transpose();
+        const Eigen::Vector2d p = points.row(3 * i + k).transpose();
+        sum += Eigen::Vector3d(f.x(), f.y(), p.x() * f.y() - p.y() * f.x());
+      }
+    return sum;
+  };
+  Eigen::Matrix3d of_base;
+  for (int c = 0; c < 3; ++c) {
+    Eigen::MatrixX2d v(points.rows(), 2);
+    for (Eigen::Index r = 0; r < points.rows(); ++r)
+      v.row(r) = c == 0 ? Eigen::RowVector2d(1, 0) : c == 1 ? Eigen::RowVector2d(0, 1)
+                                                             : Eigen::RowVector2d(-points(r, 1), points(r, 0));
+    of_base.col(c) = totals(v);
+  }
+  Eigen::Matrix3Xd of_joints(3, n);
+  const double h = 1e-6;
+  for (int j = 0; j < n; ++j) {
+    Eigen::VectorXd plus = theta, minus = theta;
+    plus[j] += h;
+    minus[j] -= h;
+    of_joints.col(j) = totals((link_points(plus, n_links, base, l) - link_points(minus, n_links, base, l)) / (2 * h));
+  }
+  return -of_base.inverse() * of_joints;
+}
+
+}  // namespace
+
+// P against momentum and drag balance derived here from the links' motion
+// (forward kinematics and finite differences), sharing no formula with the
+// connection's metrics and adjoints.
+TEST(Connection, MatchesBalancesOfPointMomentaAndDrags) {
+  const int n_links = 7, base = 2;
+  const double l = 0.2, k = 3.0;
+  const Chain chain(n_links, base, l);
+  const Eigen::VectorXd theta = Eigen::VectorXd::LinSpaced(n_links - 1, 0.7, -1.2);
+  const auto viscous = viscous_connection(chain, k, kAllComponents);
+  const Eigen::Matrix3Xd drag = balanced_map(theta, n_links, base, l, [&](int, const Eigen::Vector2d& t) {
+    return Eigen::Matrix2d(t * t.transpose() + k * (Eigen::Matrix2d::Identity() - t * t.transpose()));
+  });
+  EXPECT_LT((evaluate(viscous, theta) - drag).cwiseAbs().maxCoeff(), 1e-8);
+  // A base rod three times as heavy as the others (its inertia a rod's: point masses carry no other).
+  const auto mechanical = mechanical_connection(chain, 1.0, 3.0, 3.0 * l * l / 12.0, kAllComponents);
+  const Eigen::Matrix3Xd momentum = balanced_map(theta, n_links, base, l, [&](int i, const Eigen::Vector2d&) {
+    return Eigen::Matrix2d((i == base ? 3.0 : 1.0) / l * Eigen::Matrix2d::Identity());
+  });
+  EXPECT_LT((evaluate(mechanical, theta) - momentum).cwiseAbs().maxCoeff(), 1e-8);
 }

@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <random>
 
+#include "zpm/collision_shape.hpp"
 #include "zpm/planning.hpp"
+#include "zpm/spatial_collision_world.hpp"
 #include "zpm/se3.hpp"
 #include "zpm/shape_validity.hpp"
 #include "zpm/spatial_connection.hpp"
@@ -90,4 +92,81 @@ TEST(SpatialPlanning, ComponentMasksAreChecked) {
   std::vector<Matrix6> asymmetric(4, Matrix6::Identity());
   asymmetric[2](0, 1) = 1.0;
   EXPECT_THROW(SpatialConnection(tree, asymmetric, kRotation), std::invalid_argument);
+}
+
+// Among obstacles: spheres placed where the links pass halfway along the
+// straight joint-space line from a start to the goal, so that line collides;
+// the exact plan goes around them, valid under dense sampling, and keeps the
+// base's attitude along the whole path.
+TEST(SpatialPlanning, ExactPlansAmongObstaclesAreValidAndKeepTheAttitude) {
+  const int n = 7;
+  const double length = 0.3;
+  const auto tree = rod_chain(n);
+  std::vector<CollisionShape> capsules;
+  Eigen::Matrix3d z_to_x;
+  z_to_x << 0, 0, 1, 0, 1, 0, -1, 0, 0;
+  for (int body = 0; body <= n; ++body) {
+    CollisionShape capsule;
+    capsule.kind = CollisionShape::Kind::kCapsule;
+    capsule.body = body;
+    capsule.placement.rotation = z_to_x;
+    capsule.placement.translation = Eigen::Vector3d(0.5 * length, 0.0, 0.0);
+    capsule.size = Eigen::Vector3d(0.02, 0.8 * length, 0.0);
+    capsules.push_back(capsule);
+  }
+  RowMatrix limits(n, 2);
+  limits.col(0).setConstant(-3.0);
+  limits.col(1).setConstant(3.0);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const Eigen::VectorXd goal = Eigen::VectorXd::NullaryExpr(n, [&] { return unit(rng); });
+  RowMatrix starts(3, n);
+  for (Eigen::Index r = 0; r < starts.rows(); ++r)
+    starts.row(r) = goal.transpose() + 0.8 * RowMatrix::NullaryExpr(1, n, [&] { return unit(rng); });
+  const Eigen::VectorXd chord_start = starts.row(0).transpose();
+  SpatialTreeData halfway(*tree);
+  forward_kinematics(*tree, 0.5 * (chord_start + goal), halfway);
+  std::vector<CollisionShape> obstacles;
+  std::shared_ptr<SpatialCollisionWorld> world;
+  for (int body = n; body >= 2 && obstacles.size() < 2; --body) {
+    CollisionShape ball;
+    ball.kind = CollisionShape::Kind::kSphere;
+    const Pose3& link = halfway.poses[body];
+    ball.placement.translation = link.translation + link.rotation * Eigen::Vector3d(0.5 * length, 0.0, 0.0);
+    ball.size = Eigen::Vector3d(0.05, 0.0, 0.0);
+    std::vector<CollisionShape> trial = obstacles;
+    trial.push_back(ball);
+    const auto candidate = std::make_shared<SpatialCollisionWorld>(tree, capsules, trial, limits, Pose3::identity());
+    auto query = candidate->make_query();
+    bool clear = candidate->is_valid(goal, *query);
+    for (Eigen::Index r = 0; r < starts.rows(); ++r) clear = clear && candidate->is_valid(starts.row(r).transpose(), *query);
+    if (!clear) continue;
+    obstacles = trial;
+    world = candidate;
+  }
+  ASSERT_GE(obstacles.size(), 1u);
+  auto query = world->make_query();
+  ASSERT_FALSE(world->is_motion_valid(chord_start, goal, *query)) << "the obstacles must block the straight line";
+
+  PlanRequest request;
+  const auto model = std::make_shared<SpatialConnection>(spatial_zero_momentum(tree, kRotation));
+  request.model = model;
+  request.world = world;
+  request.goal = goal;
+  request.starts = starts;
+  request.params = {{"connection", "exact"}, {"dt", "0.05"}};
+  request.time_limit = 300.0;  // a bound for the sanitized build, not a speed test
+  const PlanOutcome outcome = plan_once(request);
+  ASSERT_TRUE(outcome.solved) << outcome.status;
+  EXPECT_TRUE(outcome.exact);
+  EXPECT_LT((outcome.path.bottomRows<1>().transpose() - goal).norm(), 1e-12);
+  for (Eigen::Index r = 0; r + 1 < outcome.path.rows(); ++r)
+    for (int s = 0; s <= 16; ++s) {
+      const Eigen::VectorXd q = outcome.path.row(r) + (s / 16.0) * (outcome.path.row(r + 1) - outcome.path.row(r));
+      ASSERT_TRUE(world->is_valid(q, *query)) << "row " << r << ", sample " << s;
+    }
+  const std::vector<Pose3> poses = integrate_base(*model, outcome.path, Pose3::identity(), 1e-3);
+  double turned = 0.0;
+  for (const Pose3& pose : poses) turned = std::max(turned, log(pose).tail<3>().norm());
+  EXPECT_LT(turned, 1e-7);
 }

@@ -5,6 +5,7 @@
 #include <ompl/base/goals/GoalStates.h>
 #include <ompl/geometric/SimpleSetup.h>
 
+#include <chrono>
 #include <random>
 
 #include "helpers.hpp"
@@ -298,4 +299,92 @@ TEST(ZPMRRT, HopModeTakesTheHopOfLeastDisplacement) {
     EXPECT_GE(hop_displacement(start), taken - 1e-6);
   }
   EXPECT_GE(candidates, 1);
+}
+
+namespace {
+
+// A termination condition that fires from its k-th poll on (never when k is 0), and counts every poll.
+struct StopAfter {
+  long k = 0;
+  std::shared_ptr<long> polls = std::make_shared<long>(0);
+  std::shared_ptr<long> after_firing = std::make_shared<long>(0);
+  bool operator()() const {
+    const bool fire = k > 0 && ++*polls >= k;
+    if (k == 0) ++*polls;
+    if (fire && *polls > k) ++*after_firing;
+    return fire;
+  }
+};
+
+}  // namespace
+
+// Stopped after k polls, from the first to the last of a full solve's: the
+// connector returns within a poll of the one that stops it, interrupted (its
+// best curve so far kept for diagnosis, not connected), or with a curve that
+// converged and was checked.
+TEST(ZpmConnector, StopsWithinAPollOfTheStopAndNeverReturnsAnUncheckedCurve) {
+  const auto model = swimmer(13);
+  const zpm::ConnectorSettings settings;
+  zpm::ZpmConnector connector(model, settings);
+  int interrupted = 0;
+  for (const auto& [a, b] : random_pairs(model->chain().n_joints(), 3, 0.3, 5)) {
+    StopAfter counting;
+    const zpm::Connection full = connector.connect(a, b, {}, counting);
+    ASSERT_TRUE(full.connected()) << zpm::to_string(full.status);
+    const long total = *counting.polls;
+    ASSERT_GE(total, 3);
+    for (long k : {1L, 2L, total / 4, total / 2, (3 * total) / 4, total - 1, total}) {
+      StopAfter stop{std::max(k, 1L)};
+      const zpm::Connection connection = connector.connect(a, b, {}, stop);
+      EXPECT_LE(*stop.after_firing, 1) << "polled on after stopping, k = " << k;
+      if (connection.connected()) {
+        EXPECT_LE(connection.endpoint_error, settings.tolerance);
+        EXPECT_LE(largest_displacement(*model, connection.path), 1e-9);
+        EXPECT_LE((connection.path.bottomRows<1>().transpose() - b).norm(), settings.tolerance);
+      } else {
+        EXPECT_EQ(connection.status, zpm::ConnectionStatus::kInterrupted) << zpm::to_string(connection.status);
+        ++interrupted;
+      }
+    }
+  }
+  EXPECT_GE(interrupted, 12);  // most stops land mid-solve
+}
+
+// Exact-mode planning stopped after k polls of its termination condition,
+// early (growing the tree) and late (in smoothing): it returns within a
+// second of the stop, and whatever it returns lies on the ZPM and is valid.
+TEST(ZPMRRT, ExactModeStoppedAfterKPollsReturnsPromptlyWithAValidPathOrNone) {
+  long total = 0;
+  {
+    SmallProblem problem;
+    StopAfter counting;
+    ASSERT_EQ(problem.setup.solve(ob::PlannerTerminationCondition(counting)), ob::PlannerStatus::EXACT_SOLUTION);
+    total = *counting.polls;
+  }
+  ASSERT_GE(total, 20);
+  int solved = 0, stopped = 0;
+  for (long k : {1L, 5L, total / 8, total / 4, total / 2, total - 20, total - 5, total - 1}) {
+    SmallProblem problem;
+    StopAfter stop{std::max(k, 1L)};
+    std::chrono::steady_clock::time_point fired;
+    const ob::PlannerStatus status = problem.setup.solve(ob::PlannerTerminationCondition([&] {
+      const bool fire = stop();
+      if (fire && *stop.after_firing == 0) fired = std::chrono::steady_clock::now();
+      return fire;
+    }));
+    const double after = std::chrono::duration<double>(std::chrono::steady_clock::now() - fired).count();
+    if (*stop.polls >= stop.k) EXPECT_LT(after, 1.0) << "k = " << k;
+    if (status == ob::PlannerStatus::EXACT_SOLUTION) {
+      ++solved;
+      const zpm::RowMatrix path = problem.solution();
+      EXPECT_TRUE(problem.setup.getSolutionPath().check()) << "k = " << k;
+      EXPECT_EQ(problem.planner->getZpmStateCount(), static_cast<std::size_t>(path.rows()));
+      EXPECT_LE(largest_displacement(*problem.model, path), 1e-7) << "k = " << k;
+    } else {
+      ++stopped;
+      EXPECT_FALSE(problem.setup.haveExactSolutionPath()) << "k = " << k;
+    }
+  }
+  EXPECT_GE(stopped, 2);  // stops while growing the tree
+  EXPECT_GE(solved, 1);   // stops in smoothing keep the path found
 }
