@@ -28,6 +28,14 @@ if(ZPM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+option(ZPM_TSAN "Build everything with ThreadSanitizer" OFF)
+if(ZPM_TSAN)
+  if(ZPM_SANITIZE)
+    message(FATAL_ERROR "ZPM_TSAN and ZPM_SANITIZE exclude each other: build them in separate trees")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
 
 # The tests' and the bindings' own code is thin: under the sanitizers they
 # compile at -O0 (half the time they take at -O1) and as unity builds, where
@@ -36,7 +44,7 @@ endif()
 # 126 CPU-s, the tests 450 -> 250). The core keeps the build type's level,
 # where the tests spend their time; as a unity build it compiled no faster.
 function(zpm_thin_code target)
-  if(ZPM_SANITIZE)
+  if(ZPM_SANITIZE OR ZPM_TSAN)
     target_compile_options(${target} PRIVATE -O0)
     set_target_properties(${target} PROPERTIES UNITY_BUILD ON)
   endif()
@@ -139,6 +147,13 @@ if(ZPM_BUILD_TESTS)
   target_compile_definitions(zpm_tests PRIVATE ZPM_DATA_DIR="${ZPM_DATA_DIR}")
   include(GoogleTest)
   gtest_discover_tests(zpm_tests)
+
+  # Its own binary, so that make tsan compiles only it beside the core.
+  add_executable(zpm_thread_tests tests/cpp/test_threads.cpp)
+  target_link_libraries(zpm_thread_tests PRIVATE zpm_core GTest::gtest_main)
+  zpm_thin_code(zpm_thread_tests)
+  target_compile_definitions(zpm_thread_tests PRIVATE ZPM_DATA_DIR="${ZPM_DATA_DIR}")
+  gtest_discover_tests(zpm_thread_tests)
 
   add_executable(zpm_allocation_tests tests/cpp/test_allocation.cpp)
   target_link_libraries(zpm_allocation_tests PRIVATE zpm_core GTest::gtest_main)

@@ -13,7 +13,7 @@ DEBIAN_PACKAGES := g++ make cmake pkg-config python3-venv python3-dev \
 SOURCES := $(shell find cpp python -type f -not -name '*.pyc') CMakeLists.txt pyproject.toml
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps test-deps install ctest pytest test sanitize demo bench clean
+.PHONY: all deps test-deps install ctest pytest test sanitize tsan demo bench clean
 
 all: install
 
@@ -65,7 +65,7 @@ pytest: install $(VENV)/.test-deps
 	$(PY) -m pytest -q -n $(JOBS) --dist loadgroup -m "not timing"
 	$(PY) -m pytest -q -m timing
 
-test: ctest pytest sanitize
+test: ctest pytest sanitize tsan
 
 # AddressSanitizer + UndefinedBehaviorSanitizer: the C++ tests, then a Python
 # smoke run against a sanitized zpm._core. Python itself is not instrumented,
@@ -94,6 +94,22 @@ sanitize: $(VENV)/.deps
 	ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  LD_PRELOAD="$$(g++ -print-file-name=libasan.so) $$(g++ -print-file-name=libstdc++.so)" \
 	  PYTHONPATH=build/sanitize/python $(PY) tests/sanitize_smoke.py
+
+# ThreadSanitizer: the C++ thread tests (several threads planning on shared
+# models and worlds, a callback connection), then tests/tsan_smoke.py, the
+# same through the bindings (a CustomChain's Python callback, the spatial
+# bindings), against a TSan-built zpm._core with libtsan preloaded.
+tsan: $(VENV)/.test-deps
+	grep -qs 'CMAKE_GENERATOR:INTERNAL=Ninja' build/tsan/CMakeCache.txt || rm -rf build/tsan
+	cmake -S . -B build/tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+	  -DZPM_TSAN=ON -DZPM_BUILD_TESTS=ON -DZPM_BUILD_PYTHON=ON -DPython_EXECUTABLE=$(abspath $(PY)) \
+	  -Dpybind11_DIR=$$($(PY) -m pybind11 --cmakedir)
+	cmake --build build/tsan -j $(JOBS) --target zpm_thread_tests _core
+	TSAN_OPTIONS=halt_on_error=1 build/tsan/zpm_thread_tests
+	rm -rf build/tsan/python && mkdir -p build/tsan/python && cp -r python/zpm build/tsan/python/ && \
+	  cp build/tsan/_core*.so build/tsan/python/zpm/
+	TSAN_OPTIONS=halt_on_error=1 LD_PRELOAD="$$(g++ -print-file-name=libtsan.so)" \
+	  PYTHONPATH=build/tsan/python $(PY) tests/tsan_smoke.py
 
 demo: install
 	$(PY) -m zpm demo

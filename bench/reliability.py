@@ -51,12 +51,19 @@ def time_limits() -> dict:
             "within_bound": all(r["overshoot_s"] <= r["bound_s"] for r in rows)}
 
 
-def interrupt_latency(repeats: int = 5) -> dict:
+INTERRUPTED_PLANS = {
+    "hop": 'zpm.plan(zpm.scenarios.emplacement(3), time_limit=30.0, attempts=1, connection="hop", alpha=0.01)',
+    "exact": "zpm.plan(zpm.scenarios.swimmer_3d(8), time_limit=30.0, attempts=1)",
+}
+"""Plans that run to their 30 s limit: the hop within a tiny alpha never connects; exact mode, on the 3D
+swimmer, keeps calling the connector (the dof-study solved none of these in 10 s)."""
+
+
+def interrupt_latency(repeats: int = 5, connection: str = "hop") -> dict:
     script = textwrap.dedent(
         """
         import os, signal, threading, time, zpm
         signal.signal(signal.SIGINT, signal.default_int_handler)  # even if started with SIGINT ignored
-        scene = zpm.scenarios.emplacement(3)
         sent = []
         def fire():
             time.sleep(0.3)
@@ -64,18 +71,18 @@ def interrupt_latency(repeats: int = 5) -> dict:
             os.kill(os.getpid(), signal.SIGINT)
         threading.Thread(target=fire).start()
         try:
-            zpm.plan(scene, time_limit=30.0, attempts=1, connection="hop", alpha=0.01)
+            PLAN
         except KeyboardInterrupt:
             print(time.monotonic() - sent[0])
-        print(zpm.plan(scene, seed=0).solved)
+        print(zpm.plan(zpm.scenarios.emplacement(3), seed=0).solved)
         """
-    )
+    ).replace("PLAN", INTERRUPTED_PLANS[connection])
     latencies, usable = [], True
     for _ in range(repeats):
         out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60).stdout.split()
         latencies.append(float(out[0]))
         usable &= out[-1] == "True"
-    return {"repeats": repeats, "latency_median_ms": float(np.median(latencies) * 1e3),
+    return {"connection": connection, "repeats": repeats, "latency_median_ms": float(np.median(latencies) * 1e3),
             "latency_max_ms": float(max(latencies) * 1e3), "usable_after": usable}
 
 
@@ -113,7 +120,8 @@ def main() -> int:
     parser.add_argument("--soak", type=int, default=10_000, help="plans in the soak run (default 10000)")
     parser.add_argument("--out", default="bench/results/reliability.json")
     args = parser.parse_args()
-    results = {"time_limits": time_limits(), "interrupt": interrupt_latency(), "threads": threads(),
+    results = {"time_limits": time_limits(), "interrupt": interrupt_latency(),
+               "interrupt_exact": interrupt_latency(connection="exact"), "threads": threads(),
                "soak": soak(args.soak)}
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(json.dumps(results, indent=1))

@@ -13,8 +13,9 @@ finished task becomes one row of the results file as soon as it arrives:
 - ``.csv``: one file, one line per row, flushed as each row arrives.
 
 A rerun with the same results file skips the tasks it already holds
-(resume), so an interrupted sweep (Ctrl-C, a crashed machine) loses at most
-the rows not yet written. A task that raises is a row with ``status``
+(resume), so an interrupted sweep (Ctrl-C, a killed driver, a crashed
+machine) loses at most the rows not yet written; a Parquet part that does not
+parse is set aside (``*.unreadable``) and its tasks run again. A task that raises is a row with ``status``
 ``"failed"`` and the message in ``error``; a worker that dies has its tasks
 rescheduled by Dask, so the sweep still ends with one row per task.
 """
@@ -31,6 +32,7 @@ import platform
 import sys
 import time
 import uuid
+import warnings
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from functools import lru_cache
@@ -271,6 +273,8 @@ class ResultsFile:
             raise ValueError(f"out must end in .parquet or .csv, got {self.path}")
         self.columns = dict(columns)
         self._pending: list[dict] = []
+        if self.path.suffix == ".parquet":
+            _set_aside_unreadable_parts(self.path)
         existing = read_rows(self.path) if self.path.exists() else []
         if existing and list(existing[0]) != list(self.columns):
             raise ValueError(f"{self.path} holds rows of a sweep with other columns ({len(existing[0])}: other "
@@ -329,6 +333,20 @@ class ResultsFile:
                 part.unlink()
 
 
+def _set_aside_unreadable_parts(path: Path) -> None:
+    """Rename parts that do not parse (cut short by a full disk, or by a copy) to ``*.unreadable``: their
+    tasks count as not done, so the sweep reruns them, and compaction leaves them alone."""
+    import pyarrow.parquet as pq
+
+    for part in sorted(path.glob("part-*.parquet")):
+        try:
+            pq.read_metadata(part)
+        except (OSError, ValueError) as error:
+            part.rename(part.with_name(part.name + ".unreadable"))
+            warnings.warn(f"{part}: not a readable Parquet part ({error}); set aside as {part.name}.unreadable, "
+                          "its tasks run again", stacklevel=3)
+
+
 def _schema(columns: Mapping[str, type]):
     import pyarrow as pa
 
@@ -345,8 +363,12 @@ def read_rows(path: Path | str) -> list[dict]:
     if path.suffix == ".parquet":
         import pyarrow.parquet as pq
 
-        parts = sorted(path.glob("part-*.parquet"))
-        rows = [row for part in parts for row in pq.read_table(part).to_pylist()]
+        rows = []
+        for part in sorted(path.glob("part-*.parquet")):
+            try:
+                rows += pq.read_table(part).to_pylist()
+            except (OSError, ValueError) as error:  # pyarrow's ArrowInvalid is a ValueError
+                warnings.warn(f"{part}: not a readable Parquet part, skipped ({error})", stacklevel=2)
     elif path.suffix == ".csv":
         with open(path, newline="") as stream:
             text = stream.read()

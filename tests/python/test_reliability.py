@@ -32,13 +32,15 @@ def test_time_limit_is_honoured(planner, limit):
 
 
 @pytest.mark.timing
-def test_ctrl_c_interrupts_planning_quickly_and_the_process_stays_usable():
+@pytest.mark.parametrize("connection", ["hop", "exact"])
+def test_ctrl_c_interrupts_planning_quickly_and_the_process_stays_usable(connection):
     # The measurement of docs/reliability.md, once: a SIGINT 0.3 s into a 30 s
-    # plan, in a subprocess, then a plan in the same process.
+    # plan, in a subprocess, then a plan in the same process; in exact mode the
+    # connector is what runs when the signal arrives.
     spec = importlib.util.spec_from_file_location("reliability", BENCH / "reliability.py")
     reliability = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(reliability)
-    result = reliability.interrupt_latency(repeats=1)
+    result = reliability.interrupt_latency(repeats=1, connection=connection)
     assert result["latency_max_ms"] < 200 and result["usable_after"], result
 
 

@@ -236,3 +236,41 @@ def test_cell_statistics_and_growth_exponent_recover_a_power_law(tmp_path):
     assert {p.name for p in written} == {"scaling.csv", "scaling.md", "scaling.png", "scaling.pdf"}
     assert "| 51 | 10/30: 10 s, p90 10 s |" in (tmp_path / "scaling.md").read_text()
 
+
+
+def test_a_killed_driver_and_a_truncated_part_are_resumed(tmp_path):
+    """SIGKILL of the driver mid-sweep: the parts it wrote are kept and a rerun runs only the rest; a part
+    cut short (as by a full disk) is set aside with a warning and its tasks run again."""
+    out = tmp_path / "sweep.parquet"
+    grid_args = dict(SLOW, seeds=range(12), time_limit=0.4)
+    script = (f"import zpm.sweeps as s; s.sweep({str(out)!r}, workers=2, progress=False, flush_seconds=0.1, "
+              f"**{grid_args!r})").replace("range(0, 12)", "range(12)")
+    driver = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                              start_new_session=True)
+    try:
+        wait_for(lambda: len(list(out.glob("part-*.parquet"))) >= 2, 120, "two parts")
+        os.kill(driver.pid, signal.SIGKILL)
+        driver.wait(timeout=30)
+    finally:
+        try:
+            os.killpg(driver.pid, signal.SIGKILL)  # the cluster's worker processes, orphaned by the kill
+        except ProcessLookupError:
+            pass
+    kept = read_rows(out)
+    assert 2 <= len(kept) < 12 and all(r["status"] == "ok" for r in kept)
+    parts = sorted(out.glob("part-*.parquet"))
+    cut = parts[0]
+    lost = len(read_rows_of(cut))
+    cut.write_bytes(cut.read_bytes()[: cut.stat().st_size // 2])
+    with pytest.warns(UserWarning, match="set aside"):
+        report = sweep(out, workers=2, progress=False, **grid_args)
+    assert report.ran == 12 - len(kept) + lost and report.skipped == len(kept) - lost
+    rows = read_rows(out)
+    assert sorted(r["seed"] for r in rows) == list(range(12)) and all(r["status"] == "ok" for r in rows)
+    assert (out / (cut.name + ".unreadable")).exists()
+
+
+def read_rows_of(part: Path) -> list[dict]:
+    import pyarrow.parquet as pq
+
+    return pq.read_table(part).to_pylist()
