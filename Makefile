@@ -33,17 +33,18 @@ $(VENV)/.deps:
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
 	$(PY) -m pip install -q "scikit-build-core>=0.8" "pybind11>=2.11" numpy matplotlib tqdm dask distributed pyarrow \
-	  toppra "mujoco>=3.3,<4" viser
+	  toppra "mujoco>=3.3,<4" viser example-robot-data
 	touch $@
 
 # Test-only: the oracles (Pinocchio, MuJoCo; MuJoCo 4's wheel is a shell around
 # separate mujoco-core/studio wheels, so 3.x), the test runners, and Chromium,
-# whose headless screenshots check the viewer. TOPP-RA, MuJoCo and viser are
-# also the [sim] and [viewer] extras, which deps installs for the README's examples.
+# whose headless screenshots check the viewer. TOPP-RA, MuJoCo, viser and
+# example-robot-data (the satellite's Panda) are also the [sim], [viewer] and
+# [robots] extras, which deps installs for the README's examples.
 test-deps: $(VENV)/.test-deps
 $(VENV)/.test-deps: $(VENV)/.deps
 	$(call apt_install,chromium)
-	$(PY) -m pip install -q pytest pytest-xdist scipy hypothesis pin example-robot-data
+	$(PY) -m pip install -q pytest pytest-xdist scipy hypothesis pin
 	touch $@
 
 # One Release build serves the package and the C++ tests: make ctest adds the
