@@ -79,6 +79,7 @@ add_library(zpm_core STATIC
   cpp/src/zpm_steering.cpp
   cpp/src/zpm_connector.cpp
   cpp/src/zpm_singularity.cpp
+  cpp/src/brackets.cpp
   cpp/src/zpm_smoothing.cpp
   cpp/src/zpm_rrt.cpp
   cpp/src/planning.cpp

@@ -6,6 +6,7 @@
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "zpm/base_integration.hpp"
+#include "zpm/brackets.hpp"
 #include "zpm/chain.hpp"
 #include "zpm/connection.hpp"
 #include "zpm/null_space.hpp"
@@ -166,7 +167,35 @@ void bind_models(py::module_& m) {
             return map.base_displacement(rows);
           },
           py::arg("path"), "Size of the base's motion along the joint path (k, n): translation in the model's length "
-          "scale plus rotation (rad).");
+          "scale plus rotation (rad).")
+      .def(
+          "bracket_geometry",
+          [](const PerturbationMap& map, const py::handle& q_in, double rank_tolerance) {
+            const DoubleArray q = as_double_array(q_in, "theta");
+            return bracket_geometry(map, vector_arg(q, "theta", map.n_joints()), rank_tolerance);
+          },
+          py::arg("theta"), py::arg("rank_tolerance"), "The ZPM's first brackets at theta (zpm/brackets.hpp).")
+      .def(
+          "zpm_distance",
+          [](const PerturbationMap& map, const py::handle& a_in, const py::handle& b_in, double rank_tolerance) {
+            const DoubleArray a = as_double_array(a_in, "a"), b = as_double_array(b_in, "b");
+            return zpm_distance(map, vector_arg(a, "a", map.n_joints()), vector_arg(b, "b", map.n_joints()),
+                                rank_tolerance);
+          },
+          py::arg("a"), py::arg("b"), py::arg("rank_tolerance"),
+          "Sub-Riemannian distance estimate from a to b (zpm/brackets.hpp).");
+
+  py::class_<BracketGeometry>(m, "BracketGeometry", "The ZPM's first brackets at a shape.")
+      .def_readonly("missing", &BracketGeometry::missing, "Rank of the selected rows: directions the ZPM lacks.")
+      .def_readonly("rank", &BracketGeometry::rank, "Rank of the brackets' vertical parts.")
+      .def_readonly("basis", &BracketGeometry::basis, "Orthonormal ZPM basis N (n, k).")
+      .def_readonly("vertical", &BracketGeometry::vertical, "F (n, k (k - 1) / 2), pairs (0,1), (0,2), ...")
+      .def_readonly("singular_values", &BracketGeometry::singular_values, "Of F, descending.");
+  py::class_<ZpmDistance>(m, "ZpmDistance", "A sub-Riemannian distance estimate.")
+      .def_readonly("horizontal", &ZpmDistance::horizontal, "|N N^T (b - a)| (rad).")
+      .def_readonly("vertical", &ZpmDistance::vertical, "|S+ S (b - a)| (rad).")
+      .def_readonly("loop", &ZpmDistance::loop, "Length of a loop closing the vertical gap (rad; inf if unreached).")
+      .def_property_readonly("total", &ZpmDistance::total, "horizontal + loop (rad).");
 
   py::class_<Model, PerturbationMap, ModelPtr>(m, "PerturbationModel",
                               "A chain with its perturbation map P(theta): joint rates to base body velocity.")

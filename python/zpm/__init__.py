@@ -2,6 +2,7 @@
 
 from importlib.metadata import PackageNotFoundError, version
 
+from .brackets import BracketCurvature, bracket_curvature, zpm_distance
 from .collision import CollisionWorld, JointLimits, SpatialCollisionWorld
 from .exact_connection import ZpmConnection, connect_on_zpm
 from .integration import DEFAULT_MAX_STEP, integrate_base
@@ -43,6 +44,8 @@ except PackageNotFoundError:  # running from a source tree
     __version__ = "0.0.0+unknown"
 
 __all__ = [
+    "BracketCurvature",
+    "bracket_curvature",
     "COMPONENTS",
     "ChainModel",
     "check_parameters",
@@ -81,5 +84,6 @@ __all__ = [
     "Tracker",
     "Trajectory",
     "ZpmConnection",
+    "zpm_distance",
     "__version__",
 ]

@@ -70,3 +70,11 @@ def as_real(value, name: str) -> float:
     if not np.isfinite(number):
         raise ValueError(f"{name} must be finite, got {number}")
     return number
+
+
+def as_rank_tolerance(value) -> float:
+    """``value`` as a rank tolerance: a float in (0, 1), singular values below it times the largest counting as zero."""
+    value = as_positive(value, "rank_tolerance")
+    if value >= 1.0:
+        raise ValueError(f"rank_tolerance must be below 1, got {value}")
+    return value

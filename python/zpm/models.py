@@ -18,7 +18,7 @@ from typing import Callable, Sequence
 import numpy as np
 
 from . import _core
-from ._validation import as_array, as_int, as_positive
+from ._validation import as_array, as_int, as_positive, as_rank_tolerance
 
 COMPONENTS = ("x", "y", "psi")
 MAX_LINKS = 100_000
@@ -146,11 +146,11 @@ class ChainModel:
         ``(n_joints, n_joints - r)`` with ``r`` the rank (see :meth:`zpm_rank`);
         ``(n, 0)`` where no motion is free of perturbation.
         """
-        return self._core.zpm_basis(theta, self._tolerance(rank_tolerance))
+        return self._core.zpm_basis(theta, as_rank_tolerance(rank_tolerance))
 
     def zpm_rank(self, theta, rank_tolerance: float = DEFAULT_RANK_TOLERANCE) -> int:
         """Numerical rank of the selected rows of P(theta); below their count at singular shapes."""
-        return self._core.zpm_rank(theta, self._tolerance(rank_tolerance))
+        return self._core.zpm_rank(theta, as_rank_tolerance(rank_tolerance))
 
     def isolated_on_zpm(self, theta, rank_tolerance: float = DEFAULT_RANK_TOLERANCE) -> bool:
         """Whether ``theta`` is an isolated point of the ZPM: no zero-perturbation motion reaches it.
@@ -163,7 +163,7 @@ class ChainModel:
         U-shape folded at both ends of its base link is one; the straight
         shape is singular but not isolated.
         """
-        return self._core.isolated_on_zpm(theta, self._tolerance(rank_tolerance))
+        return self._core.isolated_on_zpm(theta, as_rank_tolerance(rank_tolerance))
 
     def project_onto_zpm(self, theta, delta, rank_tolerance: float = DEFAULT_RANK_TOLERANCE) -> np.ndarray:
         """Orthogonal projection of a joint displacement onto the ZPM at ``theta``.
@@ -185,7 +185,7 @@ class ChainModel:
             rank, the projection onto the SVD basis of :meth:`zpm_basis`.
         """
         if type(rank_tolerance) is not float:  # the core checks a float's range itself
-            rank_tolerance = self._tolerance(rank_tolerance)
+            rank_tolerance = as_rank_tolerance(rank_tolerance)
         return self._core.project_onto_zpm(theta, delta, rank_tolerance)
 
     def link_poses(self, theta) -> np.ndarray:
@@ -202,13 +202,6 @@ class ChainModel:
         Rows are (left x, left y, right x, right y).
         """
         return self._chain.hand_jacobian(theta)
-
-    @staticmethod
-    def _tolerance(rank_tolerance) -> float:
-        value = as_positive(rank_tolerance, "rank_tolerance")
-        if value >= 1.0:
-            raise ValueError(f"rank_tolerance must be below 1, got {value}")
-        return value
 
     def _parameter(self, name: str) -> float:
         return self._core.parameters[name]
