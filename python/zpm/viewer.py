@@ -192,7 +192,8 @@ def view(scene, path=None, *, execution=None, port: int | None = None, host: str
     execution : zpm.Execution, optional
         A simulated execution (:func:`zpm.simulate`) to play instead: the base moves as MuJoCo moved it.
     port : int, optional
-        The server's port (default: a free one).
+        The server's port (default: a free one). If it is taken, viser serves on the next free one:
+        :attr:`Viewer.url` says where.
     host : str
         The address it listens on (default loopback only).
 
