@@ -74,11 +74,12 @@ test: ctest pytest sanitize tsan
 # needs it loaded first); leak checking is off there, CPython keeps objects at
 # exit. -O1 -g1: AddressSanitizer's advice, with line tables for its stack
 # traces, and a faster build than -O2 -g.
-# Not sanitized: the bench and examples, and four slow tests: the connector's
+# Not sanitized: the bench and examples, and five slow tests: the connector's
 # statistics over 16, 20 and 40 random pairs, through the paths its other
-# tests take once, and the hop test, whose time goes to its own Euler
-# reference, not to the planner.
-SANITIZE_SKIP := bench|example|ConnectsRandomPairs|AbandonsCurvesThatCollide|AbandonsSolvesThatStall|HopModeTakesTheHop
+# tests take once, the hop test, whose time goes to its own Euler reference,
+# not to the planner, and the 3D plan among obstacles (117 s sanitized), whose
+# code paths the other spatial planning and collision tests take.
+SANITIZE_SKIP := bench|example|ConnectsRandomPairs|AbandonsCurvesThatCollide|AbandonsSolvesThatStall|HopModeTakesTheHop|AmongObstacles
 SAN_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # Ninja, not make: it compiles the tests' and the bindings' objects beside the
 # core's, where make builds one target after another.
@@ -88,7 +89,7 @@ sanitize: $(VENV)/.deps
 	  -DZPM_SANITIZE=ON -DZPM_BUILD_TESTS=ON \
 	  -DZPM_BUILD_PYTHON=ON -DPython_EXECUTABLE=$(abspath $(PY)) \
 	  -Dpybind11_DIR=$$($(PY) -m pybind11 --cmakedir)
-	cmake --build build/sanitize -j $(JOBS) --target zpm_tests zpm_allocation_tests _core  # not the bench or examples
+	cmake --build build/sanitize -j $(JOBS) --target zpm_tests zpm_allocation_tests zpm_thread_tests _core  # not the bench or examples
 	cd build/sanitize && $(SAN_ENV) ctest --output-on-failure -j $(JOBS) -E '$(SANITIZE_SKIP)'
 	rm -rf build/sanitize/python && mkdir -p build/sanitize/python && cp -r python/zpm build/sanitize/python/ && \
 	  cp build/sanitize/_core*.so build/sanitize/python/zpm/
