@@ -273,9 +273,7 @@ class ResultsFile:
             raise ValueError(f"out must end in .parquet or .csv, got {self.path}")
         self.columns = dict(columns)
         self._pending: list[dict] = []
-        if self.path.suffix == ".parquet":
-            _set_aside_unreadable_parts(self.path)
-        existing = read_rows(self.path) if self.path.exists() else []
+        existing = read_rows(self.path, set_aside=True) if self.path.exists() else []
         if existing and list(existing[0]) != list(self.columns):
             raise ValueError(f"{self.path} holds rows of a sweep with other columns ({len(existing[0])}: other "
                              "swept parameters); write this sweep to another file")
@@ -333,20 +331,6 @@ class ResultsFile:
                 part.unlink()
 
 
-def _set_aside_unreadable_parts(path: Path) -> None:
-    """Rename parts that do not parse (cut short by a full disk, or by a copy) to ``*.unreadable``: their
-    tasks count as not done, so the sweep reruns them, and compaction leaves them alone."""
-    import pyarrow.parquet as pq
-
-    for part in sorted(path.glob("part-*.parquet")):
-        try:
-            pq.read_metadata(part)
-        except (OSError, ValueError) as error:
-            part.rename(part.with_name(part.name + ".unreadable"))
-            warnings.warn(f"{part}: not a readable Parquet part ({error}); set aside as {part.name}.unreadable, "
-                          "its tasks run again", stacklevel=3)
-
-
 def _schema(columns: Mapping[str, type]):
     import pyarrow as pa
 
@@ -354,10 +338,14 @@ def _schema(columns: Mapping[str, type]):
     return pa.schema([(name, types[kind]) for name, kind in columns.items()])
 
 
-def read_rows(path: Path | str) -> list[dict]:
+def read_rows(path: Path | str, set_aside: bool = False) -> list[dict]:
     """Every row of a sweep's results file (Parquet folder or CSV), in column order, one per task.
 
-    Missing values are None; CSV text is converted to each column's type.
+    Missing values are None; CSV text is converted to each column's type. A
+    Parquet part that does not parse (cut short by a full disk, or by a copy)
+    is skipped with a warning; with ``set_aside`` it is also renamed
+    ``*.unreadable``, so that a resumed sweep reruns its tasks and compaction
+    leaves it alone.
     """
     path = Path(path)
     if path.suffix == ".parquet":
@@ -368,7 +356,12 @@ def read_rows(path: Path | str) -> list[dict]:
             try:
                 rows += pq.read_table(part).to_pylist()
             except (OSError, ValueError) as error:  # pyarrow's ArrowInvalid is a ValueError
-                warnings.warn(f"{part}: not a readable Parquet part, skipped ({error})", stacklevel=2)
+                if set_aside:
+                    part.rename(part.with_name(part.name + ".unreadable"))
+                    warnings.warn(f"{part}: not a readable Parquet part ({error}); set aside as "
+                                  f"{part.name}.unreadable, its tasks run again", stacklevel=3)
+                else:
+                    warnings.warn(f"{part}: not a readable Parquet part, skipped ({error})", stacklevel=2)
     elif path.suffix == ".csv":
         with open(path, newline="") as stream:
             text = stream.read()
