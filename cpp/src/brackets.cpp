@@ -56,12 +56,6 @@ Brackets brackets_at(const PerturbationMap& map, const Eigen::VectorXd& q, doubl
   for (int i = 0, column = 0; i < k; ++i)
     for (int j = i + 1; j < k; ++j, ++column)
       g.vertical.col(column) = out.s_pinv * (along[j] * g.basis.col(i) - along[i] * g.basis.col(j));
-  if (g.vertical.cols() > 0) {
-    g.singular_values = Eigen::JacobiSVD<Eigen::MatrixXd>(g.vertical).singularValues();
-    g.rank = g.singular_values(0) > 0.0
-                 ? static_cast<int>((g.singular_values.array() > kBracketRankTolerance * g.singular_values(0)).count())
-                 : 0;
-  }
   return out;
 }
 
@@ -71,7 +65,14 @@ BracketGeometry bracket_geometry(const PerturbationMap& map, const Eigen::Ref<co
                                  double rank_tolerance) {
   require_size("q", q.size(), map.n_joints());
   require_finite("q", q);
-  return brackets_at(map, q, rank_tolerance).geometry;
+  BracketGeometry g = brackets_at(map, q, rank_tolerance).geometry;
+  if (g.vertical.cols() > 0) {  // not in brackets_at: zpm_distance needs no rank
+    g.singular_values = Eigen::JacobiSVD<Eigen::MatrixXd>(g.vertical).singularValues();
+    g.rank = g.singular_values(0) > 0.0
+                 ? static_cast<int>((g.singular_values.array() > kBracketRankTolerance * g.singular_values(0)).count())
+                 : 0;
+  }
+  return g;
 }
 
 ZpmDistance zpm_distance(const PerturbationMap& map, const Eigen::Ref<const Eigen::VectorXd>& a,

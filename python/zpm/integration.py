@@ -53,3 +53,13 @@ def integrate_base(model: ChainModel, path, base_pose=(0.0, 0.0, 0.0), max_step:
     if not substeps <= MAX_SUBSTEPS:
         raise ValueError(f"path is too long for max_step={step:g}: {substeps:.3g} substeps (at most {MAX_SUBSTEPS:g})")
     return _core.integrate_base(model._core, path, base_pose, step)
+
+
+def planar_pose_matrix(pose) -> np.ndarray:
+    """Homogeneous 4 x 4 matrices of planar poses ``(x, y, psi)`` (shape (..., 3)), in the z = 0 plane: (..., 4, 4)."""
+    pose = np.asarray(pose, dtype=float)
+    c, s = np.cos(pose[..., 2]), np.sin(pose[..., 2])
+    g = np.zeros(pose.shape[:-1] + (4, 4))
+    g[..., 0, 0], g[..., 0, 1], g[..., 1, 0], g[..., 1, 1] = c, -s, s, c
+    g[..., 0, 3], g[..., 1, 3], g[..., 2, 2], g[..., 3, 3] = pose[..., 0], pose[..., 1], 1.0, 1.0
+    return g

@@ -64,7 +64,6 @@ class _Panel:
         ax.computed_zorder = False  # the base frame and trace drawn over the meshes, which hide the base otherwise
         e, a = np.deg2rad(elevation), np.deg2rad(azimuth)
         self._light = np.array([np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)])
-        self._faces = [part.faces for part in geometry.parts]
         self._colours = np.vstack([np.tile(np.asarray(part.colour) / 255.0, (len(part.faces), 1))
                                    for part in geometry.parts])
         self._mesh = Poly3DCollection([], edgecolor="none", linewidth=0.0, zorder=1)
@@ -76,8 +75,7 @@ class _Panel:
 
     def draw(self, frame: int) -> None:
         poses = self.motion.body_poses[frame]
-        triangles = np.concatenate([world_vertices(part, poses)[faces]
-                                    for part, faces in zip(self.geometry.parts, self._faces)])
+        triangles = np.concatenate([world_vertices(part, poses)[part.faces] for part in self.geometry.parts])
         normals = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
         lengths = np.linalg.norm(normals, axis=1)
         cosine = np.abs(normals @ self._light) / np.where(lengths > 0.0, lengths, 1.0)

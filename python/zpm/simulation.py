@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._validation import as_int, as_positive, as_positive_per_joint, as_real
+from .integration import planar_pose_matrix
 from .metrics import body_length
 from .models import COMPONENTS, FreeFloatingChain, ViscousChain
 from .robots import SPATIAL_COMPONENTS, FreeFloatingRobot, rotation_vector
@@ -275,16 +276,13 @@ class _Plant:
 
     def base_pose(self, data=None) -> np.ndarray:
         data = self.data if data is None else data
+        if not self.spatial:
+            return planar_pose_matrix(data.qpos[:3])
         pose = np.eye(4)
-        if self.spatial:
-            rotation = np.zeros(9)
-            self.mujoco.mju_quat2Mat(rotation, data.qpos[3:7])
-            pose[:3, :3] = rotation.reshape(3, 3)
-            pose[:3, 3] = data.qpos[:3]
-        else:
-            c, s = np.cos(data.qpos[2]), np.sin(data.qpos[2])
-            pose[:2, :2] = [[c, -s], [s, c]]
-            pose[:2, 3] = data.qpos[:2]
+        rotation = np.zeros(9)
+        self.mujoco.mju_quat2Mat(rotation, data.qpos[3:7])
+        pose[:3, :3] = rotation.reshape(3, 3)
+        pose[:3, 3] = data.qpos[:3]
         return pose
 
     def joint_inertia(self, data) -> np.ndarray:

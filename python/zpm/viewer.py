@@ -69,7 +69,7 @@ class Viewer:
             name = f"/world/{part.name}" if part.body < 0 else f"/robot/body_{part.body}/{part.name}"
             scene.add_mesh_simple(name, part.vertices, part.faces, color=part.colour, side="double")
         size = 0.2 * geometry.length_scale
-        self._base = scene.add_frame("/base_frame", axes_length=size, axes_radius=0.04 * size)
+        scene.add_frame(f"/robot/body_{shown.base}/base_frame", axes_length=size, axes_radius=0.04 * size)
         tip = shown.body_poses[:, -1, :3, 3]
         if len(tip) > 1:
             scene.add_spline_catmull_rom("/trace", points=tip, color=(120, 120, 120), thickness=2.0,
@@ -152,8 +152,6 @@ class Viewer:
             with self._server.atomic():
                 for handle, pose in zip(self._bodies, poses):
                     handle.position, handle.wxyz = pose[:3, 3], rotation_quaternion(pose[:3, :3])
-                base = self.motion.base_poses[frame]
-                self._base.position, self._base.wxyz = base[:3, 3], rotation_quaternion(base[:3, :3])
                 if move_slider:
                     self._slider.value = float(self.motion.t[frame] - self.motion.t[0])
             self._server.flush()
@@ -188,7 +186,7 @@ def view(scene, path=None, *, execution=None, port: int | None = None, host: str
     path : array_like (k, n), zpm.PlanResult or zpm.Trajectory, optional
         Shapes to play, linear between rows (a path plays at 1 rad/s of joint-space arc length, a
         trajectory in its own time); the base moves as integrated along them. Default: the scene at
-        rest at zero.
+        rest in its goal shape (zero for a robot alone).
     execution : zpm.Execution, optional
         A simulated execution (:func:`zpm.simulate`) to play instead: the base moves as MuJoCo moved it.
     port : int, optional

@@ -18,7 +18,8 @@ import numpy as np
 
 from ._validation import as_array, as_int
 from .collision import CollisionWorld, SpatialCollisionWorld
-from .integration import integrate_base
+from .integration import integrate_base, planar_pose_matrix
+from .metrics import body_length
 from .models import ChainModel
 from .robots import FreeFloatingRobot
 
@@ -84,7 +85,6 @@ class SceneGeometry:
     robot: FreeFloatingRobot | ChainModel
     parts: tuple[Part, ...]
     base_pose: np.ndarray
-    link_radius: float
     rest: np.ndarray
 
     @property
@@ -98,18 +98,14 @@ class SceneGeometry:
     @property
     def length_scale(self) -> float:
         """The robot's size: reach for a 3D robot, body length for a planar chain."""
-        return self.robot.length_scale if self.spatial else self.robot.link_length * self.robot.n_links
+        return self.robot.length_scale if self.spatial else body_length(self.robot)
 
     def body_poses(self, q: np.ndarray, base_poses: np.ndarray) -> np.ndarray:
         """World poses of every body, (k, n_bodies, 4, 4), for shapes ``q`` (k, n) and world base poses (k, 4, 4)."""
         if self.spatial:
             local = np.stack([self.robot.body_poses(row) for row in q])
             return base_poses[:, None] @ local
-        links = np.stack([self.robot.link_poses(row) for row in q])
-        local = np.zeros(links.shape[:2] + (4, 4))
-        c, s = np.cos(links[..., 2]), np.sin(links[..., 2])
-        local[..., 0, 0], local[..., 0, 1], local[..., 1, 0], local[..., 1, 1] = c, -s, s, c
-        local[..., 0, 3], local[..., 1, 3], local[..., 2, 2], local[..., 3, 3] = links[..., 0], links[..., 1], 1.0, 1.0
+        local = planar_pose_matrix(np.stack([self.robot.link_poses(row) for row in q]))
         return base_poses[:, None] @ local
 
     def path_motion(self, path) -> Motion:
@@ -123,7 +119,7 @@ class SceneGeometry:
             rows = np.column_stack([np.interp(s, arc, path[:, j]) for j in range(self.n_joints)])
         else:
             s, rows = arc[:1], path[:1]
-        frames = np.unique(np.linspace(0, len(s) - 1, min(len(s), MAX_FRAMES)).round().astype(int))
+        frames = _frames(len(s))
         base = self._integrated_base(rows)
         return Motion(s[frames], "rad", rows[frames], self.body_poses(rows[frames], base[frames]), self._base_body)
 
@@ -138,7 +134,7 @@ class SceneGeometry:
             world = self._integrated_base(q)
         else:
             world = self._world_base() @ as_array(base_poses, "base_pose", (len(t), 4, 4))
-        frames = np.unique(np.linspace(0, len(t) - 1, min(len(t), MAX_FRAMES)).round().astype(int))
+        frames = _frames(len(t))
         return Motion(t[frames], "s", q[frames], self.body_poses(q[frames], world[frames]), self._base_body)
 
     @property
@@ -148,20 +144,17 @@ class SceneGeometry:
     def _world_base(self) -> np.ndarray:
         if self.spatial:
             return self.base_pose
-        return _planar_pose(self.base_pose)
+        return planar_pose_matrix(self.base_pose)
 
     def _integrated_base(self, rows: np.ndarray) -> np.ndarray:
         if self.spatial:
             return self.robot.integrate_base(rows, self.base_pose)
-        return np.stack([_planar_pose(pose) for pose in integrate_base(self.robot, rows, self.base_pose)])
+        return planar_pose_matrix(integrate_base(self.robot, rows, self.base_pose))
 
 
-def _planar_pose(pose) -> np.ndarray:
-    x, y, psi = pose
-    g = np.eye(4)
-    g[:2, :2] = [[np.cos(psi), -np.sin(psi)], [np.sin(psi), np.cos(psi)]]
-    g[:2, 3] = x, y
-    return g
+def _frames(count: int, at_most: int = MAX_FRAMES) -> np.ndarray:
+    """At most ``at_most`` indices into ``count`` samples, evenly spread, first and last included."""
+    return np.unique(np.linspace(0, count - 1, min(count, at_most)).round().astype(int))
 
 
 def scene_geometry(scene) -> SceneGeometry:
@@ -185,10 +178,10 @@ def scene_geometry(scene) -> SceneGeometry:
             base_pose = np.asarray(world.base_pose)
             parts += [_shape_part(f"obstacle_{k}", shape, OBSTACLE_COLOUR, -1)
                       for k, shape in enumerate(world.obstacles)]
-        return SceneGeometry(model, tuple(parts), base_pose, 0.0, _rest(scene, model))
+        return SceneGeometry(model, tuple(parts), base_pose, _rest(scene, model))
     if isinstance(model, ChainModel):
         planar = isinstance(world, CollisionWorld)
-        radius = world.link_radius if planar else 0.02 * model.link_length * model.n_links
+        radius = world.link_radius if planar else 0.02 * body_length(model)
         height = 2.0 * radius
         parts = [Part(f"link_{i}", _stadium(model.link_length, radius, height),
                       _stadium_faces(), BASE_COLOUR if i == model.base_link else ROBOT_COLOUR, i)
@@ -201,7 +194,7 @@ def scene_geometry(scene) -> SceneGeometry:
             vertices, faces = _sphere(1.5 * radius)
             parts.append(Part(f"target_{k}", vertices + [target[0], target[1], 0.0], faces, TARGET_COLOUR, -1))
         base_pose = np.asarray(world.base_pose if planar else getattr(scene, "base_pose", (0.0, 0.0, 0.0)))
-        return SceneGeometry(model, tuple(parts), base_pose, radius, _rest(scene, model))
+        return SceneGeometry(model, tuple(parts), base_pose, _rest(scene, model))
     raise ValueError("scene must be a zpm scenario, a CollisionWorld, a SpatialCollisionWorld, a FreeFloatingRobot "
                      f"or a chain model, got {type(scene).__name__}")
 
@@ -386,6 +379,6 @@ def bounds(geometry: SceneGeometry, motion: Motion, samples: int = 12) -> tuple[
     """Lower and upper corners of everything drawn, over ``samples`` frames of the motion."""
     samples = as_int(samples, "samples", minimum=1, maximum=10_000)
     points = [world_vertices(part, motion.body_poses[k]) for k in
-              np.unique(np.linspace(0, len(motion.t) - 1, samples).round().astype(int)) for part in geometry.parts]
+              _frames(len(motion.t), samples) for part in geometry.parts]
     points = np.vstack(points + [motion.base_poses[:, :3, 3]])
     return points.min(axis=0), points.max(axis=0)

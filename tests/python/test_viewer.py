@@ -36,11 +36,9 @@ def robot_points(scene, path, frame_end: bool) -> np.ndarray:
     poses = base @ robot.body_poses(q)
     points = []
     for shape in robot.collision_shapes:
-        local = np.asarray(shape.vertices) if str(shape.kind).endswith("mesh") else None
-        if local is None:
-            continue
-        g = poses[shape.body] @ np.asarray(shape.placement)
-        points.append(local @ g[:3, :3].T + g[:3, 3])
+        if str(shape.kind).endswith("mesh"):
+            g = poses[shape.body] @ np.asarray(shape.placement)
+            points.append(np.asarray(shape.vertices) @ g[:3, :3].T + g[:3, 3])
     return np.vstack(points)
 
 
