@@ -13,7 +13,7 @@ DEBIAN_PACKAGES := g++ make cmake pkg-config python3-venv python3-dev \
 SOURCES := $(shell find cpp python -type f -not -name '*.pyc') CMakeLists.txt pyproject.toml
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps test-deps install ctest pytest test sanitize tsan demo bench clean
+.PHONY: all deps test-deps install ctest pytest docs test sanitize tsan demo bench clean
 
 all: install
 
@@ -37,14 +37,15 @@ $(VENV)/.deps:
 	touch $@
 
 # Test-only: the oracles (Pinocchio, MuJoCo; MuJoCo 4's wheel is a shell around
-# separate mujoco-core/studio wheels, so 3.x), the test runners, and Chromium,
-# whose headless screenshots check the viewer. TOPP-RA, MuJoCo, viser and
-# example-robot-data (the satellite's Panda) are also the [sim], [viewer] and
-# [robots] extras, which deps installs for the README's examples.
+# separate mujoco-core/studio wheels, so 3.x), the test runners, Chromium,
+# whose headless screenshots check the viewer, and the docs' tools (Sphinx,
+# MyST, Breathe, Doxygen: make test builds the site). TOPP-RA, MuJoCo, viser
+# and example-robot-data (the satellite's Panda) are also the [sim], [viewer]
+# and [robots] extras, which deps installs for the docs' examples.
 test-deps: $(VENV)/.test-deps
 $(VENV)/.test-deps: $(VENV)/.deps
-	$(call apt_install,chromium)
-	$(PY) -m pip install -q pytest pytest-xdist scipy hypothesis pin
+	$(call apt_install,chromium doxygen)
+	$(PY) -m pip install -q pytest pytest-xdist scipy hypothesis pin sphinx myst-parser breathe furo
 	touch $@
 
 # One Release build serves the package and the C++ tests: make ctest adds the
@@ -66,7 +67,14 @@ pytest: install $(VENV)/.test-deps
 	$(PY) -m pytest -q -n $(JOBS) --dist loadgroup -m "not timing"
 	$(PY) -m pytest -q -m timing
 
-test: ctest pytest sanitize tsan
+# The documentation site (docs/, Sphinx and MyST; the C++ API through Doxygen's
+# XML and Breathe) into build/docs/html, warnings as errors. Its examples run
+# as tests in make pytest (tests/python/test_docs.py).
+docs: install $(VENV)/.test-deps
+	mkdir -p build/docs && cd docs && doxygen Doxyfile
+	$(PY) -m sphinx -E -W --keep-going -q -b html docs build/docs/html
+
+test: ctest pytest docs sanitize tsan
 
 # AddressSanitizer + UndefinedBehaviorSanitizer: the C++ tests, then a Python
 # smoke run against a sanitized zpm._core. Python itself is not instrumented,

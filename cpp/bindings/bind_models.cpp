@@ -192,8 +192,8 @@ void bind_models(py::module_& m) {
       .def_readonly("vertical", &BracketGeometry::vertical, "F (n, k (k - 1) / 2), pairs (0,1), (0,2), ...")
       .def_readonly("singular_values", &BracketGeometry::singular_values, "Of F, descending.");
   py::class_<ZpmDistance>(m, "ZpmDistance", "A sub-Riemannian distance estimate.")
-      .def_readonly("horizontal", &ZpmDistance::horizontal, "|N N^T (b - a)| (rad).")
-      .def_readonly("vertical", &ZpmDistance::vertical, "|S+ S (b - a)| (rad).")
+      .def_readonly("horizontal", &ZpmDistance::horizontal, "``|N N^T (b - a)|`` (rad).")
+      .def_readonly("vertical", &ZpmDistance::vertical, "``|S+ S (b - a)|`` (rad).")
       .def_readonly("loop", &ZpmDistance::loop, "Length of a loop closing the vertical gap (rad; inf if unreached).")
       .def_property_readonly("total", &ZpmDistance::total, "horizontal + loop (rad).");
 

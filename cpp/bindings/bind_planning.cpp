@@ -110,7 +110,7 @@ void bind_planning(py::module_& m) {
       .def_property_readonly("connected", &Connection::connected, "On b within tolerance and valid throughout.")
       .def_readonly("path", &Connection::path, "(k, n_joints) from a; the last row within endpoint_error of b.")
       .def_readonly("arc_length", &Connection::arc_length, "Arc length of path (rad).")
-      .def_readonly("endpoint_error", &Connection::endpoint_error, "|last row - b| of the best curve (rad).")
+      .def_readonly("endpoint_error", &Connection::endpoint_error, "``|last row - b|`` of the best curve (rad).")
       .def_readonly("iterations", &Connection::iterations, "Levenberg-Marquardt iterations over all guesses.")
       .def_readonly("guesses", &Connection::guesses, "Initial guesses tried.");
   m.def(

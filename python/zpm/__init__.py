@@ -18,8 +18,10 @@ from .trajectory import Trajectory, time_parametrize
 def __getattr__(name: str):
     # zpm.sweep is imported on first use: it brings in the experiments and, when run, Dask.
     if name == "sweep":
-        from .sweeps import sweep
-
+        try:
+            from .sweeps import sweep
+        except ImportError as missing:
+            raise ImportError(f"zpm.sweep needs {missing.name} (pip install 'zpm[experiments]')") from None
         return sweep
     # zpm.simulate and its controllers are imported on first use: they need MuJoCo (the [sim] extra).
     if name in ("simulate", "mujoco_model", "PDServo", "Tracker", "Execution", "SimulationDiverged", "Fluid"):

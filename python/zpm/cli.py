@@ -11,6 +11,13 @@ from pathlib import Path
 
 import numpy as np
 
+try:
+    import matplotlib  # noqa: F401
+    import tqdm  # noqa: F401
+except ImportError as missing:
+    raise SystemExit(f"zpm: the command line needs the [experiments] extra ({missing.name} is not installed): "
+                     "pip install 'zpm[experiments]'") from None
+
 from . import (__version__, benchmark, dof_study, execution_study, experiments, reynolds_study, scaling, scenarios,
                sweeps, tvlqr)
 from .drawing import draw

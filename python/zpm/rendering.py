@@ -122,8 +122,10 @@ def render(scene, path, file: str | os.PathLike, *, frames: int | Sequence[float
         For a scene that is not one, a path of another joint count, both or neither of path and
         execution, frames that are not a count or fractions, or another file type.
     """
-    import matplotlib
-
+    try:
+        import matplotlib
+    except ImportError:
+        raise ImportError("zpm.render needs matplotlib (pip install 'zpm[viz]')") from None
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 

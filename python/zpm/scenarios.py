@@ -48,6 +48,8 @@ class Scenario:
     base_pose : array_like, shape (3,)
         World pose of the base at the start (and while collision checking).
 
+    Notes
+    -----
     Every attribute is read-only (arrays are read-only views); use
     :meth:`replace` for a changed copy. ``world`` is the
     :class:`~zpm.CollisionWorld` built from the scene.

@@ -58,6 +58,10 @@ class Trajectory:
     joint_names: tuple[str, ...]
 
     def __post_init__(self):
+        names = self.joint_names
+        if not isinstance(names, (list, tuple)) or not all(isinstance(name, str) for name in names):
+            raise ValueError(f"joint_names must be a sequence of strings, got {names!r}")
+        object.__setattr__(self, "joint_names", tuple(names))
         k = len(self.t)
         for name in ("q", "qd", "qdd"):
             value = getattr(self, name)
