@@ -183,7 +183,17 @@ void bind_models(py::module_& m) {
                                 rank_tolerance);
           },
           py::arg("a"), py::arg("b"), py::arg("rank_tolerance"),
-          "Sub-Riemannian distance estimate from a to b (zpm/brackets.hpp).");
+          "Sub-Riemannian distance estimate from a to b (zpm/brackets.hpp).")
+      .def(
+          "time_selected_rows",
+          [](const PerturbationMap& map, const py::handle& q_in, int calls, int batches) {
+            const DoubleArray q = as_double_array(q_in, "theta");
+            const auto theta = vector_arg(q, "theta", map.n_joints());
+            py::gil_scoped_release release;
+            return time_selected_rows(map, theta, calls, batches);
+          },
+          py::arg("theta"), py::arg("calls"), py::arg("batches"),
+          "Median seconds per evaluation of P's selected rows at theta, in C++.");
 
   py::class_<BracketGeometry>(m, "BracketGeometry", "The ZPM's first brackets at a shape.")
       .def_readonly("missing", &BracketGeometry::missing, "Rank of the selected rows: directions the ZPM lacks.")

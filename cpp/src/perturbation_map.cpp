@@ -1,9 +1,12 @@
 #include "zpm/perturbation_map.hpp"
 #include "zpm/checks.hpp"
 
+#include <algorithm>
 #include <bitset>
+#include <chrono>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace zpm {
 
@@ -23,6 +26,22 @@ void PerturbationMap::check_query(const Eigen::Ref<const Eigen::VectorXd>& q,
                                   const Eigen::Ref<const Eigen::MatrixXd>& rows) const {
   require_size("q", q.size(), n_joints_);
   require_shape("rows", rows.rows(), rows.cols(), n_selected_, n_joints_);
+}
+
+double time_selected_rows(const PerturbationMap& map, const Eigen::Ref<const Eigen::VectorXd>& q, int calls,
+                          int batches) {
+  if (calls < 1 || batches < 1) throw std::invalid_argument("calls and batches must be at least 1");
+  const std::unique_ptr<PerturbationMap::Scratch> scratch = map.make_scratch();
+  Eigen::MatrixXd rows(map.n_selected(), map.n_joints());
+  map.selected_rows(q, *scratch, rows);  // warm: first-touch of the scratch
+  std::vector<double> seconds(static_cast<std::size_t>(batches));
+  for (double& batch : seconds) {
+    const auto start = std::chrono::steady_clock::now();
+    for (int i = 0; i < calls; ++i) map.selected_rows(q, *scratch, rows);  // virtual, so never elided
+    batch = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / calls;
+  }
+  std::nth_element(seconds.begin(), seconds.begin() + batches / 2, seconds.end());
+  return seconds[static_cast<std::size_t>(batches / 2)];
 }
 
 }  // namespace zpm

@@ -3,15 +3,12 @@
 from __future__ import annotations
 
 import csv
-import os
-import platform
 import time
 from concurrent.futures import ProcessPoolExecutor
-from datetime import datetime, timezone
 from pathlib import Path
 from typing import Callable, Sequence
 
-from ._revision import git_revision
+from ._provenance import provenance
 
 
 def run_study(out: Path, experiment: str, function: Callable[[tuple], list[dict]], tasks: Sequence[tuple],
@@ -31,22 +28,9 @@ def run_tasks(function: Callable[[tuple], list[dict]], tasks: Sequence[tuple], w
     return [row for task in tasks for row in function(task)]
 
 
-def machine() -> dict:
-    """The CPU model and core count of this machine."""
-    cpu = platform.processor()
-    try:
-        with open("/proc/cpuinfo") as info:
-            cpu = next(line.split(":", 1)[1].strip() for line in info if line.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
-    return {"cpu": cpu, "cores": os.cpu_count()}
-
-
 def study_metadata(experiment: str, command: str, started: float) -> dict:
     """The head of a study's JSON: what ran, with which code, when, where and how long."""
-    return {"experiment": experiment, "git_revision": git_revision(), "command": command,
-            "date": datetime.now(timezone.utc).isoformat(timespec="seconds"), **machine(),
-            "wall_seconds": round(time.time() - started, 1)}
+    return {"experiment": experiment, **provenance(command), "wall_seconds": round(time.time() - started, 1)}
 
 
 def load_rows(path: Path) -> list[dict]:

@@ -11,19 +11,17 @@ from __future__ import annotations
 import json
 import math
 import os
-import platform
 import shlex
 import subprocess
 import sys
 import tempfile
 import timeit
-from datetime import datetime, timezone
 from pathlib import Path
 
 import numpy as np
 
-from . import __version__, numpy_reference
-from ._revision import git_revision
+from . import numpy_reference
+from ._provenance import describe, provenance
 from .models import ViscousChain
 from .scenarios import DATA
 
@@ -167,26 +165,6 @@ def python_timings(repeat: int = 7) -> dict:
             "zpm_python_step_s": median_time(lambda: model.project_onto_zpm(theta, target - theta), repeat),
         }
     return out
-
-
-def machine() -> dict:
-    model = "unknown"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                model = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    debian = Path("/etc/debian_version")
-    return {
-        "cpu": model,
-        "cores": os.cpu_count(),
-        "system": platform.platform(),
-        "debian": debian.read_text().strip() if debian.exists() else None,
-        "python": platform.python_version(),
-        "numpy": np.__version__,
-    }
 
 
 def kernel(kernels: list, name: str) -> float:
@@ -352,8 +330,7 @@ def _number(value) -> str:
 def markdown(results: dict) -> str:
     m = results["machine"]
     lines = [
-        f"Measured {results['date']} on {m['cpu']} ({m['cores']} cores), Debian {m['debian']}, "
-        f"zpm {results['zpm_version']} ({results['git_revision']}), with `{results['command']}`.",
+        f"{describe(results)} Debian {m['debian']}, zpm {results['zpm_version']}.",
         "",
         "| target | measured | met |",
         "|---|---|---|",
@@ -394,11 +371,7 @@ def run(out: Path, binary: str | None, seeds: int, time_limit: float, min_time: 
     throughput = sweep_throughput(sweep_plans) if sweep_plans else None
     robot = robot_timings(max(3, repetitions))
     results = {
-        "date": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
-        "command": command,
-        "zpm_version": __version__,
-        "git_revision": git_revision(),
-        "machine": machine(),
+        **provenance(command),
         "settings": {"planning_seeds": seeds, "planning_time_limit": time_limit, "min_time": min_time,
                      "repetitions": repetitions, "connection_pairs": connection_pairs, "sweep_plans": sweep_plans},
         "kernels": kernels,

@@ -22,6 +22,7 @@ from typing import Sequence
 import numpy as np
 
 from ._io import write_text
+from ._provenance import sweep_machine
 from .experiments import METHODS
 from .results import write_csv
 from .scaling import cell_statistics
@@ -96,7 +97,7 @@ def markdown(table: list[dict], rows: list[dict]) -> str:
         f"uniform in [-1, 1] rad per joint, five starts within +-1 rad of it), seeds "
         f"{seeds[0] if seeds else '-'}..{seeds[-1] if seeds else '-'}, one attempt of "
         f"{first.get('time_limit', float('nan')):g} s per plan; zpm {first.get('zpm_version', '?')} at "
-        f"{first.get('git_revision', '?')}. Success: a path reaching the goal shape within the joint limits "
+        f"{first.get('git_revision', '?')}, on {sweep_machine(first)}. Success: a path reaching the goal shape within the joint limits "
         "(`zpm.protocol`). Displacement: the base's position change over the whole path, in reach units (the "
         "robot's length); rotation: its attitude change (rad); both unregulated, medians over the solved plans.",
         "",

@@ -23,6 +23,7 @@ from typing import Sequence
 
 import numpy as np
 
+from ._provenance import describe
 from ._io import write_text
 from . import _study
 from ._study import load_rows
@@ -218,8 +219,7 @@ def write_report(out: Path, rows: list[dict], meta: dict) -> list[Path]:
 
 def markdown(table: list[dict], answer: dict, meta: dict) -> str:
     lines = ["# Executing plans in MuJoCo", "",
-             f"Made by `{meta.get('command') or 'zpm execute'}` at {meta.get('git_revision')} on "
-             f"{meta.get('date')}, {meta.get('cpu')} ({meta.get('cores')} cores), {meta.get('wall_seconds')} s.",
+             f"{describe(meta)} {meta.get('wall_seconds')} s.",
              "",
              "Each plan (one attempt) is timed by `zpm.time_parametrize` (TOPP-RA, time-optimal, tolerance "
              "1e-5 rad) and executed in MuJoCo by `zpm.simulate` (1 kHz control, four RK4 steps per period, "

@@ -16,21 +16,13 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__
 from ._io import write_bytes, write_json, write_text
-from ._revision import git_revision
+from ._provenance import provenance
 
 
 def metadata(experiment: str, **parameters) -> dict:
-    """The head of a results file: what ran, with which code and parameters."""
-    return {
-        "experiment": experiment,
-        "zpm_version": __version__,
-        "git_revision": git_revision(),
-        "numpy_version": np.__version__,
-        "parameters": parameters,
-        "complete": True,
-    }
+    """The head of a results file: what ran, with which code and parameters, when and where."""
+    return {"experiment": experiment, **provenance(), "parameters": parameters, "complete": True}
 
 
 def begin(out: Path, data: dict) -> dict:

@@ -25,6 +25,7 @@ from typing import Sequence
 
 import numpy as np
 
+from ._provenance import describe
 from ._io import write_text
 from . import _study
 from ._study import load_rows
@@ -173,8 +174,7 @@ def markdown(table: list[dict], answer: dict, meta: dict, rows: list[dict]) -> s
         return "none" if math.isnan(value) else f"{value:g}"
 
     lines = ["# Swimming plans at intermediate Reynolds numbers, in MuJoCo", "",
-             f"Made by `{meta.get('command') or 'zpm reynolds'}` at {meta.get('git_revision')} on "
-             f"{meta.get('date')}, {meta.get('cpu')} ({meta.get('cores')} cores), {meta.get('wall_seconds')} s.", "",
+             f"{describe(meta)} {meta.get('wall_seconds')} s.", "",
              f"The 13-link swimmer's plans (scenes {', '.join(sorted({r['scene'] for r in rows}))}; one attempt "
              f"each; solved: {solved}) timed at {JOINT_RATE:g} rad/s and {JOINT_ACCELERATION:g} rad/s^2 per joint "
              "and executed in MuJoCo by computed-torque servos (10 Hz) on links of mass m in resistive-force drag "

@@ -17,6 +17,7 @@ from typing import Sequence
 import numpy as np
 
 from ._io import write_text
+from ._provenance import sweep_machine
 from .experiments import METHODS
 from .results import write_csv
 from .sweeps import SweepReport, sweep
@@ -109,7 +110,7 @@ def markdown(stats: list[dict], rows: list[dict]) -> str:
         f"Random scenes (`zpm.scenarios.random_scene`, {first.get('model', 'viscous')} chains), seeds "
         f"{seeds[0] if seeds else '-'}..{seeds[-1] if seeds else '-'}, one attempt of "
         f"{first.get('time_limit', float('nan')):g} s per plan; zpm {first.get('zpm_version', '?')} "
-        f"at {first.get('git_revision', '?')}, Dask {first.get('dask_version', '?')}. Each cell: successes of "
+        f"at {first.get('git_revision', '?')}, Dask {first.get('dask_version', '?')}, on {sweep_machine(first)}. Each cell: successes of "
         "tasks (a path reaching the goal shape, collision-free, by the protocol of `zpm.protocol`), and the "
         "planning time's median and p90 over every task (a failed plan counts its time limit).",
         "",

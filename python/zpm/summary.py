@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from ._io import write_text
+from ._provenance import describe
 from .protocol import COLUMNS, SHAPE_TOLERANCE
 from .results import load
 
@@ -125,7 +126,9 @@ def write_summary(out: Path) -> Path | None:
                       f"; the comparison above runs base weight {data['parameters']['base_weight']:g}.", ""]
     if not lines:
         return None
-    return write_text(Path(out) / "summary.md", "\n".join(lines))
+    heads = [data for data in (load(out, name) for name in ("tracking", "emplacement", "tvlqr")) if data]
+    made = [describe(head) for head in heads if "machine" in head]  # files made before provenance have none
+    return write_text(Path(out) / "summary.md", "\n".join(made + [""] + lines if made else lines))
 
 
 def one_line(name: str, data: dict) -> str:

@@ -45,6 +45,7 @@ from tqdm import tqdm
 
 from . import __version__, scenarios
 from ._io import write_bytes
+from ._provenance import machine
 from ._revision import git_revision
 from ._validation import as_int, as_positive
 from .experiments import METHODS
@@ -76,10 +77,11 @@ RESULT_COLUMNS: dict[str, type] = {
     "exact": bool, "zpm_entry": int, "start_index": int, "tree_size": int, "attempts_used": int,
     "smoothing_reduction": float, "message": str, "task_time": float, "worker": str, "finished_at": str,
     "zpm_version": str, "git_revision": str, "numpy_version": str, "dask_version": str, "python_version": str,
+    "cpu": str, "cores": int, "p13_ns": float,
 }
 """What a row says about its outcome: the protocol's measures (:data:`zpm.protocol.COLUMNS`, empty when
 no path was returned), the planner's facts, the task's wall time (scene, plan and measures, s), where
-and when it ran, and the versions that ran it."""
+and when it ran, the versions that ran it, and the worker's machine (CPU, cores, P's time at 13 links)."""
 
 
 @dataclass(frozen=True)
@@ -174,8 +176,10 @@ def _where_and_what() -> dict:
 def _versions() -> dict:
     import dask
 
+    here = machine()
     return {"zpm_version": __version__, "git_revision": git_revision(), "numpy_version": np.__version__,
-            "dask_version": dask.__version__, "python_version": platform.python_version()}
+            "dask_version": dask.__version__, "python_version": platform.python_version(), "cpu": here["cpu"],
+            "cores": here["cores"], "p13_ns": here["p13_ns"]}
 
 
 def grid(

@@ -56,4 +56,10 @@ class PerturbationMap {
   int n_selected_;
 };
 
+// Median seconds per selected_rows() evaluation at q over `batches` batches of
+// `calls`: how fast this machine evaluates P, recorded beside every result
+// (P at 13 links compares machines, whose speeds differ by up to 2x).
+double time_selected_rows(const PerturbationMap& map, const Eigen::Ref<const Eigen::VectorXd>& q, int calls,
+                          int batches);
+
 }  // namespace zpm

@@ -1,0 +1,41 @@
+"""What made a results file is recorded with it: revision, command, date, machine and P's speed there."""
+
+import numpy as np
+import pytest
+
+import zpm
+from zpm._provenance import describe, provenance, sweep_machine
+
+
+def test_provenance_names_code_command_date_and_machine():
+    head = provenance("zpm demo")
+    assert head["command"] == "zpm demo" and head["git_revision"] and head["date"].endswith("+00:00")
+    machine = head["machine"]
+    assert machine["cores"] >= 1 and machine["cpu"] and machine["p13_ns"] > 0
+    sentence = describe(head)
+    assert "`zpm demo`" in sentence and head["git_revision"] in sentence and "P at 13 links" in sentence
+
+
+def test_sweep_rows_without_a_machine_say_so():
+    assert "do not record" in sweep_machine({"git_revision": "abc1234"})
+    assert "P at 13 links 650 ns" in sweep_machine({"cpu": "x", "cores": 2, "p13_ns": 650.0})
+
+
+@pytest.mark.timing
+def test_timing_of_p_grows_with_the_links():
+    # P is linear in the link count (one pass over the links): 51 links cost several times 5 links. A timer
+    # that timed nothing, or divided by the wrong count, would not see it.
+    def seconds(n_links):
+        chain = zpm.ViscousChain(n_links)
+        return chain._core.time_selected_rows(np.full(chain.n_joints, 0.3), 2000, 5)
+
+    small, large = seconds(5), seconds(51)
+    assert 0 < small and 2.0 < large / small < 50.0
+
+
+def test_timing_of_p_refuses_bad_counts():
+    chain = zpm.ViscousChain(5)
+    with pytest.raises(ValueError, match="calls"):
+        chain._core.time_selected_rows(np.zeros(4), 0, 3)
+    with pytest.raises(ValueError, match="theta"):
+        chain._core.time_selected_rows(np.zeros(3), 10, 3)
