@@ -134,7 +134,7 @@ double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b, cons
 
 // FCL's unsigned query takes its closed forms for sphere-capsule and
 // capsule-capsule (exact, fast). Its signed query goes through GJK/EPA, which
-// erred by 1e-6 and took up to 90 ms per call on crossing capsules, so pairs
+// is slow and inexact on crossing capsules, so pairs
 // that overlap (unsigned < 0) get the planar closed form instead: distance
 // between the axes less the radii. That is the exact penetration depth unless
 // two link axes cross, where it gives -(r_a + r_b), a bound.

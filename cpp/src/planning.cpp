@@ -46,8 +46,7 @@ ob::PlannerPtr make_planner(const PlanRequest& request, const ob::SpaceInformati
 // resolution, except those of the ZPM part (from states[entry] on, when
 // on_zpm); entry is mapped to the dense index. Each ZPM segment is a
 // zero-perturbation step, whose base motion vanishes over the whole chord
-// only: a state cut in between lies off the ZPM (by 1e-5 rad in the middle of
-// a 0.05-rad step of a 10-joint spatial chain, measured).
+// only: a state cut in between lies off the ZPM.
 RowMatrix densify(const std::vector<Eigen::VectorXd>& states, double resolution, bool on_zpm, std::size_t& entry) {
   std::vector<Eigen::VectorXd> rows{states.front()};
   std::size_t dense_entry = 0;

@@ -19,14 +19,9 @@ constexpr double kDampingDown = 3.0, kDampingUp = 4.0;
 // An accepted step with an updated Jacobian that shrinks the error by less than this refreshes it.
 constexpr double kSlowProgress = 0.9;
 // A solve whose endpoint error is still above kStallError (rad) and fell by
-// less than a tenth over the last kStallWindow iterations has stalled: it is
-// abandoned for the next initial guess (or the planner's next pair). Solves
-// logged in a scratch build (30 seeds each, one 10 s attempt): those that
-// never converge fall by a factor 0.85-0.89 per 4 iterations (median) and sit
-// above 0.05 rad; the rule stops 697 of 881 of them from the single U-shape
-// (20% of the connector's time) at a cost of 8 of 295 solves that would have
-// converged, and on emplacement-1/3 134/144 solves, 11%/8% of the time, none
-// that would have converged.
+// less than a tenth over the last kStallWindow iterations has stalled, and
+// such solves crawl and almost never converge: it is abandoned for the next
+// initial guess (or the planner's next pair).
 constexpr int kStallWindow = 6;
 constexpr double kStallRatio = 0.9, kStallError = 3e-2;
 const double kPi = std::acos(-1.0);

@@ -25,11 +25,7 @@ ZPMRRT::ZPMRRT(const ob::SpaceInformationPtr& si, std::shared_ptr<const Perturba
   specs_.approximateSolutions = false;
   specs_.directed = true;
   specs_.multithreaded = false;
-  // Defaults chosen by measurement on the three emplacement scenes, 30 seeds
-  // each: dt 0.1 and vertex spacing 0.5 beat
-  // the values first tried (0.05, 0.2) by 2-8x in median and 90th
-  // percentile planning time; the fourth-order step keeps the drift of a
-  // 0.1 rad step near 1e-9.
+  // Every default was chosen by measurement (docs/performance/tuning.md).
   declareParam<double>("dt", this, &ZPMRRT::setStepSize, &ZPMRRT::getStepSize, kStepSizeRange.suggestion());
   declareParam<double>("vertex_spacing", this, &ZPMRRT::setVertexSpacing, &ZPMRRT::getVertexSpacing,
                        kVertexSpacingRange.suggestion());
@@ -191,16 +187,8 @@ std::vector<std::pair<double, int>> goals_within(const Eigen::VectorXd& shape, c
 // of milliseconds), and the nearest candidates are the likeliest to connect.
 constexpr std::size_t kConnectionsPerVertex = 2;
 
-// Bridges (about 15 ms each) are for trees that do not meet. Where they do,
-// amid obstacles, they mostly collide: bridging at every stall within 1 rad
-// solved 28/30 from the single U-shape (21/30 without) but took
-// emplacement-3's median from 0.52 to 1.37 s. So they are allowed only while
-// the search has made fewer than one join attempt per 200 extensions.
-// Scratch build, 30 seeds each, one 10 s attempt, each run beside one
-// without bridges: single U-shape 27/30 at one per 50, 100 or 200;
-// emplacement-1 median 0.43, 0.46 and 0.37 s against 0.37, 0.36 and 0.36 s
-// without; at one per 200, emplacement-2/3 median 0.44/0.60 s against
-// 0.45/0.59 s without (p90 1.12/1.87 against 1.04/1.76 s).
+// Bridges are for trees that do not meet; amid obstacles, where trees meet,
+// they mostly collide, so they wait until joins are this rare.
 constexpr std::size_t kBridgeExtensionsPerJoin = 200;
 }  // namespace
 
@@ -210,16 +198,7 @@ bool ZPMRRT::joinTrees(Motion* motion, bool in_main_tree, const ob::PlannerTermi
   std::vector<Motion*> near;
   other.nearestR(motion, connect_radius_, near);
   // Pairs whose chord leaves the ZPM by more than connect_gap are not tried:
-  // most of exact mode's time went into connections that end colliding, and
-  // those mostly had wide gaps. `make bench` without it (385d38b) and with a
-  // gap of 0.12 (2bc8165, bench/results), one run after the other
-  // (BM_ConnectorShoot 226 and 238 us): median planning time on
-  // emplacement-1/2/3 0.42/0.33/0.43 -> 0.23/0.24/0.35 s, p90 0.80/0.89/1.68
-  // -> 0.72/0.59/0.93 s, all 30/30; from the single U-shape 22/30 -> 21/30,
-  // median 1.20 -> 0.78 s. Gaps of 0.1 and 0.15 did
-  // about as well on the obstacle layouts (scratch runs, 30 seeds); 0.1 with
-  // one attempt per vertex solved 18/30 from the single U-shape, where
-  // connections with gaps up to 0.2 succeed.
+  // the loops that cancel a wide gap are wide, and wide loops collide.
   const auto here = as_vector(motion->state, n);
   near.erase(std::remove_if(near.begin(), near.end(),
                             [&](const Motion* m) { return chordGap(here, as_vector(m->state, n)) > connect_gap_; }),
@@ -290,26 +269,46 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     return ob::PlannerStatus::INVALID_GOAL;
   }
   const int n = model_->n_joints();
-  const bool exact = connection_ == "exact";
   std::vector<Eigen::VectorXd> goals;
   for (std::size_t i = 0; i < goal->getStateCount(); ++i) goals.emplace_back(as_vector(goal->getState(i), n));
 
-  // No exact plan starts or ends on an isolated point of the ZPM (see
-  // zpm_singularity.hpp): refused here, or the trees would grow for the
-  // whole time limit without a chance of joining there.
-  const auto isolated = [&](const ob::State* state, const char* role) {
-    if (!exact || !isolated_on_zpm(*model_, as_vector(state, n), steering_settings_.rank_tolerance)) return false;
-    // Informational: a start set may hold such a shape among others (emplacement-1 does), on every solve.
-    OMPL_INFORM("%s: skipping a %s state that is an isolated point of the ZPM: no zero-perturbation motion reaches it",
-                getName().c_str(), role);
-    return true;
-  };
   std::vector<Motion*> new_roots;
+  if (const ob::PlannerStatus refused = addRoots(*goal, new_roots); refused != ob::PlannerStatus::UNKNOWN)
+    return refused;
+  prepareSearch();
+  OMPL_INFORM("%s: starting planning with %u states already in datastructure", getName().c_str(), nn_->size());
+  if (!growUntilJoined(*goal, goals, new_roots, ptc)) {
+    OMPL_INFORM("%s: no goal state reached; created %u states", getName().c_str(), nn_->size() + goal_trees_->size());
+    return ob::PlannerStatus::TIMEOUT;
+  }
+  ZpmPath path = solutionPath();
+  const double unsmoothed = path.arc_length();
+  smooth_zpm_path(path, *connector_, motion_valid_, rng_, smoothing_passes_, [&ptc] { return ptc.eval(); });
+  smoothing_reduction_ = unsmoothed - path.arc_length();
+  publishPath(path, goals[goal_reached_]);
+  return ob::PlannerStatus::EXACT_SOLUTION;
+}
+
+bool ZPMRRT::isolatedInExactMode(const ob::State* state, const char* role) const {
+  if (connection_ != "exact" ||
+      !isolated_on_zpm(*model_, as_vector(state, model_->n_joints()), steering_settings_.rank_tolerance))
+    return false;
+  // Informational: a start set may hold such a shape among others (emplacement-1 does), on every solve.
+  OMPL_INFORM("%s: skipping a %s state that is an isolated point of the ZPM: no zero-perturbation motion reaches it",
+              getName().c_str(), role);
+  return true;
+}
+
+ob::PlannerStatus ZPMRRT::addRoots(const ob::GoalStates& goal, std::vector<Motion*>& new_roots) {
+  // No exact plan starts or ends on an isolated point of the ZPM (see
+  // zpm_singularity.hpp): the trees would grow for the whole time limit
+  // without a chance of joining there.
+  const bool exact = connection_ == "exact";
   while (const ob::State* st = pis_.nextStart()) {
-    if (isolated(st, "start")) continue;
+    if (isolatedInExactMode(st, "start")) continue;
     auto* motion = new Motion(si_);
     si_->copyState(motion->state, st);
-    motion->exhausted.assign(goals.size(), false);
+    motion->exhausted.assign(goal.getStateCount(), false);
     nn_->add(motion);
     new_roots.push_back(motion);
   }
@@ -319,10 +318,10 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     return ob::PlannerStatus::INVALID_START;
   }
   if (exact && goal_trees_->size() == 0)
-    for (std::size_t i = 0; i < goals.size(); ++i) {
-      if (!si_->isValid(goal->getState(i)) || isolated(goal->getState(i), "goal")) continue;
+    for (std::size_t i = 0; i < goal.getStateCount(); ++i) {
+      if (!si_->isValid(goal.getState(i)) || isolatedInExactMode(goal.getState(i), "goal")) continue;
       auto* root = new Motion(si_);
-      si_->copyState(root->state, goal->getState(i));
+      si_->copyState(root->state, goal.getState(i));
       root->root_goal = static_cast<int>(i);
       goal_trees_->add(root);
     }
@@ -330,6 +329,11 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     OMPL_ERROR("%s: no goal state is valid and reachable on the ZPM", getName().c_str());
     return ob::PlannerStatus::INVALID_GOAL;
   }
+  return ob::PlannerStatus::UNKNOWN;
+}
+
+void ZPMRRT::prepareSearch() {
+  const int n = model_->n_joints();
   if (!sampler_) sampler_ = si_->allocStateSampler();
   if (!steering_ || steering_->settings().dt != steering_settings_.dt ||
       steering_->settings().max_arc != steering_settings_.max_arc)
@@ -339,108 +343,113 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
   // generator, so that a seed fixes the connections too.
   ConnectorSettings connector_settings;
   connector_settings.guesses = 1;
-  // Most attempts end colliding: a coarser solve (16 steps; a connected
-  // curve is refined to steps of 0.05 rad all the same) and an earlier
-  // collision check (iteration 4, not 8) make them cheaper. Measured, 30 seeds
-  // in one attempt of 10 s, alone on this machine: emplacement-3 28/30 solved,
-  // median 2.47 s with the connector's defaults, 29/30, 1.87 s with these; and
-  // from the single U-shape 13/30 and 17/30. A check at iteration 2 loses
-  // connections (emplacement-3 median 2.27 s against 1.10 s at 4).
+  // Most attempts end colliding: a coarser solve (a connected curve is
+  // refined all the same) and an earlier collision check make them cheaper.
   connector_settings.steps = 16;
   connector_settings.check_iteration = 4;
   connector_ = std::make_unique<ZpmConnector>(model_, connector_settings,
                                               static_cast<std::uint_fast32_t>(rng_.uniformInt(0, 1 << 30)));
   connection_path_.resize(0, 0);
-  joined_main_ = joined_goal_ = nullptr;
+  joined_main_ = joined_goal_ = hop_vertex_ = nullptr;
+  goal_reached_ = -1;
   join_attempts_ = 0;
   if (!map_scratch_) map_scratch_ = model_->make_scratch();
   chord_rows_.resize(model_->n_selected(), n);
-  OMPL_INFORM("%s: starting planning with %u states already in datastructure", getName().c_str(), nn_->size());
+}
 
-  Motion* solution = nullptr;  // hop mode: the vertex that hops to goals[goal_index]
-  int goal_index = -1;
-  // A new vertex of the main tree: does it reach a goal state?
-  const auto reaches_goal = [&](Motion* vertex) {
-    if (exact) return joinTrees(vertex, true, ptc);
-    if ((goal_index = hopWithLeastDisplacement(as_vector(vertex->state, n), goals)) < 0) return false;
-    solution = vertex;
-    return true;
-  };
+bool ZPMRRT::reachesGoal(Motion* vertex, const std::vector<Eigen::VectorXd>& goals,
+                         const ob::PlannerTerminationCondition& ptc) {
+  if (connection_ == "exact") return joinTrees(vertex, true, ptc);
+  goal_reached_ = hopWithLeastDisplacement(as_vector(vertex->state, model_->n_joints()), goals);
+  if (goal_reached_ < 0) return false;
+  hop_vertex_ = vertex;
+  return true;
+}
+
+bool ZPMRRT::growUntilJoined(const ob::GoalStates& goal, const std::vector<Eigen::VectorXd>& goals,
+                             const std::vector<Motion*>& new_roots, const ob::PlannerTerminationCondition& ptc) {
   bool solved = false;
   for (Motion* root : new_roots)
-    if (!solved && !ptc) solved = reaches_goal(root);
+    if (!solved && !ptc) solved = reachesGoal(root, goals, ptc);
 
-  Motion sample_motion(si_), target_motion(si_);
-  Eigen::VectorXd sample(n);
+  const int n = model_->n_joints();
+  Motion sample_motion(si_);
   std::size_t extensions = 0;
   while (!solved && !ptc) {
     ++extensions;
     int towards = -1;  // the goal state sampled, if any
     if (rng_.uniform01() < goal_bias_) {
       towards = rng_.uniformInt(0, static_cast<int>(goals.size()) - 1);
-      si_->copyState(sample_motion.state, goal->getState(towards));
+      si_->copyState(sample_motion.state, goal.getState(towards));
     } else {
       sampler_->sampleUniform(sample_motion.state);
     }
     Motion* parent = towards < 0 ? nn_->nearest(&sample_motion) : nearestFresh(&sample_motion, towards, ptc);
     if (parent == nullptr) continue;
     if (towards >= 0) parent->exhausted[towards] = true;
-    sample = as_vector(sample_motion.state, n);
-    Motion* newest = extendTree(*nn_, parent, sample, towards, [&](Motion* v) { return solved = reaches_goal(v); }, ptc);
-    if (solved || ptc || !exact || goal_trees_->size() == 0) continue;
-    // RRT-Connect's second half: the goal-state trees grow towards the main tree's newest vertex.
-    si_->copyState(target_motion.state, newest ? newest->state : sample_motion.state);
-    Motion* from = goal_trees_->nearest(&target_motion);
-    const auto target = as_vector(target_motion.state, n);
-    const auto join = [&](Motion* w) { return solved = joinTrees(w, false, ptc); };
-    SteeringStop stop = SteeringStop::kReached;
-    Motion* end = extendTree(*goal_trees_, from, target, -1, join, ptc, &stop);
-    if (solved || ptc || stop != SteeringStop::kNoProgress || bridge_radius_ <= 0.0 ||
-        (join_attempts_ + 1) * kBridgeExtensionsPerJoin > extensions)
-      continue;
-    if (end == nullptr) end = from;
-    if ((target - as_vector(end->state, n)).norm() >= bridge_radius_) continue;
-    Motion* bridged = bridgeTowards(end, target, ptc);
-    if (bridged != nullptr && !join(bridged) && !ptc) extendTree(*goal_trees_, bridged, target, -1, join, ptc);
+    const Eigen::VectorXd sample = as_vector(sample_motion.state, n);
+    Motion* newest = extendTree(
+        *nn_, parent, sample, towards, [&](Motion* v) { return solved = reachesGoal(v, goals, ptc); }, ptc);
+    if (!solved && !ptc && connection_ == "exact" && goal_trees_->size() > 0)
+      solved = growGoalTreesTowards(newest ? newest->state : sample_motion.state, extensions, ptc);
   }
   si_->freeState(sample_motion.state);
-  si_->freeState(target_motion.state);
-  if (!solved) {
-    OMPL_INFORM("%s: no goal state reached; created %u states", getName().c_str(), nn_->size() + goal_trees_->size());
-    return ob::PlannerStatus::TIMEOUT;
-  }
+  return solved;
+}
 
-  // The path from OMPL's start state: down the main tree to its joined vertex,
-  // then (exact mode) the connection and up the goal-state tree to its root.
-  ZpmPath zpm_path;
+bool ZPMRRT::growGoalTreesTowards(const ob::State* target_state, std::size_t extensions,
+                                  const ob::PlannerTerminationCondition& ptc) {
+  // RRT-Connect's second half: the goal-state trees grow towards the main tree's newest vertex.
+  Motion target_motion(si_);
+  si_->copyState(target_motion.state, target_state);
+  Motion* from = goal_trees_->nearest(&target_motion);
+  const Eigen::VectorXd target = as_vector(target_motion.state, model_->n_joints());
+  si_->freeState(target_motion.state);
+  bool solved = false;
+  const auto join = [&](Motion* w) { return solved = joinTrees(w, false, ptc); };
+  SteeringStop stop = SteeringStop::kReached;
+  Motion* end = extendTree(*goal_trees_, from, target, -1, join, ptc, &stop);
+  if (solved || ptc || stop != SteeringStop::kNoProgress || bridge_radius_ <= 0.0 ||
+      (join_attempts_ + 1) * kBridgeExtensionsPerJoin > extensions)
+    return solved;
+  if (end == nullptr) end = from;
+  if ((target - as_vector(end->state, model_->n_joints())).norm() >= bridge_radius_) return false;
+  Motion* bridged = bridgeTowards(end, target, ptc);
+  if (bridged != nullptr && !join(bridged) && !ptc) extendTree(*goal_trees_, bridged, target, -1, join, ptc);
+  return solved;
+}
+
+ZpmPath ZPMRRT::solutionPath() {
+  // From OMPL's start state down the main tree to its joined vertex, then
+  // (exact mode) the connection and up the goal-state tree to its root.
+  const int n = model_->n_joints();
+  const bool exact = connection_ == "exact";
+  ZpmPath path;
   std::vector<Motion*> chain;
-  for (Motion* m = exact ? joined_main_ : solution; m != nullptr; m = m->parent) chain.push_back(m);
+  for (Motion* m = exact ? joined_main_ : hop_vertex_; m != nullptr; m = m->parent) chain.push_back(m);
   std::reverse(chain.begin(), chain.end());
   for (std::size_t k = 0; k < chain.size(); ++k) {
-    zpm_path.vertices.emplace_back(as_vector(chain[k]->state, n));
-    if (k > 0) zpm_path.arcs.push_back(chain[k]->arc);
+    path.vertices.emplace_back(as_vector(chain[k]->state, n));
+    if (k > 0) path.arcs.push_back(chain[k]->arc);
   }
-  if (exact) {
-    // The connection ends within 1e-10 rad of the joined vertex: end on the vertex itself.
-    zpm_path.arcs.push_back(interior_states(connection_path_));
-    zpm_path.vertices.emplace_back(as_vector(joined_goal_->state, n));
-    for (Motion* m = joined_goal_; m->parent != nullptr; m = m->parent) {
-      zpm_path.arcs.emplace_back(m->arc.rbegin(), m->arc.rend());  // travelled from the vertex to its parent
-      zpm_path.vertices.emplace_back(as_vector(m->parent->state, n));
-    }
-    goal_index = [&] {
-      const Motion* root = joined_goal_;
-      while (root->parent != nullptr) root = root->parent;
-      return root->root_goal;
-    }();
+  if (!exact) return path;
+  // The connection ends within 1e-10 rad of the joined vertex: end on the vertex itself.
+  path.arcs.push_back(interior_states(connection_path_));
+  path.vertices.emplace_back(as_vector(joined_goal_->state, n));
+  const Motion* m = joined_goal_;
+  for (; m->parent != nullptr; m = m->parent) {
+    path.arcs.emplace_back(m->arc.rbegin(), m->arc.rend());  // travelled from the vertex to its parent
+    path.vertices.emplace_back(as_vector(m->parent->state, n));
   }
-  const double unsmoothed = zpm_path.arc_length();
-  smooth_zpm_path(zpm_path, *connector_, motion_valid_, rng_, smoothing_passes_, [&ptc] { return ptc.eval(); });
-  smoothing_reduction_ = unsmoothed - zpm_path.arc_length();
+  goal_reached_ = m->root_goal;
+  return path;
+}
 
+void ZPMRRT::publishPath(const ZpmPath& zpm_path, const Eigen::VectorXd& goal_shape) {
+  const int n = model_->n_joints();
   std::vector<Eigen::VectorXd> dense = zpm_path.dense();
   zpm_state_count_ = dense.size();
-  if ((goals[goal_index] - dense.back()).norm() > 0.0) dense.push_back(goals[goal_index]);  // the hop
+  if ((goal_shape - dense.back()).norm() > 0.0) dense.push_back(goal_shape);  // the hop
   auto path = std::make_shared<ompl::geometric::PathGeometric>(si_);
   ob::State* state = si_->allocState();
   for (const auto& shape : dense) {
@@ -449,10 +458,9 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
   }
   si_->freeState(state);
   pdef_->addSolutionPath(path, false, 0.0, getName());
-  last_goal_motion_ = exact ? nullptr : solution;  // exact mode: the goal-state trees' roots are the goal vertices
+  last_goal_motion_ = hop_vertex_;  // exact mode: the goal-state trees' roots are the goal vertices
   OMPL_INFORM("%s: created %u states; path of %zu states, ZPM part %zu", getName().c_str(),
               nn_->size() + goal_trees_->size(), dense.size(), zpm_state_count_);
-  return ob::PlannerStatus::EXACT_SOLUTION;
 }
 
 void ZPMRRT::getPlannerData(ob::PlannerData& data) const {

@@ -55,10 +55,8 @@ class ZeroPerturbationStep {
   const Eigen::MatrixXd& last_mean_rows() const { return rows_; }
 
  private:
-  // Anderson mixing over this many past iterates. Fixed-point iterations
-  // (two evaluations of P each) per step, emplacement-3, 30 seeds, scratch
-  // build: 6.6 plain, 5.7 with a memory of 1, 5.4 with 2, 5.3 with 3 to 8;
-  // the tail shrinks most (steps that take 10 or more: 11% -> 2%).
+  // Anderson mixing over this many past iterates: longer memories gain
+  // almost nothing more (docs/performance/tuning.md).
   static constexpr int kAndersonMemory = 2;
   using Gram = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kAndersonMemory, kAndersonMemory>;
   using GramVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kAndersonMemory, 1>;

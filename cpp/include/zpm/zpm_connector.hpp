@@ -17,7 +17,7 @@
 // midpoint rule along the computed steps (directional derivatives of
 // Proj(theta) u by forward differences): one pass costs about n + 1 extra
 // projections per step, against modes * n whole extra passes for a
-// finite-difference Jacobian (48 on the 13-link swimmer). It differs from
+// finite-difference Jacobian. It differs from
 // the exact derivative of the discrete map by O(step^2) relative, which
 // turns the last iterations' quadratic convergence linear with a small rate;
 // the end itself is always evaluated exactly.
@@ -32,12 +32,9 @@
 // (collisions and joint limits) and its arc is at most max_arc. A curve that
 // still collides while converging is abandoned early: the coarse curve is
 // checked once at iteration check_iteration and once when its endpoint error
-// first falls below check_error. Measured on emplacement-3 (7 plans, 951
-// solves): at an error of 3e-2 every curve that went on to connect was
-// already valid (43 of 43) and 360 of 366 that converged colliding were
-// already colliding; at iteration 8, 41 of 43 were valid. The two checks
-// together skip 55% of all solver iterations for 2 of 43 connections lost,
-// most planning time being spent on curves that end colliding. Otherwise,
+// first falls below check_error: by then almost every curve that will end
+// colliding already collides, and most planning time is spent on such
+// curves. Otherwise,
 // and when the solve stalls, the next initial guess is tried: the first is
 // the chord (c_0 = b - a), the others add random cosine modes (spread rad per
 // coefficient) from the connector's seeded generator, so that the search

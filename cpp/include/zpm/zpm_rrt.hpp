@@ -3,6 +3,7 @@
 #pragma once
 
 #include <ompl/base/Planner.h>
+#include <ompl/base/goals/GoalStates.h>
 #include <ompl/datastructures/NearestNeighbors.h>
 #include <ompl/util/RandomNumbers.h>
 
@@ -16,6 +17,7 @@
 #include "zpm/perturbation_map.hpp"
 #include "zpm/types.hpp"
 #include "zpm/zpm_connector.hpp"
+#include "zpm/zpm_smoothing.hpp"
 #include "zpm/zpm_steering.hpp"
 
 namespace zpm {
@@ -24,66 +26,14 @@ namespace zpm {
    @anchor gZPMRRT
    @par Short description
    ZPM-RRT grows a tree from OMPL's start state (the shape where precision
-   matters, e.g. the emplacement shape) towards the states of a
-   ompl::base::GoalStates (the acceptable shapes the robot may come from).
-   Extensions follow the null space of the robot's perturbation map, so the
-   base does not move along any tree edge. A sample is one of the goal states
-   with probability goal_bias, else uniform. Each extension steers from the
-   nearest vertex towards the sample by zero-perturbation steps of length dt
-   (ZpmSteering), adding a vertex every vertex_spacing of arc, until it
-   collides, leaves the joint limits, reaches the sample, stops making
-   progress or travels max_extension. Steering is deterministic, so a start
-   sample is steered from the nearest vertex that has not yet been tried
-   towards that start and does not lie on a curve already steered towards it
-   (a departure from the paper's plain nearest vertex, which retraces the
-   same stuck curve again and again).
-
-   How the tree reaches a goal state is the parameter connection:
-   - "exact" (default): a new vertex within connect_radius of goal states
-     tries to join them, nearest first, by an exact ZPM connection
-     (ZpmConnector: a shooting solve whose curve is zero-perturbation
-     throughout and ends on its target to 1e-10 rad, collision-checked).
-     The goal states themselves usually sit where the obstacles crowd (an
-     exact connection there almost always collides: about 1 in 200 attempts
-     succeeded on emplacement-3, against 2 in 5 between random free shapes),
-     so, as in RRT-Connect, ZPM trees grow from the goal states too: after
-     each extension of the main tree, the nearest vertex of the goal-state
-     trees is steered along the ZPM towards the main tree's newest vertex,
-     and every new vertex of either tree tries exact connections to the
-     vertices of the other tree within connect_radius (nearest first, at
-     most two) whose chord's first-order base motion, the gap
-     |S((a + b) / 2) (b - a)| off the ZPM, is at most connect_gap: the
-     connection has to cancel that gap by loops whose size grows with it,
-     and wide loops collide. Every edge of every tree lies on the ZPM, so the whole
-     solution path does: nothing perturbs the base. The tree keeps growing
-     while attempts fail.
-     Where the trees approach each other only across such gaps (in open
-     space, from a single goal state), steering both towards each other
-     stalls where what is left between them is off the ZPM, and no pair
-     passes connect_gap. So while join attempts are rare (fewer than one per
-     kBridgeExtensionsPerJoin extensions so far), a goal-state tree whose
-     extension stalled within bridge_radius of its target bridges towards
-     it: an exact connection to the point of the chord whose first-order
-     gap is connect_gap (the whole chord if it is less), which adds that
-     point, off the reach of plain steering, as a vertex, and the
-     extension resumes from there.
-   - "hop" (the paper's): the search succeeds when a vertex lies within
-     alpha of a goal state and the straight hop to it is valid. The hop is
-     off the ZPM, the one place the plan perturbs the base (the paper's
-     "access to the ZPM"); among the valid hops from that vertex the one of
-     least induced base displacement (PerturbationMap::base_displacement:
-     translation in the model's length scale plus rotation, integrated) is
-     taken.
-   The solution path is dense: its consecutive states are single steering
-   (or connection) steps, so the straight motion between them is what the
-   robot executes; in hop mode its last segment is the hop. Reverse it for
-   execution. It is then shortened by ZPM smoothing (smoothing_passes
-   passes), whose shortcuts are exact connections.
-
-   Implements the evident intent of the paper's pseudo-code, correcting its
-   slips: delta = sample - current (not current - sample), the
-   extension runs while neither timeout nor collision, and failure is
-   returned after the main loop, not inside it.
+   matters) towards the states of an ompl::base::GoalStates (the shapes the
+   robot may come from), every edge on the zero-perturbation manifold, the
+   null space of the robot's PerturbationMap, so the base does not move along
+   the plan. In exact mode (the default) trees grow from the goal states too
+   and are joined by exact ZPM connections (ZpmConnector); in hop mode a
+   vertex within alpha of a goal state hops to it off the ZPM, as in the
+   paper. ZPM smoothing then shortens the path. The algorithm, its departures
+   from the paper's pseudo-code and its parameters: docs/guide/planning.md.
 
    @par External documentation
    B. A. Bittner, J. Reid, K. C. Wolfe, Floating-base manipulation on
@@ -175,6 +125,28 @@ class ZPMRRT : public ompl::base::Planner {
   };
   using Tree = ompl::NearestNeighbors<Motion*>;
 
+  // solve()'s steps. addRoots: the main tree's new roots and (exact mode) the
+  // goal-state trees; UNKNOWN when planning can go on, else why not.
+  ompl::base::PlannerStatus addRoots(const ompl::base::GoalStates& goal, std::vector<Motion*>& new_roots);
+  // Whether state is an isolated point of the ZPM in exact mode (then skipped, and logged as a `role` state).
+  bool isolatedInExactMode(const ompl::base::State* state, const char* role) const;
+  // The sampler, steering and connector for this solve, and the join state reset.
+  void prepareSearch();
+  // Grows the trees until a vertex reaches a goal state (true) or ptc fires.
+  bool growUntilJoined(const ompl::base::GoalStates& goal, const std::vector<Eigen::VectorXd>& goals,
+                       const std::vector<Motion*>& new_roots, const ompl::base::PlannerTerminationCondition& ptc);
+  // Whether a new main-tree vertex reaches a goal state: by a join (exact) or a hop.
+  bool reachesGoal(Motion* vertex, const std::vector<Eigen::VectorXd>& goals,
+                   const ompl::base::PlannerTerminationCondition& ptc);
+  // Exact mode, after each main-tree extension: the goal-state trees grow
+  // towards target_state and, while joins are rare, a stalled one bridges.
+  bool growGoalTreesTowards(const ompl::base::State* target_state, std::size_t extensions,
+                            const ompl::base::PlannerTerminationCondition& ptc);
+  // The solution from OMPL's start state to goals[goal_reached_] (set here in exact mode).
+  ZpmPath solutionPath();
+  // Adds the dense path, and the hop to goal_shape if it does not end there, to the problem definition.
+  void publishPath(const ZpmPath& path, const Eigen::VectorXd& goal_shape);
+
   void freeMemory();
   static void freeTree(Tree& tree, const ompl::base::SpaceInformationPtr& si);
   double distanceFunction(const Motion* a, const Motion* b) const { return si_->distance(a->state, b->state); }
@@ -225,6 +197,8 @@ class ZPMRRT : public ompl::base::Planner {
   RowMatrix connection_path_;
   Motion* joined_main_{nullptr};
   Motion* joined_goal_{nullptr};
+  Motion* hop_vertex_{nullptr};  // hop mode: the vertex that hops to goals[goal_reached_]
+  int goal_reached_{-1};         // the goal state the solution reaches
   double smoothing_reduction_{0.0};
   double vertex_spacing_{0.5};
   double goal_bias_{0.5};

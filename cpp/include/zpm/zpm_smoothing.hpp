@@ -4,8 +4,7 @@
 // split at a random vertex and both halves are tried, until segments are two
 // vertices. A connection longer than the stretch is refused before the
 // connector refines it, and a pair of vertices refused once is not tried
-// again in a later pass: on emplacement-3 (10 seeds) those repeats were a
-// fifth of smoothing's time, and the 6 plans compared came out the same.
+// again in a later pass, where it would be refused again.
 //
 // The paper shortcuts by ZPM steering, which on a non-integrable ZPM
 // practically never lands on the far vertex (its eq. 3); the ZpmConnector
