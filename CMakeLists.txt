@@ -60,30 +60,30 @@ find_library(QHULL_R_LIBRARY qhull_r REQUIRED)
 find_path(QHULL_INCLUDE_DIR libqhull_r/qhull_ra.h REQUIRED)
 
 add_library(zpm_core STATIC
-  cpp/src/chain.cpp
-  cpp/src/perturbation_map.cpp
-  cpp/src/connection.cpp
-  cpp/src/null_space.cpp
-  cpp/src/se3.cpp
-  cpp/src/spatial_tree.cpp
-  cpp/src/spatial_connection.cpp
-  cpp/src/urdf_robot.cpp
-  cpp/src/base_integration.cpp
-  cpp/src/shape_validity.cpp
-  cpp/src/collision_shape.cpp
-  cpp/src/spatial_collision_world.cpp
-  cpp/src/collision_world.cpp
-  cpp/src/ompl_space.cpp
-  cpp/src/parameters.cpp
-  cpp/src/zero_perturbation_step.cpp
-  cpp/src/zpm_steering.cpp
-  cpp/src/zpm_connector.cpp
-  cpp/src/zpm_singularity.cpp
-  cpp/src/brackets.cpp
-  cpp/src/zpm_smoothing.cpp
-  cpp/src/zpm_rrt.cpp
-  cpp/src/planning.cpp
-  cpp/src/scenario.cpp
+  cpp/src/math/null_space.cpp
+  cpp/src/math/se3.cpp
+  cpp/src/planar/base_integration.cpp
+  cpp/src/planar/chain.cpp
+  cpp/src/planar/collision_world.cpp
+  cpp/src/planar/connection.cpp
+  cpp/src/planar/scenario.cpp
+  cpp/src/spatial/collision_shape.cpp
+  cpp/src/spatial/spatial_collision_world.cpp
+  cpp/src/spatial/spatial_connection.cpp
+  cpp/src/spatial/spatial_tree.cpp
+  cpp/src/spatial/urdf_robot.cpp
+  cpp/src/manifold/brackets.cpp
+  cpp/src/manifold/perturbation_map.cpp
+  cpp/src/manifold/shape_validity.cpp
+  cpp/src/manifold/zero_perturbation_step.cpp
+  cpp/src/manifold/zpm_connector.cpp
+  cpp/src/manifold/zpm_singularity.cpp
+  cpp/src/manifold/zpm_steering.cpp
+  cpp/src/planning/ompl_space.cpp
+  cpp/src/planning/parameters.cpp
+  cpp/src/planning/planning.cpp
+  cpp/src/planning/zpm_rrt.cpp
+  cpp/src/planning/zpm_smoothing.cpp
 )
 target_include_directories(zpm_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include
@@ -96,9 +96,11 @@ target_compile_options(zpm_core PRIVATE -Wall -Wextra)
 if(ZPM_BUILD_PYTHON)
   find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
   find_package(pybind11 CONFIG REQUIRED)
-  pybind11_add_module(_core cpp/bindings/module.cpp cpp/bindings/bind_models.cpp cpp/bindings/bind_collision.cpp
-                      cpp/bindings/bind_planning.cpp cpp/bindings/bind_scenarios.cpp cpp/bindings/bind_spatial.cpp
-                      cpp/bindings/bind_spatial_collision.cpp)
+  pybind11_add_module(_core cpp/bindings/module.cpp
+                      cpp/bindings/planar/bind_models.cpp cpp/bindings/planar/bind_collision.cpp
+                      cpp/bindings/planar/bind_scenarios.cpp cpp/bindings/spatial/bind_spatial.cpp
+                      cpp/bindings/spatial/bind_spatial_collision.cpp cpp/bindings/planning/bind_planning.cpp)
+  target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/bindings)
   target_link_libraries(_core PRIVATE zpm_core)
   zpm_thin_code(_core)
   install(TARGETS _core LIBRARY DESTINATION zpm)

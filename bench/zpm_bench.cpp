@@ -28,17 +28,17 @@
 #include <string>
 #include <vector>
 
-#include "zpm/collision_world.hpp"
-#include "zpm/connection.hpp"
-#include "zpm/null_space.hpp"
-#include "zpm/planning.hpp"
-#include "zpm/scenario.hpp"
-#include "zpm/base_integration.hpp"
-#include "zpm/spatial_connection.hpp"
-#include "zpm/urdf_robot.hpp"
-#include "zpm/zero_perturbation_step.hpp"
-#include "zpm/zpm_connector.hpp"
-#include "zpm/zpm_steering.hpp"
+#include "zpm/manifold/zero_perturbation_step.hpp"
+#include "zpm/manifold/zpm_connector.hpp"
+#include "zpm/manifold/zpm_steering.hpp"
+#include "zpm/math/null_space.hpp"
+#include "zpm/planar/base_integration.hpp"
+#include "zpm/planar/collision_world.hpp"
+#include "zpm/planar/connection.hpp"
+#include "zpm/planar/scenario.hpp"
+#include "zpm/planning/planning.hpp"
+#include "zpm/spatial/spatial_connection.hpp"
+#include "zpm/spatial/urdf_robot.hpp"
 
 namespace {
 

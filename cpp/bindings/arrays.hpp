@@ -12,7 +12,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "zpm/types.hpp"
+#include "zpm/math/types.hpp"
 
 namespace zpm::bindings {
 

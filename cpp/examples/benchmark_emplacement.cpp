@@ -11,9 +11,9 @@
 #include <cstdio>
 #include <string>
 
-#include "zpm/ompl_space.hpp"
-#include "zpm/scenario.hpp"
-#include "zpm/zpm_rrt.hpp"
+#include "zpm/planar/scenario.hpp"
+#include "zpm/planning/ompl_space.hpp"
+#include "zpm/planning/zpm_rrt.hpp"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;

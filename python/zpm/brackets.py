@@ -1,4 +1,4 @@
-"""The ZPM's first Lie brackets, and a sub-Riemannian distance estimate built on them (``zpm/brackets.hpp``).
+"""The ZPM's first Lie brackets, and a sub-Riemannian distance estimate built on them (``zpm/manifold/brackets.hpp``).
 
 The ZPM at a shape is the null space of the rows of P that count, ``S``, with
 an orthonormal basis ``N``. The vertical part of the bracket of two basis

@@ -3,9 +3,9 @@
 
 #include <Eigen/Core>
 
-#include "zpm/connection.hpp"
-#include "zpm/planning.hpp"
-#include "zpm/scenario.hpp"
+#include "zpm/planar/connection.hpp"
+#include "zpm/planar/scenario.hpp"
+#include "zpm/planning/planning.hpp"
 
 namespace zpm::testing {
 

@@ -6,8 +6,8 @@
 #include <utility>
 #include <vector>
 
-#include "zpm/se3.hpp"
-#include "zpm/spatial_tree.hpp"
+#include "zpm/math/se3.hpp"
+#include "zpm/spatial/spatial_tree.hpp"
 
 namespace zpm::testing {
 

@@ -6,12 +6,12 @@
 #include <cstdlib>
 #include <new>
 
-#include "zpm/collision_world.hpp"
-#include "zpm/connection.hpp"
-#include "zpm/null_space.hpp"
-#include "zpm/scenario.hpp"
-#include "zpm/zpm_connector.hpp"
-#include "zpm/zpm_steering.hpp"
+#include "zpm/manifold/zpm_connector.hpp"
+#include "zpm/manifold/zpm_steering.hpp"
+#include "zpm/math/null_space.hpp"
+#include "zpm/planar/collision_world.hpp"
+#include "zpm/planar/connection.hpp"
+#include "zpm/planar/scenario.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};

@@ -5,14 +5,14 @@
 #include <cmath>
 #include <string>
 
-#include "zpm/base_integration.hpp"
-#include "zpm/chain.hpp"
-#include "zpm/collision_world.hpp"
-#include "zpm/connection.hpp"
-#include "zpm/null_space.hpp"
-#include "zpm/scenario.hpp"
-#include "zpm/zpm_connector.hpp"
-#include "zpm/zpm_steering.hpp"
+#include "zpm/manifold/zpm_connector.hpp"
+#include "zpm/manifold/zpm_steering.hpp"
+#include "zpm/math/null_space.hpp"
+#include "zpm/planar/base_integration.hpp"
+#include "zpm/planar/chain.hpp"
+#include "zpm/planar/collision_world.hpp"
+#include "zpm/planar/connection.hpp"
+#include "zpm/planar/scenario.hpp"
 
 namespace {
 

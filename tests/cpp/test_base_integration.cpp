@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "zpm/base_integration.hpp"
+#include "zpm/planar/base_integration.hpp"
 
 using namespace zpm;
 

@@ -3,7 +3,7 @@
 
 #include <Eigen/Dense>
 
-#include "zpm/chain.hpp"
+#include "zpm/planar/chain.hpp"
 
 using namespace zpm;
 

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "zpm/collision_world.hpp"
+#include "zpm/planar/collision_world.hpp"
 
 using namespace zpm;
 

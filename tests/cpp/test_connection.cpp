@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "helpers.hpp"
-#include "zpm/connection.hpp"
+#include "zpm/planar/connection.hpp"
 
 using namespace zpm;
 

@@ -4,8 +4,8 @@
 #include <Eigen/Dense>
 
 #include "helpers.hpp"
-#include "zpm/connection.hpp"
-#include "zpm/null_space.hpp"
+#include "zpm/math/null_space.hpp"
+#include "zpm/planar/connection.hpp"
 
 using namespace zpm;
 

@@ -3,7 +3,7 @@
 
 #include <Eigen/Dense>
 
-#include "zpm/se2.hpp"
+#include "zpm/math/se2.hpp"
 
 using namespace zpm;
 

@@ -9,8 +9,8 @@
 #include <random>
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "zpm/se2.hpp"
-#include "zpm/se3.hpp"
+#include "zpm/math/se2.hpp"
+#include "zpm/math/se3.hpp"
 
 using namespace zpm;
 

@@ -9,8 +9,8 @@
 #include <fstream>
 #include <random>
 
-#include "zpm/collision_shape.hpp"
-#include "zpm/spatial_collision_world.hpp"
+#include "zpm/spatial/collision_shape.hpp"
+#include "zpm/spatial/spatial_collision_world.hpp"
 
 using namespace zpm;
 

@@ -11,7 +11,7 @@
 #include <random>
 
 #include "spatial_helpers.hpp"
-#include "zpm/spatial_connection.hpp"
+#include "zpm/spatial/spatial_connection.hpp"
 
 using namespace zpm;
 using zpm::testing::body_motions;

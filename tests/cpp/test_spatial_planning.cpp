@@ -7,12 +7,12 @@
 #include <algorithm>
 #include <random>
 
-#include "zpm/collision_shape.hpp"
-#include "zpm/planning.hpp"
-#include "zpm/spatial_collision_world.hpp"
-#include "zpm/se3.hpp"
-#include "zpm/shape_validity.hpp"
-#include "zpm/spatial_connection.hpp"
+#include "zpm/manifold/shape_validity.hpp"
+#include "zpm/math/se3.hpp"
+#include "zpm/planning/planning.hpp"
+#include "zpm/spatial/collision_shape.hpp"
+#include "zpm/spatial/spatial_collision_world.hpp"
+#include "zpm/spatial/spatial_connection.hpp"
 
 using namespace zpm;
 

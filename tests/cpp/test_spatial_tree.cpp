@@ -8,7 +8,7 @@
 #include <random>
 
 #include "spatial_helpers.hpp"
-#include "zpm/spatial_tree.hpp"
+#include "zpm/spatial/spatial_tree.hpp"
 
 using namespace zpm;
 using zpm::testing::body_motions;

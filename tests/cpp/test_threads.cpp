@@ -11,11 +11,11 @@
 #include <vector>
 
 #include "helpers.hpp"
-#include "zpm/collision_shape.hpp"
-#include "zpm/planning.hpp"
-#include "zpm/scenario.hpp"
-#include "zpm/spatial_collision_world.hpp"
-#include "zpm/spatial_connection.hpp"
+#include "zpm/planar/scenario.hpp"
+#include "zpm/planning/planning.hpp"
+#include "zpm/spatial/collision_shape.hpp"
+#include "zpm/spatial/spatial_collision_world.hpp"
+#include "zpm/spatial/spatial_connection.hpp"
 
 using namespace zpm;
 

@@ -11,10 +11,10 @@
 #include <random>
 
 #include "helpers.hpp"
-#include "zpm/connection.hpp"
-#include "zpm/null_space.hpp"
-#include "zpm/zero_perturbation_step.hpp"
-#include "zpm/zpm_connector.hpp"
+#include "zpm/manifold/zero_perturbation_step.hpp"
+#include "zpm/manifold/zpm_connector.hpp"
+#include "zpm/math/null_space.hpp"
+#include "zpm/planar/connection.hpp"
 
 namespace zpm {
 namespace {

@@ -9,11 +9,11 @@
 #include <random>
 
 #include "helpers.hpp"
-#include "zpm/base_integration.hpp"
-#include "zpm/ompl_space.hpp"
-#include "zpm/scenario.hpp"
-#include "zpm/zpm_connector.hpp"
-#include "zpm/zpm_rrt.hpp"
+#include "zpm/manifold/zpm_connector.hpp"
+#include "zpm/planar/base_integration.hpp"
+#include "zpm/planar/scenario.hpp"
+#include "zpm/planning/ompl_space.hpp"
+#include "zpm/planning/zpm_rrt.hpp"
 
 namespace og = ompl::geometric;
 namespace ob = ompl::base;

@@ -6,12 +6,12 @@
 #include <ompl/geometric/SimpleSetup.h>
 
 #include "helpers.hpp"
-#include "zpm/base_integration.hpp"
-#include "zpm/ompl_space.hpp"
-#include "zpm/scenario.hpp"
-#include "zpm/planning.hpp"
-#include "zpm/zpm_rrt.hpp"
-#include "zpm/zpm_singularity.hpp"
+#include "zpm/manifold/zpm_singularity.hpp"
+#include "zpm/planar/base_integration.hpp"
+#include "zpm/planar/scenario.hpp"
+#include "zpm/planning/ompl_space.hpp"
+#include "zpm/planning/planning.hpp"
+#include "zpm/planning/zpm_rrt.hpp"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;

@@ -12,11 +12,11 @@
 #include <string>
 
 #include "helpers.hpp"
-#include "zpm/base_integration.hpp"
-#include "zpm/null_space.hpp"
-#include "zpm/planning.hpp"
-#include "zpm/scenario.hpp"
-#include "zpm/zpm_singularity.hpp"
+#include "zpm/manifold/zpm_singularity.hpp"
+#include "zpm/math/null_space.hpp"
+#include "zpm/planar/base_integration.hpp"
+#include "zpm/planar/scenario.hpp"
+#include "zpm/planning/planning.hpp"
 
 namespace {
 

@@ -1,0 +1,140 @@
+// Planning: one attempt of ZPM-RRT or RRT, planner parameters, ZPM steering
+// and exact ZPM connections.
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+
+#include "arrays.hpp"
+#include "bindings.hpp"
+#include "zpm/manifold/shape_validity.hpp"
+#include "zpm/manifold/zpm_connector.hpp"
+#include "zpm/manifold/zpm_steering.hpp"
+#include "zpm/planning/planning.hpp"
+
+namespace zpm::bindings {
+
+namespace {
+
+using MapPtr = std::shared_ptr<const PerturbationMap>;
+using WorldPtr = std::shared_ptr<const ShapeValidity>;
+
+MotionCheck motion_check(const WorldPtr& world, std::unique_ptr<ShapeValidity::Query>& query) {
+  if (!world) return {};
+  query = world->make_query();
+  return [&world, &query](const Eigen::VectorXd& from, const Eigen::VectorXd& to) {
+    return world->is_motion_valid(from, to, *query);
+  };
+}
+
+}  // namespace
+
+void bind_planning(py::module_& m) {
+  m.attr("PLANNERS") = planner_names();
+
+  py::class_<PlannerParameter>(m, "PlannerParameter", "A parameter a planner declares.")
+      .def_readonly("name", &PlannerParameter::name, "Its name.")
+      .def_readonly("default_value", &PlannerParameter::default_value, "Its default, as OMPL prints it.")
+      .def_readonly("range", &PlannerParameter::range, "OMPL's range suggestion (low:step:high, or a,b,...).");
+  m.def("planner_parameters", &planner_parameters, py::arg("planner"),
+        "The parameters the planner declares, with defaults and ranges.");
+  m.def("check_planner_parameters", &check_planner_parameters, py::arg("planner"), py::arg("params"),
+        "Check parameter values (as text) as plan_once would, without planning; ValueError names the first bad one.");
+
+  py::class_<PlanOutcome>(m, "PlanOutcome", "One planning attempt's result.")
+      .def_readonly("solved", &PlanOutcome::solved, "Whether a start shape was joined to the goal shape.")
+      .def_readonly("status", &PlanOutcome::status, "OMPL's status, or why a solution was refused.")
+      .def_readonly("refused", &PlanOutcome::refused, "Whether the planner refused the problem (no retry can help).")
+      .def_readonly("path", &PlanOutcome::path, "(k, n_joints) from starts[start_index] to the goal.")
+      .def_readonly("start_index", &PlanOutcome::start_index, "Row of starts the path begins at, -1 if unsolved.")
+      .def_readonly("zpm_entry", &PlanOutcome::zpm_entry, "path[zpm_entry:] lies on the ZPM.")
+      .def_readonly("exact", &PlanOutcome::exact, "ZPM-RRT's path lies on the ZPM throughout.")
+      .def_readonly("smoothing_reduction", &PlanOutcome::smoothing_reduction, "Arc (rad) smoothing removed.")
+      .def_readonly("planning_time", &PlanOutcome::planning_time, "Seconds in the planner.")
+      .def_readonly("tree_size", &PlanOutcome::tree_size, "Vertices in the planner's trees.")
+      .def_readonly("params", &PlanOutcome::params, "Every planner parameter as used.");
+  m.def(
+      "plan_once",
+      [](MapPtr model, WorldPtr world, const Eigen::VectorXd& goal, const RowMatrix& starts,
+         const std::string& planner, const std::map<std::string, std::string>& params, std::uint32_t seed,
+         double time_limit) {
+        // Ctrl-C: the planner polls this; every 20 ms it takes the GIL and lets
+        // Python run its signal handlers. A KeyboardInterrupt stops the planner
+        // and is re-raised once the GIL is back.
+        bool interrupted = false;
+        auto last_check = std::chrono::steady_clock::now();
+        const auto interrupt = [&] {
+          const auto now = std::chrono::steady_clock::now();
+          if (interrupted || now - last_check < std::chrono::milliseconds(20)) return interrupted;
+          last_check = now;
+          py::gil_scoped_acquire gil;
+          interrupted = PyErr_CheckSignals() != 0;
+          return interrupted;
+        };
+        PlanRequest request{model, world, goal, starts, planner, params, seed, time_limit, 0.0, interrupt};
+        PlanOutcome outcome;
+        {
+          py::gil_scoped_release release;
+          outcome = plan_once(request);
+        }
+        if (interrupted) throw py::error_already_set();
+        return outcome;
+      },
+      py::arg("model"), py::arg("world"), py::arg("goal"), py::arg("starts"), py::arg("planner"), py::arg("params"),
+      py::arg("seed"), py::arg("time_limit"),
+      "One planning attempt from any row of starts to goal; ValueError names a bad argument or parameter.");
+
+  py::class_<SteeredPath>(m, "SteeredPath", "One extension of ZPM steering.")
+      .def_readonly("states", &SteeredPath::states, "(k, n_joints) from the start shape, one row per step.")
+      .def_property_readonly(
+          "stop", [](const SteeredPath& s) { return std::string(to_string(s.result.stop)); }, "Why steering stopped.")
+      .def_property_readonly(
+          "arc_length", [](const SteeredPath& s) { return s.result.arc_length; }, "Arc length travelled (rad).");
+  m.def(
+      "steer",
+      [](MapPtr model, WorldPtr world, const Eigen::VectorXd& start, const Eigen::VectorXd& target, double dt,
+         double max_arc, double tolerance) {
+        SteeringSettings settings;
+        settings.dt = dt;
+        settings.max_arc = max_arc;
+        py::gil_scoped_release release;
+        return steer(model, world.get(), start, target, settings, tolerance);
+      },
+      py::arg("model"), py::arg("world"), py::arg("start"), py::arg("target"), py::arg("dt"), py::arg("max_arc"),
+      py::arg("tolerance"), "Steers start towards target along the ZPM; world may be None.");
+
+  py::class_<Connection>(m, "Connection", "An exact ZPM connection's result.")
+      .def_property_readonly(
+          "status", [](const Connection& c) { return std::string(to_string(c.status)); }, "Why it stopped.")
+      .def_property_readonly("connected", &Connection::connected, "On b within tolerance and valid throughout.")
+      .def_readonly("path", &Connection::path, "(k, n_joints) from a; the last row within endpoint_error of b.")
+      .def_readonly("arc_length", &Connection::arc_length, "Arc length of path (rad).")
+      .def_readonly("endpoint_error", &Connection::endpoint_error, "``|last row - b|`` of the best curve (rad).")
+      .def_readonly("iterations", &Connection::iterations, "Levenberg-Marquardt iterations over all guesses.")
+      .def_readonly("guesses", &Connection::guesses, "Initial guesses tried.");
+  m.def(
+      "connect",
+      [](MapPtr model, WorldPtr world, const Eigen::VectorXd& a, const Eigen::VectorXd& b, int modes, int steps,
+         double max_step, int max_iterations, int guesses, double spread, double tolerance, double max_arc,
+         std::uint32_t seed) {
+        ConnectorSettings settings;
+        settings.modes = modes;
+        settings.steps = steps;
+        settings.max_step = max_step;
+        settings.max_iterations = max_iterations;
+        settings.guesses = guesses;
+        settings.spread = spread;
+        settings.tolerance = tolerance;
+        settings.max_arc = max_arc;
+        py::gil_scoped_release release;
+        ZpmConnector connector(model, settings, seed);
+        std::unique_ptr<ShapeValidity::Query> query;
+        return connector.connect(a, b, motion_check(world, query));
+      },
+      py::arg("model"), py::arg("world"), py::arg("a"), py::arg("b"), py::arg("modes"), py::arg("steps"),
+      py::arg("max_step"), py::arg("max_iterations"), py::arg("guesses"), py::arg("spread"), py::arg("tolerance"),
+      py::arg("max_arc"), py::arg("seed"), "Joins a to b on the ZPM by shooting; world may be None.");
+}
+
+}  // namespace zpm::bindings

@@ -1,0 +1,107 @@
+// Perturbation maps xi_b = P(theta) theta_dot of a floating-base chain.
+//
+// P is 3 x n_joints and maps joint rates to the base body velocity
+// (v_x, v_y, omega) in the base frame. A model also says which base
+// components count as perturbation; the zero-perturbation manifold is the
+// null space of those rows.
+//
+// Sizes are checked: a theta, matrix or scratch state of the wrong size throws
+// std::invalid_argument naming the argument (zpm/math/checks.hpp).
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "zpm/manifold/perturbation_map.hpp"
+#include "zpm/planar/chain.hpp"
+
+namespace zpm {
+
+// Bit mask of the base components that count as perturbation.
+enum Component : unsigned { kX = 1u, kY = 2u, kPsi = 4u, kAllComponents = 7u };
+
+class PerturbationModel : public PerturbationMap {
+ public:
+  PerturbationModel(const Chain& chain, unsigned components);
+
+  const Chain& chain() const { return chain_; }
+
+  // Writes P(theta) (3 x n_joints) into p. state is scratch of this chain.
+  virtual void perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainState& state,
+                                Eigen::Ref<Eigen::Matrix3Xd> p) const = 0;
+
+  // Copies the selected rows of p (3 x n) into rows (n_selected x n).
+  void select_rows(const Eigen::Ref<const Eigen::Matrix3Xd>& p, Eigen::Ref<Eigen::MatrixXd> rows) const;
+
+  std::unique_ptr<Scratch> make_scratch() const override;
+  void selected_rows(const Eigen::Ref<const Eigen::VectorXd>& q, Scratch& scratch,
+                     Eigen::Ref<Eigen::MatrixXd> rows) const override;
+  // Distance in body lengths (n_links * link_length) plus |psi|.
+  double base_displacement(const Eigen::Ref<const RowMatrix>& path) const override;
+
+ private:
+  Chain chain_;
+};
+
+// The connection of a chain whose links carry 3x3 metrics M_i in their body
+// frames at their centres: sum_i A_i^T M_i xi_i = 0 (force balance for drag,
+// zero momentum for inertia) gives
+//   P = -(sum_i A_i^T M_i A_i)^-1 (sum_i A_i^T M_i J_i).
+// With W_i = A_i^T M_i A_i (link i's metric moved to the base frame) and
+// J_i = A_i Xi_i (Xi_i holding the base-frame twists of the joints that move
+// link i), column j of the second sum is (sum of W_i over the links that joint
+// j moves) times joint j's twist: one pass over the links, linear in n.
+class MetricConnection final : public PerturbationModel {
+ public:
+  // parameters: the physical constants the metrics were built from, by name
+  // (e.g. drag_ratio), kept so that the model describes itself.
+  MetricConnection(const Chain& chain, std::vector<Eigen::Matrix3d> metrics, unsigned components,
+                   std::map<std::string, double> parameters = {});
+
+  void perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainState& state,
+                        Eigen::Ref<Eigen::Matrix3Xd> p) const override;
+
+  const std::vector<Eigen::Matrix3d>& metrics() const { return metrics_; }
+  const std::map<std::string, double>& parameters() const { return parameters_; }
+
+ private:
+  std::vector<Eigen::Matrix3d> metrics_;
+  std::map<std::string, double> parameters_;
+};
+
+// Resistive-force theory for slender links: M = diag(l, k l, k l^3 / 12),
+// k the ratio of across-body to along-body drag (the drag coefficient cancels).
+MetricConnection viscous_connection(const Chain& chain, double drag_ratio, unsigned components);
+
+// Zero total momentum of uniform rods, M = diag(m, m, m l^2 / 12) about each
+// centre; the base link's mass and rotational inertia may be set on their own.
+MetricConnection mechanical_connection(const Chain& chain, double link_mass, double base_mass,
+                                       double base_inertia, unsigned components);
+
+// A map supplied by the user as a function theta -> P (3 x n), for systems
+// zpm does not model. It is called once per evaluation, so it is as fast (and
+// as thread-safe) as the function given.
+class CallbackConnection final : public PerturbationModel {
+ public:
+  using Function = std::function<void(const Eigen::VectorXd&, Eigen::Matrix3Xd&)>;
+  CallbackConnection(const Chain& chain, Function function, unsigned components);
+
+  void perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainState& state,
+                        Eigen::Ref<Eigen::Matrix3Xd> p) const override;
+
+ private:
+  Function function_;
+};
+
+// dP/dtheta by a fourth-order central difference: block j (columns
+// j*n..j*n+n-1) of the 3 x n^2 result is dP/dtheta_j. Step h = 1e-3 rad keeps
+// truncation (~h^4) and rounding (~eps/h) near 1e-13 relative for maps as
+// smooth as the metric connections (tests pin it against complex-step).
+void perturbation_map_derivative(const PerturbationModel& model,
+                                 const Eigen::Ref<const Eigen::VectorXd>& theta,
+                                 Eigen::Ref<Eigen::MatrixXd> derivative);
+
+}  // namespace zpm

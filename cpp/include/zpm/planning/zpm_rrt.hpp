@@ -1,0 +1,218 @@
+// ZPM-RRT: an RRT whose every edge lies on the zero-perturbation manifold
+// (the paper's Algorithms 1 and 2).
+#pragma once
+
+#include <ompl/base/Planner.h>
+#include <ompl/base/goals/GoalStates.h>
+#include <ompl/datastructures/NearestNeighbors.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "zpm/manifold/perturbation_map.hpp"
+#include "zpm/manifold/zpm_connector.hpp"
+#include "zpm/manifold/zpm_steering.hpp"
+#include "zpm/math/types.hpp"
+#include "zpm/planning/parameters.hpp"
+#include "zpm/planning/zpm_smoothing.hpp"
+
+namespace zpm {
+
+/**
+   @anchor gZPMRRT
+   @par Short description
+   ZPM-RRT grows a tree from OMPL's start state (the shape where precision
+   matters) towards the states of an ompl::base::GoalStates (the shapes the
+   robot may come from), every edge on the zero-perturbation manifold, the
+   null space of the robot's PerturbationMap, so the base does not move along
+   the plan. In exact mode (the default) trees grow from the goal states too
+   and are joined by exact ZPM connections (ZpmConnector); in hop mode a
+   vertex within alpha of a goal state hops to it off the ZPM, as in the
+   paper. ZPM smoothing then shortens the path. The algorithm, its departures
+   from the paper's pseudo-code and its parameters: docs/guide/planning.md.
+
+   @par External documentation
+   B. A. Bittner, J. Reid, K. C. Wolfe, Floating-base manipulation on
+   zero-perturbation manifolds.
+*/
+// Methods follow OMPL's naming (camelCase), as in every OMPL planner; data
+// members and the rest of zpm's C++ are snake_case.
+class ZPMRRT : public ompl::base::Planner {
+ public:
+  ZPMRRT(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const PerturbationMap> model);
+  ~ZPMRRT() override;
+
+  ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
+  void clear() override;
+  void setup() override;
+  void getPlannerData(ompl::base::PlannerData& data) const override;
+
+  // Every setter checks its value against the range it declares (the
+  // k...Range constants) and throws ompl::Exception naming the parameter
+  // otherwise, as every misuse of the planner does; the defaults are the
+  // initial values of the members.
+
+  /** Steering step length (rad). */
+  void setStepSize(double dt) { steering_settings_.dt = checked(kStepSizeRange, "dt", dt); }
+  double getStepSize() const { return steering_settings_.dt; }
+  /** Arc length between tree vertices (rad). */
+  void setVertexSpacing(double spacing) { vertex_spacing_ = checked(kVertexSpacingRange, "vertex_spacing", spacing); }
+  double getVertexSpacing() const { return vertex_spacing_; }
+  /** Probability of sampling one of the goal states (as OMPL's RRT's goal_bias). */
+  void setGoalBias(double bias) { goal_bias_ = checked(kGoalBiasRange, "goal_bias", bias); }
+  double getGoalBias() const { return goal_bias_; }
+  /** How the tree joins a goal state: "exact" (an exact ZPM connection) or "hop" (a straight hop). */
+  void setConnection(const std::string& connection);
+  const std::string& getConnection() const { return connection_; }
+  /** Distance (rad) from a vertex to a goal state at which an exact connection is tried. */
+  void setConnectRadius(double radius) { connect_radius_ = checked(kConnectRadiusRange, "connect_radius", radius); }
+  double getConnectRadius() const { return connect_radius_; }
+  /** Largest first-order base motion |S((a + b) / 2) (b - a)| of the chord
+      (model length scale and rad) between two vertices that try an exact connection. */
+  void setConnectGap(double gap) { connect_gap_ = checked(kConnectGapRange, "connect_gap", gap); }
+  double getConnectGap() const { return connect_gap_; }
+  /** Distance (rad) within which a stalled goal-state tree bridges towards its target (exact mode; 0: never). */
+  void setBridgeRadius(double radius) { bridge_radius_ = checked(kBridgeRadiusRange, "bridge_radius", radius); }
+  double getBridgeRadius() const { return bridge_radius_; }
+  /** Distance (rad) from a vertex to a goal state at which the search hops over ("hop" mode). */
+  void setAlpha(double alpha) { alpha_ = checked(kAlphaRange, "alpha", alpha); }
+  double getAlpha() const { return alpha_; }
+  /** Cap on one extension's arc length (rad). */
+  void setMaxExtension(double arc) { steering_settings_.max_arc = checked(kMaxArcRange, "max_extension", arc); }
+  double getMaxExtension() const { return steering_settings_.max_arc; }
+  /** Passes of ZPM smoothing on a solution (0 disables it). */
+  void setSmoothingPasses(int passes) {
+    smoothing_passes_ = static_cast<int>(checked(kSmoothingPassesRange, "smoothing_passes", passes));
+  }
+  int getSmoothingPasses() const { return smoothing_passes_; }
+
+  /** Seeds the planner's own random choices (sampling and smoothing). */
+  void setLocalSeed(std::uint_fast32_t seed) { rng_.setLocalSeed(seed); }
+
+  /** Number of states at the beginning of the last solution path (from OMPL's
+      start state) that lie on the ZPM: all of them in exact mode, all but the
+      hop's end in hop mode. */
+  std::size_t getZpmStateCount() const { return zpm_state_count_; }
+  /** Arc length (rad) that smoothing removed from the last solution path. */
+  double getSmoothingReduction() const { return smoothing_reduction_; }
+
+  static constexpr ParameterRange kVertexSpacingRange{0.01, 0.01, 2.0};
+  static constexpr ParameterRange kGoalBiasRange{0.0, 0.05, 1.0};
+  static constexpr ParameterRange kConnectRadiusRange{0.01, 0.01, 3.0};
+  static constexpr ParameterRange kConnectGapRange{0.01, 0.01, 10.0};
+  static constexpr ParameterRange kBridgeRadiusRange{0.0, 0.05, 3.0};
+  static constexpr ParameterRange kAlphaRange{0.01, 0.01, 3.0};
+  static constexpr ParameterRange kSmoothingPassesRange{0, 1, 10};
+
+ protected:
+  class Motion {
+   public:
+    explicit Motion(const ompl::base::SpaceInformationPtr& si) : state(si->allocState()) {}
+    ompl::base::State* state;
+    Motion* parent{nullptr};
+    // Steering states strictly between the parent and this vertex, in order.
+    std::vector<Eigen::VectorXd> arc;
+    // exhausted[i]: steering from here towards goal state i was tried, or this
+    // vertex lies on such a steering curve. Steering is deterministic, so
+    // trying again would retrace the same curve.
+    std::vector<bool> exhausted;
+    // In a goal-state tree (exact mode): the index of the goal state at its root; -1 in the main tree.
+    int root_goal{-1};
+  };
+  using Tree = ompl::NearestNeighbors<Motion*>;
+
+  // solve()'s steps. addRoots: the main tree's new roots and (exact mode) the
+  // goal-state trees; UNKNOWN when planning can go on, else why not.
+  ompl::base::PlannerStatus addRoots(const ompl::base::GoalStates& goal, std::vector<Motion*>& new_roots);
+  // Whether state is an isolated point of the ZPM in exact mode (then skipped, and logged as a `role` state).
+  bool isolatedInExactMode(const ompl::base::State* state, const char* role) const;
+  // The sampler, steering and connector for this solve, and the join state reset.
+  void prepareSearch();
+  // Grows the trees until a vertex reaches a goal state (true) or ptc fires.
+  bool growUntilJoined(const ompl::base::GoalStates& goal, const std::vector<Eigen::VectorXd>& goals,
+                       const std::vector<Motion*>& new_roots, const ompl::base::PlannerTerminationCondition& ptc);
+  // Whether a new main-tree vertex reaches a goal state: by a join (exact) or a hop.
+  bool reachesGoal(Motion* vertex, const std::vector<Eigen::VectorXd>& goals,
+                   const ompl::base::PlannerTerminationCondition& ptc);
+  // Exact mode, after each main-tree extension: the goal-state trees grow
+  // towards target_state and, while joins are rare, a stalled one bridges.
+  bool growGoalTreesTowards(const ompl::base::State* target_state, std::size_t extensions,
+                            const ompl::base::PlannerTerminationCondition& ptc);
+  // The solution from OMPL's start state to goals[goal_reached_] (set here in exact mode).
+  ZpmPath solutionPath();
+  // Adds the dense path, and the hop to goal_shape if it does not end there, to the problem definition.
+  void publishPath(const ZpmPath& path, const Eigen::VectorXd& goal_shape);
+
+  void freeMemory();
+  static void freeTree(Tree& tree, const ompl::base::SpaceInformationPtr& si);
+  double distanceFunction(const Motion* a, const Motion* b) const { return si_->distance(a->state, b->state); }
+  Motion* addVertex(Tree& tree, Motion* parent, std::vector<Eigen::VectorXd>& arc, const Eigen::VectorXd& shape);
+  // ExtendAlongZPM from `from` towards target, adding vertices to tree every
+  // vertex_spacing of arc and at the extension's end (marked exhausted for
+  // goal state `towards` if >= 0); on_vertex is called for each and stops the
+  // extension by returning true. Returns the last vertex added, or nullptr,
+  // and sets *stop (if given) to why steering stopped.
+  Motion* extendTree(Tree& tree, Motion* from, const Eigen::VectorXd& target, int towards,
+                     const std::function<bool(Motion*)>& on_vertex, const ompl::base::PlannerTerminationCondition& ptc,
+                     SteeringStop* stop = nullptr);
+  // Exact mode: the vertex a goal-state tree gains by an exact connection
+  // from `from` towards target (see bridge_radius), or nullptr if the
+  // connection fails or its end is invalid.
+  Motion* bridgeTowards(Motion* from, const Eigen::VectorXd& target, const ompl::base::PlannerTerminationCondition& ptc);
+  // Exact mode: tries exact connections from motion (of the main tree if
+  // in_main_tree, else of a goal-state tree) to the nearest vertices of the
+  // other trees; on success records the pair and the connection.
+  bool joinTrees(Motion* motion, bool in_main_tree, const ompl::base::PlannerTerminationCondition& ptc);
+  // The nearest vertex to goal state `goal` (held in sample) not yet exhausted
+  // for it; null if none is, or if ptc fires first (the search widens by
+  // doubling k, and a wide one over a large tree takes milliseconds).
+  Motion* nearestFresh(const Motion* sample, std::size_t goal, const ompl::base::PlannerTerminationCondition& ptc);
+  // Hop mode: the goal state within alpha of shape whose valid hop moves the base least, or -1.
+  int hopWithLeastDisplacement(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals) const;
+  bool motionValid(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const;
+  // value if range allows it; else throws ompl::Exception naming the parameter.
+  double checked(const ParameterRange& range, const std::string& name, double value) const;
+
+  std::shared_ptr<const PerturbationMap> model_;
+  const MotionCheck motion_valid_;  // motionValid, for steering, connections and smoothing
+  SteeringSettings steering_settings_;
+  std::unique_ptr<ZpmSteering> steering_;
+  std::unique_ptr<ZpmConnector> connector_;
+  std::string connection_{"exact"};
+  double connect_radius_{0.5};
+  double connect_gap_{0.12};
+  double bridge_radius_{1.0};
+  std::size_t join_attempts_{0};  // exact connections joinTrees tried in this solve
+  // Exact mode: the chord's first-order base motion |S((a + b) / 2) (b - a)|, compared with connect_gap.
+  double chordGap(const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b);
+  // Exact mode: rows of P at a chord's midpoint, for chordGap.
+  std::unique_ptr<PerturbationMap::Scratch> map_scratch_;
+  Eigen::MatrixXd chord_rows_;
+  Eigen::VectorXd chord_mid_;
+  // Exact mode: the connection found, from joined_main_ (main tree) to joined_goal_ (a goal-state tree).
+  RowMatrix connection_path_;
+  Motion* joined_main_{nullptr};
+  Motion* joined_goal_{nullptr};
+  Motion* hop_vertex_{nullptr};  // hop mode: the vertex that hops to goals[goal_reached_]
+  int goal_reached_{-1};         // the goal state the solution reaches
+  double smoothing_reduction_{0.0};
+  double vertex_spacing_{0.5};
+  double goal_bias_{0.5};
+  double alpha_{0.5};
+  int smoothing_passes_{3};
+
+  ompl::base::StateSamplerPtr sampler_;
+  std::shared_ptr<Tree> nn_;        // the main tree, rooted at OMPL's start state
+  std::shared_ptr<Tree> goal_trees_;  // exact mode: the trees rooted at the goal states
+  ompl::RNG rng_;
+  Motion* last_goal_motion_{nullptr};
+  std::size_t zpm_state_count_{0};
+  mutable ompl::base::State* scratch_from_{nullptr};
+  mutable ompl::base::State* scratch_to_{nullptr};
+};
+
+}  // namespace zpm

@@ -1,0 +1,111 @@
+#include "zpm/manifold/brackets.hpp"
+
+#include <Eigen/QR>
+#include <Eigen/SVD>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "zpm/math/checks.hpp"
+
+namespace zpm {
+
+namespace {
+// Directional-difference step (rad) for dS: a fourth-order difference's
+// truncation O(h^4) and rounding O(eps / h) both near 1e-12 relative.
+constexpr double kDifferenceStep = 1e-3;
+// Singular values of F below this fraction of the largest count as zero: far
+// above the differences' error, far below the brackets' spread on the scenes.
+constexpr double kBracketRankTolerance = 1e-6;
+// A gap counts as reached when the least-squares area leaves less than this
+// fraction of it unexplained.
+constexpr double kReachedTolerance = 1e-6;
+
+struct Brackets {
+  BracketGeometry geometry;
+  Eigen::MatrixXd s_pinv;  // S+, n x r
+};
+
+Brackets brackets_at(const PerturbationMap& map, const Eigen::VectorXd& q, double rank_tolerance) {
+  const int n = map.n_joints(), r = map.n_selected();
+  const auto scratch = map.make_scratch();
+  Eigen::MatrixXd s(r, n);
+  map.selected_rows(q, *scratch, s);
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(s, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::VectorXd& sigma = svd.singularValues();
+  Brackets out;
+  BracketGeometry& g = out.geometry;
+  g.missing = sigma(0) > 0.0 ? static_cast<int>((sigma.array() > rank_tolerance * sigma(0)).count()) : 0;
+  out.s_pinv = svd.matrixV().leftCols(g.missing) * sigma.head(g.missing).cwiseInverse().asDiagonal() *
+               svd.matrixU().leftCols(g.missing).transpose();
+  g.basis = svd.matrixV().rightCols(n - g.missing);
+  const int k = static_cast<int>(g.basis.cols());
+  // dS along each basis vector, then the vertical part of each pair's bracket.
+  std::vector<Eigen::MatrixXd> along(k, Eigen::MatrixXd(r, n));
+  Eigen::MatrixXd at(r, n);
+  const double weights[4] = {1.0, -8.0, 8.0, -1.0}, offsets[4] = {-2.0, -1.0, 1.0, 2.0};
+  for (int i = 0; i < k; ++i) {
+    along[i].setZero();
+    for (int t = 0; t < 4; ++t) {
+      map.selected_rows(q + offsets[t] * kDifferenceStep * g.basis.col(i), *scratch, at);
+      along[i] += weights[t] * at;
+    }
+    along[i] /= 12.0 * kDifferenceStep;
+  }
+  g.vertical.resize(n, k * (k - 1) / 2);
+  for (int i = 0, column = 0; i < k; ++i)
+    for (int j = i + 1; j < k; ++j, ++column)
+      g.vertical.col(column) = out.s_pinv * (along[j] * g.basis.col(i) - along[i] * g.basis.col(j));
+  return out;
+}
+
+}  // namespace
+
+BracketGeometry bracket_geometry(const PerturbationMap& map, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                 double rank_tolerance) {
+  require_size("q", q.size(), map.n_joints());
+  require_finite("q", q);
+  BracketGeometry g = brackets_at(map, q, rank_tolerance).geometry;
+  if (g.vertical.cols() > 0) {  // not in brackets_at: zpm_distance needs no rank
+    g.singular_values = Eigen::JacobiSVD<Eigen::MatrixXd>(g.vertical).singularValues();
+    g.rank = g.singular_values(0) > 0.0
+                 ? static_cast<int>((g.singular_values.array() > kBracketRankTolerance * g.singular_values(0)).count())
+                 : 0;
+  }
+  return g;
+}
+
+ZpmDistance zpm_distance(const PerturbationMap& map, const Eigen::Ref<const Eigen::VectorXd>& a,
+                         const Eigen::Ref<const Eigen::VectorXd>& b, double rank_tolerance) {
+  require_size("a", a.size(), map.n_joints());
+  require_finite("a", a);
+  require_size("b", b.size(), map.n_joints());
+  require_finite("b", b);
+  const Brackets at = brackets_at(map, 0.5 * (a + b), rank_tolerance);
+  const BracketGeometry& g = at.geometry;
+  const Eigen::VectorXd gap = b - a;
+  ZpmDistance out;
+  out.horizontal = (g.basis.transpose() * gap).norm();
+  const Eigen::VectorXd vertical = gap - g.basis * (g.basis.transpose() * gap);
+  out.vertical = vertical.norm();
+  if (out.vertical == 0.0) return out;
+  if (g.vertical.cols() == 0) {
+    out.loop = std::numeric_limits<double>::infinity();
+    return out;
+  }
+  const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> solve(g.vertical);
+  const Eigen::VectorXd area = solve.solve(vertical);
+  if ((g.vertical * area - vertical).norm() > kReachedTolerance * out.vertical) {
+    out.loop = std::numeric_limits<double>::infinity();
+    return out;
+  }
+  const int k = static_cast<int>(g.basis.cols());
+  Eigen::MatrixXd areas = Eigen::MatrixXd::Zero(k, k);
+  for (int i = 0, column = 0; i < k; ++i)
+    for (int j = i + 1; j < k; ++j, ++column) areas(i, j) = area(column), areas(j, i) = -area(column);
+  const double nuclear = Eigen::JacobiSVD<Eigen::MatrixXd>(areas).singularValues().sum();
+  out.loop = std::sqrt(2.0 * M_PI * nuclear);
+  return out;
+}
+
+}  // namespace zpm

@@ -1,0 +1,146 @@
+#include "zpm/spatial/spatial_connection.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "zpm/math/checks.hpp"
+#include "zpm/planar/base_integration.hpp"
+
+namespace zpm {
+
+namespace {
+
+int joint_count(const std::shared_ptr<const SpatialTree>& tree) {
+  if (!tree) throw std::invalid_argument("tree must not be null");
+  return tree->n_joints();
+}
+
+struct TreeScratch final : PerturbationMap::Scratch {
+  explicit TreeScratch(const SpatialTree& tree) : data(tree), p(6, tree.n_joints()) {}
+  SpatialTreeData data;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> p;
+};
+
+void check_positive(const char* name, double value) {
+  if (!(value > 0.0) || !std::isfinite(value)) throw std::invalid_argument(std::string(name) + " must be positive");
+}
+
+}  // namespace
+
+SpatialConnection::SpatialConnection(std::shared_ptr<const SpatialTree> tree, std::vector<Matrix6> metrics,
+                                     unsigned components, std::map<std::string, double> parameters)
+    : PerturbationMap(joint_count(tree), 6, components),
+      tree_(std::move(tree)),
+      metrics_(std::move(metrics)),
+      parameters_(std::move(parameters)),
+      length_scale_(0.0) {
+  require_size("metrics", static_cast<Eigen::Index>(metrics_.size()), tree_->n_bodies());
+  for (const Matrix6& m : metrics_) {
+    require_finite("metrics", m);
+    if ((m - m.transpose()).norm() > 1e-9 * (1.0 + m.norm()))
+      throw std::invalid_argument("metrics must be symmetric");
+    if (Eigen::SelfAdjointEigenSolver<Matrix6>(m).eigenvalues().minCoeff() < -1e-12 * (1.0 + m.norm()))
+      throw std::invalid_argument("metrics must be positive semi-definite");
+  }
+  std::vector<double> reach(tree_->n_bodies(), 0.0);
+  for (int j = 0; j < tree_->n_joints(); ++j) {
+    reach[j + 1] = reach[tree_->joint(j).parent] + tree_->joint(j).placement.translation.norm();
+    length_scale_ = std::max(length_scale_, reach[j + 1]);
+  }
+  if (!(length_scale_ > 0.0)) length_scale_ = 1.0;  // joints all at the base's origin: metres
+}
+
+void SpatialConnection::perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& q, SpatialTreeData& data,
+                                         Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> p) const {
+  metric_connection_map(*tree_, metrics_, q, data, p);
+}
+
+std::unique_ptr<PerturbationMap::Scratch> SpatialConnection::make_scratch() const {
+  return std::make_unique<TreeScratch>(*tree_);
+}
+
+void SpatialConnection::selected_rows(const Eigen::Ref<const Eigen::VectorXd>& q, Scratch& scratch,
+                                      Eigen::Ref<Eigen::MatrixXd> rows) const {
+  check_query(q, rows);
+  auto& tree_scratch = static_cast<TreeScratch&>(scratch);
+  perturbation_map(q, tree_scratch.data, tree_scratch.p);
+  int r = 0;
+  for (int c = 0; c < 6; ++c)
+    if (components() & (1u << c)) rows.row(r++) = tree_scratch.p.row(c);
+}
+
+double SpatialConnection::base_displacement(const Eigen::Ref<const RowMatrix>& path) const {
+  // 1e-3 rad substeps of the fourth-order integrator: errors near 1e-12.
+  const Pose3 moved = integrate_base(*this, path, Pose3::identity(), 1e-3).back();
+  return moved.translation.norm() / length_scale_ + log(moved).tail<3>().norm();
+}
+
+SpatialConnection spatial_zero_momentum(std::shared_ptr<const SpatialTree> tree, unsigned components) {
+  joint_count(tree);  // refuses a null tree before it is read
+  std::vector<Matrix6> inertias = tree->spatial_inertias();
+  return SpatialConnection(std::move(tree), std::move(inertias), components);
+}
+
+SpatialConnection spatial_viscous_rods(std::shared_ptr<const SpatialTree> tree, const std::vector<double>& lengths,
+                                       double drag_ratio, double radius, unsigned components) {
+  const int bodies = joint_count(tree) + 1;
+  require_size("lengths", static_cast<Eigen::Index>(lengths.size()), bodies);
+  check_positive("drag_ratio", drag_ratio);
+  check_positive("radius", radius);
+  std::vector<Matrix6> metrics;
+  metrics.reserve(lengths.size());
+  for (const double l : lengths) {
+    check_positive("lengths", l);
+    Twist3 diagonal;
+    diagonal << l, drag_ratio * l, drag_ratio * l, drag_ratio * radius * radius * l, drag_ratio * l * l * l / 12.0,
+        drag_ratio * l * l * l / 12.0;
+    // About the body origin: the centre's twist is Ad(c^-1) xi for c the centre's pose.
+    const Matrix6 to_centre = adjoint(inverse(Pose3{Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.5 * l, 0.0, 0.0)}));
+    metrics.push_back(to_centre.transpose() * diagonal.asDiagonal() * to_centre);
+  }
+  return SpatialConnection(std::move(tree), std::move(metrics), components,
+                           {{"drag_ratio", drag_ratio}, {"radius", radius}});
+}
+
+std::vector<Pose3> integrate_base(const SpatialConnection& connection, const Eigen::Ref<const RowMatrix>& path,
+                                  const Pose3& start, double max_step) {
+  const int n = connection.n_joints();
+  if (path.cols() != n) throw std::invalid_argument("path must have n_joints = " + std::to_string(n) + " columns");
+  require_finite("path", path);
+  require_finite("start", start.matrix());
+  if ((start.rotation.transpose() * start.rotation - Eigen::Matrix3d::Identity()).norm() > 1e-9 ||
+      start.rotation.determinant() < 0.0)
+    throw std::invalid_argument("start must hold a rotation matrix");
+  if (!(max_step > 0.0) || !std::isfinite(max_step)) throw std::invalid_argument("max_step must be positive");
+  const double node = std::sqrt(3.0) / 6.0;
+  SpatialTreeData data(connection.tree());
+  Eigen::Matrix<double, 6, Eigen::Dynamic> p(6, n);
+  Eigen::VectorXd from(n), step(n), q(n);
+  auto twist = [&](double fraction) {  // the base twist per substep, at from + fraction * step
+    q = from + fraction * step;
+    connection.perturbation_map(q, data, p);
+    return Twist3(p * step);
+  };
+  std::vector<Pose3> poses;
+  poses.reserve(path.rows());
+  Pose3 g = start;
+  for (Eigen::Index k = 0; k < path.rows(); ++k) {
+    if (k > 0) {
+      const Eigen::VectorXd delta = path.row(k).transpose() - path.row(k - 1).transpose();
+      const long substeps = substep_count(delta.norm(), max_step);
+      step = delta / static_cast<double>(substeps);
+      for (long m = 0; m < substeps; ++m) {
+        from = path.row(k - 1).transpose() + static_cast<double>(m) * step;
+        g = magnus4_step(g, twist(0.5 - node), twist(0.5 + node), 1.0);
+      }
+    }
+    poses.push_back(g);
+  }
+  return poses;
+}
+
+}  // namespace zpm
