@@ -17,7 +17,7 @@ import numpy as np
 
 from ._parts import Robot, perturbation_core
 from ._validation import as_rank_tolerance
-from .models import DEFAULT_RANK_TOLERANCE
+from .zero_perturbation import DEFAULT_RANK_TOLERANCE
 
 
 @dataclass(frozen=True)

@@ -18,13 +18,13 @@ from typing import Callable, Sequence
 import numpy as np
 
 from . import _core
-from ._validation import as_array, as_int, as_positive, as_rank_tolerance
+from ._validation import as_array, as_int, as_positive
+from .zero_perturbation import DEFAULT_RANK_TOLERANCE, ZeroPerturbationQueries
 
 COMPONENTS = ("x", "y", "psi")
 MAX_LINKS = 100_000
 MAX_LENGTH = 1e6  # link lengths, far past any robot; keeps l^3 and l^4 terms finite
 MAX_PARAMETER = 1e100  # masses, inertias, drag ratios
-DEFAULT_RANK_TOLERANCE: float = _core.DEFAULT_RANK_TOLERANCE
 
 
 def _component_mask(components: Sequence[str], names: tuple[str, ...] = COMPONENTS) -> int:
@@ -48,7 +48,7 @@ def _chain(n_links, base_link, link_length) -> _core.Chain:
     return _core.Chain(n_links, base_link, link_length)
 
 
-class ChainModel:
+class ChainModel(ZeroPerturbationQueries):
     """A planar chain with a perturbation map; the common API of every model.
 
     Not constructed directly: use :class:`ViscousChain`,
@@ -67,6 +67,9 @@ class ChainModel:
         raise AttributeError(f"{type(self).__name__} is immutable; build a new model instead")
 
     __delattr__ = __setattr__
+
+    def _perturbation_core(self):
+        return self._core
 
     @property
     def n_links(self) -> int:
@@ -136,57 +139,6 @@ class ChainModel:
         n = self.n_joints
         blocks = self._core.perturbation_map_derivative(theta)
         return np.ascontiguousarray(blocks.reshape(3, n, n).transpose(1, 0, 2))
-
-    def zpm_basis(self, theta, rank_tolerance: float = DEFAULT_RANK_TOLERANCE) -> np.ndarray:
-        """Orthonormal basis of the zero-perturbation manifold at ``theta``.
-
-        The null space of the rows of P(theta) named by ``components``, from a
-        full SVD (Eigen's JacobiSVD). Singular values at or below
-        ``rank_tolerance`` times the largest count as zero. Shape
-        ``(n_joints, n_joints - r)`` with ``r`` the rank (see :meth:`zpm_rank`);
-        ``(n, 0)`` where no motion is free of perturbation.
-        """
-        return self._core.zpm_basis(theta, as_rank_tolerance(rank_tolerance))
-
-    def zpm_rank(self, theta, rank_tolerance: float = DEFAULT_RANK_TOLERANCE) -> int:
-        """Numerical rank of the selected rows of P(theta); below their count at singular shapes."""
-        return self._core.zpm_rank(theta, as_rank_tolerance(rank_tolerance))
-
-    def isolated_on_zpm(self, theta, rank_tolerance: float = DEFAULT_RANK_TOLERANCE) -> bool:
-        """Whether ``theta`` is an isolated point of the ZPM: no zero-perturbation motion reaches it.
-
-        At a singular shape (see :meth:`zpm_rank`) with left null vector y of
-        the selected rows S, a motion leaving along v needs ``v`` in the ZPM
-        and ``v^T Q v = 0``, ``Q_ij = y^T dS[:, j]/dtheta_i``; where Q is
-        definite on the ZPM, no motion does, and an exact plan cannot start
-        there (ZPM-RRT's exact mode refuses such start shapes). The swimmer's
-        U-shape folded at both ends of its base link is one; the straight
-        shape is singular but not isolated.
-        """
-        return self._core.isolated_on_zpm(theta, as_rank_tolerance(rank_tolerance))
-
-    def project_onto_zpm(self, theta, delta, rank_tolerance: float = DEFAULT_RANK_TOLERANCE) -> np.ndarray:
-        """Orthogonal projection of a joint displacement onto the ZPM at ``theta``.
-
-        Parameters
-        ----------
-        theta : array_like, shape (n_joints,)
-            The shape (rad).
-        delta : array_like, shape (n_joints,)
-            The joint displacement to project.
-        rank_tolerance : float
-            Singular values of the selected rows S of P at or below this
-            times the largest count as zero, in (0, 1).
-
-        Returns
-        -------
-        numpy.ndarray, shape (n_joints,)
-            ``delta - S^T (S S^T)^-1 S delta``, or, where S is close to losing
-            rank, the projection onto the SVD basis of :meth:`zpm_basis`.
-        """
-        if type(rank_tolerance) is not float:  # the core checks a float's range itself
-            rank_tolerance = as_rank_tolerance(rank_tolerance)
-        return self._core.project_onto_zpm(theta, delta, rank_tolerance)
 
     def link_poses(self, theta) -> np.ndarray:
         """Link centres and orientations ``(x, y, angle)`` in the base frame, shape (n_links, 3)."""

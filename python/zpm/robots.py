@@ -20,6 +20,7 @@ from . import _core
 from ._validation import as_array, as_int, as_positive
 from .integration import DEFAULT_MAX_STEP
 from .models import _component_mask
+from .zero_perturbation import ZeroPerturbationQueries
 
 SPATIAL_COMPONENTS = ("vx", "vy", "vz", "wx", "wy", "wz")
 """Names of the rows of P for 3D robots: the base's body twist (v, omega)."""
@@ -44,7 +45,7 @@ def example_robot_urdf(relative: str) -> Path:
     return path
 
 
-class FreeFloatingRobot:
+class FreeFloatingRobot(ZeroPerturbationQueries):
     """A tree of rigid bodies joined by revolute joints on a floating base.
 
     Built from arrays or URDF, the base floats freely with zero total
@@ -109,6 +110,9 @@ class FreeFloatingRobot:
 
     def __setattr__(self, name, value):
         raise AttributeError(f"{type(self).__name__} is immutable")
+
+    def _perturbation_core(self):
+        return self._map
 
     @classmethod
     def from_urdf(cls, path: str | os.PathLike, base_link: str | None = None,
@@ -245,13 +249,13 @@ class FreeFloatingRobot:
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint angles (rad).
+        q : array_like, shape (n,) or (k, n)
+            Joint angles (rad), or k shapes, one per row.
 
         Returns
         -------
-        numpy.ndarray, shape (6, n)
-            Computed by composite bodies: the momentum (or, for a swimmer,
+        numpy.ndarray, shape (6, n) or (k, 6, n)
+            Computed by composite bodies (a batch in one compiled loop, without the GIL): the momentum (or, for a swimmer,
             the drag force and torque) in the base frame,
             ``sum_i M_i (xi_b + sum_j S_j q_dot_j)`` over the bodies and the
             joints they hang from, vanishes, so ``P = -M_total^-1 [M_subtree(j) S_j]``

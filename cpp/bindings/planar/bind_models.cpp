@@ -19,26 +19,12 @@ namespace {
 using Model = PerturbationModel;
 using ModelPtr = std::shared_ptr<Model>;
 
-// Scratch for one call on a model: the kinematic state, P, its selected rows
-// and a projector, sized for the model.
+// Scratch for one call on a model: the kinematic state and P, sized for the model.
 struct Scratch {
-  explicit Scratch(const Model& model)
-      : state(model.chain()), p(3, model.chain().n_joints()), rows(model.n_selected(), model.chain().n_joints()) {}
-  bool fits(const Model& model) const {
-    return state.link_poses.cols() == model.chain().n_links && rows.rows() == model.n_selected();
-  }
-  NullSpaceProjector& projector_with(double tolerance) {
-    if (!projector || tolerance != rank_tolerance) {
-      projector = std::make_unique<NullSpaceProjector>(static_cast<int>(p.cols()), tolerance);
-      rank_tolerance = tolerance;
-    }
-    return *projector;
-  }
+  explicit Scratch(const Model& model) : state(model.chain()), p(3, model.chain().n_joints()) {}
+  bool fits(const Model& model) const { return state.link_poses.cols() == model.chain().n_links; }
   ChainState state;
   Eigen::Matrix3Xd p;
-  Eigen::MatrixXd rows;
-  std::unique_ptr<NullSpaceProjector> projector;
-  double rank_tolerance = 0.0;
 };
 
 // The calling thread's scratch, kept between calls so that a call from Python
@@ -106,18 +92,14 @@ DoubleArray perturbation_map(const Model& model, const py::handle& theta_in) {
   return out;
 }
 
-const Eigen::MatrixXd& selected_rows(const Model& model, const ConstVectorMap& theta, Scratch& scratch) {
-  model.perturbation_map(theta, scratch.state, scratch.p);
-  model.select_rows(scratch.p, scratch.rows);
-  return scratch.rows;
-}
-
-// The ZPM basis at theta (into basis) and the rank of P's selected rows.
-int null_space_at(const Model& model, const py::handle& theta_in, double rank_tolerance, Eigen::MatrixXd& basis) {
-  const DoubleArray theta = as_double_array(theta_in, "theta");
-  ScratchLease lease(model);
-  return null_space_basis(selected_rows(model, vector_arg(theta, "theta", model.chain().n_joints()), *lease),
-                          rank_tolerance, basis);
+// The selected rows of map's P at the shape q (argument `name`).
+Eigen::MatrixXd selected_rows_at(const PerturbationMap& map, const py::handle& q_in, const char* name) {
+  const DoubleArray q = as_double_array(q_in, name);
+  const ConstVectorMap shape = vector_arg(q, name, map.n_joints());
+  const std::unique_ptr<PerturbationMap::Scratch> scratch = map.make_scratch();
+  Eigen::MatrixXd rows(map.n_selected(), map.n_joints());
+  map.selected_rows(shape, *scratch, rows);
+  return rows;
 }
 
 }  // namespace
@@ -168,6 +150,41 @@ void bind_models(py::module_& m) {
           },
           py::arg("path"), "Size of the base's motion along the joint path (k, n): translation in the model's length "
           "scale plus rotation (rad).")
+      .def(
+          "zpm_basis",
+          [](const PerturbationMap& map, const py::handle& q, double rank_tolerance) {
+            Eigen::MatrixXd basis;
+            null_space_basis(selected_rows_at(map, q, "theta"), rank_tolerance, basis);
+            return basis;
+          },
+          py::arg("theta"), py::arg("rank_tolerance"), "Orthonormal basis of the ZPM at theta (JacobiSVD).")
+      .def(
+          "zpm_rank",
+          [](const PerturbationMap& map, const py::handle& q, double rank_tolerance) {
+            Eigen::MatrixXd basis;
+            return null_space_basis(selected_rows_at(map, q, "theta"), rank_tolerance, basis);
+          },
+          py::arg("theta"), py::arg("rank_tolerance"), "Numerical rank of the selected rows of P at theta.")
+      .def(
+          "isolated_on_zpm",
+          [](const PerturbationMap& map, const py::handle& q_in, double rank_tolerance) {
+            const DoubleArray q = as_double_array(q_in, "theta");
+            return isolated_on_zpm(map, vector_arg(q, "theta", map.n_joints()), rank_tolerance);
+          },
+          py::arg("theta"), py::arg("rank_tolerance"), "Whether no zero-perturbation motion reaches theta.")
+      .def(
+          "project_onto_zpm",
+          [](const PerturbationMap& map, const py::handle& q, const py::handle& delta_in, double rank_tolerance) {
+            const int n = map.n_joints();
+            const Eigen::MatrixXd rows = selected_rows_at(map, q, "theta");
+            const DoubleArray delta = as_double_array(delta_in, "delta");
+            DoubleArray out = new_array({n});
+            Eigen::Map<Eigen::VectorXd> projected(out.mutable_data(), n);
+            NullSpaceProjector(n, rank_tolerance).project(rows, vector_arg(delta, "delta", n), projected);
+            return out;
+          },
+          py::arg("theta"), py::arg("delta"), py::arg("rank_tolerance"),
+          "Orthogonal projection of delta onto the ZPM at theta, shape (n_joints,).")
       .def(
           "bracket_geometry",
           [](const PerturbationMap& map, const py::handle& q_in, double rank_tolerance) {
@@ -228,45 +245,7 @@ void bind_models(py::module_& m) {
             perturbation_map_derivative(model, vector_arg(theta, "theta", n), d);
             return d;
           },
-          py::arg("theta"), "dP/dtheta as 3 x n^2: block j (columns j n .. j n + n - 1) is dP/dtheta_j.")
-      .def(
-          "zpm_basis",
-          [](const Model& model, const py::handle& theta, double rank_tolerance) {
-            Eigen::MatrixXd basis;
-            null_space_at(model, theta, rank_tolerance, basis);
-            return basis;
-          },
-          py::arg("theta"), py::arg("rank_tolerance"), "Orthonormal basis of the ZPM at theta (JacobiSVD).")
-      .def(
-          "zpm_rank",
-          [](const Model& model, const py::handle& theta, double rank_tolerance) {
-            Eigen::MatrixXd basis;
-            return null_space_at(model, theta, rank_tolerance, basis);
-          },
-          py::arg("theta"), py::arg("rank_tolerance"), "Numerical rank of the selected rows of P(theta).")
-      .def(
-          "isolated_on_zpm",
-          [](const Model& model, const py::handle& theta, double rank_tolerance) {
-            const DoubleArray q = as_double_array(theta, "theta");
-            return isolated_on_zpm(model, vector_arg(q, "theta", model.chain().n_joints()), rank_tolerance);
-          },
-          py::arg("theta"), py::arg("rank_tolerance"), "Whether no zero-perturbation motion reaches theta.")
-      .def(
-          "project_onto_zpm",
-          [](const Model& model, const py::handle& theta_in, const py::handle& delta_in, double rank_tolerance) {
-            const int n = model.chain().n_joints();
-            const DoubleArray theta = as_double_array(theta_in, "theta");
-            const DoubleArray delta = as_double_array(delta_in, "delta");
-            ScratchLease lease(model);
-            Scratch& scratch = *lease;
-            DoubleArray out = new_array({n});
-            Eigen::Map<Eigen::VectorXd> projected(out.mutable_data(), n);
-            scratch.projector_with(rank_tolerance).project(selected_rows(model, vector_arg(theta, "theta", n), scratch),
-                              vector_arg(delta, "delta", n), projected);
-            return out;
-          },
-          py::arg("theta"), py::arg("delta"), py::arg("rank_tolerance"),
-          "Orthogonal projection of delta onto the ZPM at theta, shape (n_joints,).");
+          py::arg("theta"), "dP/dtheta as 3 x n^2: block j (columns j n .. j n + n - 1) is dP/dtheta_j.");
 
   m.def(
       "viscous_connection",

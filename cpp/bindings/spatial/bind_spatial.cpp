@@ -65,14 +65,27 @@ struct TreeScratch {
   }
 };
 
+// P(q) for one shape (n,) -> (6, n), or for a batch (k, n) -> (k, 6, n).
 DoubleArray spatial_perturbation_map(const SpatialConnection& connection, const py::handle& q_in) {
   const DoubleArray q = as_double_array(q_in, "q");
   const int n = connection.n_joints();
-  const ConstVectorMap shape = vector_arg(q, "q", n);
   TreeScratch& scratch = TreeScratch::for_tree(connection.tree());
-  connection.perturbation_map(shape, *scratch.data, scratch.p);
-  DoubleArray out = new_array({6, n});
-  as_rows(out, 6, n) = scratch.p;
+  if (q.ndim() != 2) {
+    const ConstVectorMap shape = vector_arg(q, "q", n);
+    connection.perturbation_map(shape, *scratch.data, scratch.p);
+    DoubleArray out = new_array({6, n});
+    as_rows(out, 6, n) = scratch.p;
+    return out;
+  }
+  const ConstRowMap shapes = matrix_arg(q, "q", n);
+  const Eigen::Index k = shapes.rows();
+  DoubleArray out = new_array({k, 6, n});
+  Eigen::Map<RowMatrix> blocks = as_rows(out, 6 * k, n);
+  py::gil_scoped_release release;
+  for (Eigen::Index i = 0; i < k; ++i) {
+    connection.perturbation_map(ConstVectorMap(shapes.data() + i * n, n), *scratch.data, scratch.p);
+    blocks.middleRows(6 * i, 6) = scratch.p;
+  }
   return out;
 }
 
@@ -170,7 +183,7 @@ void bind_spatial(py::module_& m) {
       .def_property_readonly("length_scale", &SpatialConnection::length_scale,
                              "The robot's reach: the longest sum of joint offsets to the root.")
       .def_property_readonly("parameters", &SpatialConnection::parameters, "Physical constants, by name.")
-      .def("perturbation_map", &spatial_perturbation_map, py::arg("q"), "P(q), (6, n): base body twist (v, omega) per joint rate.")
+      .def("perturbation_map", &spatial_perturbation_map, py::arg("q"), "P(q), (6, n), for q of shape (n,); for (k, n), shape (k, 6, n).")
       .def("integrate_base", &integrate_base, py::arg("path"), py::arg("start"), py::arg("max_step"),
            "(k, 4, 4) world poses of the base along the joint path (k, n) from start (4, 4).");
   m.def(
