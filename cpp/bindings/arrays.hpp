@@ -85,4 +85,28 @@ inline Eigen::Map<RowMatrix> as_rows(DoubleArray& a, Eigen::Index rows, Eigen::I
   return Eigen::Map<RowMatrix>(a.mutable_data(), rows, cols);
 }
 
+// A map of shapes: map(shape, out) writes rows x n for one shape (n,), given
+// as argument `name`; a batch (k, n) gives (k, rows, n) in one loop without
+// the GIL (a callback connection takes it back).
+template <class Map>
+DoubleArray map_shapes(const DoubleArray& q, const char* name, Eigen::Index rows, Eigen::Index n, Map&& map) {
+  if (q.ndim() != 2) {
+    const ConstVectorMap shape = vector_arg(q, name, n);
+    DoubleArray out = new_array({rows, n});
+    Eigen::Map<RowMatrix> block = as_rows(out, rows, n);
+    map(shape, block);
+    return out;
+  }
+  const ConstRowMap shapes = matrix_arg(q, name, n);
+  const Eigen::Index k = shapes.rows();
+  DoubleArray out = new_array({k, rows, n});
+  Eigen::Map<RowMatrix> blocks = as_rows(out, rows * k, n);
+  py::gil_scoped_release release;
+  for (Eigen::Index i = 0; i < k; ++i) {
+    auto block = blocks.middleRows(rows * i, rows);
+    map(ConstVectorMap(shapes.data() + i * n, n), block);
+  }
+  return out;
+}
+
 }  // namespace zpm::bindings

@@ -67,29 +67,13 @@ ChainState kinematics(const Chain& chain, const py::handle& theta_in) {
 
 // P(theta) for one shape (n,) -> (3, n), or for a batch (k, n) -> (k, 3, n).
 DoubleArray perturbation_map(const Model& model, const py::handle& theta_in) {
-  const int n = model.chain().n_joints();
   const DoubleArray theta = as_double_array(theta_in, "theta");
   ScratchLease lease(model);
   Scratch& scratch = *lease;
-  if (theta.ndim() != 2) {
-    const ConstVectorMap shape = vector_arg(theta, "theta", n);
-    DoubleArray out = new_array({3, n});
+  return map_shapes(theta, "theta", 3, model.chain().n_joints(), [&](const ConstVectorMap& shape, auto& out) {
     model.perturbation_map(shape, scratch.state, scratch.p);
-    as_rows(out, 3, n) = scratch.p;
-    return out;
-  }
-  const ConstRowMap shapes = matrix_arg(theta, "theta", n);
-  const Eigen::Index k = shapes.rows();
-  DoubleArray out = new_array({k, 3, n});
-  Eigen::Map<RowMatrix> blocks = as_rows(out, 3 * k, n);
-  {
-    py::gil_scoped_release release;  // a CustomChain's callback takes the GIL back
-    for (Eigen::Index i = 0; i < k; ++i) {
-      model.perturbation_map(ConstVectorMap(shapes.data() + i * n, n), scratch.state, scratch.p);
-      blocks.middleRows(3 * i, 3) = scratch.p;
-    }
-  }
-  return out;
+    out = scratch.p;
+  });
 }
 
 // The selected rows of map's P at the shape q (argument `name`).

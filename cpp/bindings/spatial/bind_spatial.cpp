@@ -68,25 +68,11 @@ struct TreeScratch {
 // P(q) for one shape (n,) -> (6, n), or for a batch (k, n) -> (k, 6, n).
 DoubleArray spatial_perturbation_map(const SpatialConnection& connection, const py::handle& q_in) {
   const DoubleArray q = as_double_array(q_in, "q");
-  const int n = connection.n_joints();
   TreeScratch& scratch = TreeScratch::for_tree(connection.tree());
-  if (q.ndim() != 2) {
-    const ConstVectorMap shape = vector_arg(q, "q", n);
+  return map_shapes(q, "q", 6, connection.n_joints(), [&](const ConstVectorMap& shape, auto& out) {
     connection.perturbation_map(shape, *scratch.data, scratch.p);
-    DoubleArray out = new_array({6, n});
-    as_rows(out, 6, n) = scratch.p;
-    return out;
-  }
-  const ConstRowMap shapes = matrix_arg(q, "q", n);
-  const Eigen::Index k = shapes.rows();
-  DoubleArray out = new_array({k, 6, n});
-  Eigen::Map<RowMatrix> blocks = as_rows(out, 6 * k, n);
-  py::gil_scoped_release release;
-  for (Eigen::Index i = 0; i < k; ++i) {
-    connection.perturbation_map(ConstVectorMap(shapes.data() + i * n, n), *scratch.data, scratch.p);
-    blocks.middleRows(6 * i, 6) = scratch.p;
-  }
-  return out;
+    out = scratch.p;
+  });
 }
 
 DoubleArray body_poses(const SpatialTree& tree, const py::handle& q_in) {
