@@ -13,7 +13,7 @@ DEBIAN_PACKAGES := g++ make cmake pkg-config python3-venv python3-dev \
 SOURCES := $(shell find cpp python -type f -not -name '*.pyc') CMakeLists.txt pyproject.toml
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps test-deps install ctest pytest docs test sanitize tsan demo bench clean
+.PHONY: all deps test-deps install ctest pytest docs typecheck stubs test sanitize tsan demo bench clean
 
 all: install
 
@@ -45,7 +45,8 @@ $(VENV)/.deps:
 test-deps: $(VENV)/.test-deps
 $(VENV)/.test-deps: $(VENV)/.deps
 	$(call apt_install,chromium doxygen)
-	$(PY) -m pip install -q pytest pytest-xdist scipy hypothesis pin sphinx myst-parser breathe furo
+	$(PY) -m pip install -q pytest pytest-xdist scipy hypothesis pin sphinx myst-parser breathe furo mypy \
+	  pybind11-stubgen
 	touch $@
 
 # One Release build serves the package and the C++ tests: make ctest adds the
@@ -74,7 +75,16 @@ docs: install $(VENV)/.test-deps
 	mkdir -p build/docs && cd docs && doxygen Doxyfile
 	$(PY) -m sphinx -E -W --keep-going -q -b html docs build/docs/html
 
-test: ctest pytest docs sanitize tsan
+# Types: mypy on the package, against the compiled module's committed stubs
+# (python/zpm/_core.pyi, PEP 561); make stubs rewrites them from the built
+# module, and tests/python/test_stubs.py fails when they are stale.
+typecheck: install $(VENV)/.test-deps
+	$(VENV)/bin/mypy
+
+stubs: install $(VENV)/.test-deps
+	$(VENV)/bin/pybind11-stubgen zpm._core -o build/stubs && cp build/stubs/zpm/_core.pyi python/zpm/_core.pyi
+
+test: ctest pytest docs typecheck sanitize tsan
 
 # AddressSanitizer + UndefinedBehaviorSanitizer: the C++ tests, then a Python
 # smoke run against a sanitized zpm._core. Python itself is not instrumented,

@@ -13,6 +13,8 @@ PYBIND11_MODULE(_core, m) {
   zpm::bindings::bind_collision(m);
   zpm::bindings::bind_planning(m);
   zpm::bindings::bind_scenarios(m);
+  // Types before the signatures that name them, so that docstrings and stubs name Python types.
+  zpm::bindings::bind_collision_shapes(m);
   zpm::bindings::bind_spatial(m);
   zpm::bindings::bind_spatial_collision(m);
 }

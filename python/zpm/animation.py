@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Mapping
+from typing import Any, Mapping
 
 import matplotlib
 
@@ -43,7 +43,7 @@ def animate_plans(scenario, executions: Mapping[str, Execution], path: Path, fra
     return _save_gif(fig, update, frames, fps, path)
 
 
-def animate_tracking(task, runs: Mapping[str, object], path: Path, frames: int = 80, fps: int = 12) -> Path:
+def animate_tracking(task, runs: Mapping[str, Any], path: Path, frames: int = 80, fps: int = 12) -> Path:
     """Both tracking controllers side by side in the world frame."""
     names = list(runs)
     fig, axes = plt.subplots(1, len(names), figsize=(4.5 * len(names), 4.2), squeeze=False)

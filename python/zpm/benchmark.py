@@ -16,6 +16,7 @@ import subprocess
 import sys
 import tempfile
 import timeit
+from typing import Any
 from pathlib import Path
 
 import numpy as np
@@ -174,7 +175,7 @@ def kernel(kernels: list, name: str) -> float:
     raise KeyError(name)
 
 
-SWEEP_PLANS = dict(methods=("zpm-rrt-hop",), n_links=(13,), n_obstacles=(0, 2), time_limit=1.0)
+SWEEP_PLANS: dict[str, Any] = dict(methods=("zpm-rrt-hop",), n_links=(13,), n_obstacles=(0, 2), time_limit=1.0)
 """The throughput benchmark's small plans: ZPM-RRT in hop mode on random 13-link scenes, 1 s each at most
 (median about 0.05 s; a longer limit lets one plan in 400 run for 5 s, and the sweep's end wait for it)."""
 
@@ -197,7 +198,7 @@ def sweep_throughput(plans: int) -> dict:
 
     from .sweeps import sweep
 
-    runs = {}
+    runs: dict[str, Any] = {}
     for workers in (1, 2):
         with tempfile.TemporaryDirectory() as tmp:
             report = sweep(Path(tmp) / "throughput.csv", seeds=range(math.ceil(plans / 2)), workers=workers,

@@ -2,11 +2,16 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 
 from . import _core
 from ._validation import as_array, as_real
 from .models import MAX_LENGTH, ChainModel
+
+if TYPE_CHECKING:
+    from .robots import FreeFloatingRobot
 
 
 def _joint_limits(joint_limits, n_joints: int | None = None) -> np.ndarray:
@@ -27,11 +32,13 @@ class Scene:
     """
 
     __slots__ = ("_core",)
+    _core: Any
 
     def __setattr__(self, name, value):
         raise AttributeError(f"{type(self).__name__} is immutable; build a new one instead")
 
-    __delattr__ = __setattr__
+    def __delattr__(self, name):
+        self.__setattr__(name, None)
 
     @property
     def n_joints(self) -> int:
@@ -96,6 +103,7 @@ class CollisionWorld(Scene):
     """
 
     __slots__ = ("_model",)
+    _model: ChainModel
 
     def __init__(self, model: ChainModel, obstacles, link_radius: float, joint_limits, base_pose=(0.0, 0.0, 0.0)):
         if not isinstance(model, ChainModel):
@@ -187,6 +195,7 @@ class SpatialCollisionWorld(Scene):
     """
 
     __slots__ = ("_robot",)
+    _robot: FreeFloatingRobot
 
     def __init__(self, robot, obstacles=(), joint_limits=None, base_pose=None):
         from .robots import FreeFloatingRobot

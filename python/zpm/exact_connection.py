@@ -117,7 +117,7 @@ def connect_on_zpm(
     if spread < 0:
         raise ValueError(f"spread must be >= 0, got {spread}")
     result = _core.connect(
-        model_core, world_core, a, b,
+        model_core, world_core, a, b,  # type: ignore[arg-type]  # None: no world
         modes=as_int(modes, "modes", 1, 16),
         steps=as_int(steps, "steps", 4, 1000),
         max_step=as_positive(max_step, "max_step", 1.0),

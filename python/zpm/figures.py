@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Mapping, Sequence
+from typing import Any, Mapping, Sequence
 
 import matplotlib
 
@@ -141,7 +141,7 @@ def displacement_figure(rows: Sequence[tuple[str, Mapping[str, np.ndarray]]], pa
     return _save(fig, path)
 
 
-def tracking_figure(task, runs: Mapping[str, object], path: Path) -> list[Path]:
+def tracking_figure(task, runs: Mapping[str, Any], path: Path) -> list[Path]:
     """Figure 1 of the paper: each controller in the world frame, then tracking error and base drift."""
     model = task.model
     fig = plt.figure(figsize=(10, 7.5))

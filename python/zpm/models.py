@@ -18,6 +18,7 @@ from typing import Callable, Sequence
 import numpy as np
 
 from . import _core
+from ._core import Chain, PerturbationModel
 from ._validation import as_array, as_int, as_positive
 from .zero_perturbation import DEFAULT_RANK_TOLERANCE, ZeroPerturbationQueries
 
@@ -58,15 +59,18 @@ class ChainModel(ZeroPerturbationQueries):
     """
 
     __slots__ = ("_core", "_chain")
+    _core: PerturbationModel
+    _chain: Chain
 
-    def __init__(self, core: _core.PerturbationModel):
+    def __init__(self, core: PerturbationModel):
         object.__setattr__(self, "_core", core)
         object.__setattr__(self, "_chain", core.chain)
 
     def __setattr__(self, name, value):
         raise AttributeError(f"{type(self).__name__} is immutable; build a new model instead")
 
-    __delattr__ = __setattr__
+    def __delattr__(self, name):
+        self.__setattr__(name, None)
 
     def _perturbation_core(self):
         return self._core
@@ -258,6 +262,7 @@ class CustomChain(ChainModel):
     """
 
     __slots__ = ("_user_map",)
+    _user_map: Callable[[np.ndarray], np.ndarray]
 
     def __init__(
         self,

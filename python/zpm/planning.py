@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numbers
 from dataclasses import dataclass, field
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -232,7 +232,7 @@ def plan(
         total_time += outcome.planning_time
         if outcome.solved or outcome.refused:  # a refusal (e.g. only isolated start shapes) repeats
             break
-    common = dict(planning_time=total_time, attempts=attempt + 1, tree_size=outcome.tree_size,
+    common: dict[str, Any] = dict(planning_time=total_time, attempts=attempt + 1, tree_size=outcome.tree_size,
                   params=dict(outcome.params), planner=planner, seed=seed)
     if outcome.solved:
         path = np.asarray(outcome.path)
@@ -299,7 +299,7 @@ def steer_along_zpm(
     target = as_array(target, "target", (n,))
     steered = _core.steer(
         model_core,
-        None if world is None else scene_core(world, n),
+        None if world is None else scene_core(world, n),  # type: ignore[arg-type]  # None: no world
         start,
         target,
         as_real(dt, "dt"),
@@ -365,4 +365,4 @@ def _parameter_table() -> str:
     return "\n".join(lines).rstrip()
 
 
-plan.__doc__ = plan.__doc__.replace("{parameters}", _parameter_table())
+plan.__doc__ = (plan.__doc__ or "").replace("{parameters}", _parameter_table())

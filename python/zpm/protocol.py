@@ -32,6 +32,8 @@ base still is valid with it moving.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from .collision import CollisionWorld
@@ -79,7 +81,7 @@ def measure(scenario, path, planning_time: float | None, claimed: bool = True, z
     unclaimed or empty path is a failure with only its planning time. Returns
     the measures as a dict and the execution (None when there is no path).
     """
-    row = {"success": False, "planning_time": planning_time}
+    row: dict[str, Any] = {"success": False, "planning_time": planning_time}
     path = np.asarray(path, dtype=float)
     if not claimed or path.size == 0:
         return row, None

@@ -153,7 +153,7 @@ def render(scene, path, file: str | os.PathLike, *, frames: int | Sequence[float
         for index in indices:  # the whole figure each frame: everything drawn moves, and 3D artists need projecting
             panel.draw(index)
             fig.canvas.draw()
-            images.append(Image.fromarray(np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()))
+            images.append(Image.fromarray(np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()))  # type: ignore[attr-defined]  # Agg
         plt.close(fig)
         images[0].save(file, save_all=True, append_images=images[1:], duration=int(1000 / FPS), loop=0)
         return file

@@ -60,7 +60,7 @@ def write(out: Path, name: str, data: dict, paths: dict[str, np.ndarray]) -> lis
     written = [write_csv(out / f"{name}.csv", data["trials"])]
     if paths:
         buffer = io.BytesIO()
-        np.savez_compressed(buffer, **paths)
+        np.savez_compressed(buffer, allow_pickle=False, **paths)
         written.append(write_bytes(out / f"{name}_paths.npz", buffer.getvalue()))
     for key, rows in data.items():
         if key != "trials" and isinstance(rows, list) and rows and all(isinstance(r, dict) for r in rows):

@@ -69,7 +69,7 @@ def run_task(name: str, method: str, seed: int, reynolds: Sequence[float] = REYN
     if not result.solved:
         return [base]
     servo = PDServo(feedforward=True)
-    controllers = {"servo": servo, "tracker": Tracker(servo=servo)} if method == "zpm-rrt" else {"servo": servo}
+    controllers: dict[str, "PDServo | Tracker"] = {"servo": servo, "tracker": Tracker(servo=servo)} if method == "zpm-rrt" else {"servo": servo}
     rows = []
     for number in reynolds:
         fluid = Fluid.at_reynolds(chain, number, JOINT_RATE)

@@ -17,6 +17,7 @@ from typing import Sequence
 import numpy as np
 
 from . import _core
+from ._core import SpatialConnection, SpatialTree
 from ._validation import as_array, as_int, as_positive
 from .integration import DEFAULT_MAX_STEP
 from .models import _component_mask
@@ -39,7 +40,7 @@ def example_robot_urdf(relative: str) -> Path:
         robots = distribution("example-robot-data").locate_file("cmeel.prefix/share/example-robot-data/robots")
     except PackageNotFoundError:
         raise FileNotFoundError("example-robot-data is not installed (pip install example-robot-data)") from None
-    path = Path(robots) / relative
+    path = Path(str(robots)) / relative
     if not path.is_file():
         raise FileNotFoundError(f"example-robot-data has no {relative}")
     return path
@@ -82,6 +83,13 @@ class FreeFloatingRobot(ZeroPerturbationQueries):
     """
 
     __slots__ = ("_core", "_map", "_joint_names", "_body_names", "_collision", "_urdf_limits", "_urdf_rates")
+    _core: SpatialTree
+    _map: SpatialConnection
+    _joint_names: tuple[str, ...]
+    _body_names: tuple[str, ...]
+    _collision: tuple
+    _urdf_limits: np.ndarray | None
+    _urdf_rates: np.ndarray | None
 
     def __init__(self, parents, placements, axes, masses, coms, inertias,
                  joint_names: Sequence[str] | None = None, body_names: Sequence[str] | None = None,

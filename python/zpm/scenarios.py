@@ -10,10 +10,13 @@ which says how they were chosen.
 from __future__ import annotations
 
 from importlib import resources
+from functools import partial
+from typing import Callable
 
 import numpy as np
 
 from . import _core
+from ._core import Scenario as CoreScenario
 from ._validation import as_array, as_int, as_positive
 from .collision import CollisionWorld
 from .models import ChainModel, FreeFloatingChain, ViscousChain
@@ -56,6 +59,9 @@ class Scenario:
     """
 
     __slots__ = ("_core", "_model", "_world")
+    _core: CoreScenario
+    _model: ChainModel
+    _world: CollisionWorld
 
     def __init__(self, name: str, model: ChainModel, goal, starts, targets, obstacles, link_radius: float,
                  joint_limits, base_pose=(0.0, 0.0, 0.0)):
@@ -67,13 +73,13 @@ class Scenario:
                               as_array(starts, "starts", (None, n)), as_array(targets, "targets", (2, 2)))
         self._bind(core, model, world)
 
-    def _bind(self, core: _core.Scenario, model: ChainModel, world: CollisionWorld) -> None:
+    def _bind(self, core: CoreScenario, model: ChainModel, world: CollisionWorld) -> None:
         object.__setattr__(self, "_core", core)
         object.__setattr__(self, "_model", model)
         object.__setattr__(self, "_world", world)
 
     @classmethod
-    def _from_core(cls, core: _core.Scenario) -> "Scenario":
+    def _from_core(cls, core: CoreScenario) -> "Scenario":
         """Wrap a scenario the core built (its model a viscous chain), without rebuilding it."""
         model = ViscousChain._from_core(core.model)
         scenario = object.__new__(cls)
@@ -83,7 +89,8 @@ class Scenario:
     def __setattr__(self, name, value):
         raise AttributeError("Scenario is immutable; use Scenario.replace for a changed copy")
 
-    __delattr__ = __setattr__
+    def __delattr__(self, name):
+        self.__setattr__(name, None)
 
     FIELDS = ("name", "model", "goal", "starts", "targets", "obstacles", "link_radius", "joint_limits", "base_pose")
     """The constructor's arguments, in order."""
@@ -337,7 +344,7 @@ CIRCLE_DRAWS = 100
 def _random_circles(rng, count: int, radii: tuple[float, float], targets: np.ndarray, link_length: float,
                     margin: float) -> np.ndarray | None:
     """count circles around the workspace, clear of the targets, the base link and each other; None if they do not fit."""
-    circles = []
+    circles: list[tuple[float, float, float]] = []
     for _ in range(CIRCLE_DRAWS * max(count, 1)):
         if len(circles) == count:
             break
@@ -350,7 +357,7 @@ def _random_circles(rng, count: int, radii: tuple[float, float], targets: np.nda
             continue
         if any(np.linalg.norm(centre - c[:2]) < r + c[2] + 0.02 for c in circles):
             continue
-        circles.append([centre[0], centre[1], r])
+        circles.append((float(centre[0]), float(centre[1]), float(r)))
     return np.array(circles).reshape(-1, 3) if len(circles) == count else None
 
 
@@ -365,7 +372,7 @@ def _reach(model: ChainModel, world: CollisionWorld, targets: np.ndarray, initia
                 break
             jacobian = model.hand_jacobian(theta)
             step = jacobian.T @ np.linalg.solve(jacobian @ jacobian.T + 1e-8 * np.eye(4), error)
-            step *= min(1.0, 0.2 / max(np.linalg.norm(step), 1e-300))  # at most 0.2 rad per iteration
+            step *= min(1.0, 0.2 / max(float(np.linalg.norm(step)), 1e-300))  # at most 0.2 rad per iteration
             theta = np.clip(theta + step, lower, upper)
         if np.linalg.norm(targets - model.hand_positions(theta)) < 1e-9 and world.is_valid(theta):
             return theta
@@ -391,8 +398,9 @@ def by_name(name: str, seed: int = 0):
     ValueError
         For another name.
     """
-    fixed = {"obstacle-free": obstacle_free, "small": small, "satellite-arm": satellite_arm,
-             **{f"emplacement-{k}": (lambda k=k: emplacement(k)) for k in EMPLACEMENT_LAYOUTS}}
+    fixed: dict[str, Callable[[], object]] = {"obstacle-free": obstacle_free, "small": small,
+                                              "satellite-arm": satellite_arm}
+    fixed.update({f"emplacement-{k}": partial(emplacement, k) for k in EMPLACEMENT_LAYOUTS})
     if name in fixed:
         return fixed[name]()
     for prefix, build in (("free-floating-arm-", free_floating_arm), ("swimmer-3d-", swimmer_3d)):

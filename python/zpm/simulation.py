@@ -264,7 +264,7 @@ class _Plant:
         self.mujoco = mujoco
         self.robot = robot
         self.model = mujoco_model(robot, time_step=1.0 / (rate * substeps), fluid=fluid)
-        self.drag = _ResistiveDrag(self.model, robot, fluid) if isinstance(robot, ViscousChain) else None
+        self.drag = _ResistiveDrag(self.model, robot, fluid) if fluid is not None and isinstance(robot, ViscousChain) else None
         self.data = mujoco.MjData(self.model)
         self.spatial = isinstance(robot, FreeFloatingRobot)
         self.n_base = 6 if self.spatial else 3
@@ -342,7 +342,7 @@ class PDServo:
         joint's inertia for the independent servos (torques)."""
         w = 2 * np.pi * self.bandwidth
         scale = 1.0 if self.feedforward else 1.0 / np.diag(np.linalg.inv(plant.joint_inertia(plant.data)))
-        return scale * w * w, scale * 2 * self.damping * w
+        return np.asarray(scale * w * w), np.asarray(scale * 2 * self.damping * w)
 
 
 @dataclass(frozen=True)

@@ -38,7 +38,7 @@ from datetime import datetime, timezone
 from functools import lru_cache
 from itertools import product
 from pathlib import Path
-from typing import Iterable, Mapping, Sequence
+from typing import Any, Iterable, Mapping, Sequence
 
 import numpy as np
 from tqdm import tqdm
@@ -101,7 +101,7 @@ class SweepTask:
     time_limit: float = 10.0
     attempts: int = 1
     params: tuple[tuple[str, str], ...] = ()
-    scene_options: tuple[tuple[str, object], ...] = ()
+    scene_options: tuple[tuple[str, Any], ...] = ()
 
     @property
     def key(self) -> str:

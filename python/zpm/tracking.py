@@ -189,7 +189,7 @@ def track(
     velocity = np.gradient(desired, interval, axis=0)
     theta = as_array(task.start, "start", (model.n_joints,)).copy()
     posture = theta.copy()
-    path = [theta.copy()]
+    rows = [theta.copy()]
     sample_rows = [0]  # the row of path at each sample of the desired trajectory
 
     def rates(shape, i, a):
@@ -206,9 +206,9 @@ def track(
         for s in range(substeps):
             half = theta + 0.5 * dt * rates(theta, i, s / substeps)
             theta = theta + dt * rates(half, i, (s + 0.5) / substeps)
-            path.append(theta.copy())
-        sample_rows.append(len(path) - 1)
-    path = np.array(path)
+            rows.append(theta.copy())
+        sample_rows.append(len(rows) - 1)
+    path = np.array(rows)
     base = integrate_base(model, path, max_step=1e-3)
     hands = np.array([to_world(g, model.hand_positions(t)[task.hand][None, :])[0] for g, t in zip(base, path)])
     scale = body_length(model)

@@ -17,6 +17,7 @@ import csv
 import io
 import json
 import os
+from pathlib import Path
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -103,12 +104,13 @@ class Trajectory:
         """The trajectory of a dict in :meth:`as_joint_trajectory`'s layout."""
         points = message["points"]
         t = np.array([p["time_from_start"]["sec"] + 1e-9 * p["time_from_start"]["nanosec"] for p in points])
-        return cls(t, *(np.array([p[key] for p in points], dtype=float).reshape(len(points), -1)
-                         for key in ("positions", "velocities", "accelerations")), tuple(message["joint_names"]))
+        q, qd, qdd = (np.array([p[key] for p in points], dtype=float).reshape(len(points), -1)
+                      for key in ("positions", "velocities", "accelerations"))
+        return cls(t, q, qd, qdd, tuple(message["joint_names"]))
 
     def to_json(self, path: str | os.PathLike) -> None:
         """Write :meth:`as_joint_trajectory` as JSON (atomically)."""
-        write_json(path, self.as_joint_trajectory())
+        write_json(Path(path), self.as_joint_trajectory())
 
     @classmethod
     def from_json(cls, path: str | os.PathLike) -> "Trajectory":
@@ -123,7 +125,7 @@ class Trajectory:
         writer.writerow(["t"] + [f"{kind}_{name}" for kind in ("q", "qd", "qdd") for name in self.joint_names])
         for row in np.column_stack([self.t, self.q, self.qd, self.qdd]):
             writer.writerow([repr(float(x)) for x in row])
-        write_text(path, text.getvalue())
+        write_text(Path(path), text.getvalue())
 
     @classmethod
     def from_csv(cls, path: str | os.PathLike) -> "Trajectory":

@@ -221,14 +221,19 @@ class Tvlqr:
         b[3:] = dt * np.eye(n)
         return new, a, b
 
+    def _checked_world(self) -> CollisionWorld:
+        # The penalty's terms are evaluated only when there is a world (see _penalised).
+        assert self.world is not None
+        return self.world
+
     def _clearance(self, theta) -> float:
         # The core's call, skipping the public method's argument checks: the
         # solver asks thousands of times per solve, always with valid shapes.
-        return self.world._core.clearance(theta)
+        return self._checked_world()._core.clearance(theta)
 
     def _shortfalls(self, theta) -> np.ndarray:
         """How far ``theta`` is inside the margins: of clearance, then of each joint's lower and upper limit."""
-        limits = self.world.joint_limits
+        limits = self._checked_world().joint_limits
         return np.maximum(0.0, np.concatenate([[self.margin - self._clearance(theta)],
                                                limits[:, 0] + LIMIT_MARGIN - theta, theta - limits[:, 1] + LIMIT_MARGIN]))
 
@@ -238,7 +243,7 @@ class Tvlqr:
         # and the penalty's gradient cannot lead back.
         if not self._penalised():
             return True
-        valid = self.world._core.is_valid
+        valid = self._checked_world()._core.is_valid
         return not all(valid(x[3:]) for x in states) or all(valid(x[3:]) for x in new_states)
 
     def _penalised(self) -> bool:

@@ -13,6 +13,7 @@ as simulated in an execution (:func:`zpm.simulate`).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -98,14 +99,16 @@ class SceneGeometry:
     @property
     def length_scale(self) -> float:
         """The robot's size: reach for a 3D robot, body length for a planar chain."""
-        return self.robot.length_scale if self.spatial else body_length(self.robot)
+        robot = self.robot
+        return robot.length_scale if isinstance(robot, FreeFloatingRobot) else body_length(robot)
 
     def body_poses(self, q: np.ndarray, base_poses: np.ndarray) -> np.ndarray:
         """World poses of every body, (k, n_bodies, 4, 4), for shapes ``q`` (k, n) and world base poses (k, 4, 4)."""
-        if self.spatial:
-            local = np.stack([self.robot.body_poses(row) for row in q])
+        robot = self.robot
+        if isinstance(robot, FreeFloatingRobot):
+            local = np.stack([robot.body_poses(row) for row in q])
             return base_poses[:, None] @ local
-        local = planar_pose_matrix(np.stack([self.robot.link_poses(row) for row in q]))
+        local = planar_pose_matrix(np.stack([robot.link_poses(row) for row in q]))
         return base_poses[:, None] @ local
 
     def path_motion(self, path) -> Motion:
@@ -139,7 +142,7 @@ class SceneGeometry:
 
     @property
     def _base_body(self) -> int:
-        return 0 if self.spatial else self.robot.base_link
+        return self.robot.base_link if isinstance(self.robot, ChainModel) else 0
 
     def _world_base(self) -> np.ndarray:
         if self.spatial:
@@ -147,9 +150,10 @@ class SceneGeometry:
         return planar_pose_matrix(self.base_pose)
 
     def _integrated_base(self, rows: np.ndarray) -> np.ndarray:
-        if self.spatial:
-            return self.robot.integrate_base(rows, self.base_pose)
-        return planar_pose_matrix(integrate_base(self.robot, rows, self.base_pose))
+        robot = self.robot
+        if isinstance(robot, FreeFloatingRobot):
+            return robot.integrate_base(rows, self.base_pose)
+        return planar_pose_matrix(integrate_base(robot, rows, self.base_pose))
 
 
 def _frames(count: int, at_most: int = MAX_FRAMES) -> np.ndarray:
@@ -166,9 +170,9 @@ def scene_geometry(scene) -> SceneGeometry:
         If ``scene`` is none of those.
     """
     model = getattr(scene, "model", None)
-    world = getattr(scene, "world", None)
+    world: Any = getattr(scene, "world", None)
     if isinstance(scene, (CollisionWorld, SpatialCollisionWorld)):
-        world, model = scene, getattr(scene, "robot", None) or scene.model
+        world, model = scene, getattr(scene, "robot", None) or getattr(scene, "model")
     elif isinstance(scene, (FreeFloatingRobot, ChainModel)):
         model = scene
     if isinstance(model, FreeFloatingRobot):
@@ -378,7 +382,7 @@ def world_vertices(part: Part, poses: np.ndarray) -> np.ndarray:
 def bounds(geometry: SceneGeometry, motion: Motion, samples: int = 12) -> tuple[np.ndarray, np.ndarray]:
     """Lower and upper corners of everything drawn, over ``samples`` frames of the motion."""
     samples = as_int(samples, "samples", minimum=1, maximum=10_000)
-    points = [world_vertices(part, motion.body_poses[k]) for k in
-              _frames(len(motion.t), samples) for part in geometry.parts]
-    points = np.vstack(points + [motion.base_poses[:, :3, 3]])
+    drawn = [world_vertices(part, motion.body_poses[k]) for k in
+             _frames(len(motion.t), samples) for part in geometry.parts]
+    points = np.vstack(drawn + [motion.base_poses[:, :3, 3]])
     return points.min(axis=0), points.max(axis=0)

@@ -117,6 +117,18 @@ void bind_models(py::module_& m) {
           },
           py::arg("theta"), "d(hands)/d(theta) with the base fixed, shape (4, n_joints): rows left x, y, right x, y.");
 
+  py::class_<BracketGeometry>(m, "BracketGeometry", "The ZPM's first brackets at a shape.")
+      .def_readonly("missing", &BracketGeometry::missing, "Rank of the selected rows: directions the ZPM lacks.")
+      .def_readonly("rank", &BracketGeometry::rank, "Rank of the brackets' vertical parts.")
+      .def_readonly("basis", &BracketGeometry::basis, "Orthonormal ZPM basis N (n, k).")
+      .def_readonly("vertical", &BracketGeometry::vertical, "F (n, k (k - 1) / 2), pairs (0,1), (0,2), ...")
+      .def_readonly("singular_values", &BracketGeometry::singular_values, "Of F, descending.");
+  py::class_<ZpmDistance>(m, "ZpmDistance", "A sub-Riemannian distance estimate.")
+      .def_readonly("horizontal", &ZpmDistance::horizontal, "``|N N^T (b - a)|`` (rad).")
+      .def_readonly("vertical", &ZpmDistance::vertical, "``|S+ S (b - a)|`` (rad).")
+      .def_readonly("loop", &ZpmDistance::loop, "Length of a loop closing the vertical gap (rad; inf if unreached).")
+      .def_property_readonly("total", &ZpmDistance::total, "horizontal + loop (rad).");
+
   py::class_<PerturbationMap, std::shared_ptr<PerturbationMap>>(
       m, "PerturbationMap", "What planning needs of a floating-base system: P(q)'s rows that count, of any base.")
       .def_property_readonly("n_joints", &PerturbationMap::n_joints, "Joints.")
@@ -195,18 +207,6 @@ void bind_models(py::module_& m) {
           },
           py::arg("theta"), py::arg("calls"), py::arg("batches"),
           "Median seconds per evaluation of P's selected rows at theta, in C++.");
-
-  py::class_<BracketGeometry>(m, "BracketGeometry", "The ZPM's first brackets at a shape.")
-      .def_readonly("missing", &BracketGeometry::missing, "Rank of the selected rows: directions the ZPM lacks.")
-      .def_readonly("rank", &BracketGeometry::rank, "Rank of the brackets' vertical parts.")
-      .def_readonly("basis", &BracketGeometry::basis, "Orthonormal ZPM basis N (n, k).")
-      .def_readonly("vertical", &BracketGeometry::vertical, "F (n, k (k - 1) / 2), pairs (0,1), (0,2), ...")
-      .def_readonly("singular_values", &BracketGeometry::singular_values, "Of F, descending.");
-  py::class_<ZpmDistance>(m, "ZpmDistance", "A sub-Riemannian distance estimate.")
-      .def_readonly("horizontal", &ZpmDistance::horizontal, "``|N N^T (b - a)|`` (rad).")
-      .def_readonly("vertical", &ZpmDistance::vertical, "``|S+ S (b - a)|`` (rad).")
-      .def_readonly("loop", &ZpmDistance::loop, "Length of a loop closing the vertical gap (rad; inf if unreached).")
-      .def_property_readonly("total", &ZpmDistance::total, "horizontal + loop (rad).");
 
   py::class_<Model, PerturbationMap, ModelPtr>(m, "PerturbationModel",
                               "A chain with its perturbation map P(theta): joint rates to base body velocity.")

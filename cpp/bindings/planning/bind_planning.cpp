@@ -101,7 +101,7 @@ void bind_planning(py::module_& m) {
         py::gil_scoped_release release;
         return steer(model, world.get(), start, target, settings, tolerance);
       },
-      py::arg("model"), py::arg("world"), py::arg("start"), py::arg("target"), py::arg("dt"), py::arg("max_arc"),
+      py::arg("model"), py::arg("world").none(true), py::arg("start"), py::arg("target"), py::arg("dt"), py::arg("max_arc"),
       py::arg("tolerance"), "Steers start towards target along the ZPM; world may be None.");
 
   py::class_<Connection>(m, "Connection", "An exact ZPM connection's result.")
@@ -132,7 +132,7 @@ void bind_planning(py::module_& m) {
         std::unique_ptr<ShapeValidity::Query> query;
         return connector.connect(a, b, motion_check(world, query));
       },
-      py::arg("model"), py::arg("world"), py::arg("a"), py::arg("b"), py::arg("modes"), py::arg("steps"),
+      py::arg("model"), py::arg("world").none(true), py::arg("a"), py::arg("b"), py::arg("modes"), py::arg("steps"),
       py::arg("max_step"), py::arg("max_iterations"), py::arg("guesses"), py::arg("spread"), py::arg("tolerance"),
       py::arg("max_arc"), py::arg("seed"), "Joins a to b on the ZPM by shooting; world may be None.");
 }

@@ -70,7 +70,7 @@ CollisionShape make_shape(const std::string& kind, int body, const py::handle& p
 
 }  // namespace
 
-void bind_spatial_collision(py::module_& m) {
+void bind_collision_shapes(py::module_& m) {
   py::class_<CollisionShape>(m, "CollisionShape", "A sphere, box, cylinder, capsule or triangle mesh, placed in a frame.")
       .def(py::init(&make_shape), py::arg("kind"), py::arg("body"), py::arg("placement"), py::arg("size"),
            py::arg("vertices") = py::none(), py::arg("triangles") = py::none(),
@@ -96,7 +96,9 @@ void bind_spatial_collision(py::module_& m) {
         return shape;
       },
       py::arg("path"), py::arg("scale"), "A mesh shape (body 0, no offset) read from a binary or ASCII STL file.");
+}
 
+void bind_spatial_collision(py::module_& m) {
   py::class_<SpatialCollisionWorld, ShapeValidity, std::shared_ptr<SpatialCollisionWorld>>(
       m, "SpatialCollisionWorld", "A 3D robot's collision shapes among obstacles, with joint limits; immutable.")
       .def(py::init([](std::shared_ptr<SpatialTree> tree, std::vector<CollisionShape> robot,

@@ -1,0 +1,666 @@
+"""
+zpm compiled core (use the zpm package, not this module)
+"""
+from __future__ import annotations
+import collections.abc
+import numpy
+import numpy.typing
+import typing
+__all__: list[str] = ['BracketGeometry', 'Chain', 'CollisionShape', 'CollisionWorld', 'Connection', 'DEFAULT_RANK_TOLERANCE', 'JointLimits', 'PLANNERS', 'PerturbationMap', 'PerturbationModel', 'PlanOutcome', 'PlannerParameter', 'Scenario', 'ShapeValidity', 'SpatialCollisionWorld', 'SpatialConnection', 'SpatialTree', 'SteeredPath', 'UrdfRobot', 'ZpmDistance', 'callback_connection', 'check_planner_parameters', 'connect', 'integrate_base', 'load_emplacement', 'load_stl', 'load_urdf', 'mechanical_connection', 'plan_once', 'planner_parameters', 'spatial_viscous_rods', 'spatial_zero_momentum', 'steer', 'u_shapes', 'viscous_connection', 'with_base_body']
+class Chain:
+    """
+    A planar serial chain: n_links links of equal length, the base frame on base_link.
+    """
+    def __init__(self, n_links: typing.SupportsInt | typing.SupportsIndex, base_link: typing.SupportsInt | typing.SupportsIndex, link_length: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        """
+        Raises ValueError unless n_links >= 2, 0 <= base_link < n_links and link_length > 0.
+        """
+    def hand_jacobian(self, theta: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, n]"]:
+        """
+        d(hands)/d(theta) with the base fixed, shape (4, n_joints): rows left x, y, right x, y.
+        """
+    def hand_positions(self, theta: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 2]"]:
+        """
+        Free ends of link 0 (row 0) and of the last link (row 1), base frame, shape (2, 2).
+        """
+    def link_poses(self, theta: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        Link centres and orientations (x, y, angle) in the base frame, shape (n_links, 3).
+        """
+    @property
+    def base_link(self) -> int:
+        """
+        Index of the link that carries the base frame.
+        """
+    @property
+    def link_length(self) -> float:
+        """
+        Length of every link.
+        """
+    @property
+    def n_joints(self) -> int:
+        """
+        Number of joints, n_links - 1.
+        """
+    @property
+    def n_links(self) -> int:
+        """
+        Number of links.
+        """
+class BracketGeometry:
+    """
+    The ZPM's first brackets at a shape.
+    """
+    @property
+    def basis(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        Orthonormal ZPM basis N (n, k).
+        """
+    @property
+    def missing(self) -> int:
+        """
+        Rank of the selected rows: directions the ZPM lacks.
+        """
+    @property
+    def rank(self) -> int:
+        """
+        Rank of the brackets' vertical parts.
+        """
+    @property
+    def singular_values(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Of F, descending.
+        """
+    @property
+    def vertical(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        F (n, k (k - 1) / 2), pairs (0,1), (0,2), ...
+        """
+class ZpmDistance:
+    """
+    A sub-Riemannian distance estimate.
+    """
+    @property
+    def horizontal(self) -> float:
+        """
+        ``|N N^T (b - a)|`` (rad).
+        """
+    @property
+    def loop(self) -> float:
+        """
+        Length of a loop closing the vertical gap (rad; inf if unreached).
+        """
+    @property
+    def total(self) -> float:
+        """
+        horizontal + loop (rad).
+        """
+    @property
+    def vertical(self) -> float:
+        """
+        ``|S+ S (b - a)|`` (rad).
+        """
+class PerturbationMap:
+    """
+    What planning needs of a floating-base system: P(q)'s rows that count, of any base.
+    """
+    def base_displacement(self, path: typing.Any) -> float:
+        """
+        Size of the base's motion along the joint path (k, n): translation in the model's length scale plus rotation (rad).
+        """
+    def bracket_geometry(self, theta: typing.Any, rank_tolerance: typing.SupportsFloat | typing.SupportsIndex) -> BracketGeometry:
+        """
+        The ZPM's first brackets at theta (zpm/manifold/brackets.hpp).
+        """
+    def isolated_on_zpm(self, theta: typing.Any, rank_tolerance: typing.SupportsFloat | typing.SupportsIndex) -> bool:
+        """
+        Whether no zero-perturbation motion reaches theta.
+        """
+    def project_onto_zpm(self, theta: typing.Any, delta: typing.Any, rank_tolerance: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Orthogonal projection of delta onto the ZPM at theta, shape (n_joints,).
+        """
+    def time_selected_rows(self, theta: typing.Any, calls: typing.SupportsInt | typing.SupportsIndex, batches: typing.SupportsInt | typing.SupportsIndex) -> float:
+        """
+        Median seconds per evaluation of P's selected rows at theta, in C++.
+        """
+    def zpm_basis(self, theta: typing.Any, rank_tolerance: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        Orthonormal basis of the ZPM at theta (JacobiSVD).
+        """
+    def zpm_distance(self, a: typing.Any, b: typing.Any, rank_tolerance: typing.SupportsFloat | typing.SupportsIndex) -> ZpmDistance:
+        """
+        Sub-Riemannian distance estimate from a to b (zpm/manifold/brackets.hpp).
+        """
+    def zpm_rank(self, theta: typing.Any, rank_tolerance: typing.SupportsFloat | typing.SupportsIndex) -> int:
+        """
+        Numerical rank of the selected rows of P at theta.
+        """
+    @property
+    def components(self) -> int:
+        """
+        Bit mask of the rows that count: planar 1 x, 2 y, 4 psi; spatial 1 v_x .. 32 omega_z.
+        """
+    @property
+    def n_joints(self) -> int:
+        """
+        Joints.
+        """
+    @property
+    def n_rows(self) -> int:
+        """
+        Rows of P: the base's dimension (3 or 6).
+        """
+    @property
+    def n_selected(self) -> int:
+        """
+        Rows that count as perturbation.
+        """
+class PerturbationModel(PerturbationMap):
+    """
+    A chain with its perturbation map P(theta): joint rates to base body velocity.
+    """
+    def perturbation_map(self, theta: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        P(theta), shape (3, n_joints), for theta of shape (n_joints,); for (k, n_joints), shape (k, 3, n_joints).
+        """
+    def perturbation_map_derivative(self, theta: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        dP/dtheta as 3 x n^2: block j (columns j n .. j n + n - 1) is dP/dtheta_j.
+        """
+    @property
+    def chain(self) -> Chain:
+        """
+        The chain.
+        """
+    @property
+    def parameters(self) -> dict[str, float]:
+        """
+        The physical constants a metric connection was built from, by name (empty otherwise).
+        """
+class ShapeValidity:
+    """
+    A scene: which shapes, and which straight joint motions, are valid; immutable.
+    """
+    def clearance(self, theta: typing.Any) -> float:
+        """
+        Distance to the nearest invalid shape in the scene's measure (zero or negative inside).
+        """
+    def is_motion_valid(self, start: typing.Any, end: typing.Any) -> bool:
+        """
+        The straight joint motion start -> end is valid throughout (certified).
+        """
+    def is_valid(self, theta: typing.Any) -> bool:
+        """
+        Valid: inside the joint limits and, in a collision world, nothing touching.
+        """
+    @property
+    def joint_limits(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        (lower, upper) per joint, (n_joints, 2).
+        """
+    @property
+    def n_joints(self) -> int:
+        """
+        Joints.
+        """
+class CollisionWorld(ShapeValidity):
+    """
+    Circular obstacles, capsule links, self-collision and joint limits; immutable.
+    """
+    def __init__(self, chain: Chain, obstacles: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], link_radius: typing.SupportsFloat | typing.SupportsIndex, joint_limits: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], base_pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        """
+        obstacles (k, 3) circles (x, y, r) in the world frame; joint_limits (n_joints, 2); base_pose (x, y, psi).
+        """
+    @property
+    def base_pose(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        World pose (x, y, psi) of the base.
+        """
+    @property
+    def chain(self) -> Chain:
+        """
+        The chain.
+        """
+    @property
+    def link_radius(self) -> float:
+        """
+        Capsule radius of the links.
+        """
+    @property
+    def obstacles(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        Circles (x, y, r) in the world frame, (k, 3).
+        """
+    @property
+    def obstacles_in_base(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        Circles (x, y, r) in the base frame, (k, 3).
+        """
+class JointLimits(ShapeValidity):
+    """
+    Joint limits alone: free space, for robots whose geometry is not modelled.
+    """
+    def __init__(self, limits: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"]) -> None:
+        """
+        limits (n_joints, 2) rows (lower, upper).
+        """
+class PlannerParameter:
+    """
+    A parameter a planner declares.
+    """
+    @property
+    def default_value(self) -> str:
+        """
+        Its default, as OMPL prints it.
+        """
+    @property
+    def name(self) -> str:
+        """
+        Its name.
+        """
+    @property
+    def range(self) -> str:
+        """
+        OMPL's range suggestion (low:step:high, or a,b,...).
+        """
+class PlanOutcome:
+    """
+    One planning attempt's result.
+    """
+    @property
+    def exact(self) -> bool:
+        """
+        ZPM-RRT's path lies on the ZPM throughout.
+        """
+    @property
+    def params(self) -> dict[str, str]:
+        """
+        Every planner parameter as used.
+        """
+    @property
+    def path(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        (k, n_joints) from starts[start_index] to the goal.
+        """
+    @property
+    def planning_time(self) -> float:
+        """
+        Seconds in the planner.
+        """
+    @property
+    def refused(self) -> bool:
+        """
+        Whether the planner refused the problem (no retry can help).
+        """
+    @property
+    def smoothing_reduction(self) -> float:
+        """
+        Arc (rad) smoothing removed.
+        """
+    @property
+    def solved(self) -> bool:
+        """
+        Whether a start shape was joined to the goal shape.
+        """
+    @property
+    def start_index(self) -> int:
+        """
+        Row of starts the path begins at, -1 if unsolved.
+        """
+    @property
+    def status(self) -> str:
+        """
+        OMPL's status, or why a solution was refused.
+        """
+    @property
+    def tree_size(self) -> int:
+        """
+        Vertices in the planner's trees.
+        """
+    @property
+    def zpm_entry(self) -> int:
+        """
+        path[zpm_entry:] lies on the ZPM.
+        """
+class SteeredPath:
+    """
+    One extension of ZPM steering.
+    """
+    @property
+    def arc_length(self) -> float:
+        """
+        Arc length travelled (rad).
+        """
+    @property
+    def states(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        (k, n_joints) from the start shape, one row per step.
+        """
+    @property
+    def stop(self) -> str:
+        """
+        Why steering stopped.
+        """
+class Connection:
+    """
+    An exact ZPM connection's result.
+    """
+    @property
+    def arc_length(self) -> float:
+        """
+        Arc length of path (rad).
+        """
+    @property
+    def connected(self) -> bool:
+        """
+        On b within tolerance and valid throughout.
+        """
+    @property
+    def endpoint_error(self) -> float:
+        """
+        ``|last row - b|`` of the best curve (rad).
+        """
+    @property
+    def guesses(self) -> int:
+        """
+        Initial guesses tried.
+        """
+    @property
+    def iterations(self) -> int:
+        """
+        Levenberg-Marquardt iterations over all guesses.
+        """
+    @property
+    def path(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        (k, n_joints) from a; the last row within endpoint_error of b.
+        """
+    @property
+    def status(self) -> str:
+        """
+        Why it stopped.
+        """
+class Scenario:
+    """
+    A planning problem: model, world, goal shape, start shapes, hand targets.
+    """
+    def __init__(self, name: str, model: PerturbationModel, world: CollisionWorld, goal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], starts: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], targets: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 2]"]) -> None:
+        """
+        ValueError names a part that does not fit the others.
+        """
+    @property
+    def goal(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        The shape to reach precisely, (n_joints,).
+        """
+    @property
+    def model(self) -> PerturbationModel:
+        """
+        The robot.
+        """
+    @property
+    def name(self) -> str:
+        """
+        Identifier, e.g. emplacement-3.
+        """
+    @property
+    def starts(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        Acceptable start shapes, (m, n_joints).
+        """
+    @property
+    def targets(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 2]"]:
+        """
+        World positions the hands must reach, (2, 2), left hand first.
+        """
+    @property
+    def world(self) -> CollisionWorld:
+        """
+        The scene.
+        """
+class CollisionShape:
+    """
+    A sphere, box, cylinder, capsule or triangle mesh, placed in a frame.
+    """
+    def __init__(self, kind: str, body: typing.SupportsInt | typing.SupportsIndex, placement: typing.Any, size: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], vertices: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"] | None = None, triangles: typing.Annotated[numpy.typing.ArrayLike, numpy.int32, "[m, 3]"] | None = None) -> None:
+        """
+        kind: sphere (size[0] the radius), box (lengths), cylinder or capsule (radius, length along z); mesh (vertices (k, 3), triangles (m, 3)). placement (4, 4) in the body's (or the world) frame.
+        """
+    @property
+    def body(self) -> int:
+        """
+        The body carrying it.
+        """
+    @property
+    def kind(self) -> str:
+        """
+        The kind of shape.
+        """
+    @property
+    def placement(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        """
+        (4, 4) pose in its body's frame.
+        """
+    @property
+    def size(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Sizes (see the constructor).
+        """
+    @property
+    def triangles(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, 3]"]:
+        """
+        A mesh's triangles (m, 3); empty for the primitives.
+        """
+    @property
+    def vertices(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+        """
+        A mesh's vertices (k, 3); empty for the primitives.
+        """
+class SpatialTree:
+    """
+    A floating-base tree of rigid bodies and revolute joints.
+    """
+    def __init__(self, parents: typing.Any, placements: typing.Any, axes: typing.Any, masses: typing.Any, coms: typing.Any, inertias: typing.Any) -> None:
+        """
+        parents (n,), placements (n, 4, 4), axes (n, 3); masses (n + 1,), coms (n + 1, 3), inertias (n + 1, 3, 3), body 0 the base.
+        """
+    def body_poses(self, q: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (n_bodies, 4, 4) poses of the bodies in the base frame.
+        """
+    @property
+    def axes(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (n_joints, 3) unit axis of each joint in its frame.
+        """
+    @property
+    def coms(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (n_bodies, 3) centre of mass of each body in its frame.
+        """
+    @property
+    def inertias(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (n_bodies, 3, 3) rotational inertia of each body about its centre of mass, body axes.
+        """
+    @property
+    def masses(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (n_bodies,) mass of each body.
+        """
+    @property
+    def n_bodies(self) -> int:
+        """
+        Bodies, the base included.
+        """
+    @property
+    def n_joints(self) -> int:
+        """
+        Revolute joints.
+        """
+    @property
+    def parents(self) -> numpy.typing.NDArray[numpy.int32]:
+        """
+        (n_joints,) body each joint hangs from.
+        """
+    @property
+    def placements(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (n_joints, 4, 4) pose of each joint's frame in its parent body's frame at q = 0.
+        """
+class SpatialConnection(PerturbationMap):
+    """
+    A tree's perturbation map (zero momentum or drag) as a PerturbationMap, for planning.
+    """
+    def integrate_base(self, path: typing.Any, start: typing.Any, max_step: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (k, 4, 4) world poses of the base along the joint path (k, n) from start (4, 4).
+        """
+    def perturbation_map(self, q: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        P(q), (6, n), for q of shape (n,); for (k, n), shape (k, 6, n).
+        """
+    @property
+    def length_scale(self) -> float:
+        """
+        The robot's reach: the longest sum of joint offsets to the root.
+        """
+    @property
+    def parameters(self) -> dict[str, float]:
+        """
+        Physical constants, by name.
+        """
+class UrdfRobot:
+    """
+    A SpatialTree read from a URDF file, with its joint and body names.
+    """
+    @property
+    def body_names(self) -> list[str]:
+        """
+        URDF link of each body (0: the root).
+        """
+    @property
+    def collision(self) -> list[CollisionShape]:
+        """
+        Collision shapes of the links, on their bodies.
+        """
+    @property
+    def effort_limits(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n_joints,) N m; inf where the URDF gives none.
+        """
+    @property
+    def joint_limits(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        (lower, upper) per planned joint, (n_joints, 2).
+        """
+    @property
+    def joint_names(self) -> list[str]:
+        """
+        Name of each planned joint, in q's order.
+        """
+    @property
+    def tree(self) -> SpatialTree:
+        """
+        The tree.
+        """
+    @property
+    def velocity_limits(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n_joints,) rad/s; inf where the URDF gives none.
+        """
+class SpatialCollisionWorld(ShapeValidity):
+    """
+    A 3D robot's collision shapes among obstacles, with joint limits; immutable.
+    """
+    def __init__(self, tree: SpatialTree, robot: collections.abc.Sequence[CollisionShape], obstacles: collections.abc.Sequence[CollisionShape], joint_limits: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], base_pose: typing.Any) -> None:
+        """
+        robot: shapes on the tree's bodies; obstacles: shapes in the world frame; joint_limits (n_joints, 2); base_pose (4, 4).
+        """
+    @property
+    def base_pose(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        """
+        World pose of the base, (4, 4).
+        """
+    @property
+    def obstacles(self) -> list[CollisionShape]:
+        """
+        The obstacles, in the world frame.
+        """
+    @property
+    def robot_shapes(self) -> list[CollisionShape]:
+        """
+        The robot's shapes.
+        """
+    @property
+    def self_pairs(self) -> list[tuple[int, int]]:
+        """
+        Pairs of robot shapes checked against each other (indices into robot_shapes).
+        """
+def callback_connection(chain: Chain, function: collections.abc.Callable, components: typing.SupportsInt | typing.SupportsIndex) -> PerturbationModel:
+    """
+    A map given as a Python callable theta -> (3, n_joints) array, called with the GIL.
+    """
+def check_planner_parameters(planner: str, params: collections.abc.Mapping[str, str]) -> None:
+    """
+    Check parameter values (as text) as plan_once would, without planning; ValueError names the first bad one.
+    """
+def connect(model: PerturbationMap, world: ShapeValidity, a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], modes: typing.SupportsInt | typing.SupportsIndex, steps: typing.SupportsInt | typing.SupportsIndex, max_step: typing.SupportsFloat | typing.SupportsIndex, max_iterations: typing.SupportsInt | typing.SupportsIndex, guesses: typing.SupportsInt | typing.SupportsIndex, spread: typing.SupportsFloat | typing.SupportsIndex, tolerance: typing.SupportsFloat | typing.SupportsIndex, max_arc: typing.SupportsFloat | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex) -> Connection:
+    """
+    Joins a to b on the ZPM by shooting; world may be None.
+    """
+def integrate_base(model: PerturbationModel, path: typing.Any, start: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], max_step: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+    """
+    World poses (x, y, psi) of the base along the piecewise-linear joint path (k, n_joints), shape (k, 3); fourth-order Magnus steps of at most max_step rad.
+    """
+def load_emplacement(path: str, n_obstacles: typing.SupportsInt | typing.SupportsIndex) -> Scenario:
+    """
+    Layout n_obstacles (0, 1, 2 or 3) of the emplacement data file.
+    """
+def load_stl(path: str, scale: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> CollisionShape:
+    """
+    A mesh shape (body 0, no offset) read from a binary or ASCII STL file.
+    """
+def load_urdf(path: str, base_link: str, joints: collections.abc.Sequence[str], with_collision: bool = False, package_dirs: collections.abc.Sequence[str] = []) -> UrdfRobot:
+    """
+    Read a URDF file into a floating-base SpatialTree (see zpm/spatial/urdf_robot.hpp).
+    """
+def mechanical_connection(chain: Chain, link_mass: typing.SupportsFloat | typing.SupportsIndex, base_mass: typing.SupportsFloat | typing.SupportsIndex, base_inertia: typing.SupportsFloat | typing.SupportsIndex, components: typing.SupportsInt | typing.SupportsIndex) -> PerturbationModel:
+    """
+    Zero total momentum of uniform rods, M = diag(m, m, m l^2 / 12); the base link's own mass and inertia.
+    """
+def plan_once(model: PerturbationMap, world: ShapeValidity, goal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], starts: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], planner: str, params: collections.abc.Mapping[str, str], seed: typing.SupportsInt | typing.SupportsIndex, time_limit: typing.SupportsFloat | typing.SupportsIndex) -> PlanOutcome:
+    """
+    One planning attempt from any row of starts to goal; ValueError names a bad argument or parameter.
+    """
+def planner_parameters(planner: str) -> list[PlannerParameter]:
+    """
+    The parameters the planner declares, with defaults and ranges.
+    """
+def spatial_viscous_rods(tree: SpatialTree, lengths: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], drag_ratio: typing.SupportsFloat | typing.SupportsIndex, radius: typing.SupportsFloat | typing.SupportsIndex, components: typing.SupportsInt | typing.SupportsIndex) -> SpatialConnection:
+    """
+    Resistive-force theory for bodies that are rods along their x axes (see zpm/spatial/spatial_connection.hpp).
+    """
+def spatial_zero_momentum(tree: SpatialTree, components: typing.SupportsInt | typing.SupportsIndex) -> SpatialConnection:
+    """
+    Zero total momentum; components: bit mask over (v_x, v_y, v_z, omega_x, omega_y, omega_z), 1 .. 63.
+    """
+def steer(model: PerturbationMap, world: ShapeValidity, start: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], target: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], dt: typing.SupportsFloat | typing.SupportsIndex, max_arc: typing.SupportsFloat | typing.SupportsIndex, tolerance: typing.SupportsFloat | typing.SupportsIndex) -> SteeredPath:
+    """
+    Steers start towards target along the ZPM; world may be None.
+    """
+def u_shapes(chain: Chain) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+    """
+    The generalized U-shapes of the chain, one per row.
+    """
+def viscous_connection(chain: Chain, drag_ratio: typing.SupportsFloat | typing.SupportsIndex, components: typing.SupportsInt | typing.SupportsIndex) -> PerturbationModel:
+    """
+    Resistive-force theory for slender links, drag ratio k: M = diag(l, k l, k l^3 / 12).
+    """
+def with_base_body(tree: SpatialTree, mass: typing.SupportsFloat | typing.SupportsIndex, com: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], inertia: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"]) -> SpatialTree:
+    """
+    The tree with a body (mass, centre of mass in the base frame, inertia about it) fixed to its base.
+    """
+DEFAULT_RANK_TOLERANCE: float = 1e-09
+PLANNERS: list = ['zpm-rrt', 'rrt']
