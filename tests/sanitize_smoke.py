@@ -7,9 +7,9 @@ Run by `make sanitize` with the sanitized zpm._core and libasan preloaded.
 import numpy as np
 
 import zpm
-from zpm.experiments import METHODS
-from zpm.tracking import paper_task, track
-from zpm.tvlqr import Tvlqr
+from zpm.experiments.paper import METHODS
+from zpm.experiments.tracking import paper_task, track
+from zpm.experiments.tvlqr import Tvlqr
 
 
 def expect_error(function, *args, **kwargs):

@@ -7,10 +7,10 @@ from .collision import CollisionWorld, JointLimits, SpatialCollisionWorld
 from .exact_connection import ZpmConnection, connect_on_zpm
 from .integration import DEFAULT_MAX_STEP, integrate_base
 from . import scenarios, shapes
-from .models import COMPONENTS, ChainModel, CustomChain, FreeFloatingChain, ViscousChain
+from .planar.models import COMPONENTS, ChainModel, CustomChain, FreeFloatingChain, ViscousChain
 from .planning import (PLANNERS, PlannerParameter, PlanResult, SteeredPath, check_parameters, plan, planner_parameters,
                        steer_along_zpm)
-from .robots import SPATIAL_COMPONENTS, FreeFloatingRobot
+from .spatial.robots import SPATIAL_COMPONENTS, FreeFloatingRobot
 from .scenarios import Scenario
 from .trajectory import Trajectory, time_parametrize
 
@@ -19,7 +19,7 @@ def __getattr__(name: str):
     # zpm.sweep is imported on first use: it brings in the experiments and, when run, Dask.
     if name == "sweep":
         try:
-            from .sweeps import sweep
+            from .experiments.sweeps import sweep
         except ImportError as missing:
             raise ImportError(f"zpm.sweep needs {missing.name} (pip install 'zpm[experiments]')") from None
         return sweep
@@ -30,11 +30,11 @@ def __getattr__(name: str):
         return getattr(simulation, name)
     # zpm.view and zpm.render are imported on first use: they need viser (the [viewer] extra) and matplotlib.
     if name in ("view", "Viewer"):
-        from . import viewer
+        from .visualization import viewer
 
         return getattr(viewer, name)
     if name == "render":
-        from .rendering import render
+        from .visualization.rendering import render
 
         return render
     raise AttributeError(f"module 'zpm' has no attribute {name!r}")

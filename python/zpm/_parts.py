@@ -1,8 +1,8 @@
 """The compiled parts behind the planning API's arguments: a robot's perturbation map and a scene.
 
 Planning, steering and exact connections take any robot zpm models, planar
-chains (:class:`~zpm.models.ChainModel`) or 3D trees
-(:class:`~zpm.robots.FreeFloatingRobot`), and any scene
+chains (:class:`~zpm.planar.models.ChainModel`) or 3D trees
+(:class:`~zpm.spatial.robots.FreeFloatingRobot`), and any scene
 (:class:`~zpm.collision.CollisionWorld`, :class:`~zpm.collision.JointLimits`,
 :class:`~zpm.collision.SpatialCollisionWorld`);
 the core sees them through one interface each.
@@ -11,8 +11,8 @@ the core sees them through one interface each.
 from __future__ import annotations
 
 from .collision import CollisionWorld, JointLimits, SpatialCollisionWorld
-from .models import ChainModel
-from .robots import FreeFloatingRobot
+from .planar.models import ChainModel
+from .spatial.robots import FreeFloatingRobot
 
 Robot = ChainModel | FreeFloatingRobot
 Scene = CollisionWorld | JointLimits | SpatialCollisionWorld

@@ -6,7 +6,7 @@ import numpy as np
 
 from . import _core
 from ._validation import as_array, as_positive
-from .models import ChainModel
+from .planar.models import ChainModel
 
 DEFAULT_MAX_STEP = 1e-2
 """Default substep bound (rad, joint-space norm) of :func:`integrate_base`."""

@@ -12,8 +12,8 @@ from . import _core
 from ._validation import as_array, as_int, as_positive, as_real
 from ._parts import Robot, Scene, perturbation_core, scene_core
 from .integration import integrate_base
-from .metrics import body_length
-from .robots import FreeFloatingRobot
+from .experiments.metrics import body_length
+from .spatial.robots import FreeFloatingRobot
 
 PLANNERS: tuple[str, ...] = tuple(_core.PLANNERS)
 """Planner names accepted by :func:`plan`."""

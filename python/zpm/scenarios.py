@@ -19,8 +19,8 @@ from . import _core
 from ._core import Scenario as CoreScenario
 from ._validation import as_array, as_int, as_positive
 from .collision import CollisionWorld
-from .models import ChainModel, FreeFloatingChain, ViscousChain
-from . import spatial_scenarios
+from .planar.models import ChainModel, FreeFloatingChain, ViscousChain
+from .spatial import scenarios as spatial_scenarios
 
 
 class Scenario:

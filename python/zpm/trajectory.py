@@ -206,7 +206,7 @@ def time_parametrize(path, velocity_limits, acceleration_limits, *, rate: float 
         that are not positive and finite or not one per joint, a robot without
         URDF velocity limits, joint names of the wrong count.
     """
-    from .robots import FreeFloatingRobot
+    from .spatial.robots import FreeFloatingRobot
 
     rows = getattr(path, "path", path)
     if getattr(path, "solved", True) is False:

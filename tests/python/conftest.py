@@ -39,7 +39,7 @@ def smoke_results(tmp_path_factory):
     Seeds 5 and 6: the TVLQR comparison's seed 0 starts from the U-shape no ZPM curve leaves (row 30, see
     README), so with seeds 0 and 1 a loaded machine left too few ZPM-RRT paths to check (two CI runs).
     """
-    from zpm.cli import main
+    from zpm.tools.cli import main
 
     out = tmp_path_factory.mktemp("smoke")
     assert main(["all", "--out", str(out), "--seed", "5", "--obstacles", "1", "--trials", "2", "--time-limit", "10",

@@ -8,7 +8,7 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from PIL import Image  # noqa: E402
 
-from zpm.animation import _save_gif  # noqa: E402
+from zpm.visualization.animation import _save_gif  # noqa: E402
 
 
 def figure_with_a_moving_line():

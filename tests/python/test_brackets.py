@@ -7,8 +7,8 @@ from scipy.stats import spearmanr
 
 import zpm
 from zpm import scenarios
-from zpm.models import COMPONENTS
-from zpm.robots import SPATIAL_COMPONENTS, FreeFloatingRobot
+from zpm.planar.models import COMPONENTS
+from zpm.spatial.robots import SPATIAL_COMPONENTS, FreeFloatingRobot
 
 
 def selected_rows(model, q) -> np.ndarray:

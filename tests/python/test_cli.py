@@ -8,7 +8,7 @@ import sys
 import numpy as np
 import pytest
 
-from zpm.cli import main
+from zpm.tools.cli import main
 
 
 def test_demo_writes_data_and_figures(tmp_path, capsys):

@@ -4,11 +4,12 @@ import numpy as np
 import pytest
 
 import zpm
-from zpm import dof_study, sweeps
-from zpm.experiments import METHODS
-from zpm.protocol import measure
+from zpm.experiments import dof_study
+from zpm.experiments import sweeps
+from zpm.experiments.paper import METHODS
+from zpm.experiments.protocol import measure
 from zpm.scenarios import free_floating_arm, swimmer_3d
-from zpm.spatial_scenarios import JOINT_LIMIT
+from zpm.spatial.scenarios import JOINT_LIMIT
 
 
 def test_the_3d_scenes_hold_what_they_say():

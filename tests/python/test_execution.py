@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import zpm
-from zpm.robots import example_robot_urdf
+from zpm.spatial.robots import example_robot_urdf
 from zpm.trajectory import Trajectory, time_parametrize
 
 import mujoco  # a test dependency: make test installs it, and a missing one fails the run
@@ -186,7 +186,7 @@ def test_simulate_refuses_a_trajectory_for_another_robot():
 
 
 def test_execution_study_writes_its_report(tmp_path):
-    from zpm import execution_study
+    from zpm.experiments import execution_study
 
     conditions = [execution_study.Condition("pd-10hz"), execution_study.Condition("pd-2hz", bandwidth=2.0)]
     rows = execution_study.run_study(tmp_path, robots=["satellite-arm"], methods=["rrt"], seeds=1,

@@ -7,11 +7,11 @@ import pytest
 from scipy.linalg import solve_discrete_are
 
 import zpm
-from zpm.experiments import METHODS
-from zpm.protocol import COLUMNS, SHAPE_TOLERANCE
-from zpm.cli import main
-from zpm.tracking import paper_task, track
-from zpm.tvlqr import BASE_WEIGHTS, Tvlqr, riccati_backward
+from zpm.experiments.paper import METHODS
+from zpm.experiments.protocol import COLUMNS, SHAPE_TOLERANCE
+from zpm.tools.cli import main
+from zpm.experiments.tracking import paper_task, track
+from zpm.experiments.tvlqr import BASE_WEIGHTS, Tvlqr, riccati_backward
 
 TRIAL_FIELDS = {"method", "seed", "claimed", "curve_displacement"} | set(COLUMNS)
 
@@ -123,7 +123,7 @@ def test_tracking_drift_falls_with_the_integration_step(short_task):
 
 
 def test_an_interrupted_run_leaves_an_incomplete_marker(tmp_path, monkeypatch):
-    from zpm import experiments
+    from zpm.experiments import paper as experiments
 
     def crash(*args, **kwargs):
         raise RuntimeError("simulated crash")
@@ -145,7 +145,7 @@ def test_all_command_writes_every_experiment(smoke_results):
 
 
 def test_bench_command_at_a_tiny_size(tmp_path):
-    from zpm.benchmark import find_binary
+    from zpm.experiments.benchmark import find_binary
 
     try:
         find_binary(None)
@@ -162,7 +162,7 @@ def test_bench_command_at_a_tiny_size(tmp_path):
     throughput = results["sweep_throughput"]
     assert throughput["1"]["plans"] == throughput["2"]["plans"] == 4 and throughput["speedup"] > 0
     assert any(t["target"].startswith("sweep scheduling overhead") for t in results["targets"])
-    from zpm.benchmark import panda_urdf
+    from zpm.experiments.benchmark import panda_urdf
 
     if panda_urdf() is not None:  # the 7-joint arm's kernels
         assert {"BM_ArmPerturbationMap", "BM_ArmZpmStep"} <= {k["name"] for k in results["kernels"]}

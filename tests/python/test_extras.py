@@ -48,7 +48,7 @@ def test_blocker_blocks():
 
 
 def test_command_line_names_the_missing_extra():
-    done = run("import zpm.cli")
+    done = run("import zpm.tools.cli")
     assert done.returncode != 0
     assert "[experiments] extra" in done.stderr and "not installed" in done.stderr
 

@@ -3,8 +3,8 @@
 import numpy as np
 
 import zpm
-from zpm.metrics import execute
-from zpm.protocol import hand_error
+from zpm.experiments.metrics import execute
+from zpm.experiments.protocol import hand_error
 
 from oracle import viscous_p, world_frame_poses
 

@@ -13,7 +13,7 @@ import re
 import numpy as np
 import pytest
 
-from zpm.robots import FreeFloatingRobot, example_robot_urdf
+from zpm.spatial.robots import FreeFloatingRobot, example_robot_urdf
 
 import mujoco  # an oracle: make test installs it, and a missing one fails the run
 

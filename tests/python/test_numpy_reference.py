@@ -1,4 +1,4 @@
-"""The pure-numpy baseline the benchmark times the core against (zpm.numpy_reference) computes the same
+"""The pure-numpy baseline the benchmark times the core against (zpm.experiments.paper.numpy_reference) computes the same
 quantities: P against the oracle's resistive-force quadrature, and its ZPM step along the oracle P's null space.
 
 It is the core's algorithm ported to numpy, so it is checked, not used as a reference: the core itself is
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import oracle
-from zpm import numpy_reference as baseline
+from zpm.experiments import numpy_reference as baseline
 
 
 @pytest.mark.parametrize("n_links", [5, 13, 25, 51])

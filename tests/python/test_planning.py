@@ -6,7 +6,7 @@ import pytest
 
 import zpm
 import oracle
-from zpm.experiments import METHODS
+from zpm.experiments.paper import METHODS
 from zpm.scenarios import Scenario, emplacement
 
 DRIFT_BOUND = 1e-4  # body lengths and rad, the bound on the ZPM part

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import zpm
-from zpm.robots import rod_chain
+from zpm.spatial.robots import rod_chain
 
 from pinocchio_oracle import CentroidalMap, attitude_change, world_poses
 
@@ -87,7 +87,7 @@ def test_rotation_vector_at_every_angle():
         axis /= np.linalg.norm(axis)
         k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
         rotation = np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * k @ k  # Rodrigues
-        vector = zpm.robots.rotation_vector(rotation)
+        vector = zpm.spatial.robots.rotation_vector(rotation)
         assert abs(np.linalg.norm(vector) - angle) < 1e-9
         if angle > 0:
             assert abs(abs(vector @ axis) - angle) < 1e-9
@@ -133,7 +133,7 @@ def bracket_rank(robot, q, h=1e-5) -> tuple[int, int]:
 
 def test_first_brackets_span_for_the_swimmer_but_not_past_the_centre_of_mass_for_the_free_floater():
     q = np.random.default_rng(0).uniform(-1.0, 1.0, 10)
-    swimmer = zpm.robots.viscous_rod_chain(10, link_length=1 / 11)
+    swimmer = zpm.spatial.robots.viscous_rod_chain(10, link_length=1 / 11)
     assert bracket_rank(swimmer, q) == (4, 10)
     floating = rod_chain(10, link_length=1 / 11)
     assert bracket_rank(floating, q) == (4, 7)  # three directions lost to the base-frame centre of mass

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 import zpm
-from zpm.protocol import SHAPE_TOLERANCE, measure
-from zpm.results import load_paths, path_key
+from zpm.experiments.protocol import SHAPE_TOLERANCE, measure
+from zpm.experiments.results import load_paths, path_key
 
 import oracle
 

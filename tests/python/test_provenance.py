@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import zpm
-from zpm._provenance import describe, provenance, sweep_machine
+from zpm.tools._provenance import describe, provenance, sweep_machine
 
 
 def test_provenance_names_code_command_date_and_machine():

@@ -5,7 +5,7 @@ import stat
 
 import numpy as np
 
-from zpm.results import begin, load, load_paths, metadata, path_key, write
+from zpm.experiments.results import begin, load, load_paths, metadata, path_key, write
 
 
 def test_results_files_get_the_umask_permissions_and_round_trip(tmp_path):

@@ -74,7 +74,7 @@ def test_vanishing_inertia_reproduces_the_viscous_connection():
 
 
 def test_reynolds_study_writes_its_report(tmp_path):
-    from zpm import reynolds_study
+    from zpm.experiments import reynolds_study
 
     rows = reynolds_study.run_study(tmp_path, scenes=["emplacement-1"], methods=["rrt"], seeds=1,
                                     reynolds=[0.1, 10.0], workers=1, command="test")

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import zpm
-from zpm.robots import FreeFloatingRobot, example_robot_urdf
+from zpm.spatial.robots import FreeFloatingRobot, example_robot_urdf
 
 import pinocchio as pin  # an oracle: make test installs it, and a missing one fails the run
 
@@ -143,7 +143,7 @@ def test_a_viscous_rod_chain_in_a_plane_reproduces_the_planar_swimmer():
     # v_centre = v_end + omega x (l/2, 0, 0).
     n_links, length, ratio = 6, 0.25, 2.0
     planar = zpm.ViscousChain(n_links, base_link=0, link_length=length, drag_ratio=ratio)
-    spatial = zpm.robots.viscous_rod_chain(n_links - 1, link_length=length, drag_ratio=ratio, planar=True)
+    spatial = zpm.spatial.robots.viscous_rod_chain(n_links - 1, link_length=length, drag_ratio=ratio, planar=True)
     rng = np.random.default_rng(8)
     for _ in range(5):
         theta = rng.uniform(-1.5, 1.5, n_links - 1)

@@ -14,7 +14,7 @@ import pytest
 
 import zpm
 from zpm import shapes
-from zpm.robots import FreeFloatingRobot, example_robot_urdf
+from zpm.spatial.robots import FreeFloatingRobot, example_robot_urdf
 
 import pinocchio as pin  # the oracle: make test installs it, and a missing one fails the run
 
@@ -133,7 +133,7 @@ def test_bad_scene_arguments_are_named(panda):
     with pytest.raises(TypeError, match="robot"):
         zpm.SpatialCollisionWorld("panda")
     with pytest.raises(ValueError, match="joint_limits"):
-        zpm.SpatialCollisionWorld(zpm.robots.rod_chain(3))
+        zpm.SpatialCollisionWorld(zpm.spatial.robots.rod_chain(3))
     with pytest.raises(ValueError, match="joint_limits"):
         zpm.SpatialCollisionWorld(robot, joint_limits=np.zeros((6, 2)))
     with pytest.raises(ValueError, match="mesh"):

@@ -12,10 +12,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from zpm import sweeps
-from zpm.cli import main
-from zpm.scaling import cell_statistics, growth_exponent, write_report
-from zpm.sweeps import ResultsFile, SweepTask, grid, read_rows, run_task, sweep
+from zpm.experiments import sweeps
+from zpm.tools.cli import main
+from zpm.experiments.scaling import cell_statistics, growth_exponent, write_report
+from zpm.experiments.sweeps import ResultsFile, SweepTask, grid, read_rows, run_task, sweep
 
 DASK = Path(sys.executable).with_name("dask")
 # ZPM-RRT hopping only within 0.01 rad never connects, so each such task plans for exactly its time limit.
@@ -243,7 +243,7 @@ def test_a_killed_driver_and_a_truncated_part_are_resumed(tmp_path):
     cut short (as by a full disk) is set aside with a warning and its tasks run again."""
     out = tmp_path / "sweep.parquet"
     grid_args = dict(SLOW, seeds=range(12), time_limit=0.4)
-    script = (f"import zpm.sweeps as s; s.sweep({str(out)!r}, workers=2, progress=False, flush_seconds=0.1, "
+    script = (f"import zpm.experiments.sweeps as s; s.sweep({str(out)!r}, workers=2, progress=False, flush_seconds=0.1, "
               f"**{grid_args!r})").replace("range(0, 12)", "range(12)")
     driver = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                               start_new_session=True)

@@ -14,8 +14,8 @@ from PIL import Image
 
 import zpm
 from zpm import scenarios
-from zpm.rendering import _Panel
-from zpm.visual import bounds, motion, scene_geometry
+from zpm.visualization.rendering import _Panel
+from zpm.visualization.visual import bounds, motion, scene_geometry
 
 from chromium import Chromium
 
@@ -182,7 +182,7 @@ def test_render_gif_moves(tmp_path):
 
 
 def test_cli_view_and_render(tmp_path):
-    from zpm.cli import main
+    from zpm.tools.cli import main
 
     rows = tmp_path / "path.npy"
     scene = scenarios.emplacement(2)

@@ -10,7 +10,7 @@ from pinocchio_oracle import CentroidalMap
 @pytest.fixture(scope="module")
 def arm():
     # Attitude held (rows wx, wy, wz), as the free-floating scenes hold it.
-    return zpm.robots.rod_chain(7, link_length=0.15, base_mass=5.0, components=("wx", "wy", "wz"))
+    return zpm.spatial.robots.rod_chain(7, link_length=0.15, base_mass=5.0, components=("wx", "wy", "wz"))
 
 
 def test_zpm_basis_spans_the_null_space_of_pinocchios_rows(arm, rng):

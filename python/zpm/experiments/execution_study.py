@@ -23,11 +23,11 @@ from typing import Sequence
 
 import numpy as np
 
-from ._provenance import describe
-from ._io import write_text
+from ..tools._provenance import describe
+from .._io import write_text
 from . import _study
 from ._study import load_rows
-from .experiments import METHODS
+from .paper import METHODS
 from .results import write_csv
 
 MEASURES = ("final_rotation", "max_rotation", "final_displacement", "max_displacement", "tracking_error",
@@ -73,7 +73,7 @@ CONDITIONS = (
 
 def scene(robot: str, seed: int):
     """The scenario and its joint (velocity, acceleration) limits."""
-    from . import scenarios
+    from .. import scenarios
 
     if robot == "satellite-arm":
         satellite = scenarios.satellite_arm()
@@ -84,7 +84,7 @@ def scene(robot: str, seed: int):
 
 
 def _controller(condition: Condition):
-    from .simulation import PDServo, Tracker
+    from ..simulation import PDServo, Tracker
 
     servo = PDServo(bandwidth=condition.bandwidth, feedforward=condition.controller != "pd")
     return Tracker(servo=servo, base_gain=condition.base_gain) if condition.controller == "tracker" else servo
@@ -94,9 +94,9 @@ def run_task(robot: str, method: str, seed: int, conditions: Sequence[Condition]
              time_limit: float = TIME_LIMIT) -> list[dict]:
     """Plan once, time the plan, execute it under every condition: one row per condition (one row with
     ``solved`` False if the plan failed)."""
-    from .planning import plan
-    from .simulation import SimulationDiverged, simulate
-    from .trajectory import time_parametrize
+    from ..planning import plan
+    from ..simulation import SimulationDiverged, simulate
+    from ..trajectory import time_parametrize
 
     scenario, velocity, acceleration = scene(robot, seed)
     result = plan(scenario, seed=seed, time_limit=time_limit, attempts=1, **METHODS[method])

@@ -3,7 +3,7 @@
 The core's algorithm written as a researcher would in Python: per-link
 adjoints and metrics, the sums of the README's formula ("Physics"), and the
 null space from numpy's SVD. It is what the compiled core is timed against
-(zpm bench, python/zpm/benchmark.py). Being the same algorithm it is no test
+(zpm bench, python/zpm/experiments/benchmark.py). Being the same algorithm it is no test
 oracle: tests/python/test_numpy_reference.py checks it against the oracle's
 quadrature, as test_models.py checks the core.
 """

@@ -8,7 +8,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Callable, Sequence
 
-from ._provenance import provenance
+from ..tools._provenance import provenance
 
 
 def run_study(out: Path, experiment: str, function: Callable[[tuple], list[dict]], tasks: Sequence[tuple],
@@ -34,7 +34,7 @@ def study_metadata(experiment: str, command: str, started: float) -> dict:
 
 
 def load_rows(path: Path) -> list[dict]:
-    """The rows of a CSV that :func:`zpm.results.write_csv` wrote, with their types back (numbers and
+    """The rows of a CSV that :func:`zpm.experiments.results.write_csv` wrote, with their types back (numbers and
     booleans; None where empty)."""
     def value(text: str):
         if text == "":

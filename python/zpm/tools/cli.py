@@ -18,11 +18,12 @@ except ImportError as missing:
     raise SystemExit(f"zpm: the command line needs the [experiments] extra ({missing.name} is not installed): "
                      "pip install 'zpm[experiments]'") from None
 
-from . import (__version__, benchmark, dof_study, execution_study, experiments, reynolds_study, scaling, scenarios,
-               sweeps, tvlqr)
-from .drawing import draw
-from .protocol import SHAPE_TOLERANCE
-from .summary import one_line
+from .. import __version__, scenarios
+
+from ..experiments import benchmark, dof_study, execution_study, paper, reynolds_study, scaling, sweeps, tvlqr
+from ..visualization.drawing import draw
+from ..experiments.protocol import SHAPE_TOLERANCE
+from ..experiments.summary import one_line
 
 
 class CommandError(Exception):
@@ -109,7 +110,7 @@ def finish(out: Path, lines: list[str]) -> int:
 
 def run_demo(args) -> int:
     out = output_dir(args.out)
-    data = experiments.run_emplacement(out, obstacles=(3,), trials=args.trials, seed=args.seed,
+    data = paper.run_emplacement(out, obstacles=(3,), trials=args.trials, seed=args.seed,
                                        time_limit=args.time_limit, attempts=args.attempts, jobs=args.jobs)
     print(f"zpm {__version__}: emplacement-3, ZPM-RRT (exact connection, and the paper's hop) and RRT, seeds {args.seed}..{args.seed + args.trials - 1}")
     print_table(data["trials"])
@@ -119,14 +120,14 @@ def run_demo(args) -> int:
 
 def run_emplacement(args) -> int:
     out = output_dir(args.out)
-    data = experiments.run_emplacement(out, obstacles=tuple(args.obstacles), trials=args.trials, seed=args.seed,
+    data = paper.run_emplacement(out, obstacles=tuple(args.obstacles), trials=args.trials, seed=args.seed,
                                        time_limit=args.time_limit, attempts=args.attempts, jobs=args.jobs)
     return finish(out, [one_line("emplacement", data)])
 
 
 def run_tvlqr(args) -> int:
     out = output_dir(args.out)
-    data = experiments.run_tvlqr(out, trials=args.trials, seed=args.seed, time_limit=args.time_limit,
+    data = paper.run_tvlqr(out, trials=args.trials, seed=args.seed, time_limit=args.time_limit,
                                  attempts=args.attempts, iterations=args.iterations, samples=args.samples,
                                  sweep_seeds=args.sweep_seeds, jobs=args.jobs)
     return finish(out, [one_line("tvlqr", data)])
@@ -134,7 +135,7 @@ def run_tvlqr(args) -> int:
 
 def run_tracking(args) -> int:
     out = output_dir(args.out)
-    data = experiments.run_tracking(out)
+    data = paper.run_tracking(out)
     return finish(out, [one_line("tracking", data)])
 
 
@@ -155,10 +156,10 @@ def run_figures(args) -> int:
 def run_all(args) -> int:
     out = output_dir(args.out)
     begin = time.monotonic()
-    lines = [one_line("tracking", experiments.run_tracking(out))]
-    lines.append(one_line("emplacement", experiments.run_emplacement(
+    lines = [one_line("tracking", paper.run_tracking(out))]
+    lines.append(one_line("emplacement", paper.run_emplacement(
         out, obstacles=tuple(args.obstacles), trials=args.trials, seed=args.seed, time_limit=args.time_limit, attempts=args.attempts, jobs=args.jobs)))
-    lines.append(one_line("tvlqr", experiments.run_tvlqr(
+    lines.append(one_line("tvlqr", paper.run_tvlqr(
         out, trials=args.trials, seed=args.seed, time_limit=args.time_limit, attempts=args.attempts,
         iterations=args.iterations, samples=args.samples, sweep_seeds=args.sweep_seeds, jobs=args.jobs)))
     finish(out, lines)
@@ -167,7 +168,7 @@ def run_all(args) -> int:
 
 
 def run_layouts(args) -> int:
-    from .figures import layouts_figure
+    from ..visualization.figures import layouts_figure
 
     out = output_dir(args.out)
     written = layouts_figure([scenarios.emplacement(k) for k in scenarios.EMPLACEMENT_LAYOUTS], out / "emplacement_layouts")
@@ -273,8 +274,8 @@ def run_dof_study(args) -> int:
 
 def shown_motion(args):
     """The scene and the path ``zpm view`` and ``zpm render`` show: read from ``--path``, or planned by ``--plan``."""
-    from .planning import plan
-    from .trajectory import Trajectory
+    from ..planning import plan
+    from ..trajectory import Trajectory
 
     try:
         scene = scenarios.by_name(args.scene, seed=args.seed)
@@ -283,7 +284,7 @@ def shown_motion(args):
     if args.path and args.plan:
         raise CommandError("give --path or --plan, not both")
     if args.plan:
-        result = plan(scene, seed=args.seed, time_limit=args.time_limit, attempts=1, **experiments.METHODS[args.plan])
+        result = plan(scene, seed=args.seed, time_limit=args.time_limit, attempts=1, **paper.METHODS[args.plan])
         if not result.solved:
             raise CommandError(f"{args.plan} found no plan for {args.scene} in {args.time_limit:g} s (seed {args.seed})")
         print(f"{args.plan}: {len(result.path)} rows, base moved by {np.linalg.norm(result.base_displacement):.3g}")
@@ -304,7 +305,7 @@ def shown_motion(args):
 
 
 def run_view(args) -> int:
-    from .viewer import view
+    from ..visualization.viewer import view
 
     scene, path = shown_motion(args)
     try:
@@ -321,7 +322,7 @@ def run_view(args) -> int:
 
 
 def run_render(args) -> int:
-    from .rendering import render
+    from ..visualization.rendering import render
 
     scene, path = shown_motion(args)
     frames = args.frames
@@ -340,7 +341,7 @@ def motion_options(sub: argparse.ArgumentParser) -> None:
     sub.add_argument("scene", help=f"a scene: {', '.join(scenarios.NAMED)}")
     sub.add_argument("--path", metavar="FILE", help="a saved result to show: a zpm.Trajectory (.json or .csv) "
                      "or an array of joint rows (.npy)")
-    sub.add_argument("--plan", choices=list(experiments.METHODS), help="plan the path now with this method")
+    sub.add_argument("--plan", choices=list(paper.METHODS), help="plan the path now with this method")
     sub.add_argument("--seed", type=non_negative_int, default=0, help="seed of the scene and the plan (default 0)")
     sub.add_argument("--time-limit", type=positive_float, default=20.0, help="seconds to plan, one attempt (default 20)")
 
@@ -426,7 +427,7 @@ def build_parser() -> argparse.ArgumentParser:
                                    "combination of the options, as Dask tasks; one row per task streams to OUT, "
                                    "and a rerun skips the tasks OUT holds.")
     sweeping.add_argument("--out", default="sweep.parquet", help="results file, .parquet or .csv (default: sweep.parquet)")
-    sweeping.add_argument("--methods", nargs="+", choices=list(experiments.METHODS), default=list(experiments.METHODS),
+    sweeping.add_argument("--methods", nargs="+", choices=list(paper.METHODS), default=list(paper.METHODS),
                           help="methods (default: all)")
     sweeping.add_argument("--param", type=assignment, action="append", default=[], metavar="NAME=V1,V2",
                           help="a planner parameter to sweep (repeatable), for the methods whose planner declares it")

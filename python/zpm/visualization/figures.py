@@ -12,9 +12,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 
-from .collision import CollisionWorld  # noqa: E402
-from .metrics import Execution, to_world  # noqa: E402
-from .models import ChainModel  # noqa: E402
+from ..collision import CollisionWorld  # noqa: E402
+from ..experiments.metrics import Execution, to_world  # noqa: E402
+from ..planar.models import ChainModel  # noqa: E402
 
 COLOURS = {"zpm-rrt": "tab:blue", "zpm-rrt-hop": "tab:green", "rrt": "tab:red", "tvlqr": "tab:orange"}
 LABELS = {"zpm-rrt": "ZPM-RRT (exact)", "zpm-rrt-hop": "ZPM-RRT (hop)", "rrt": "RRT", "tvlqr": "iterative TVLQR"}
@@ -176,7 +176,7 @@ def pareto_figure(weights: Sequence[Mapping], trials: Sequence[Mapping], planner
                   default_weight: float, path: Path) -> list[Path]:
     """TVLQR's base-weight sweep: final base displacement against final shape error, and against arc length.
 
-    ``weights`` holds per base weight the medians (see :func:`zpm.summary.pareto_rows`), ``trials`` every
+    ``weights`` holds per base weight the medians (see :func:`zpm.experiments.summary.pareto_rows`), ``trials`` every
     sweep trial (drawn faint), ``planners`` the medians of other methods on the same scene, drawn as
     reference points.
     """
@@ -213,7 +213,7 @@ def scaling_figure(stats: Sequence[Mapping], path: Path) -> list[Path]:
     """The scaling study: per obstacle count, median planning time (bar to p90) and success against links.
 
     ``stats`` holds one row per (method, n_links, n_obstacles) cell (see
-    :func:`zpm.scaling.cell_statistics`); one column of panels per obstacle
+    :func:`zpm.experiments.scaling.cell_statistics`); one column of panels per obstacle
     count, one line per method; time and links on logarithmic axes, the
     time limit dashed.
     """
@@ -269,7 +269,7 @@ def dof_figure(table: Sequence[Mapping], path: Path) -> list[Path]:
     final base rotation of the solved plans against the joint count, one line per method.
 
     ``table`` holds one row per (model, method, n_joints) cell (see
-    :func:`zpm.dof_study.cell_table`); time and rotation on logarithmic axes.
+    :func:`zpm.experiments.dof_study.cell_table`); time and rotation on logarithmic axes.
     """
     models = sorted({c["model"] for c in table})
     joints = sorted({c["n_joints"] for c in table})

@@ -13,7 +13,7 @@ import time
 
 import numpy as np
 
-from ._validation import as_int
+from .._validation import as_int
 from .visual import Motion, SceneGeometry, bounds, motion, rotation_quaternion, scene_geometry
 
 FPS = 30.0
@@ -46,7 +46,7 @@ class Viewer:
     ----------
     url : str
         Where a browser shows the view.
-    motion : zpm.visual.Motion
+    motion : zpm.visualization.visual.Motion
         What it plays: frame times, joint angles and body poses.
     camera : dict
         The camera the page opens with: ``position``, ``look_at`` (world), ``up`` and the vertical ``fov`` (rad).

@@ -17,10 +17,10 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from . import _core
-from ._core import Chain, PerturbationModel
-from ._validation import as_array, as_int, as_positive
-from .zero_perturbation import DEFAULT_RANK_TOLERANCE, ZeroPerturbationQueries
+from .. import _core
+from .._core import Chain, PerturbationModel
+from .._validation import as_array, as_int, as_positive
+from ..zero_perturbation import DEFAULT_RANK_TOLERANCE, ZeroPerturbationQueries
 
 COMPONENTS = ("x", "y", "psi")
 MAX_LINKS = 100_000

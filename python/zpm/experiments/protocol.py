@@ -36,9 +36,9 @@ from typing import Any
 
 import numpy as np
 
-from .collision import CollisionWorld
+from ..collision import CollisionWorld
 from .metrics import SIMULATION_STEP, Execution, body_length, execute, to_world
-from .robots import FreeFloatingRobot, rotation_vector
+from ..spatial.robots import FreeFloatingRobot, rotation_vector
 
 SHAPE_TOLERANCE = 1e-3
 """Largest final joint error (rad) with which a path counts as reaching the goal shape."""

@@ -1,4 +1,4 @@
-"""The tables of ``summary.md``: every method by the one protocol (see :mod:`zpm.protocol`)."""
+"""The tables of ``summary.md``: every method by the one protocol (see :mod:`zpm.experiments.protocol`)."""
 
 from __future__ import annotations
 
@@ -6,8 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ._io import write_text
-from ._provenance import describe
+from .._io import write_text
+from ..tools._provenance import describe
 from .protocol import COLUMNS, SHAPE_TOLERANCE
 from .results import load
 

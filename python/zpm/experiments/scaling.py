@@ -16,9 +16,9 @@ from typing import Sequence
 
 import numpy as np
 
-from ._io import write_text
-from ._provenance import sweep_machine
-from .experiments import METHODS
+from .._io import write_text
+from ..tools._provenance import sweep_machine
+from .paper import METHODS
 from .results import write_csv
 from .sweeps import SweepReport, sweep
 
@@ -36,7 +36,7 @@ tasks is at most the 75th percentile of the solution times, not a time pressed a
 def run_study(out: Path, links: Sequence[int] = LINKS, obstacles: Sequence[int] = OBSTACLES, seeds: int = SEEDS,
               first_seed: int = 0, time_limit: float = TIME_LIMIT, scheduler: str | None = None,
               workers: int | None = None, progress: bool | None = None) -> SweepReport:
-    """Sweep every method of :data:`zpm.experiments.METHODS` over the grid into ``out/scaling.parquet``
+    """Sweep every method of :data:`zpm.experiments.paper.METHODS` over the grid into ``out/scaling.parquet``
     (resumed if present), then write the report (:func:`write_report`)."""
     report = sweep(Path(out) / "scaling.parquet", methods=tuple(METHODS), n_links=links, n_obstacles=obstacles,
                    seeds=range(first_seed, first_seed + seeds), time_limit=time_limit, attempts=1,
@@ -88,7 +88,7 @@ def growth_exponent(stats: list[dict], method: str, n_obstacles: int | None = No
 
 def write_report(out: Path, rows: list[dict]) -> list[Path]:
     """``scaling.csv`` (one line per cell), ``scaling.md`` (tables and exponents) and the figure."""
-    from .figures import scaling_figure
+    from ..visualization.figures import scaling_figure
 
     stats = cell_statistics(rows)
     written = [write_csv(out / "scaling.csv", stats)]
@@ -111,7 +111,7 @@ def markdown(stats: list[dict], rows: list[dict]) -> str:
         f"{seeds[0] if seeds else '-'}..{seeds[-1] if seeds else '-'}, one attempt of "
         f"{first.get('time_limit', float('nan')):g} s per plan; zpm {first.get('zpm_version', '?')} "
         f"at {first.get('git_revision', '?')}, Dask {first.get('dask_version', '?')}, on {sweep_machine(first)}. Each cell: successes of "
-        "tasks (a path reaching the goal shape, collision-free, by the protocol of `zpm.protocol`), and the "
+        "tasks (a path reaching the goal shape, collision-free, by the protocol of `zpm.experiments.protocol`), and the "
         "planning time's median and p90 over every task (a failed plan counts its time limit).",
         "",
         f"Made by `zpm scaling --out DIR --links {' '.join(map(str, links))} --obstacles "

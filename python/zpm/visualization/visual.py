@@ -17,12 +17,12 @@ from typing import Any
 
 import numpy as np
 
-from ._validation import as_array, as_int
-from .collision import CollisionWorld, SpatialCollisionWorld
-from .integration import integrate_base, planar_pose_matrix
-from .metrics import body_length
-from .models import ChainModel
-from .robots import FreeFloatingRobot
+from .._validation import as_array, as_int
+from ..collision import CollisionWorld, SpatialCollisionWorld
+from ..integration import integrate_base, planar_pose_matrix
+from ..experiments.metrics import body_length
+from ..planar.models import ChainModel
+from ..spatial.robots import FreeFloatingRobot
 
 ROBOT_COLOUR = (70, 130, 180)
 BASE_COLOUR = (90, 90, 90)
@@ -218,9 +218,9 @@ def motion(geometry: SceneGeometry, path=None, execution=None) -> Motion:
     ValueError
         For both or a path of another robot's joint count.
     """
-    from .planning import PlanResult
-    from .simulation import Execution
-    from .trajectory import Trajectory
+    from ..planning import PlanResult
+    from ..simulation import Execution
+    from ..trajectory import Trajectory
 
     if path is not None and execution is not None:
         raise ValueError("path and execution: give one of them, not both")

@@ -16,12 +16,12 @@ from typing import Sequence
 
 import numpy as np
 
-from . import _core
-from ._core import SpatialConnection, SpatialTree
-from ._validation import as_array, as_int, as_positive
-from .integration import DEFAULT_MAX_STEP
-from .models import _component_mask
-from .zero_perturbation import ZeroPerturbationQueries
+from .. import _core
+from .._core import SpatialConnection, SpatialTree
+from .._validation import as_array, as_int, as_positive
+from ..integration import DEFAULT_MAX_STEP
+from ..planar.models import _component_mask
+from ..zero_perturbation import ZeroPerturbationQueries
 
 SPATIAL_COMPONENTS = ("vx", "vy", "vz", "wx", "wy", "wz")
 """Names of the rows of P for 3D robots: the base's body twist (v, omega)."""

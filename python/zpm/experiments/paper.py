@@ -1,9 +1,9 @@
 """The paper's experiments, run: tracking (Fig. 1), emplacement trials (Figs. 2-3), TVLQR (Figs. 4-6).
 
 Each ``run_*`` function runs an experiment, measures every method by the one
-protocol of :mod:`zpm.protocol`, writes the results into ``out`` (see
-:mod:`zpm.results`) and returns them; :func:`zpm.drawing.draw` makes the
-figures from those files alone and :mod:`zpm.summary` the tables.
+protocol of :mod:`zpm.experiments.protocol`, writes the results into ``out`` (see
+:mod:`zpm.experiments.results`) and returns them; :func:`zpm.visualization.drawing.draw` makes the
+figures from those files alone and :mod:`zpm.experiments.summary` the tables.
 """
 
 from __future__ import annotations
@@ -17,9 +17,9 @@ from typing import Callable
 import numpy as np
 from tqdm import tqdm
 
-from . import scenarios
+from .. import scenarios
 from .metrics import resample
-from .planning import plan
+from ..planning import plan
 from .protocol import SHAPE_TOLERANCE, measure
 from .results import begin, metadata, path_key, write
 from .tracking import CONTROLLERS, paper_task, track
@@ -124,7 +124,7 @@ def run_tvlqr(out: Path, trials: int = 30, seed: int = 0, time_limit: float = 10
     """Obstacle-free: iterative TVLQR and ZPM-RRT (exact and hop) from the same random U-shape, per seed.
 
     TVLQR runs with its default base weight for the comparison, and for the
-    first ``sweep_seeds`` seeds at every weight of :data:`zpm.tvlqr.BASE_WEIGHTS`
+    first ``sweep_seeds`` seeds at every weight of :data:`zpm.experiments.tvlqr.BASE_WEIGHTS`
     (the Pareto front, in ``data["pareto"]``).
     """
     data = begin(out, metadata("tvlqr", trials=trials, seed=seed, time_limit=time_limit, attempts=attempts,

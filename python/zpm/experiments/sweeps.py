@@ -1,10 +1,10 @@
 """Sweeps: a grid of planning trials on random scenes, run as Dask tasks, streamed to a results file.
 
-A sweep is the product of methods (:data:`zpm.experiments.METHODS`), link
+A sweep is the product of methods (:data:`zpm.experiments.paper.METHODS`), link
 counts, obstacle counts, seeds and planner-parameter values. Each point is a
 :class:`SweepTask`: build :func:`zpm.scenarios.random_scene` from the seed,
 plan on it with the same seed, measure the path by the one protocol of
-:mod:`zpm.protocol`. Tasks run on a Dask cluster (an embedded
+:mod:`zpm.experiments.protocol`. Tasks run on a Dask cluster (an embedded
 ``distributed.LocalCluster`` by default, or an existing scheduler), and every
 finished task becomes one row of the results file as soon as it arrives:
 
@@ -43,13 +43,13 @@ from typing import Any, Iterable, Mapping, Sequence
 import numpy as np
 from tqdm import tqdm
 
-from . import __version__, scenarios
-from ._io import write_bytes
-from ._provenance import machine
-from ._revision import git_revision
-from ._validation import as_int, as_positive
-from .experiments import METHODS
-from .planning import MAX_TIME_LIMIT, _parameter_text, check_parameters, plan, planner_parameters
+from .. import __version__, scenarios
+from .._io import write_bytes
+from ..tools._provenance import machine
+from ..tools._revision import git_revision
+from .._validation import as_int, as_positive
+from .paper import METHODS
+from ..planning import MAX_TIME_LIMIT, _parameter_text, check_parameters, plan, planner_parameters
 from .protocol import measure
 
 SCENE_OPTIONS = ("link_radius", "joint_limit", "obstacle_radius", "clearance", "max_tries")
@@ -79,7 +79,7 @@ RESULT_COLUMNS: dict[str, type] = {
     "zpm_version": str, "git_revision": str, "numpy_version": str, "dask_version": str, "python_version": str,
     "cpu": str, "cores": int, "p13_ns": float,
 }
-"""What a row says about its outcome: the protocol's measures (:data:`zpm.protocol.COLUMNS`, empty when
+"""What a row says about its outcome: the protocol's measures (:data:`zpm.experiments.protocol.COLUMNS`, empty when
 no path was returned), the planner's facts, the task's wall time (scene, plan and measures, s), where
 and when it ran, the versions that ran it, and the worker's machine (CPU, cores, P's time at 13 links)."""
 

@@ -32,10 +32,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._validation import as_array, as_positive, as_real
-from .integration import integrate_base
+from .._validation import as_array, as_positive, as_real
+from ..integration import integrate_base
 from .metrics import body_length, to_world
-from .models import ChainModel, ViscousChain
+from ..planar.models import ChainModel, ViscousChain
 
 CONTROLLERS = ("kinematic", "dynamics-aware")
 

@@ -21,9 +21,9 @@ from typing import Sequence
 
 import numpy as np
 
-from ._io import write_text
-from ._provenance import sweep_machine
-from .experiments import METHODS
+from .._io import write_text
+from ..tools._provenance import sweep_machine
+from .paper import METHODS
 from .results import write_csv
 from .scaling import cell_statistics
 from .sweeps import sweep
@@ -35,7 +35,7 @@ TIME_LIMIT = 10.0
 
 ROBOTS = {"swimmer-3d": "3D swimmer (resistive-force theory), all six base components held",
           "arm-3d": "free-floating arm (zero momentum), base attitude held"}
-"""The robot kinds, by sweep model (:data:`zpm.sweeps.SPATIAL_MODELS`), and what each keeps."""
+"""The robot kinds, by sweep model (:data:`zpm.experiments.sweeps.SPATIAL_MODELS`), and what each keeps."""
 
 MEDIANS = ("final_displacement", "final_rotation", "max_displacement", "max_rotation", "arc_length")
 """Measures whose median over a cell's solved plans the study reports."""
@@ -60,7 +60,7 @@ def run_study(out: Path, joints: Sequence[int] = JOINTS, seeds: int = SEEDS, fir
 
 
 def cell_table(rows: list[dict]) -> list[dict]:
-    """Per (model, method, joints): :func:`zpm.scaling.cell_statistics` and the medians of :data:`MEDIANS`
+    """Per (model, method, joints): :func:`zpm.experiments.scaling.cell_statistics` and the medians of :data:`MEDIANS`
     over the solved plans (NaN with none)."""
     table = []
     for stat in cell_statistics(rows, by=("model", "method", "n_links")):
@@ -75,7 +75,7 @@ def cell_table(rows: list[dict]) -> list[dict]:
 
 def write_report(out: Path, rows: list[dict]) -> list[Path]:
     """``dof.csv`` (one line per cell), ``dof.md`` (tables) and the figure ``dof.png``/``.pdf``."""
-    from .figures import dof_figure
+    from ..visualization.figures import dof_figure
 
     table = cell_table(rows)
     written = [write_csv(out / "dof.csv", table)]
@@ -98,7 +98,7 @@ def markdown(table: list[dict], rows: list[dict]) -> str:
         f"{seeds[0] if seeds else '-'}..{seeds[-1] if seeds else '-'}, one attempt of "
         f"{first.get('time_limit', float('nan')):g} s per plan; zpm {first.get('zpm_version', '?')} at "
         f"{first.get('git_revision', '?')}, on {sweep_machine(first)}. Success: a path reaching the goal shape within the joint limits "
-        "(`zpm.protocol`). Displacement: the base's position change over the whole path, in reach units (the "
+        "(`zpm.experiments.protocol`). Displacement: the base's position change over the whole path, in reach units (the "
         "robot's length); rotation: its attitude change (rad); both unregulated, medians over the solved plans.",
         "",
         f"Made by `zpm dof-study --out DIR --joints {' '.join(map(str, joints))} --seeds {len(seeds)} --seed "

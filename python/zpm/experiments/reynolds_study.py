@@ -25,11 +25,11 @@ from typing import Sequence
 
 import numpy as np
 
-from ._provenance import describe
-from ._io import write_text
+from ..tools._provenance import describe
+from .._io import write_text
 from . import _study
 from ._study import load_rows
-from .experiments import METHODS
+from .paper import METHODS
 from .results import write_csv
 
 SCENES = ("emplacement-1", "emplacement-2", "emplacement-3", "obstacle-free")
@@ -46,7 +46,7 @@ DRIFT = 1e-3
 
 
 def scene(name: str):
-    from . import scenarios
+    from .. import scenarios
 
     if name not in SCENES:
         raise ValueError(f"scene must be one of {SCENES}, got {name!r}")
@@ -56,10 +56,10 @@ def scene(name: str):
 def run_task(name: str, method: str, seed: int, reynolds: Sequence[float] = REYNOLDS,
              time_limit: float = TIME_LIMIT) -> list[dict]:
     """Plan once; execute at every Reynolds number (exact plans also with the tracker): a row per run."""
-    from .integration import integrate_base
-    from .planning import plan
-    from .simulation import Fluid, PDServo, SimulationDiverged, Tracker, simulate
-    from .trajectory import time_parametrize
+    from ..integration import integrate_base
+    from ..planning import plan
+    from ..simulation import Fluid, PDServo, SimulationDiverged, Tracker, simulate
+    from ..trajectory import time_parametrize
 
     scenario = scene(name)
     chain = scenario.model

@@ -1,7 +1,7 @@
 """``zpm bench``: the compiled core against its targets and against numpy, in one run.
 
 Runs ``zpm_bench`` (Google Benchmark kernels, then planning trials on the
-emplacement scenes), times the pure-numpy reference (:mod:`zpm.numpy_reference`)
+emplacement scenes), times the pure-numpy reference (:mod:`zpm.experiments.paper.numpy_reference`)
 and zpm's Python API on the same inputs, and writes ``latest.json`` and
 ``latest.md`` (a markdown table with the machine and the command).
 """
@@ -22,9 +22,9 @@ from pathlib import Path
 import numpy as np
 
 from . import numpy_reference
-from ._provenance import describe, provenance
-from .models import ViscousChain
-from .scenarios import DATA
+from ..tools._provenance import describe, provenance
+from ..planar.models import ViscousChain
+from ..scenarios import DATA
 
 LINK_COUNTS = (5, 13, 25, 51, 101)
 
@@ -43,7 +43,7 @@ def bench_target(n_joints: int) -> np.ndarray:
 
 def find_binary(explicit: str | None) -> Path:
     """zpm_bench: the given path, the copy installed with the package, or a source-tree build."""
-    candidates = [Path(explicit)] if explicit else [Path(__file__).with_name("zpm_bench"), Path("build/release/zpm_bench")]
+    candidates = [Path(explicit)] if explicit else [Path(__file__).parents[1] / "zpm_bench", Path("build/release/zpm_bench")]
     for path in candidates:
         if path.is_file() and os.access(path, os.X_OK):
             return path
@@ -118,7 +118,7 @@ PANDA_URDF = "panda_description/urdf/panda.urdf"
 
 def panda_urdf() -> Path | None:
     """example-robot-data's Panda, if installed."""
-    from .robots import example_robot_urdf
+    from ..spatial.robots import example_robot_urdf
 
     try:
         return example_robot_urdf(PANDA_URDF)
@@ -130,7 +130,7 @@ def robot_timings(repeat: int = 7) -> dict | None:
     """Seconds per call of P(q) for example-robot-data's Panda (7 joints) from Python: zpm's
     ``FreeFloatingRobot.perturbation_map`` and Pinocchio's ``computeCentroidalMap`` (the matrix P is
     solved from) on the same robot and configuration. None without Pinocchio or example-robot-data."""
-    from .robots import FreeFloatingRobot
+    from ..spatial.robots import FreeFloatingRobot
 
     try:
         import pinocchio as pin

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__
+from .. import __version__
 from ._revision import git_revision
 
 P_TIMING_LINKS = 13
@@ -21,7 +21,7 @@ P_TIMING_LINKS = 13
 
 def p_seconds(n_links: int = P_TIMING_LINKS) -> float:
     """Median seconds of one evaluation of P in C++, for the viscous chain of ``n_links`` at a fixed curl."""
-    from .models import ViscousChain
+    from ..planar.models import ViscousChain
 
     chain = ViscousChain(n_links)
     return chain._core.time_selected_rows(np.full(chain.n_joints, 0.3), 20000, 7)

@@ -12,9 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import shapes
-from ._validation import as_array, as_int, as_positive
-from .collision import JointLimits, Scene, SpatialCollisionWorld
+from .. import shapes
+from .._validation import as_array, as_int, as_positive
+from ..collision import JointLimits, Scene, SpatialCollisionWorld
 from .robots import FreeFloatingRobot, example_robot_urdf, rod_chain, viscous_rod_chain
 
 JOINT_LIMIT = 2.5
@@ -55,7 +55,7 @@ def _shapes(n_joints: int, seed, n_starts, spread) -> tuple[np.ndarray, np.ndarr
 
 def swimmer_3d(n_links: int, seed: int = 0, n_starts: int = 5, spread: float = 1.0,
                drag_ratio: float = 2.0) -> SpatialScenario:
-    """A 3D swimmer (:func:`zpm.robots.viscous_rod_chain`, body length 1) that must change shape
+    """A 3D swimmer (:func:`zpm.spatial.robots.viscous_rod_chain`, body length 1) that must change shape
     without moving or turning its base: all six base components count.
 
     The goal shape is uniform in [-1, 1] rad per joint; each start adds a
@@ -69,7 +69,7 @@ def swimmer_3d(n_links: int, seed: int = 0, n_starts: int = 5, spread: float = 1
 
 
 def free_floating_arm(n_joints: int, seed: int = 0, n_starts: int = 5, spread: float = 1.0) -> SpatialScenario:
-    """A free-floating arm (:func:`zpm.robots.rod_chain` of reach 1 on a base of
+    """A free-floating arm (:func:`zpm.spatial.robots.rod_chain` of reach 1 on a base of
     :data:`ARM_BASE_MASS` link masses) that must change shape without turning its base.
 
     Only the attitude counts: with zero momentum the centre of mass stays
