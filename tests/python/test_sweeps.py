@@ -65,6 +65,14 @@ def test_grid_sweeps_a_parameter_for_the_methods_that_declare_it():
     assert {t.params for t in hop} == {(("alpha", "0.3"),), (("alpha", "0.5"),)}
     assert all(t.params == () for t in rrt)
     assert len({t.key for t in tasks}) == len(tasks)
+    assert tasks.parameter_names == ("alpha",)
+
+
+def test_sweep_takes_a_grid_and_nothing_else(tmp_path):
+    tasks = grid(methods=["rrt"], n_links=[7], n_obstacles=[0], seeds=range(2))
+    with pytest.raises(TypeError, match="tasks must be a SweepGrid"):
+        sweep(tmp_path / "rows.csv", list(tasks))
+    assert not (tmp_path / "rows.csv").exists()
 
 
 def test_a_task_that_raises_is_a_failed_row_with_its_message():
@@ -108,7 +116,7 @@ def test_sweep_on_a_local_cluster_of_two_workers_and_its_resume(tmp_path):
     out = tmp_path / "sweep.parquet"
     grid_args = dict(methods=["zpm-rrt-hop", "rrt"], n_links=[7], n_obstacles=[0, 50], seeds=range(2),
                      scene_options={"max_tries": 1}, time_limit=2.0)
-    report = sweep(out, workers=2, progress=False, **grid_args)
+    report = sweep(out, grid(**grid_args), workers=2, progress=False)
     assert report.workers == 2 and report.ran == 8 and report.skipped == 0
     assert sorted(r["task"] for r in report.rows) == sorted(t.key for t in grid(**grid_args))
     assert len({r["worker"] for r in report.rows}) == 2
@@ -123,10 +131,10 @@ def test_sweep_on_a_local_cluster_of_two_workers_and_its_resume(tmp_path):
         for key in ("status", "success", "arc_length", "final_rotation", "tree_size", "scene"):
             assert here[key] == row[key] or (isinstance(here[key], float) and math.isclose(here[key], row[key])), key
         assert row["dask_version"] and row["zpm_version"] and row["python_version"]
-    resumed = sweep(out, workers=2, progress=False, **grid_args)
+    resumed = sweep(out, grid(**grid_args), workers=2, progress=False)
     assert resumed.ran == 0 and resumed.skipped == 8 and len(resumed.rows) == 8
     assert len(list(out.glob("part-*.parquet"))) == 1  # merged once complete
-    more = sweep(out, workers=1, progress=False, **{**grid_args, "seeds": range(3)})
+    more = sweep(out, grid(**{**grid_args, "seeds": range(3)}), workers=1, progress=False)
     assert more.ran == 4 and more.skipped == 8 and len(read_rows(out)) == 12
 
 
@@ -174,10 +182,10 @@ def test_a_real_scheduler_with_a_worker_killed_mid_sweep_ends_with_every_row(tmp
         address = json.loads(address_file.read_text())["address"]
         out = tmp_path / "sweep.csv"
         outcome = {}
-        arguments = dict(SLOW, seeds=range(12), time_limit=0.5, scheduler=address, progress=False, chunk_size=1)
+        grid_args = dict(SLOW, seeds=range(12), time_limit=0.5)
 
         def run():
-            outcome["report"] = sweep(out, **arguments)
+            outcome["report"] = sweep(out, grid(**grid_args), scheduler=address, progress=False, chunk_size=1)
 
         from distributed import Client
 
@@ -192,8 +200,7 @@ def test_a_real_scheduler_with_a_worker_killed_mid_sweep_ends_with_every_row(tmp
         assert not thread.is_alive()
         report = outcome["report"]
         assert report.workers == 2 and report.ran == 12 and report.failed == 0
-        assert sorted(r["task"] for r in report.rows) == sorted(t.key for t in grid(**{
-            k: v for k, v in arguments.items() if k not in ("scheduler", "progress", "chunk_size")}))
+        assert sorted(r["task"] for r in report.rows) == sorted(t.key for t in grid(**grid_args))
         assert data_rows(out) == 12  # exactly one line per task: none lost, none written twice
         assert all(r["status"] == "ok" and not r["success"] for r in report.rows)
     finally:
@@ -243,8 +250,8 @@ def test_a_killed_driver_and_a_truncated_part_are_resumed(tmp_path):
     cut short (as by a full disk) is set aside with a warning and its tasks run again."""
     out = tmp_path / "sweep.parquet"
     grid_args = dict(SLOW, seeds=range(12), time_limit=0.4)
-    script = (f"import zpm.experiments.sweeps as s; s.sweep({str(out)!r}, workers=2, progress=False, flush_seconds=0.1, "
-              f"**{grid_args!r})").replace("range(0, 12)", "range(12)")
+    script = (f"import zpm.experiments.sweeps as s; s.sweep({str(out)!r}, s.grid(**{grid_args!r}), workers=2, "
+              "progress=False, flush_seconds=0.1)").replace("range(0, 12)", "range(12)")
     driver = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                               start_new_session=True)
     try:
@@ -263,7 +270,7 @@ def test_a_killed_driver_and_a_truncated_part_are_resumed(tmp_path):
     lost = len(read_rows_of(cut))
     cut.write_bytes(cut.read_bytes()[: cut.stat().st_size // 2])
     with pytest.warns(UserWarning, match="set aside"):
-        report = sweep(out, workers=2, progress=False, **grid_args)
+        report = sweep(out, grid(**grid_args), workers=2, progress=False)
     assert report.ran == 12 - len(kept) + lost and report.skipped == len(kept) - lost
     rows = read_rows(out)
     assert sorted(r["seed"] for r in rows) == list(range(12)) and all(r["status"] == "ok" for r in rows)

@@ -196,13 +196,13 @@ def sweep_throughput(plans: int) -> dict:
     """
     from datetime import datetime
 
-    from .sweeps import sweep
+    from .sweeps import grid, sweep
 
     runs: dict[str, Any] = {}
     for workers in (1, 2):
         with tempfile.TemporaryDirectory() as tmp:
-            report = sweep(Path(tmp) / "throughput.csv", seeds=range(math.ceil(plans / 2)), workers=workers,
-                           progress=False, **SWEEP_PLANS)
+            tasks = grid(seeds=range(math.ceil(plans / 2)), **SWEEP_PLANS)
+            report = sweep(Path(tmp) / "throughput.csv", tasks, workers=workers, progress=False)
         rows = report.rows[:plans]
         times = np.array([row["task_time"] for row in rows])
         spans: dict[str, list[float]] = {}

@@ -26,7 +26,7 @@ from ..tools._provenance import sweep_machine
 from .paper import METHODS
 from .results import write_csv
 from .scaling import cell_statistics
-from .sweeps import sweep
+from .sweeps import grid, sweep
 
 JOINTS = (7, 10, 13, 16, 20)
 SEEDS = 30
@@ -50,9 +50,9 @@ def run_study(out: Path, joints: Sequence[int] = JOINTS, seeds: int = SEEDS, fir
     for robot in robots:
         if robot not in ROBOTS:
             raise ValueError(f"robots must be among {tuple(ROBOTS)}, got {robot!r}")
-        report = sweep(Path(out) / f"dof-{robot}.parquet", methods=tuple(METHODS),
-                       n_links=[n + 1 for n in joints], n_obstacles=[0], seeds=range(first_seed, first_seed + seeds),
-                       model=robot, time_limit=time_limit, attempts=1, scheduler=scheduler, workers=workers,
+        tasks = grid(methods=tuple(METHODS), n_links=[n + 1 for n in joints], n_obstacles=[0],
+                     seeds=range(first_seed, first_seed + seeds), model=robot, time_limit=time_limit, attempts=1)
+        report = sweep(Path(out) / f"dof-{robot}.parquet", tasks, scheduler=scheduler, workers=workers,
                        progress=progress)
         rows += report.rows
     write_report(Path(out), rows)

@@ -20,7 +20,7 @@ from .._io import write_text
 from ..tools._provenance import sweep_machine
 from .paper import METHODS
 from .results import write_csv
-from .sweeps import SweepReport, sweep
+from .sweeps import SweepReport, grid, sweep
 
 LINKS = (7, 13, 25, 51)
 OBSTACLES = (0, 2, 4, 6)
@@ -38,9 +38,9 @@ def run_study(out: Path, links: Sequence[int] = LINKS, obstacles: Sequence[int] 
               workers: int | None = None, progress: bool | None = None) -> SweepReport:
     """Sweep every method of :data:`zpm.experiments.paper.METHODS` over the grid into ``out/scaling.parquet``
     (resumed if present), then write the report (:func:`write_report`)."""
-    report = sweep(Path(out) / "scaling.parquet", methods=tuple(METHODS), n_links=links, n_obstacles=obstacles,
-                   seeds=range(first_seed, first_seed + seeds), time_limit=time_limit, attempts=1,
-                   scheduler=scheduler, workers=workers, progress=progress)
+    tasks = grid(methods=tuple(METHODS), n_links=links, n_obstacles=obstacles,
+                 seeds=range(first_seed, first_seed + seeds), time_limit=time_limit, attempts=1)
+    report = sweep(Path(out) / "scaling.parquet", tasks, scheduler=scheduler, workers=workers, progress=progress)
     write_report(Path(out), report.rows)
     return report
 

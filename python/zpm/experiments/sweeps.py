@@ -182,6 +182,21 @@ def _versions() -> dict:
             "cores": here["cores"], "p13_ns": here["p13_ns"]}
 
 
+@dataclass(frozen=True)
+class SweepGrid:
+    """The tasks of a sweep, checked (:func:`grid` makes it), and the planner parameters it sweeps."""
+
+    tasks: tuple[SweepTask, ...]
+    parameter_names: tuple[str, ...]
+    """Every swept parameter's name, sorted: the rows' ``param_<name>`` columns."""
+
+    def __iter__(self):
+        return iter(self.tasks)
+
+    def __len__(self) -> int:
+        return len(self.tasks)
+
+
 def grid(
     methods: Sequence[str] = tuple(METHODS),
     n_links: Sequence[int] = (7, 13),
@@ -192,8 +207,8 @@ def grid(
     time_limit: float = 10.0,
     attempts: int = 1,
     scene_options: Mapping[str, object] | None = None,
-) -> list[SweepTask]:
-    """The tasks of a sweep, checked before anything runs.
+) -> SweepGrid:
+    """The tasks of a sweep, checked before anything runs: what :func:`sweep` runs.
 
     Every swept planner parameter applies to the methods whose planner
     declares it (:func:`zpm.planner_parameters`); a method whose planner does
@@ -243,7 +258,7 @@ def grid(
     unused = [name for name in parameters if not any(name in names for names in declared.values())]
     if unused:
         raise ValueError(f"parameters {unused} are declared by none of the methods {methods}")
-    return tasks
+    return SweepGrid(tuple(tasks), tuple(sorted(parameters)))
 
 
 def _distinct(values, name: str) -> list:
@@ -418,31 +433,23 @@ class SweepReport:
 
 def sweep(
     out: Path | str,
-    methods: Sequence[str] = tuple(METHODS),
-    n_links: Sequence[int] = (7, 13),
-    n_obstacles: Sequence[int] = (0, 2),
-    seeds: Iterable[int] = range(10),
-    parameters: Mapping[str, Sequence] | None = None,
-    model: str = "viscous",
-    time_limit: float = 10.0,
-    attempts: int = 1,
-    scene_options: Mapping[str, object] | None = None,
+    tasks: SweepGrid,
+    *,
     scheduler: str | None = None,
     workers: int | None = None,
     progress: bool | None = None,
     flush_seconds: float = 10.0,
     chunk_size: int | None = None,
 ) -> SweepReport:
-    """Run the grid of :func:`grid` on Dask, streaming one row per task to ``out``.
+    """Run a grid (:func:`grid`) on Dask, streaming one row per task to ``out``.
 
     Parameters
     ----------
     out : path
         Results file, ``.parquet`` (a folder of parts) or ``.csv``. Tasks
         already in it are skipped (resume).
-    methods, n_links, n_obstacles, seeds, parameters, model, time_limit, attempts, scene_options
-        The grid, see :func:`grid`. ``parameters`` maps planner-parameter
-        names to the values to sweep, e.g. ``{"vertex_spacing": [0.1, 0.2]}``.
+    tasks : SweepGrid
+        What to run: ``grid(methods=..., n_links=..., parameters={"vertex_spacing": [0.1, 0.2]}, ...)``.
     scheduler : str, optional
         Address of a running Dask scheduler (``tcp://host:8786``, started with
         ``dask scheduler``; its workers need zpm installed). Default: a
@@ -467,17 +474,20 @@ def sweep(
     Raises
     ------
     ValueError
-        For a bad grid, a results file of another sweep, or ``workers`` with ``scheduler``.
+        For a results file of another sweep, or ``workers`` with ``scheduler``.
+    TypeError
+        If ``tasks`` is not a :class:`SweepGrid`.
     KeyboardInterrupt
         On Ctrl-C, after the rows that finished are written and the tasks cancelled.
     """
-    tasks = grid(methods, n_links, n_obstacles, seeds, parameters, model, time_limit, attempts, scene_options)
+    if not isinstance(tasks, SweepGrid):
+        raise TypeError(f"tasks must be a SweepGrid (zpm.experiments.sweeps.grid(...)), got {type(tasks).__name__}")
     if scheduler is not None and workers is not None:
         raise ValueError("workers is for the local cluster; an existing scheduler has its own workers")
     workers = None if workers is None else as_int(workers, "workers", minimum=1, maximum=4096)
     flush_seconds = as_positive(flush_seconds, "flush_seconds")
     chunk_size = None if chunk_size is None else as_int(chunk_size, "chunk_size", minimum=1, maximum=100_000)
-    names = sorted(parameters or {})
+    names = list(tasks.parameter_names)
     results = ResultsFile(out, _columns(names))
     todo = [task for task in tasks if task.key not in results.finished]
     begin, cluster_workers = time.perf_counter(), 0

@@ -208,10 +208,11 @@ def scene_option(value: str) -> tuple[str, object]:
 
 def run_sweep(args) -> int:
     try:
-        report = sweeps.sweep(args.out, methods=args.methods, n_links=args.links, n_obstacles=args.obstacles,
-                       seeds=range(args.seed, args.seed + args.seeds), parameters=dict(args.param),
-                       model=args.model, time_limit=args.time_limit, attempts=args.attempts,
-                       scene_options=dict(args.scene_option), scheduler=args.scheduler, workers=args.workers)
+        tasks = sweeps.grid(methods=args.methods, n_links=args.links, n_obstacles=args.obstacles,
+                            seeds=range(args.seed, args.seed + args.seeds), parameters=dict(args.param),
+                            model=args.model, time_limit=args.time_limit, attempts=args.attempts,
+                            scene_options=dict(args.scene_option))
+        report = sweeps.sweep(args.out, tasks, scheduler=args.scheduler, workers=args.workers)
     except ValueError as error:
         raise CommandError(str(error)) from error
     print(f"{report.ran} tasks run, {report.skipped} already in {report.path}, {report.failed} failed; "
