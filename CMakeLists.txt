@@ -61,7 +61,9 @@ find_path(QHULL_INCLUDE_DIR libqhull_r/qhull_ra.h REQUIRED)
 
 add_library(zpm_core STATIC
   cpp/src/math/null_space.cpp
+  cpp/src/math/range.cpp
   cpp/src/math/se3.cpp
+  cpp/src/math/substeps.cpp
   cpp/src/planar/base_integration.cpp
   cpp/src/planar/chain.cpp
   cpp/src/planar/collision_world.cpp

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BracketGeometry', 'Chain', 'CollisionShape', 'CollisionWorld', 'Connection', 'DEFAULT_RANK_TOLERANCE', 'JointLimits', 'PLANNERS', 'PerturbationMap', 'PerturbationModel', 'PlanOutcome', 'PlannerParameter', 'Scenario', 'ShapeValidity', 'SpatialCollisionWorld', 'SpatialConnection', 'SpatialTree', 'SteeredPath', 'UrdfRobot', 'ZpmDistance', 'callback_connection', 'check_planner_parameters', 'connect', 'integrate_base', 'load_emplacement', 'load_stl', 'load_urdf', 'mechanical_connection', 'plan_once', 'planner_parameters', 'spatial_viscous_rods', 'spatial_zero_momentum', 'steer', 'u_shapes', 'viscous_connection', 'with_base_body']
+__all__: list[str] = ['BracketGeometry', 'Chain', 'CollisionShape', 'CollisionWorld', 'Connection', 'ConnectorSettings', 'DEFAULT_RANK_TOLERANCE', 'JointLimits', 'PLANNERS', 'PerturbationMap', 'PerturbationModel', 'PlanOutcome', 'PlannerParameter', 'Scenario', 'ShapeValidity', 'SpatialCollisionWorld', 'SpatialConnection', 'SpatialTree', 'SteeredPath', 'UrdfRobot', 'ZpmDistance', 'callback_connection', 'check_planner_parameters', 'connect', 'integrate_base', 'load_emplacement', 'load_stl', 'load_urdf', 'mechanical_connection', 'plan_once', 'planner_parameters', 'spatial_viscous_rods', 'spatial_zero_momentum', 'steer', 'u_shapes', 'viscous_connection', 'with_base_body']
 class Chain:
     """
     A planar serial chain: n_links links of equal length, the base frame on base_link.
@@ -381,6 +381,123 @@ class Connection:
         """
         Why it stopped.
         """
+class ConnectorSettings:
+    """
+    Settings of the exact ZPM connector (zpm/manifold/zpm_connector.hpp).
+    """
+    RANGES: typing.ClassVar[dict] = {'modes': (1.0, 16.0), 'steps': (4.0, 1000.0), 'max_step': (1e-06, 1.0), 'max_iterations': (0.0, 10000.0), 'guesses': (1.0, 1000.0), 'spread': (0.0, 100.0), 'tolerance': (1e-14, 0.001), 'max_arc': (0.001, 10000.0), 'step_iterations': (1.0, 1000.0), 'step_residual': (1e-16, 1e-06), 'rank_tolerance': (1e-16, 0.5), 'check_iteration': (0.0, 10000.0), 'check_error': (0.0, 1.0)}
+    def __init__(self) -> None:
+        """
+        The defaults.
+        """
+    def check(self) -> None:
+        """
+        Raises ValueError naming the first setting outside its range.
+        """
+    @property
+    def check_error(self) -> float:
+        """
+        Endpoint error (rad) below which the coarse curve is checked once (0: never).
+        """
+    @check_error.setter
+    def check_error(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def check_iteration(self) -> int:
+        """
+        Iteration at which the coarse curve is checked for validity (0: never).
+        """
+    @check_iteration.setter
+    def check_iteration(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def guesses(self) -> int:
+        """
+        Initial guesses: the chord first, then random cosine modes.
+        """
+    @guesses.setter
+    def guesses(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_arc(self) -> float:
+        """
+        Longer curves are refused (rad).
+        """
+    @max_arc.setter
+    def max_arc(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_iterations(self) -> int:
+        """
+        Levenberg-Marquardt iterations per initial guess.
+        """
+    @max_iterations.setter
+    def max_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_step(self) -> float:
+        """
+        Longest step of a returned curve (rad); a converged curve with a longer one is solved again finer.
+        """
+    @max_step.setter
+    def max_step(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def modes(self) -> int:
+        """
+        Cosine modes per joint.
+        """
+    @modes.setter
+    def modes(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def rank_tolerance(self) -> float:
+        """
+        Relative singular-value tolerance of P's rank.
+        """
+    @rank_tolerance.setter
+    def rank_tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def spread(self) -> float:
+        """
+        Standard deviation of the later guesses' random modes (rad).
+        """
+    @spread.setter
+    def spread(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def step_iterations(self) -> int:
+        """
+        Fixed-point iterations allowed per zero-perturbation step.
+        """
+    @step_iterations.setter
+    def step_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def step_residual(self) -> float:
+        """
+        Relative residual ``|S_mean d| / |d|`` at which a step is accepted.
+        """
+    @step_residual.setter
+    def step_residual(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def steps(self) -> int:
+        """
+        Zero-perturbation steps while solving.
+        """
+    @steps.setter
+    def steps(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tolerance(self) -> float:
+        """
+        Endpoint error at which a solve has converged (rad).
+        """
+    @tolerance.setter
+    def tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class Scenario:
     """
     A planning problem: model, world, goal shape, start shapes, hand targets.
@@ -606,9 +723,9 @@ def check_planner_parameters(planner: str, params: collections.abc.Mapping[str, 
     """
     Check parameter values (as text) as plan_once would, without planning; ValueError names the first bad one.
     """
-def connect(model: PerturbationMap, world: ShapeValidity, a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], modes: typing.SupportsInt | typing.SupportsIndex, steps: typing.SupportsInt | typing.SupportsIndex, max_step: typing.SupportsFloat | typing.SupportsIndex, max_iterations: typing.SupportsInt | typing.SupportsIndex, guesses: typing.SupportsInt | typing.SupportsIndex, spread: typing.SupportsFloat | typing.SupportsIndex, tolerance: typing.SupportsFloat | typing.SupportsIndex, max_arc: typing.SupportsFloat | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex) -> Connection:
+def connect(model: PerturbationMap, world: ShapeValidity, a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], settings: ConnectorSettings, seed: typing.SupportsInt | typing.SupportsIndex) -> Connection:
     """
-    Joins a to b on the ZPM by shooting; world may be None.
+    Joins a to b on the ZPM by shooting; world may be None; settings are checked.
     """
 def integrate_base(model: PerturbationModel, path: typing.Any, start: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], max_step: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
     """

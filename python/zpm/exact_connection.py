@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _core
-from ._validation import as_array, as_int, as_positive, as_real
+from ._validation import as_array, as_int
 from ._parts import Robot, Scene, perturbation_core, scene_core
 
 
@@ -44,20 +44,24 @@ class ZpmConnection:
     guesses: int
 
 
+_DEFAULTS = _core.ConnectorSettings()
+"""The core's defaults, which the keyword arguments below take."""
+
+
 def connect_on_zpm(
     model: Robot,
     a,
     b,
     world: Scene | None = None,
     *,
-    modes: int = 4,
-    steps: int = 32,
-    max_step: float = 0.05,
-    max_iterations: int = 30,
-    guesses: int = 4,
-    spread: float = 0.5,
-    tolerance: float = 1e-10,
-    max_arc: float = 20.0,
+    modes: int = _DEFAULTS.modes,
+    steps: int = _DEFAULTS.steps,
+    max_step: float = _DEFAULTS.max_step,
+    max_iterations: int = _DEFAULTS.max_iterations,
+    guesses: int = _DEFAULTS.guesses,
+    spread: float = _DEFAULTS.spread,
+    tolerance: float = _DEFAULTS.tolerance,
+    max_arc: float = _DEFAULTS.max_arc,
     seed: int = 0,
 ) -> ZpmConnection:
     """Join shape ``a`` to shape ``b`` by a curve on the zero-perturbation manifold.
@@ -79,55 +83,58 @@ def connect_on_zpm(
         The shapes to join (rad).
     world : CollisionWorld or JointLimits, optional
         If given, every segment must be valid in it (collision-free, inside the joint limits).
-    modes : int
-        Cosine modes per joint (1 to 16).
-    steps : int
-        Zero-perturbation steps while solving (4 to 1000).
-    max_step : float
-        Longest step (rad) of the returned curve.
-    max_iterations : int
-        Levenberg-Marquardt iterations per initial guess. A solve stops
-        earlier once it stalls: its endpoint error still above 3e-2 rad and
-        down by less than a tenth over its last 6 iterations.
-    guesses : int
-        Initial guesses: the chord first, then random cosine modes of standard
-        deviation ``spread`` (rad).
-    spread : float
-        See ``guesses``.
-    tolerance : float
-        Endpoint error (rad) at which a solve has converged (1e-14 to 1e-3).
-    max_arc : float
-        Longer curves are refused (rad).
+    modes, steps, max_step, max_iterations, guesses, spread, tolerance, max_arc
+        The connector's settings, with the core's defaults, ranges and
+        meanings (``zpm._core.ConnectorSettings``, its ranges in ``RANGES``;
+        listed under Notes). A solve also stops early once it
+        stalls: its endpoint error still above 3e-2 rad and down by less than
+        a tenth over its last 6 iterations.
     seed : int
         Seeds the random guesses.
 
     Returns
     -------
     ZpmConnection
+
+    Raises
+    ------
+    ValueError
+        For a setting outside its range (naming it), or shapes of the wrong size.
+    TypeError
+        For a setting that is not a number (or not an integer where one is needed).
+
+    Notes
+    -----
+    {settings}
     """
     model_core = perturbation_core(model)
     n = model.n_joints
     world_core = None if world is None else scene_core(world, n)
     a = as_array(a, "a", (n,))
     b = as_array(b, "b", (n,))
-    tolerance = as_positive(tolerance, "tolerance", 1e-3)
-    if tolerance < 1e-14:
-        raise ValueError(f"tolerance must be at least 1e-14, got {tolerance:g}")
-    spread = as_real(spread, "spread")
-    if spread < 0:
-        raise ValueError(f"spread must be >= 0, got {spread}")
-    result = _core.connect(
-        model_core, world_core, a, b,  # type: ignore[arg-type]  # None: no world
-        modes=as_int(modes, "modes", 1, 16),
-        steps=as_int(steps, "steps", 4, 1000),
-        max_step=as_positive(max_step, "max_step", 1.0),
-        max_iterations=as_int(max_iterations, "max_iterations", 0, 10_000),
-        guesses=as_int(guesses, "guesses", 1, 1000),
-        spread=spread,
-        tolerance=tolerance,
-        max_arc=as_positive(max_arc, "max_arc", 1e4),
-        seed=as_int(seed, "seed", 0, 2**32 - 1),
-    )
+    settings = _core.ConnectorSettings()
+    given = dict(modes=modes, steps=steps, max_step=max_step, max_iterations=max_iterations, guesses=guesses,
+                 spread=spread, tolerance=tolerance, max_arc=max_arc)
+    for name, value in given.items():
+        kind = type(getattr(settings, name))
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) or (
+                kind is int and not float(value).is_integer()):
+            raise TypeError(f"{name} must be {'an integer' if kind is int else 'a number'}, got {value!r}")
+        setattr(settings, name, kind(value))
+    settings.check()  # ValueError naming the setting, from the core's ranges
+    result = _core.connect(model_core, world_core, a, b, settings,  # type: ignore[arg-type]  # None: no world
+                           as_int(seed, "seed", 0, 2**32 - 1))
     return ZpmConnection(connected=result.connected, status=result.status, path=np.asarray(result.path),
                          arc_length=result.arc_length, endpoint_error=result.endpoint_error,
                          iterations=result.iterations, guesses=result.guesses)
+
+
+def _settings_table() -> str:
+    """The connector's settings as a numpy-docstring table, from the core."""
+    rows = [f"    - ``{name}`` = {getattr(_DEFAULTS, name):g}, in [{low:g}, {high:g}]: "
+            f"{getattr(type(_DEFAULTS), name).__doc__}" for name, (low, high) in _core.ConnectorSettings.RANGES.items()
+            if name in ("modes", "steps", "max_step", "max_iterations", "guesses", "spread", "tolerance", "max_arc")]
+    return "The settings (default, range, meaning):\n\n" + "\n".join(rows)
+
+
+connect_on_zpm.__doc__ = (connect_on_zpm.__doc__ or "").replace("{settings}", _settings_table())

@@ -11,9 +11,6 @@ from .planar.models import ChainModel
 DEFAULT_MAX_STEP = 1e-2
 """Default substep bound (rad, joint-space norm) of :func:`integrate_base`."""
 
-MAX_SUBSTEPS = 1e8
-"""Refuse integrations of more substeps than this (a runaway, not a plan)."""
-
 
 def integrate_base(model: ChainModel, path, base_pose=(0.0, 0.0, 0.0), max_step: float | None = None) -> np.ndarray:
     """World poses of the base along a piecewise-linear joint path.
@@ -49,10 +46,7 @@ def integrate_base(model: ChainModel, path, base_pose=(0.0, 0.0, 0.0), max_step:
         raise ValueError("path must have at least one row")
     base_pose = as_array(base_pose, "base_pose", (3,))
     step = DEFAULT_MAX_STEP if max_step is None else as_positive(max_step, "max_step")
-    substeps = np.ceil(np.linalg.norm(np.diff(path, axis=0), axis=1) / step).sum() if len(path) > 1 else 0
-    if not substeps <= MAX_SUBSTEPS:
-        raise ValueError(f"path is too long for max_step={step:g}: {substeps:.3g} substeps (at most {MAX_SUBSTEPS:g})")
-    return _core.integrate_base(model._core, path, base_pose, step)
+    return _core.integrate_base(model._core, path, base_pose, step)  # the core refuses paths too long for step
 
 
 def planar_pose_matrix(pose) -> np.ndarray:

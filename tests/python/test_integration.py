@@ -1,6 +1,7 @@
 """Base reconstruction against an independent ODE solver, its order and geometric phase."""
 
 import numpy as np
+import pytest
 from scipy.integrate import solve_ivp
 
 import zpm
@@ -68,3 +69,14 @@ def test_default_step_is_stated_and_used():
     np.testing.assert_array_equal(
         zpm.integrate_base(model, path), zpm.integrate_base(model, path, max_step=zpm.DEFAULT_MAX_STEP)
     )
+
+
+def test_the_core_refuses_paths_too_long_for_the_substep_planar_and_spatial():
+    # 1e8 substeps would integrate for hours: refused before integrating, for both kinds of robot.
+    chain = zpm.ViscousChain(5)
+    far = np.array([np.zeros(4), np.full(4, 1e3)])
+    with pytest.raises(ValueError, match="too long for max_step"):
+        zpm.integrate_base(chain, far, max_step=1e-5)
+    arm = zpm.spatial.robots.rod_chain(4)
+    with pytest.raises(ValueError, match="too long for max_step"):
+        arm.integrate_base(far, max_step=1e-5)

@@ -113,28 +113,50 @@ void bind_planning(py::module_& m) {
       .def_readonly("endpoint_error", &Connection::endpoint_error, "``|last row - b|`` of the best curve (rad).")
       .def_readonly("iterations", &Connection::iterations, "Levenberg-Marquardt iterations over all guesses.")
       .def_readonly("guesses", &Connection::guesses, "Initial guesses tried.");
+  // The connector's settings, with their defaults, ranges and meanings from the core.
+  py::class_<ConnectorSettings> settings(m, "ConnectorSettings",
+                                         "Settings of the exact ZPM connector (zpm/manifold/zpm_connector.hpp).");
+  settings.def(py::init<>(), "The defaults.")
+      .def("check", &ConnectorSettings::check, "Raises ValueError naming the first setting outside its range.");
+  const auto setting = [&](const char* name, auto member, const ParameterRange& range, const char* meaning) {
+    settings.def_readwrite(name, member, meaning);
+    settings.attr("RANGES")[name] = py::make_tuple(range.low, range.high);
+  };
+  settings.attr("RANGES") = py::dict();
+  setting("modes", &ConnectorSettings::modes, ConnectorSettings::kModes, "Cosine modes per joint.");
+  setting("steps", &ConnectorSettings::steps, ConnectorSettings::kSteps, "Zero-perturbation steps while solving.");
+  setting("max_step", &ConnectorSettings::max_step, ConnectorSettings::kMaxStep,
+          "Longest step of a returned curve (rad); a converged curve with a longer one is solved again finer.");
+  setting("max_iterations", &ConnectorSettings::max_iterations, ConnectorSettings::kMaxIterations,
+          "Levenberg-Marquardt iterations per initial guess.");
+  setting("guesses", &ConnectorSettings::guesses, ConnectorSettings::kGuesses,
+          "Initial guesses: the chord first, then random cosine modes.");
+  setting("spread", &ConnectorSettings::spread, ConnectorSettings::kSpread,
+          "Standard deviation of the later guesses' random modes (rad).");
+  setting("tolerance", &ConnectorSettings::tolerance, ConnectorSettings::kTolerance,
+          "Endpoint error at which a solve has converged (rad).");
+  setting("max_arc", &ConnectorSettings::max_arc, ConnectorSettings::kMaxArc, "Longer curves are refused (rad).");
+  setting("step_iterations", &ConnectorSettings::step_iterations, ConnectorSettings::kStepIterations,
+          "Fixed-point iterations allowed per zero-perturbation step.");
+  setting("step_residual", &ConnectorSettings::step_residual, ConnectorSettings::kStepResidual,
+          "Relative residual ``|S_mean d| / |d|`` at which a step is accepted.");
+  setting("rank_tolerance", &ConnectorSettings::rank_tolerance, ConnectorSettings::kRankTolerance,
+          "Relative singular-value tolerance of P's rank.");
+  setting("check_iteration", &ConnectorSettings::check_iteration, ConnectorSettings::kCheckIteration,
+          "Iteration at which the coarse curve is checked for validity (0: never).");
+  setting("check_error", &ConnectorSettings::check_error, ConnectorSettings::kCheckError,
+          "Endpoint error (rad) below which the coarse curve is checked once (0: never).");
   m.def(
       "connect",
-      [](MapPtr model, WorldPtr world, const Eigen::VectorXd& a, const Eigen::VectorXd& b, int modes, int steps,
-         double max_step, int max_iterations, int guesses, double spread, double tolerance, double max_arc,
-         std::uint32_t seed) {
-        ConnectorSettings settings;
-        settings.modes = modes;
-        settings.steps = steps;
-        settings.max_step = max_step;
-        settings.max_iterations = max_iterations;
-        settings.guesses = guesses;
-        settings.spread = spread;
-        settings.tolerance = tolerance;
-        settings.max_arc = max_arc;
+      [](MapPtr model, WorldPtr world, const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+         const ConnectorSettings& settings, std::uint32_t seed) {
         py::gil_scoped_release release;
         ZpmConnector connector(model, settings, seed);
         std::unique_ptr<ShapeValidity::Query> query;
         return connector.connect(a, b, motion_check(world, query));
       },
-      py::arg("model"), py::arg("world").none(true), py::arg("a"), py::arg("b"), py::arg("modes"), py::arg("steps"),
-      py::arg("max_step"), py::arg("max_iterations"), py::arg("guesses"), py::arg("spread"), py::arg("tolerance"),
-      py::arg("max_arc"), py::arg("seed"), "Joins a to b on the ZPM by shooting; world may be None.");
+      py::arg("model"), py::arg("world").none(true), py::arg("a"), py::arg("b"), py::arg("settings"), py::arg("seed"),
+      "Joins a to b on the ZPM by shooting; world may be None; settings are checked.");
 }
 
 }  // namespace zpm::bindings

@@ -45,25 +45,40 @@ const char* to_string(ConnectionStatus status) {
   return "unknown";
 }
 
+namespace {
+
+const ConnectorSettings& checked(const ConnectorSettings& settings) {
+  settings.check();
+  return settings;
+}
+
+}  // namespace
+
+void ConnectorSettings::check() const {
+  kModes.check("modes", modes);
+  kSteps.check("steps", steps);
+  kMaxStep.check("max_step", max_step);
+  kMaxIterations.check("max_iterations", max_iterations);
+  kGuesses.check("guesses", guesses);
+  kSpread.check("spread", spread);
+  kTolerance.check("tolerance", tolerance);
+  kMaxArc.check("max_arc", max_arc);
+  kStepIterations.check("step_iterations", step_iterations);
+  kStepResidual.check("step_residual", step_residual);
+  kRankTolerance.check("rank_tolerance", rank_tolerance);
+  kCheckIteration.check("check_iteration", check_iteration);
+  kCheckError.check("check_error", check_error);
+}
+
 ZpmConnector::ZpmConnector(std::shared_ptr<const PerturbationMap> model, const ConnectorSettings& settings,
                            std::uint_fast32_t seed)
     : model_(std::move(model)),
-      settings_(settings),
+      settings_(checked(settings)),
       zero_step_(model_, settings.step_iterations, settings.step_residual, settings.rank_tolerance),
       n_(model_->n_joints()),
       lu_(n_),
       ldlt_(n_) {
   const auto& s = settings_;
-  if (s.modes < 1) throw std::invalid_argument("modes must be >= 1");
-  if (s.steps < 1) throw std::invalid_argument("steps must be >= 1");
-  if (s.max_iterations < 0) throw std::invalid_argument("max_iterations must be >= 0");
-  if (s.guesses < 1) throw std::invalid_argument("guesses must be >= 1");
-  if (!(s.spread >= 0.0) || !std::isfinite(s.spread)) throw std::invalid_argument("spread must be >= 0");
-  if (!(s.tolerance > 0.0)) throw std::invalid_argument("tolerance must be positive");
-  if (!(s.max_arc > 0.0)) throw std::invalid_argument("max_arc must be positive");
-  if (!(s.max_step > 0.0)) throw std::invalid_argument("max_step must be positive");
-  if (s.check_iteration < 0) throw std::invalid_argument("check_iteration must be >= 0");
-  if (!(s.check_error >= 0.0) || !std::isfinite(s.check_error)) throw std::invalid_argument("check_error must be >= 0");
   rng_.setLocalSeed(seed);
   const int unknowns = s.modes * n_;
   use_steps(s.steps);

@@ -1,22 +1,15 @@
 #include "zpm/planar/base_integration.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace zpm {
 
-long substep_count(double length, double max_step) {
-  const double pieces = std::ceil(length / max_step);
-  if (!(pieces <= 1e8)) throw std::invalid_argument("path segment too long for max_step (over 1e8 substeps)");
-  return std::max(1L, static_cast<long>(pieces));
-}
-
 RowMatrix integrate_base(const PerturbationModel& model, const Eigen::Ref<const RowMatrix>& path,
                          const Pose2& start, double max_step) {
   const int n = model.chain().n_joints();
   if (path.cols() != n) throw std::invalid_argument("path must have n_joints columns");
-  if (!(max_step > 0.0) || !std::isfinite(max_step)) throw std::invalid_argument("max_step must be positive");
+  check_substep_total(path, max_step);
   // Gauss-Legendre nodes on [0, 1] and the Magnus commutator weight sqrt(3)/12.
   const double node = std::sqrt(3.0) / 6.0, commutator = std::sqrt(3.0) / 12.0;
   ChainState state(model.chain());

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
@@ -13,12 +12,6 @@
 namespace zpm {
 
 namespace {
-
-std::string number(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", value);
-  return text;
-}
 
 std::vector<std::string> split(const std::string& text, char separator) {
   std::vector<std::string> parts;
@@ -42,15 +35,6 @@ bool is_integer_text(const std::string& text) {
 }
 
 }  // namespace
-
-std::string ParameterRange::suggestion() const { return number(low) + ":" + number(step) + ":" + number(high); }
-
-double ParameterRange::check(const std::string& name, double value) const {
-  if (!(value >= low && value <= high))  // also refuses NaN
-    throw std::invalid_argument(name + " must be in [" + number(low) + ", " + number(high) + "], got " +
-                                number(value));
-  return value;
-}
 
 void check_declared_value(const std::string& name, const std::string& value, const std::string& range,
                           bool integer) {

@@ -8,7 +8,7 @@
 #include <utility>
 
 #include "zpm/math/checks.hpp"
-#include "zpm/planar/base_integration.hpp"
+#include "zpm/math/substeps.hpp"
 
 namespace zpm {
 
@@ -115,7 +115,7 @@ std::vector<Pose3> integrate_base(const SpatialConnection& connection, const Eig
   if ((start.rotation.transpose() * start.rotation - Eigen::Matrix3d::Identity()).norm() > 1e-9 ||
       start.rotation.determinant() < 0.0)
     throw std::invalid_argument("start must hold a rotation matrix");
-  if (!(max_step > 0.0) || !std::isfinite(max_step)) throw std::invalid_argument("max_step must be positive");
+  check_substep_total(path, max_step);
   const double node = std::sqrt(3.0) / 6.0;
   SpatialTreeData data(connection.tree());
   Eigen::Matrix<double, 6, Eigen::Dynamic> p(6, n);

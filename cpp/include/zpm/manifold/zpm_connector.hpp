@@ -54,6 +54,7 @@
 
 #include "zpm/manifold/perturbation_map.hpp"
 #include "zpm/manifold/zero_perturbation_step.hpp"
+#include "zpm/math/range.hpp"
 #include "zpm/math/types.hpp"
 
 namespace zpm {
@@ -72,6 +73,14 @@ struct ConnectorSettings {
   double rank_tolerance = kDefaultRankTolerance;
   int check_iteration = 8;            // the coarse curve is checked for validity at this iteration (0: never)
   double check_error = 3e-2;          // rad; and when its endpoint error first falls below this (0: never)
+
+  // Each setting's range, declared once: check() and the bindings read them.
+  static constexpr ParameterRange kModes{1, 1, 16}, kSteps{4, 1, 1000}, kMaxStep{1e-6, 0.01, 1.0},
+      kMaxIterations{0, 1, 10000}, kGuesses{1, 1, 1000}, kSpread{0.0, 0.1, 100.0}, kTolerance{1e-14, 1e-14, 1e-3},
+      kMaxArc{1e-3, 1.0, 1e4}, kStepIterations{1, 1, 1000}, kStepResidual{1e-16, 1e-13, 1e-6},
+      kRankTolerance{1e-16, 1e-10, 0.5}, kCheckIteration{0, 1, 10000}, kCheckError{0.0, 0.01, 1.0};
+  // Throws std::invalid_argument naming the first setting outside its range.
+  void check() const;
 };
 
 // Why a connection stopped.

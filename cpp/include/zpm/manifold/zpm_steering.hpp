@@ -14,8 +14,8 @@
 #include "zpm/manifold/perturbation_map.hpp"
 #include "zpm/manifold/zero_perturbation_step.hpp"
 #include "zpm/math/null_space.hpp"
+#include "zpm/math/range.hpp"
 #include "zpm/math/types.hpp"
-#include "zpm/planning/parameters.hpp"
 
 namespace zpm {
 

@@ -5,14 +5,11 @@
 #pragma once
 
 #include "zpm/math/se2.hpp"
+#include "zpm/math/substeps.hpp"
 #include "zpm/math/types.hpp"
 #include "zpm/planar/connection.hpp"
 
 namespace zpm {
-
-// Equal substeps of at most max_step (> 0) for a segment of the given joint-space
-// length: at least one; throws std::invalid_argument past 1e8.
-long substep_count(double length, double max_step);
 
 // Integrates g_dot = g hat(xi), xi = P(theta) theta_dot, along the
 // piecewise-linear joint path whose rows are shapes (k x n). Each segment is
@@ -20,7 +17,8 @@ long substep_count(double length, double max_step);
 // Euclidean norm in joint space); each substep takes the fourth-order Magnus
 // step with two Gauss points, exact SE(2) exponential, so the global error
 // falls as max_step^4. Returns k x 3 world poses (x, y, psi) of the base, psi
-// unwrapped, row 0 equal to start.
+// unwrapped, row 0 equal to start. Throws std::invalid_argument for a path
+// needing over kMaxSubsteps substeps (check_substep_total).
 RowMatrix integrate_base(const PerturbationModel& model, const Eigen::Ref<const RowMatrix>& path,
                          const Pose2& start, double max_step);
 

@@ -10,20 +10,13 @@
 
 #include <string>
 
+#include "zpm/math/range.hpp"
+
 namespace ompl::base {
 class ParamSet;
 }
 
 namespace zpm {
-
-struct ParameterRange {
-  double low, step, high;  // step: OMPL's suggested increment, for tools that sweep the parameter
-  // OMPL's range suggestion, "low:step:high".
-  std::string suggestion() const;
-  // Returns value if finite and within [low, high]; otherwise throws
-  // std::invalid_argument naming the parameter.
-  double check(const std::string& name, double value) const;
-};
 
 // Throws std::invalid_argument naming the parameter unless `value` is allowed
 // by OMPL's range suggestion `range`: a number within "low:step:high" (an
