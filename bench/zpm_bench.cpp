@@ -196,7 +196,7 @@ struct Scene {
 void BM_CollisionCheck(benchmark::State& state) {
   static const Scene scene;
   const CollisionWorld& world = *scene.scenario.world;
-  CollisionWorld::Query query(world);
+  CollisionWorld::Scratch query(world);
   const Eigen::VectorXd goal = scene.scenario.goal;
   for (auto _ : state) benchmark::DoNotOptimize(world.is_valid(goal, query));
 }
@@ -204,7 +204,7 @@ void BM_CollisionCheck(benchmark::State& state) {
 void BM_MotionCheck(benchmark::State& state) {
   static const Scene scene;
   const CollisionWorld& world = *scene.scenario.world;
-  CollisionWorld::Query query(world);
+  CollisionWorld::Scratch query(world);
   const Eigen::VectorXd goal = scene.scenario.goal;
   const Eigen::VectorXd next = goal + 0.1 * Eigen::VectorXd::LinSpaced(goal.size(), -1.0, 1.0).normalized();
   for (auto _ : state) benchmark::DoNotOptimize(world.is_motion_valid(goal, next, query));
@@ -215,7 +215,7 @@ void BM_MotionCheck(benchmark::State& state) {
 void BM_ExtendAlongZpm(benchmark::State& state) {
   static const Scene scene;
   const CollisionWorld& world = *scene.scenario.world;
-  CollisionWorld::Query query(world);
+  CollisionWorld::Scratch query(world);
   SteeringSettings settings;
   settings.max_arc = 2.0;
   ZpmSteering steering(scene.scenario.model, settings);

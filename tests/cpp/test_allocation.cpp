@@ -79,7 +79,7 @@ TEST(Allocation, SteeringStep) {
 
 TEST(Allocation, CollisionAndMotionChecks) {
   const auto& world = *scene().world;
-  zpm::CollisionWorld::Query query(world);
+  zpm::CollisionWorld::Scratch query(world);
   const Eigen::VectorXd a = scene().goal;
   const Eigen::VectorXd b = a + Eigen::VectorXd::Constant(a.size(), 0.01);
   bool valid = true;

@@ -60,7 +60,7 @@ TEST(ArgumentChecks, EveryEntryPointNamesTheWrongSizedArgument) {
   EXPECT_TRUE(names(refusal([&] { projector.project(s, short_theta, out); }), "delta"));
   EXPECT_TRUE(names(refusal([&] { projector.project(Eigen::MatrixXd::Ones(7, n), theta, out); }), "s must"));
 
-  zpm::CollisionWorld::Query query(*scene.world);
+  zpm::CollisionWorld::Scratch query(*scene.world);
   EXPECT_TRUE(names(refusal([&] { scene.world->is_valid(short_theta, query); }), "theta"));
   EXPECT_TRUE(names(refusal([&] { scene.world->clearance(short_theta, query); }), "theta"));
   EXPECT_TRUE(names(refusal([&] { scene.world->is_motion_valid(theta, short_theta, query); }), "theta"));

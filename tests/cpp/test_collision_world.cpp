@@ -25,7 +25,7 @@ TEST(CollisionWorld, DistanceToACircleAboveTheStraightChain) {
   RowMatrix obstacles(1, 3);
   obstacles << 0.1, 0.3, 0.1;
   const CollisionWorld world(chain, obstacles, 0.02, limits(3, 2.0), Pose2::Zero());
-  CollisionWorld::Query query(world);
+  CollisionWorld::Scratch query(world);
   EXPECT_NEAR(world.clearance(Eigen::VectorXd::Zero(3), query), 0.18, 1e-12);
   EXPECT_TRUE(world.is_valid(Eigen::VectorXd::Zero(3), query));
 
@@ -33,13 +33,13 @@ TEST(CollisionWorld, DistanceToACircleAboveTheStraightChain) {
   // (below the 0.25 - 0.04 between links 0 and 2).
   obstacles << 0.575, 0.15, 0.1;
   const CollisionWorld end_world(chain, obstacles, 0.02, limits(3, 2.0), Pose2::Zero());
-  CollisionWorld::Query end_query(end_world);
+  CollisionWorld::Scratch end_query(end_world);
   EXPECT_NEAR(end_world.clearance(Eigen::VectorXd::Zero(3), end_query), 0.25 - 0.12, 1e-12);
 
   // A circle through the chain: invalid, negative clearance.
   obstacles << -0.3, 0.05, 0.1;
   const CollisionWorld hit(chain, obstacles, 0.02, limits(3, 2.0), Pose2::Zero());
-  CollisionWorld::Query hit_query(hit);
+  CollisionWorld::Scratch hit_query(hit);
   EXPECT_FALSE(hit.is_valid(Eigen::VectorXd::Zero(3), hit_query));
   EXPECT_NEAR(hit.clearance(Eigen::VectorXd::Zero(3), hit_query), 0.05 - 0.12, 1e-6);
 }
@@ -47,7 +47,7 @@ TEST(CollisionWorld, DistanceToACircleAboveTheStraightChain) {
 TEST(CollisionWorld, JointLimitsAndSelfCollision) {
   const Chain chain(5, 0, 0.2);
   const CollisionWorld world(chain, RowMatrix(0, 3), 0.05, limits(4, 3.0), Pose2::Zero());
-  CollisionWorld::Query query(world);
+  CollisionWorld::Scratch query(world);
   Eigen::VectorXd theta = Eigen::VectorXd::Zero(4);
   EXPECT_TRUE(world.is_valid(theta, query));
   theta << 0.0, 3.0, 0.0, 0.0;  // links 2-3 fold back over links 0-1, 0.028 apart

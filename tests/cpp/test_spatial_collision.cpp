@@ -72,7 +72,7 @@ TEST(SpatialCollisionWorld, SphereGapsMatchTheClosedForm) {
   Pose3 base;
   base.translation = Eigen::Vector3d(0.1, 0.2, 0.0);
   const SpatialCollisionWorld world(chain(true), {tip}, {ball}, limits(3.0), base);
-  auto query = world.make_query();
+  auto query = world.make_scratch();
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> angle(-2.0, 2.0);
   int touching = 0;
@@ -94,7 +94,7 @@ TEST(SpatialCollisionWorld, SphereGapsMatchTheClosedForm) {
 
 TEST(SpatialCollisionWorld, AdjacentLinksMayOverlapOthersMayNot) {
   const SpatialCollisionWorld world(chain(true), link_capsules(), {}, limits(3.1), Pose3::identity());
-  auto query = world.make_query();
+  auto query = world.make_scratch();
   EXPECT_EQ(world.self_pairs().size(), 1u);  // links 1 and 3 only
   // Straight: links touch at their joints (adjacent), nothing else.
   EXPECT_TRUE(world.is_valid(Eigen::Vector3d::Zero(), *query));
@@ -114,7 +114,7 @@ TEST(SpatialCollisionWorld, CertifiedMotionsAgreeWithDenseSampling) {
                                         at(CollisionShape::Kind::kBox, 0, {0.3, -0.6, 0.0}, {0.2, 0.1, 0.6}),
                                         at(CollisionShape::Kind::kCylinder, 0, {0.9, 0.0, 0.0}, {0.05, 0.8, 0})};
   const SpatialCollisionWorld world(chain(false), shapes, obstacles, limits(2.8), Pose3::identity());
-  auto query = world.make_query();
+  auto query = world.make_scratch();
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> angle(-2.8, 2.8);
   int certified = 0, refused_between_valid_ends = 0;
@@ -148,7 +148,7 @@ TEST(SpatialCollisionWorld, ArgumentsAreChecked) {
   skewed.rotation(0, 1) = 0.5;
   EXPECT_THROW(SpatialCollisionWorld(tree, link_capsules(), {}, limits(1.0), skewed), std::invalid_argument);
   const SpatialCollisionWorld world(tree, link_capsules(), {}, limits(1.0), Pose3::identity());
-  auto query = world.make_query();
+  auto query = world.make_scratch();
   EXPECT_THROW(world.is_valid(Eigen::Vector2d::Zero(), *query), std::invalid_argument);
 }
 

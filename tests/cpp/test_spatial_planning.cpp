@@ -137,7 +137,7 @@ TEST(SpatialPlanning, ExactPlansAmongObstaclesAreValidAndKeepTheAttitude) {
     std::vector<CollisionShape> trial = obstacles;
     trial.push_back(ball);
     const auto candidate = std::make_shared<SpatialCollisionWorld>(tree, capsules, trial, limits, Pose3::identity());
-    auto query = candidate->make_query();
+    auto query = candidate->make_scratch();
     bool clear = candidate->is_valid(goal, *query);
     for (Eigen::Index r = 0; r < starts.rows(); ++r) clear = clear && candidate->is_valid(starts.row(r).transpose(), *query);
     if (!clear) continue;
@@ -145,7 +145,7 @@ TEST(SpatialPlanning, ExactPlansAmongObstaclesAreValidAndKeepTheAttitude) {
     world = candidate;
   }
   ASSERT_GE(obstacles.size(), 1u);
-  auto query = world->make_query();
+  auto query = world->make_scratch();
   ASSERT_FALSE(world->is_motion_valid(chord_start, goal, *query)) << "the obstacles must block the straight line";
 
   PlanRequest request;

@@ -160,8 +160,8 @@ TEST(Threads, SharedWorldsAnswerConcurrentQueriesAsAlone) {
   }
   // Each thread its own query objects, as the interface asks; the worlds shared.
   const std::function<Eigen::Vector4d(int)> job = [&](int k) {
-    auto planar_query = scene.world->make_query();
-    auto spatial_query = spatial.make_query();
+    auto planar_query = scene.world->make_scratch();
+    auto spatial_query = spatial.make_scratch();
     return Eigen::Vector4d(scene.world->clearance(planar_shapes[k], *planar_query),
                            scene.world->is_motion_valid(planar_shapes[k], planar_shapes[k + 1], *planar_query),
                            spatial.clearance(spatial_shapes[k], *spatial_query),

@@ -105,7 +105,7 @@ TEST(ZpmConnector, ConnectsRandomPairsOnTheManifold) {
 
 TEST(ZpmConnector, ConnectedCurvesAreValidUnderDenseSampling) {
   const zpm::Scenario scene = zpm::load_emplacement(ZPM_DATA_DIR "/emplacement.json", 1);
-  zpm::CollisionWorld::Query query(*scene.world);
+  zpm::CollisionWorld::Scratch query(*scene.world);
   const zpm::MotionCheck valid = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
     return scene.world->is_motion_valid(a, b, query);
   };
@@ -138,7 +138,7 @@ TEST(ZpmConnector, ConnectedCurvesAreValidUnderDenseSampling) {
 // ConnectorSettings::check_iteration).
 TEST(ZpmConnector, AbandonsCurvesThatCollideWhileConverging) {
   const zpm::Scenario scene = zpm::load_emplacement(ZPM_DATA_DIR "/emplacement.json", 3);
-  zpm::CollisionWorld::Query query(*scene.world);
+  zpm::CollisionWorld::Scratch query(*scene.world);
   const zpm::MotionCheck valid = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
     return scene.world->is_motion_valid(a, b, query);
   };
@@ -275,7 +275,7 @@ TEST(ZPMRRT, HopModeTakesTheHopOfLeastDisplacement) {
   // The hop's vertex and every start within alpha of it with a valid hop: none moves the base less.
   const Eigen::VectorXd vertex = path.row(zpm_end).transpose();
   const zpm::RowMatrix starts = zpm::u_shapes(problem.model->chain());
-  zpm::CollisionWorld::Query query(*problem.world);
+  zpm::CollisionWorld::Scratch query(*problem.world);
   // The hop's end pose by a first-order Euler reference (2e5 substeps), not the planner's integrator.
   const auto hop_displacement = [&](const Eigen::VectorXd& to) {
     zpm::ChainState state(problem.model->chain());

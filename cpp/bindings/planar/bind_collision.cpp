@@ -25,14 +25,14 @@ void bind_collision(py::module_& m) {
           "is_valid",
           [](const ShapeValidity& w, const py::handle& theta_in) {
             const DoubleArray theta = as_double_array(theta_in, "theta");
-            return w.is_valid(shape_arg(w, theta, "theta"), *w.make_query());
+            return w.is_valid(shape_arg(w, theta, "theta"), *w.make_scratch());
           },
           py::arg("theta"), "Valid: inside the joint limits and, in a collision world, nothing touching.")
       .def(
           "clearance",
           [](const ShapeValidity& w, const py::handle& theta_in) {
             const DoubleArray theta = as_double_array(theta_in, "theta");
-            return w.clearance(shape_arg(w, theta, "theta"), *w.make_query());
+            return w.clearance(shape_arg(w, theta, "theta"), *w.make_scratch());
           },
           py::arg("theta"), "Distance to the nearest invalid shape in the scene's measure (zero or negative inside).")
       .def(
@@ -41,7 +41,7 @@ void bind_collision(py::module_& m) {
             const DoubleArray start = as_double_array(start_in, "start"), end = as_double_array(end_in, "end");
             const ConstVectorMap a = shape_arg(w, start, "start"), b = shape_arg(w, end, "end");
             py::gil_scoped_release release;
-            return w.is_motion_valid(a, b, *w.make_query());
+            return w.is_motion_valid(a, b, *w.make_scratch());
           },
           py::arg("start"), py::arg("end"), "The straight joint motion start -> end is valid throughout (certified).");
 

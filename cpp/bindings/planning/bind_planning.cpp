@@ -20,9 +20,9 @@ namespace {
 using MapPtr = std::shared_ptr<const PerturbationMap>;
 using WorldPtr = std::shared_ptr<const ShapeValidity>;
 
-MotionCheck motion_check(const WorldPtr& world, std::unique_ptr<ShapeValidity::Query>& query) {
+MotionCheck motion_check(const WorldPtr& world, std::unique_ptr<ShapeValidity::Scratch>& query) {
   if (!world) return {};
-  query = world->make_query();
+  query = world->make_scratch();
   return [&world, &query](const Eigen::VectorXd& from, const Eigen::VectorXd& to) {
     return world->is_motion_valid(from, to, *query);
   };
@@ -152,7 +152,7 @@ void bind_planning(py::module_& m) {
          const ConnectorSettings& settings, std::uint32_t seed) {
         py::gil_scoped_release release;
         ZpmConnector connector(model, settings, seed);
-        std::unique_ptr<ShapeValidity::Query> query;
+        std::unique_ptr<ShapeValidity::Scratch> query;
         return connector.connect(a, b, motion_check(world, query));
       },
       py::arg("model"), py::arg("world").none(true), py::arg("a"), py::arg("b"), py::arg("settings"), py::arg("seed"),

@@ -22,18 +22,18 @@ JointLimits::JointLimits(const Eigen::Ref<const RowMatrix>& limits) : limits_(li
     throw std::invalid_argument("limits must have lower <= upper in every row");
 }
 
-bool JointLimits::is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, Query&) const {
+bool JointLimits::is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, Scratch&) const {
   check_shape("theta", theta, limits_.rows());
   return (theta.array() >= limits_.col(0).array()).all() && (theta.array() <= limits_.col(1).array()).all();
 }
 
-double JointLimits::clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, Query&) const {
+double JointLimits::clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, Scratch&) const {
   check_shape("theta", theta, limits_.rows());
   return std::min((theta - limits_.col(0)).minCoeff(), (limits_.col(1) - theta).minCoeff());
 }
 
 bool JointLimits::is_motion_valid(const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b,
-                                  Query& query, double* last_valid) const {
+                                  Scratch& query, double* last_valid) const {
   check_shape("a", a, limits_.rows());
   check_shape("b", b, limits_.rows());
   if (!is_valid(a, query)) {

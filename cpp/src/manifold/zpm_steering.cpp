@@ -75,8 +75,8 @@ SteeredPath steer(std::shared_ptr<const PerturbationMap> model, const ShapeValid
   if (from.size() != n) throw std::invalid_argument("from must have n_joints entries");
   if (target.size() != n) throw std::invalid_argument("target must have n_joints entries");
   ZpmSteering steering(std::move(model), settings);
-  std::unique_ptr<ShapeValidity::Query> query;
-  if (world) query = world->make_query();
+  std::unique_ptr<ShapeValidity::Scratch> query;
+  if (world) query = world->make_scratch();
   const MotionCheck valid = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
     return world == nullptr || world->is_motion_valid(a, b, *query);
   };

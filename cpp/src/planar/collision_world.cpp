@@ -61,7 +61,7 @@ CollisionWorld::CollisionWorld(const Chain& chain, const Eigen::Ref<const RowMat
   }
 }
 
-CollisionWorld::Query::Query(const CollisionWorld& world)
+CollisionWorld::Scratch::Scratch(const CollisionWorld& world)
     : state(world.chain_),
       shape(world.chain_.n_joints()),
       turned(world.chain_.n_joints() + 1),
@@ -71,21 +71,21 @@ bool CollisionWorld::within_limits(const Eigen::Ref<const Eigen::VectorXd>& thet
   return (theta.array() >= limits_.col(0).array()).all() && (theta.array() <= limits_.col(1).array()).all();
 }
 
-void CollisionWorld::place_links(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const {
+void CollisionWorld::place_links(const Eigen::Ref<const Eigen::VectorXd>& theta, Scratch& query) const {
   forward_kinematics(chain_, theta, query.state);
   const auto& p = query.state.link_poses;
   for (int i = 0; i < chain_.n_links; ++i) query.link_transforms[i] = link_transform(p(0, i), p(1, i), p(2, i));
 }
 
 bool CollisionWorld::touches(const fcl::CollisionGeometryd& a, const fcl::Transform3d& ta,
-                             const fcl::CollisionGeometryd& b, const fcl::Transform3d& tb, Query& query) const {
+                             const fcl::CollisionGeometryd& b, const fcl::Transform3d& tb, Scratch& query) const {
   static const fcl::CollisionRequestd request;  // one contact, no contact details
   query.result.clear();
   return fcl::collide(&a, ta, &b, tb, request, query.result) > 0;
 }
 
-bool CollisionWorld::is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, ShapeValidity::Query& scratch) const {
-  auto& query = static_cast<Query&>(scratch);
+bool CollisionWorld::is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, ShapeValidity::Scratch& scratch) const {
+  auto& query = static_cast<Scratch&>(scratch);
   require_size("theta", theta.size(), chain_.n_joints());
   require_finite("theta", theta);
   if (!within_limits(theta)) return false;
@@ -147,14 +147,14 @@ double unsigned_distance(const fcl::CollisionGeometryd& a, const fcl::Transform3
 
 }  // namespace
 
-std::pair<Eigen::Vector2d, Eigen::Vector2d> CollisionWorld::link_axis(int i, const Query& query) const {
+std::pair<Eigen::Vector2d, Eigen::Vector2d> CollisionWorld::link_axis(int i, const Scratch& query) const {
   const auto& p = query.state.link_poses;
   const Eigen::Vector2d centre(p(0, i), p(1, i));
   const Eigen::Vector2d half = 0.5 * chain_.link_length * Eigen::Vector2d(std::cos(p(2, i)), std::sin(p(2, i)));
   return {centre - half, centre + half};
 }
 
-double CollisionWorld::pair_distance(int i, int k, Query& query) const {
+double CollisionWorld::pair_distance(int i, int k, Scratch& query) const {
   const double d = unsigned_distance(*link_shape_, query.link_transforms[i], *link_shape_, query.link_transforms[k]);
   if (d >= 0.0) return d;
   const auto [a, b] = link_axis(i, query);
@@ -162,7 +162,7 @@ double CollisionWorld::pair_distance(int i, int k, Query& query) const {
   return segment_distance(a, b, c, e) - 2.0 * link_radius_;
 }
 
-double CollisionWorld::obstacle_distance(int i, Eigen::Index k, Query& query) const {
+double CollisionWorld::obstacle_distance(int i, Eigen::Index k, Scratch& query) const {
   const double d = unsigned_distance(*link_shape_, query.link_transforms[i], *obstacle_shapes_[k], obstacle_transforms_[k]);
   if (d >= 0.0) return d;
   const auto [a, b] = link_axis(i, query);
@@ -170,8 +170,8 @@ double CollisionWorld::obstacle_distance(int i, Eigen::Index k, Query& query) co
          obstacles_(k, 2);
 }
 
-double CollisionWorld::clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, ShapeValidity::Query& scratch) const {
-  auto& query = static_cast<Query&>(scratch);
+double CollisionWorld::clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, ShapeValidity::Scratch& scratch) const {
+  auto& query = static_cast<Scratch&>(scratch);
   require_size("theta", theta.size(), chain_.n_joints());
   require_finite("theta", theta);
   place_links(theta, query);
@@ -193,7 +193,7 @@ double CollisionWorld::clearance(const Eigen::Ref<const Eigen::VectorXd>& theta,
   return least;
 }
 
-int CollisionWorld::certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, Query& query) const {
+int CollisionWorld::certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, Scratch& query) const {
   const int n = chain_.n_joints(), base = chain_.base_link;
   const double l = chain_.link_length;
   auto& turned = query.turned;  // turned[j] = sum of |delta theta| over joints < j
@@ -229,9 +229,9 @@ int CollisionWorld::certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, 
 }
 
 bool CollisionWorld::is_motion_valid(const Eigen::Ref<const Eigen::VectorXd>& a,
-                                     const Eigen::Ref<const Eigen::VectorXd>& b, ShapeValidity::Query& scratch,
+                                     const Eigen::Ref<const Eigen::VectorXd>& b, ShapeValidity::Scratch& scratch,
                                      double* last_valid) const {
-  auto& query = static_cast<Query&>(scratch);
+  auto& query = static_cast<Scratch&>(scratch);
   auto part = [&](const Eigen::VectorXd& from, const Eigen::VectorXd& to) { return certify(from, to, query); };
   return certify_motion(*this, a, b, query, part, kMaxBisections, last_valid);
 }

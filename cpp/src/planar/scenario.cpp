@@ -48,7 +48,7 @@ Scenario load_emplacement(const std::string& path, int n_obstacles) {
                                                       Pose2::Zero());
 
   const RowMatrix all = u_shapes(chain);
-  CollisionWorld::Query query(*world);
+  CollisionWorld::Scratch query(*world);
   std::vector<Eigen::Index> free;
   for (Eigen::Index r = 0; r < all.rows(); ++r)
     if (world->is_valid(all.row(r).transpose(), query)) free.push_back(r);

@@ -12,7 +12,7 @@ namespace ob = ompl::base;
 
 WorldValidityChecker::WorldValidityChecker(const ob::SpaceInformationPtr& si,
                                            std::shared_ptr<const ShapeValidity> world)
-    : ob::StateValidityChecker(si), world_(std::move(world)), query_(world_->make_query()) {
+    : ob::StateValidityChecker(si), world_(std::move(world)), query_(world_->make_scratch()) {
   specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::EXACT;
 }
 
@@ -26,7 +26,7 @@ double WorldValidityChecker::clearance(const ob::State* state) const {
 
 CertifiedMotionValidator::CertifiedMotionValidator(const ob::SpaceInformationPtr& si,
                                                    std::shared_ptr<const ShapeValidity> world)
-    : ob::MotionValidator(si), world_(std::move(world)), query_(world_->make_query()) {}
+    : ob::MotionValidator(si), world_(std::move(world)), query_(world_->make_scratch()) {}
 
 bool CertifiedMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
   const int n = world_->n_joints();

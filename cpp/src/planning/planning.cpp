@@ -166,7 +166,7 @@ PlanOutcome plan_once(const PlanRequest& request) {
   (request.starts.rowwise() - states.front().transpose()).rowwise().norm().minCoeff(&nearest);
   const Eigen::VectorXd start = request.starts.row(nearest).transpose();
   if ((start - states.front()).norm() > 0.0) {
-    if (!request.world->is_motion_valid(start, states.front(), *request.world->make_query())) {
+    if (!request.world->is_motion_valid(start, states.front(), *request.world->make_scratch())) {
       outcome.status = "Refused: the snap onto the nearest start shape collides";
       return outcome;
     }

@@ -130,13 +130,13 @@ SpatialCollisionWorld::SpatialCollisionWorld(std::shared_ptr<const SpatialTree> 
   }
 }
 
-SpatialCollisionWorld::Query::Query(const SpatialCollisionWorld& world)
+SpatialCollisionWorld::Scratch::Scratch(const SpatialCollisionWorld& world)
     : data(world.tree()),
       transforms(world.robot_.size(), fcl::Transform3d::Identity()),
       centres(world.robot_.size(), Eigen::Vector3d::Zero()),
       turned(world.n_joints()) {}
 
-void SpatialCollisionWorld::place(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const {
+void SpatialCollisionWorld::place(const Eigen::Ref<const Eigen::VectorXd>& theta, Scratch& query) const {
   forward_kinematics(*tree_, theta, query.data);
   for (std::size_t s = 0; s < robot_.size(); ++s) {
     const Pose3& body = query.data.poses[robot_[s].body];
@@ -145,13 +145,13 @@ void SpatialCollisionWorld::place(const Eigen::Ref<const Eigen::VectorXd>& theta
   }
 }
 
-double SpatialCollisionWorld::centre_gap(const Pair& pair, const Query& query) const {
+double SpatialCollisionWorld::centre_gap(const Pair& pair, const Scratch& query) const {
   const Eigen::Vector3d& c = pair.obstacle ? obstacle_centres_[pair.second] : query.centres[pair.second];
   const double r = pair.obstacle ? obstacle_radii_[pair.second] : robot_radii_[pair.second];
   return (query.centres[pair.first] - c).norm() - robot_radii_[pair.first] - r;
 }
 
-double SpatialCollisionWorld::distance(const Pair& pair, Query& query) const {
+double SpatialCollisionWorld::distance(const Pair& pair, Scratch& query) const {
   // FCL's own GJK: libccd's, its default, overstated hull distances by 2e-5 m
   // against coal's on the Panda, which certification cannot afford.
   static const fcl::DistanceRequestd request(false, false, 0.0, 0.0, 1e-6, fcl::GST_INDEP);
@@ -161,7 +161,7 @@ double SpatialCollisionWorld::distance(const Pair& pair, Query& query) const {
   return fcl::distance(robot_geometry_[pair.first].get(), query.transforms[pair.first], &second, at, request, result);
 }
 
-bool SpatialCollisionWorld::touches(const Pair& pair, Query& query) const {
+bool SpatialCollisionWorld::touches(const Pair& pair, Scratch& query) const {
   static const fcl::CollisionRequestd request;  // one contact, no contact details
   query.result.clear();
   const auto& second = pair.obstacle ? *obstacle_geometry_[pair.second] : *robot_geometry_[pair.second];
@@ -171,8 +171,8 @@ bool SpatialCollisionWorld::touches(const Pair& pair, Query& query) const {
 }
 
 bool SpatialCollisionWorld::is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta,
-                                     ShapeValidity::Query& scratch) const {
-  auto& query = static_cast<Query&>(scratch);
+                                     ShapeValidity::Scratch& scratch) const {
+  auto& query = static_cast<Scratch&>(scratch);
   require_size("theta", theta.size(), n_joints());
   require_finite("theta", theta);
   if ((theta.array() < limits_.col(0).array()).any() || (theta.array() > limits_.col(1).array()).any()) return false;
@@ -183,8 +183,8 @@ bool SpatialCollisionWorld::is_valid(const Eigen::Ref<const Eigen::VectorXd>& th
 }
 
 double SpatialCollisionWorld::clearance(const Eigen::Ref<const Eigen::VectorXd>& theta,
-                                        ShapeValidity::Query& scratch) const {
-  auto& query = static_cast<Query&>(scratch);
+                                        ShapeValidity::Scratch& scratch) const {
+  auto& query = static_cast<Scratch&>(scratch);
   require_size("theta", theta.size(), n_joints());
   require_finite("theta", theta);
   place(theta, query);
@@ -199,7 +199,7 @@ double SpatialCollisionWorld::clearance(const Eigen::Ref<const Eigen::VectorXd>&
   return least;
 }
 
-int SpatialCollisionWorld::certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, Query& query) const {
+int SpatialCollisionWorld::certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, Scratch& query) const {
   query.turned = (b - a).cwiseAbs();
   place(a, query);
   int verdict = 1;
@@ -215,9 +215,9 @@ int SpatialCollisionWorld::certify(const Eigen::VectorXd& a, const Eigen::Vector
 }
 
 bool SpatialCollisionWorld::is_motion_valid(const Eigen::Ref<const Eigen::VectorXd>& a,
-                                            const Eigen::Ref<const Eigen::VectorXd>& b, ShapeValidity::Query& scratch,
+                                            const Eigen::Ref<const Eigen::VectorXd>& b, ShapeValidity::Scratch& scratch,
                                             double* last_valid) const {
-  auto& query = static_cast<Query&>(scratch);
+  auto& query = static_cast<Scratch&>(scratch);
   auto part = [&](const Eigen::VectorXd& from, const Eigen::VectorXd& to) { return certify(from, to, query); };
   return certify_motion(*this, a, b, query, part, kMaxBisections, last_valid);
 }

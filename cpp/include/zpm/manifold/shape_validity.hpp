@@ -15,10 +15,10 @@ namespace zpm {
 
 class ShapeValidity {
  public:
-  // Per-query scratch; one per thread, from the same object's make_query().
-  class Query {
+  // Per-query scratch; one per thread, from the same object's make_scratch().
+  class Scratch {
    public:
-    virtual ~Query() = default;
+    virtual ~Scratch() = default;
   };
 
   virtual ~ShapeValidity() = default;
@@ -26,18 +26,18 @@ class ShapeValidity {
   virtual int n_joints() const = 0;
   // n_joints x 2 rows (lower, upper).
   virtual const RowMatrix& joint_limits() const = 0;
-  virtual std::unique_ptr<Query> make_query() const = 0;
+  virtual std::unique_ptr<Scratch> make_scratch() const = 0;
 
   // Each throws std::invalid_argument naming theta (a or b) unless it is a
   // finite vector of n_joints values.
-  virtual bool is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const = 0;
+  virtual bool is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, Scratch& query) const = 0;
   // A distance to the nearest invalid shape's boundary, in the scene's own
   // measure (zero or negative inside), +inf with nothing to measure against.
-  virtual double clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const = 0;
+  virtual double clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, Scratch& query) const = 0;
   // Valid throughout, not only at samples; last_valid, if given, receives the
   // fraction of the motion certified from a when it is not.
   virtual bool is_motion_valid(const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b,
-                               Query& query, double* last_valid = nullptr) const = 0;
+                               Scratch& query, double* last_valid = nullptr) const = 0;
 };
 
 // Certifies the motion a -> b (the part [from, to] of a longer one) by
@@ -71,7 +71,7 @@ inline constexpr int kMaxCertifications = 256;
 // joint box is convex, so its limits hold throughout), then certify_by_bisection.
 template <class Certify>
 bool certify_motion(const ShapeValidity& world, const Eigen::Ref<const Eigen::VectorXd>& a,
-                    const Eigen::Ref<const Eigen::VectorXd>& b, ShapeValidity::Query& query, Certify certify,
+                    const Eigen::Ref<const Eigen::VectorXd>& b, ShapeValidity::Scratch& query, Certify certify,
                     int max_depth, double* last_valid) {
   if (last_valid) *last_valid = 0.0;
   if (!world.is_valid(a, query) || !world.is_valid(b, query)) return false;
@@ -90,11 +90,11 @@ class JointLimits final : public ShapeValidity {
 
   int n_joints() const override { return static_cast<int>(limits_.rows()); }
   const RowMatrix& joint_limits() const override { return limits_; }
-  std::unique_ptr<Query> make_query() const override { return std::make_unique<Query>(); }
-  bool is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const override;
-  double clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const override;
+  std::unique_ptr<Scratch> make_scratch() const override { return std::make_unique<Scratch>(); }
+  bool is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, Scratch& query) const override;
+  double clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, Scratch& query) const override;
   bool is_motion_valid(const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b,
-                       Query& query, double* last_valid = nullptr) const override;
+                       Scratch& query, double* last_valid = nullptr) const override;
 
  private:
   RowMatrix limits_;

@@ -35,9 +35,9 @@ class CollisionWorld final : public ShapeValidity {
                  const Eigen::Ref<const RowMatrix>& joint_limits, const Pose2& base_pose);
 
   // Per-query scratch; one per thread. The world itself is immutable.
-  class Query final : public ShapeValidity::Query {
+  class Scratch final : public ShapeValidity::Scratch {
    public:
-    explicit Query(const CollisionWorld& world);
+    explicit Scratch(const CollisionWorld& world);
 
    private:
     friend class CollisionWorld;
@@ -50,7 +50,7 @@ class CollisionWorld final : public ShapeValidity {
 
   const Chain& chain() const { return chain_; }
   int n_joints() const override { return chain_.n_joints(); }
-  std::unique_ptr<ShapeValidity::Query> make_query() const override { return std::make_unique<Query>(*this); }
+  std::unique_ptr<ShapeValidity::Scratch> make_scratch() const override { return std::make_unique<Scratch>(*this); }
   const RowMatrix& obstacles() const { return obstacles_in_world_; }  // (x, y, r) in the world frame, as given
   const RowMatrix& obstacles_in_base() const { return obstacles_; }  // (x, y, r) in the base frame
   const Pose2& base_pose() const { return base_pose_; }
@@ -61,13 +61,13 @@ class CollisionWorld final : public ShapeValidity {
   // Inside the limits, no link touching an obstacle or a non-adjacent link.
   // is_valid, clearance and is_motion_valid throw std::invalid_argument naming
   // theta (a or b) if it is not a finite vector of n_joints values.
-  // query: a CollisionWorld::Query of this world.
-  bool is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, ShapeValidity::Query& query) const override;
+  // query: a CollisionWorld::Scratch of this world.
+  bool is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, ShapeValidity::Scratch& query) const override;
   // Signed distance: the least gap between a link and an obstacle or between
   // two non-adjacent links, negative when they overlap (penetration depth, exact
   // unless two link axes cross, where it is -2 link_radius). Joint limits do
   // not enter; +inf with nothing to measure against.
-  double clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, ShapeValidity::Query& query) const override;
+  double clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, ShapeValidity::Scratch& query) const override;
 
   // Whether the straight joint motion a -> b is valid throughout, not only at
   // samples. Along the motion the gap between two links changes only through
@@ -82,17 +82,17 @@ class CollisionWorld final : public ShapeValidity {
   static constexpr double kContactTolerance = 1e-9;
   static constexpr int kMaxBisections = 30;
   bool is_motion_valid(const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b,
-                       ShapeValidity::Query& query, double* last_valid = nullptr) const override;
+                       ShapeValidity::Scratch& query, double* last_valid = nullptr) const override;
 
  private:
-  void place_links(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const;
+  void place_links(const Eigen::Ref<const Eigen::VectorXd>& theta, Scratch& query) const;
   // Certifies a -> b (see is_motion_valid); 1 certified, 0 contact, -1 split needed.
-  int certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, Query& query) const;
-  std::pair<Eigen::Vector2d, Eigen::Vector2d> link_axis(int i, const Query& query) const;  // ends, base frame
-  double pair_distance(int i, int k, Query& query) const;      // link i, link k (narrow phase)
-  double obstacle_distance(int i, Eigen::Index k, Query& query) const;
+  int certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, Scratch& query) const;
+  std::pair<Eigen::Vector2d, Eigen::Vector2d> link_axis(int i, const Scratch& query) const;  // ends, base frame
+  double pair_distance(int i, int k, Scratch& query) const;      // link i, link k (narrow phase)
+  double obstacle_distance(int i, Eigen::Index k, Scratch& query) const;
   bool touches(const fcl::CollisionGeometryd& a, const fcl::Transform3d& ta, const fcl::CollisionGeometryd& b,
-               const fcl::Transform3d& tb, Query& query) const;
+               const fcl::Transform3d& tb, Scratch& query) const;
 
   Chain chain_;
   RowMatrix obstacles_in_world_;

@@ -27,7 +27,7 @@ inline Eigen::Map<Eigen::VectorXd> as_vector(ompl::base::State* state, int n) {
 }
 
 // OMPL calls a SpaceInformation's checkers from one planning thread, so each
-// owns one scratch Query; the scene itself is shared read-only.
+// owns one scratch Scratch; the scene itself is shared read-only.
 class WorldValidityChecker : public ompl::base::StateValidityChecker {
  public:
   WorldValidityChecker(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const ShapeValidity> world);
@@ -37,7 +37,7 @@ class WorldValidityChecker : public ompl::base::StateValidityChecker {
 
  private:
   std::shared_ptr<const ShapeValidity> world_;
-  std::unique_ptr<ShapeValidity::Query> query_;
+  std::unique_ptr<ShapeValidity::Scratch> query_;
 };
 
 class CertifiedMotionValidator : public ompl::base::MotionValidator {
@@ -49,7 +49,7 @@ class CertifiedMotionValidator : public ompl::base::MotionValidator {
 
  private:
   std::shared_ptr<const ShapeValidity> world_;
-  std::unique_ptr<ShapeValidity::Query> query_;
+  std::unique_ptr<ShapeValidity::Scratch> query_;
 };
 
 // A set-up SpaceInformation for the scene's joints; its state samplers draw

@@ -34,9 +34,9 @@ class SpatialCollisionWorld final : public ShapeValidity {
                         std::vector<CollisionShape> obstacles, const Eigen::Ref<const RowMatrix>& joint_limits,
                         const Pose3& base_pose);
 
-  class Query final : public ShapeValidity::Query {
+  class Scratch final : public ShapeValidity::Scratch {
    public:
-    explicit Query(const SpatialCollisionWorld& world);
+    explicit Scratch(const SpatialCollisionWorld& world);
 
    private:
     friend class SpatialCollisionWorld;
@@ -49,7 +49,7 @@ class SpatialCollisionWorld final : public ShapeValidity {
 
   int n_joints() const override { return tree_->n_joints(); }
   const RowMatrix& joint_limits() const override { return limits_; }
-  std::unique_ptr<ShapeValidity::Query> make_query() const override { return std::make_unique<Query>(*this); }
+  std::unique_ptr<ShapeValidity::Scratch> make_scratch() const override { return std::make_unique<Scratch>(*this); }
   const SpatialTree& tree() const { return *tree_; }
   const std::vector<CollisionShape>& robot_shapes() const { return robot_; }
   const std::vector<CollisionShape>& obstacles() const { return obstacles_; }
@@ -61,10 +61,10 @@ class SpatialCollisionWorld final : public ShapeValidity {
   // shape it may not touch. is_valid, clearance and is_motion_valid throw
   // std::invalid_argument naming theta (a or b) unless it is a finite vector
   // of n_joints values.
-  bool is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, ShapeValidity::Query& query) const override;
+  bool is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, ShapeValidity::Scratch& query) const override;
   // The least gap between two shapes that may not touch, 0 when some touch
   // (FCL measures no penetration depth for meshes); +inf with no such pair.
-  double clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, ShapeValidity::Query& query) const override;
+  double clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, ShapeValidity::Scratch& query) const override;
   // Valid throughout: along a straight joint motion, a point of a shape moves
   // relative to another shape by at most sum_j |delta theta_j| r_j over the
   // joints between them, r_j bounding its distance from joint j's axis (the
@@ -75,7 +75,7 @@ class SpatialCollisionWorld final : public ShapeValidity {
   static constexpr double kContactTolerance = 1e-9;
   static constexpr int kMaxBisections = 30;
   bool is_motion_valid(const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b,
-                       ShapeValidity::Query& query, double* last_valid = nullptr) const override;
+                       ShapeValidity::Scratch& query, double* last_valid = nullptr) const override;
 
  private:
   // A pair to check: robot shape first, then a robot shape or an obstacle;
@@ -86,11 +86,11 @@ class SpatialCollisionWorld final : public ShapeValidity {
     std::vector<std::pair<int, double>> levers;
   };
 
-  void place(const Eigen::Ref<const Eigen::VectorXd>& theta, Query& query) const;
-  double centre_gap(const Pair& pair, const Query& query) const;  // bounding spheres
-  double distance(const Pair& pair, Query& query) const;           // narrow phase, unsigned (< 0: overlap)
-  bool touches(const Pair& pair, Query& query) const;
-  int certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, Query& query) const;
+  void place(const Eigen::Ref<const Eigen::VectorXd>& theta, Scratch& query) const;
+  double centre_gap(const Pair& pair, const Scratch& query) const;  // bounding spheres
+  double distance(const Pair& pair, Scratch& query) const;           // narrow phase, unsigned (< 0: overlap)
+  bool touches(const Pair& pair, Scratch& query) const;
+  int certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, Scratch& query) const;
 
   std::shared_ptr<const SpatialTree> tree_;
   std::vector<CollisionShape> robot_, obstacles_;
