@@ -3,7 +3,7 @@
 ``{result}`path/to/file.json:key.sub.key|format``` reads one value from a JSON file (path from the repository
 root; keys separated by dots, list items by index; format a Python format spec, ``.2g`` by default) and renders
 it as text; a missing file or key fails the build. ``{planner-parameters} NAME`` tables the parameters a planner
-declares in the core (name, default, range), read from the installed ``zpm`` when the docs are built.
+declares in the core (name, default, range, meaning), read from the installed ``zpm`` when the docs are built.
 """
 
 from __future__ import annotations
@@ -67,23 +67,23 @@ def result_role(name, rawtext, text, lineno, inliner, options=None, content=None
     return [nodes.Text(value)], []
 
 
-def table(header: list[str], rows: list[list[str]]) -> nodes.table:
-    """A docutils table of literal cells."""
+def table(header: list[str], rows: list[list[str]], literal: int) -> nodes.table:
+    """A docutils table whose first ``literal`` columns are code, the rest text."""
     group = nodes.tgroup(cols=len(header))
     group += [nodes.colspec(colwidth=1) for _ in header]
 
-    def row(cells):
+    def row(cells, code: int):
         line = nodes.row()
-        for cell in cells:
+        for k, cell in enumerate(cells):
             entry = nodes.entry()
-            entry += nodes.paragraph("", "", nodes.literal(text=cell))
+            entry += nodes.paragraph("", "", nodes.literal(text=cell) if k < code else nodes.Text(cell))
             line += entry
         return line
 
     head = nodes.thead()
-    head += row(header)
+    head += row(header, 0)
     body = nodes.tbody()
-    body += [row(cells) for cells in rows]
+    body += [row(cells, literal) for cells in rows]
     group += [head, body]
     return nodes.table("", group)
 
@@ -97,8 +97,8 @@ class PlannerParameters(SphinxDirective):
         import zpm
 
         declared = zpm.planner_parameters(self.arguments[0])
-        rows = [[p.name, p.default, p.range] for p in declared.values()]
-        return [table(["parameter", "default", "range (low:step:high, or the allowed values)"], rows)]
+        rows = [[p.name, p.default, p.range, p.description] for p in declared.values()]
+        return [table(["parameter", "default", "range (low:step:high, or the allowed values)", "meaning"], rows, 3)]
 
 
 def setup(app: Sphinx):

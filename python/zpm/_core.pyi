@@ -255,6 +255,11 @@ class PlannerParameter:
         Its default, as OMPL prints it.
         """
     @property
+    def description(self) -> str:
+        """
+        What it means.
+        """
+    @property
     def name(self) -> str:
         """
         Its name.

@@ -33,6 +33,8 @@ class PlannerParameter(NamedTuple):
     """Its default value, as OMPL prints it."""
     range: str
     """OMPL's range suggestion: ``"low:step:high"`` or the allowed values separated by commas."""
+    description: str
+    """What it means, from the core."""
 
 
 def planner_parameters(planner: str = "zpm-rrt") -> dict[str, PlannerParameter]:
@@ -43,7 +45,8 @@ def planner_parameters(planner: str = "zpm-rrt") -> dict[str, PlannerParameter]:
     """
     if planner not in PLANNERS:
         raise ValueError(f"planner must be one of {PLANNERS}, got {planner!r}")
-    return {p.name: PlannerParameter(p.name, p.default_value, p.range) for p in _core.planner_parameters(planner)}
+    return {p.name: PlannerParameter(p.name, p.default_value, p.range, p.description)
+            for p in _core.planner_parameters(planner)}
 
 
 def check_parameters(planner: str = "zpm-rrt", **params) -> None:
@@ -336,31 +339,14 @@ def _scenario_parts(scenario):
             scene_core(world, model.n_joints, "scenario.world"))
 
 
-# What each declared parameter means, for plan's docstring; its default and
-# range come from the core.
-_MEANINGS = {
-    "alpha": "hop mode: distance (rad) to a start shape at which the search hops over",
-    "connect_radius": "exact mode: distance (rad) at which two trees try an exact connection",
-    "connect_gap": "exact mode: largest first-order base motion of the chord between two vertices that try one",
-    "bridge_radius": "exact mode: distance (rad) within which a stalled tree bridges towards the other (0: never)",
-    "connection": '"exact" (the path is on the ZPM throughout) or "hop" (the paper\'s straight hop)',
-    "dt": "steering step (rad), also the resolution of the returned path off the ZPM",
-    "goal_bias": "probability of sampling one of the planner's goal states (a start shape)",
-    "max_extension": "cap on one extension's arc (rad)",
-    "smoothing_passes": "passes of ZPM smoothing (shortcuts by exact connections)",
-    "vertex_spacing": "arc (rad) between tree vertices",
-    "intermediate_states": "keep RRT's intermediate states (0 or 1)",
-    "range": "RRT's maximum extension (rad; 0: chosen by OMPL from the space)",
-}
-
-
 def _parameter_table() -> str:
+    """Every planner's declared parameters, for plan's docstring: name, default, range and meaning, from the core."""
     lines = []
     for planner in PLANNERS:
         lines.append(f"        {planner}:")
         lines.append("")
         for p in planner_parameters(planner).values():
-            lines.append(f"        - ``{p.name}`` = {p.default} (range {p.range}): {_MEANINGS.get(p.name, '')}")
+            lines.append(f"        - ``{p.name}`` = {p.default} (range {p.range}): {p.description}")
         lines.append("")
     return "\n".join(lines).rstrip()
 

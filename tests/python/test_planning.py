@@ -185,3 +185,11 @@ def test_goal_in_collision_and_all_colliding_starts(scene3):
     folded[:, 5] = folded[:, 6] = 1.99  # links fold onto each other
     with pytest.raises(ValueError, match="starts"):
         zpm.plan(scene3.replace(starts=folded))
+
+
+def test_every_declared_parameter_says_what_it_means():
+    # The core owns each parameter's default, range and meaning; one declared without a meaning fails here.
+    for planner in zpm.PLANNERS:
+        declared = zpm.planner_parameters(planner)
+        assert declared and all(p.description.strip() for p in declared.values()), planner
+    assert "connect_gap" in zpm.plan.__doc__ and zpm.planner_parameters()["connect_gap"].description in zpm.plan.__doc__

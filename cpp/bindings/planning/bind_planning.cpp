@@ -36,7 +36,8 @@ void bind_planning(py::module_& m) {
   py::class_<PlannerParameter>(m, "PlannerParameter", "A parameter a planner declares.")
       .def_readonly("name", &PlannerParameter::name, "Its name.")
       .def_readonly("default_value", &PlannerParameter::default_value, "Its default, as OMPL prints it.")
-      .def_readonly("range", &PlannerParameter::range, "OMPL's range suggestion (low:step:high, or a,b,...).");
+      .def_readonly("range", &PlannerParameter::range, "OMPL's range suggestion (low:step:high, or a,b,...).")
+      .def_readonly("description", &PlannerParameter::description, "What it means.");
   m.def("planner_parameters", &planner_parameters, py::arg("planner"),
         "The parameters the planner declares, with defaults and ranges.");
   m.def("check_planner_parameters", &check_planner_parameters, py::arg("planner"), py::arg("params"),

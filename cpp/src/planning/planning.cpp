@@ -98,10 +98,20 @@ ob::PlannerPtr reference_planner(const std::string& planner) {
 }  // namespace
 
 std::vector<PlannerParameter> planner_parameters(const std::string& planner) {
+  // OMPL declares no descriptions; its RRT's, in its documentation's words.
+  static const std::map<std::string, std::string> rrt{
+      {"goal_bias", "probability of sampling one of the goal states (a start shape)"},
+      {"intermediate_states", "keep RRT's intermediate states along each extension (0 or 1)"},
+      {"range", "RRT's longest extension (rad; 0: chosen by OMPL from the space)"},
+  };
+  const auto& descriptions = planner == "zpm-rrt" ? ZPMRRT::parameterDescriptions() : rrt;
   const ob::PlannerPtr instance = reference_planner(planner);
   std::vector<PlannerParameter> out;
-  for (const auto& [name, param] : instance->params().getParams())
-    out.push_back({name, param->getValue(), param->getRangeSuggestion()});
+  for (const auto& [name, param] : instance->params().getParams()) {
+    const auto described = descriptions.find(name);
+    out.push_back({name, param->getValue(), param->getRangeSuggestion(),
+                   described == descriptions.end() ? std::string() : described->second});
+  }
   return out;
 }
 

@@ -44,6 +44,24 @@ ZPMRRT::ZPMRRT(const ob::SpaceInformationPtr& si, std::shared_ptr<const Perturba
                     kSmoothingPassesRange.suggestion());
 }
 
+const std::map<std::string, std::string>& ZPMRRT::parameterDescriptions() {
+  static const std::map<std::string, std::string> descriptions{
+      {"alpha", "hop mode: distance (rad) to a start shape at which the search hops over"},
+      {"bridge_radius", "exact mode: distance (rad) within which a stalled goal-state tree bridges towards its "
+                        "target by an exact connection (0: never)"},
+      {"connect_gap", "exact mode: largest first-order base motion, the norm of S((a + b) / 2) (b - a), of "
+                      "the chord between two vertices that try an exact connection"},
+      {"connect_radius", "exact mode: distance (rad) at which vertices of the two sides try an exact connection"},
+      {"connection", "\"exact\" (every edge on the ZPM) or \"hop\" (the paper's straight hop to a start shape)"},
+      {"dt", "steering step (rad), also the resolution of the returned path off the ZPM"},
+      {"goal_bias", "probability of sampling one of the planner's goal states (a start shape)"},
+      {"max_extension", "cap on one extension's arc (rad)"},
+      {"smoothing_passes", "passes of ZPM smoothing (shortcuts by exact connections)"},
+      {"vertex_spacing", "arc (rad) between the vertices added along a steered curve"},
+  };
+  return descriptions;
+}
+
 void ZPMRRT::setConnection(const std::string& connection) {
   if (connection != "exact" && connection != "hop")
     throw ompl::Exception(getName(), "connection must be one of {exact,hop}, got '" + connection + "'");

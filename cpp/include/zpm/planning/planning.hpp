@@ -51,7 +51,7 @@ const std::vector<std::string>& planner_names();
 // A parameter a planner declares: its name, default value and OMPL range
 // suggestion ("low:step:high", or the allowed values separated by commas).
 struct PlannerParameter {
-  std::string name, default_value, range;
+  std::string name, default_value, range, description;
 };
 
 // Every parameter `planner` declares, by name. Throws std::invalid_argument

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -89,6 +90,9 @@ class ZPMRRT : public ompl::base::Planner {
     smoothing_passes_ = static_cast<int>(checked(kSmoothingPassesRange, "smoothing_passes", passes));
   }
   int getSmoothingPasses() const { return smoothing_passes_; }
+
+  /** What each declared parameter means, by name (for tools that list them). */
+  static const std::map<std::string, std::string>& parameterDescriptions();
 
   /** Seeds the planner's own random choices (sampling and smoothing). */
   void setLocalSeed(std::uint_fast32_t seed) { rng_.setLocalSeed(seed); }
