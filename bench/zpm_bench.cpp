@@ -287,7 +287,7 @@ void run_connections(int pairs, double distance, const std::string& out) {
     for (int j = 0; j < n; ++j) a[j] = uniform(generator), direction[j] = normal(generator);
     const Eigen::VectorXd b = a + distance * direction.normalized();
     const auto begin = std::chrono::steady_clock::now();
-    const Connection connection = connector.connect(a, b, {});
+    const ZpmConnection connection = connector.connect(a, b, {});
     times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
     if (connection.connected()) ++connected, arcs.push_back(connection.arc_length);
   }
@@ -344,7 +344,7 @@ void run_planning(int seeds, double time_limit, const std::string& out) {
         request.params = method.params;
         request.seed = static_cast<std::uint32_t>(seed);
         request.time_limit = time_limit;
-        const PlanOutcome outcome = plan_once(request);
+        const PlanResult outcome = plan_once(request);
         solved += outcome.solved;
         times.push_back(outcome.planning_time);
         if (!outcome.solved) continue;

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BracketGeometry', 'Chain', 'CollisionShape', 'CollisionWorld', 'Connection', 'ConnectorSettings', 'DEFAULT_RANK_TOLERANCE', 'JointLimits', 'PLANNERS', 'PerturbationMap', 'PerturbationModel', 'PlanOutcome', 'PlannerParameter', 'Scenario', 'ShapeValidity', 'SpatialCollisionWorld', 'SpatialConnection', 'SpatialTree', 'SteeredPath', 'UrdfRobot', 'ZpmDistance', 'callback_connection', 'check_planner_parameters', 'connect', 'integrate_base', 'load_emplacement', 'load_stl', 'load_urdf', 'mechanical_connection', 'plan_once', 'planner_parameters', 'spatial_viscous_rods', 'spatial_zero_momentum', 'steer', 'u_shapes', 'viscous_connection', 'with_base_body']
+__all__: list[str] = ['BracketCurvature', 'Chain', 'CollisionShape', 'CollisionWorld', 'ConnectorSettings', 'DEFAULT_RANK_TOLERANCE', 'JointLimits', 'PLANNERS', 'PerturbationMap', 'PerturbationModel', 'PlanResult', 'PlannerParameter', 'Scenario', 'ShapeValidity', 'SpatialCollisionWorld', 'SpatialConnection', 'SpatialTree', 'SteeredPath', 'UrdfRobot', 'ZpmConnection', 'ZpmDistance', 'callback_connection', 'check_planner_parameters', 'connect', 'integrate_base', 'load_emplacement', 'load_stl', 'load_urdf', 'mechanical_connection', 'plan_once', 'planner_parameters', 'spatial_viscous_rods', 'spatial_zero_momentum', 'steer', 'u_shapes', 'viscous_connection', 'with_base_body']
 class Chain:
     """
     A planar serial chain: n_links links of equal length, the base frame on base_link.
@@ -47,7 +47,7 @@ class Chain:
         """
         Number of links.
         """
-class BracketGeometry:
+class BracketCurvature:
     """
     The ZPM's first brackets at a shape.
     """
@@ -108,7 +108,7 @@ class PerturbationMap:
         """
         Size of the base's motion along the joint path (k, n): translation in the model's length scale plus rotation (rad).
         """
-    def bracket_geometry(self, theta: typing.Any, rank_tolerance: typing.SupportsFloat | typing.SupportsIndex) -> BracketGeometry:
+    def bracket_curvature(self, theta: typing.Any, rank_tolerance: typing.SupportsFloat | typing.SupportsIndex) -> BracketCurvature:
         """
         The ZPM's first brackets at theta (zpm/manifold/brackets.hpp).
         """
@@ -269,7 +269,7 @@ class PlannerParameter:
         """
         OMPL's range suggestion (low:step:high, or a,b,...).
         """
-class PlanOutcome:
+class PlanResult:
     """
     One planning attempt's result.
     """
@@ -347,7 +347,7 @@ class SteeredPath:
         """
         Why steering stopped.
         """
-class Connection:
+class ZpmConnection:
     """
     An exact ZPM connection's result.
     """
@@ -728,7 +728,7 @@ def check_planner_parameters(planner: str, params: collections.abc.Mapping[str, 
     """
     Check parameter values (as text) as plan_once would, without planning; ValueError names the first bad one.
     """
-def connect(model: PerturbationMap, world: ShapeValidity, a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], settings: ConnectorSettings, seed: typing.SupportsInt | typing.SupportsIndex) -> Connection:
+def connect(model: PerturbationMap, world: ShapeValidity, a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], settings: ConnectorSettings, seed: typing.SupportsInt | typing.SupportsIndex) -> ZpmConnection:
     """
     Joins a to b on the ZPM by shooting; world may be None; settings are checked.
     """
@@ -752,7 +752,7 @@ def mechanical_connection(chain: Chain, link_mass: typing.SupportsFloat | typing
     """
     Zero total momentum of uniform rods, M = diag(m, m, m l^2 / 12); the base link's own mass and inertia.
     """
-def plan_once(model: PerturbationMap, world: ShapeValidity, goal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], starts: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], planner: str, params: collections.abc.Mapping[str, str], seed: typing.SupportsInt | typing.SupportsIndex, time_limit: typing.SupportsFloat | typing.SupportsIndex) -> PlanOutcome:
+def plan_once(model: PerturbationMap, world: ShapeValidity, goal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], starts: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], planner: str, params: collections.abc.Mapping[str, str], seed: typing.SupportsInt | typing.SupportsIndex, time_limit: typing.SupportsFloat | typing.SupportsIndex) -> PlanResult:
     """
     One planning attempt from any row of starts to goal; ValueError names a bad argument or parameter.
     """

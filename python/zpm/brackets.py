@@ -63,7 +63,7 @@ def bracket_curvature(model: Robot, theta, rank_tolerance: float = DEFAULT_RANK_
     ValueError
         If ``theta`` is not ``n_joints`` finite values, or ``rank_tolerance`` is not in (0, 1).
     """
-    g = perturbation_core(model).bracket_geometry(theta, as_rank_tolerance(rank_tolerance))
+    g = perturbation_core(model).bracket_curvature(theta, as_rank_tolerance(rank_tolerance))
     return BracketCurvature(np.asarray(g.basis), np.asarray(g.vertical), np.asarray(g.singular_values), g.rank,
                             g.missing)
 

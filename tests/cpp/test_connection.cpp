@@ -12,7 +12,7 @@ using namespace zpm;
 
 using zpm::testing::evaluate;
 
-TEST(Connection, DragCoefficientAndMassScaleCancel) {
+TEST(ZpmConnection, DragCoefficientAndMassScaleCancel) {
   const Chain chain(11, 4, 0.1);
   const Eigen::VectorXd theta = Eigen::VectorXd::LinSpaced(10, -1.0, 1.3);
   const MetricConnection viscous = viscous_connection(chain, 10.0, kAllComponents);
@@ -26,7 +26,7 @@ TEST(Connection, DragCoefficientAndMassScaleCancel) {
   EXPECT_LT((evaluate(light, theta) - evaluate(heavy, theta)).cwiseAbs().maxCoeff(), 1e-14);
 }
 
-TEST(Connection, ReflectionFlipsTheSignPattern) {
+TEST(ZpmConnection, ReflectionFlipsTheSignPattern) {
   const Chain chain(13, 6, 1.0 / 13);
   const auto model = viscous_connection(chain, 10.0, kAllComponents);
   const Eigen::VectorXd theta = Eigen::VectorXd::LinSpaced(12, -0.8, 1.7);
@@ -34,7 +34,7 @@ TEST(Connection, ReflectionFlipsTheSignPattern) {
   EXPECT_LT((evaluate(model, -theta) - mirrored).cwiseAbs().maxCoeff(), 1e-14);
 }
 
-TEST(Connection, CallbackAndDerivative) {
+TEST(ZpmConnection, CallbackAndDerivative) {
   const Chain chain(6, 2, 0.2);
   const auto metric = viscous_connection(chain, 2.0, kAllComponents);
   const CallbackConnection callback(
@@ -55,7 +55,7 @@ TEST(Connection, CallbackAndDerivative) {
   }
 }
 
-TEST(Connection, RejectsBadParameters) {
+TEST(ZpmConnection, RejectsBadParameters) {
   const Chain chain(5, 2, 0.2);
   EXPECT_THROW(viscous_connection(chain, 0.0, kAllComponents), std::invalid_argument);
   EXPECT_THROW(mechanical_connection(chain, 1.0, -1.0, 1.0, kAllComponents), std::invalid_argument);
@@ -137,7 +137,7 @@ Eigen::Matrix3Xd balanced_map(const Eigen::VectorXd& theta, int n_links, int bas
 // P against momentum and drag balance derived here from the links' motion
 // (forward kinematics and finite differences), sharing no formula with the
 // connection's metrics and adjoints.
-TEST(Connection, MatchesBalancesOfPointMomentaAndDrags) {
+TEST(ZpmConnection, MatchesBalancesOfPointMomentaAndDrags) {
   const int n_links = 7, base = 2;
   const double l = 0.2, k = 3.0;
   const Chain chain(n_links, base, l);

@@ -66,7 +66,7 @@ TEST(SpatialPlanning, ExactPlansKeepTheBasesAttitude) {
   // 2-core machine, once timed out at 20 s (the plan is the same whatever the
   // time, until a timeout).
   request.time_limit = 300.0;
-  const PlanOutcome outcome = plan_once(request);
+  const PlanResult outcome = plan_once(request);
   ASSERT_TRUE(outcome.solved) << outcome.status;
   EXPECT_TRUE(outcome.exact);
   EXPECT_EQ((outcome.path.row(0) - request.starts.row(outcome.start_index)).norm(), 0.0);
@@ -156,7 +156,7 @@ TEST(SpatialPlanning, ExactPlansAmongObstaclesAreValidAndKeepTheAttitude) {
   request.starts = starts;
   request.params = {{"connection", "exact"}, {"dt", "0.05"}};
   request.time_limit = 300.0;  // a bound for the sanitized build, not a speed test
-  const PlanOutcome outcome = plan_once(request);
+  const PlanResult outcome = plan_once(request);
   ASSERT_TRUE(outcome.solved) << outcome.status;
   EXPECT_TRUE(outcome.exact);
   EXPECT_LT((outcome.path.bottomRows<1>().transpose() - goal).norm(), 1e-12);

@@ -87,7 +87,7 @@ TEST(ZpmConnector, ConnectsRandomPairsOnTheManifold) {
   int connected = 0;
   const auto pairs = random_pairs(model->chain().n_joints(), 20, 0.3, 11);
   for (const auto& [a, b] : pairs) {
-    const zpm::Connection connection = connector.connect(a, b, {});
+    const zpm::ZpmConnection connection = connector.connect(a, b, {});
     if (!connection.connected()) continue;
     ++connected;
     EXPECT_EQ(connection.path.row(0).transpose(), a);
@@ -117,7 +117,7 @@ TEST(ZpmConnector, ConnectedCurvesAreValidUnderDenseSampling) {
     if (tried == 6) break;
     if (!scene.world->is_valid(from, query) || !scene.world->is_valid(to, query)) continue;
     ++tried;
-    const zpm::Connection connection = connector.connect(from, to, valid);
+    const zpm::ZpmConnection connection = connector.connect(from, to, valid);
     refused += connection.status == zpm::ConnectionStatus::kInvalid;
     if (!connection.connected()) continue;
     ++connected;
@@ -155,8 +155,8 @@ TEST(ZpmConnector, AbandonsCurvesThatCollideWhileConverging) {
     if (tried == 40) break;
     if (!scene.world->is_valid(from, query) || !scene.world->is_valid(to, query)) continue;
     ++tried;
-    const zpm::Connection checked = with_checks.connect(from, to, valid);
-    const zpm::Connection full = without.connect(from, to, valid);
+    const zpm::ZpmConnection checked = with_checks.connect(from, to, valid);
+    const zpm::ZpmConnection full = without.connect(from, to, valid);
     if (checked.status == zpm::ConnectionStatus::kInvalid && checked.iterations < full.iterations) {
       ++saved;
       // Abandoned early: the full solve found no valid curve either.
@@ -173,7 +173,7 @@ TEST(ZpmConnector, HonoursItsTerminationConditionAndChecksSizes) {
   const auto model = swimmer(13);
   zpm::ZpmConnector connector(model, zpm::ConnectorSettings{});
   const auto [a, b] = random_pairs(model->chain().n_joints(), 1, 0.3, 1).front();
-  const zpm::Connection stopped = connector.connect(a, b, {}, [] { return true; });
+  const zpm::ZpmConnection stopped = connector.connect(a, b, {}, [] { return true; });
   EXPECT_EQ(stopped.status, zpm::ConnectionStatus::kInterrupted);
   EXPECT_THROW(connector.connect(a.head(3), b, {}), std::invalid_argument);
   Eigen::VectorXd bad = b;
@@ -192,12 +192,12 @@ TEST(ZpmConnector, RefusesCurvesLongerThanTheCallersBound) {
   settings.guesses = 1;  // the chord only: other guesses might find a shorter curve
   zpm::ZpmConnector connector(model, settings);
   const auto [a, b] = random_pairs(model->chain().n_joints(), 1, 0.3, 2).front();
-  const zpm::Connection free = connector.connect(a, b, {});
+  const zpm::ZpmConnection free = connector.connect(a, b, {});
   ASSERT_TRUE(free.connected()) << zpm::to_string(free.status);
   // The refused curve is the coarse one, within a few percent of the refined arc.
-  const zpm::Connection bounded = connector.connect(a, b, {}, {}, 0.8 * free.arc_length);
+  const zpm::ZpmConnection bounded = connector.connect(a, b, {}, {}, 0.8 * free.arc_length);
   EXPECT_EQ(bounded.status, zpm::ConnectionStatus::kTooLong) << zpm::to_string(bounded.status);
-  const zpm::Connection loose = connector.connect(a, b, {}, {}, 1.2 * free.arc_length);
+  const zpm::ZpmConnection loose = connector.connect(a, b, {}, {}, 1.2 * free.arc_length);
   EXPECT_TRUE(loose.connected()) << zpm::to_string(loose.status);
   EXPECT_NEAR(loose.arc_length, free.arc_length, 1e-9);
   EXPECT_THROW(connector.connect(a, b, {}, {}, NAN), std::invalid_argument);
@@ -214,7 +214,7 @@ TEST(ZpmConnector, AbandonsSolvesThatStall) {
   zpm::ZpmConnector connector(model, settings, 3);
   int not_converged = 0, abandoned = 0;
   for (const auto& [a, b] : random_pairs(model->chain().n_joints(), 16, 1.5, 11)) {
-    const zpm::Connection connection = connector.connect(a, b, {});
+    const zpm::ZpmConnection connection = connector.connect(a, b, {});
     if (connection.connected()) continue;
     EXPECT_EQ(connection.status, zpm::ConnectionStatus::kNotConverged) << zpm::to_string(connection.status);
     ++not_converged;
@@ -329,13 +329,13 @@ TEST(ZpmConnector, StopsWithinAPollOfTheStopAndNeverReturnsAnUncheckedCurve) {
   int interrupted = 0;
   for (const auto& [a, b] : random_pairs(model->chain().n_joints(), 3, 0.3, 5)) {
     StopAfter counting;
-    const zpm::Connection full = connector.connect(a, b, {}, counting);
+    const zpm::ZpmConnection full = connector.connect(a, b, {}, counting);
     ASSERT_TRUE(full.connected()) << zpm::to_string(full.status);
     const long total = *counting.polls;
     ASSERT_GE(total, 3);
     for (long k : {1L, 2L, total / 4, total / 2, (3 * total) / 4, total - 1, total}) {
       StopAfter stop{std::max(k, 1L)};
-      const zpm::Connection connection = connector.connect(a, b, {}, stop);
+      const zpm::ZpmConnection connection = connector.connect(a, b, {}, stop);
       EXPECT_LE(*stop.after_firing, 1) << "polled on after stopping, k = " << k;
       if (connection.connected()) {
         EXPECT_LE(connection.endpoint_error, settings.tolerance);

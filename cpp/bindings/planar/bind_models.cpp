@@ -117,12 +117,12 @@ void bind_models(py::module_& m) {
           },
           py::arg("theta"), "d(hands)/d(theta) with the base fixed, shape (4, n_joints): rows left x, y, right x, y.");
 
-  py::class_<BracketGeometry>(m, "BracketGeometry", "The ZPM's first brackets at a shape.")
-      .def_readonly("missing", &BracketGeometry::missing, "Rank of the selected rows: directions the ZPM lacks.")
-      .def_readonly("rank", &BracketGeometry::rank, "Rank of the brackets' vertical parts.")
-      .def_readonly("basis", &BracketGeometry::basis, "Orthonormal ZPM basis N (n, k).")
-      .def_readonly("vertical", &BracketGeometry::vertical, "F (n, k (k - 1) / 2), pairs (0,1), (0,2), ...")
-      .def_readonly("singular_values", &BracketGeometry::singular_values, "Of F, descending.");
+  py::class_<BracketCurvature>(m, "BracketCurvature", "The ZPM's first brackets at a shape.")
+      .def_readonly("missing", &BracketCurvature::missing, "Rank of the selected rows: directions the ZPM lacks.")
+      .def_readonly("rank", &BracketCurvature::rank, "Rank of the brackets' vertical parts.")
+      .def_readonly("basis", &BracketCurvature::basis, "Orthonormal ZPM basis N (n, k).")
+      .def_readonly("vertical", &BracketCurvature::vertical, "F (n, k (k - 1) / 2), pairs (0,1), (0,2), ...")
+      .def_readonly("singular_values", &BracketCurvature::singular_values, "Of F, descending.");
   py::class_<ZpmDistance>(m, "ZpmDistance", "A sub-Riemannian distance estimate.")
       .def_readonly("horizontal", &ZpmDistance::horizontal, "``|N N^T (b - a)|`` (rad).")
       .def_readonly("vertical", &ZpmDistance::vertical, "``|S+ S (b - a)|`` (rad).")
@@ -182,10 +182,10 @@ void bind_models(py::module_& m) {
           py::arg("theta"), py::arg("delta"), py::arg("rank_tolerance"),
           "Orthogonal projection of delta onto the ZPM at theta, shape (n_joints,).")
       .def(
-          "bracket_geometry",
+          "bracket_curvature",
           [](const PerturbationMap& map, const py::handle& q_in, double rank_tolerance) {
             const DoubleArray q = as_double_array(q_in, "theta");
-            return bracket_geometry(map, vector_arg(q, "theta", map.n_joints()), rank_tolerance);
+            return bracket_curvature(map, vector_arg(q, "theta", map.n_joints()), rank_tolerance);
           },
           py::arg("theta"), py::arg("rank_tolerance"), "The ZPM's first brackets at theta (zpm/manifold/brackets.hpp).")
       .def(

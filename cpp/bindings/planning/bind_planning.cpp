@@ -43,18 +43,18 @@ void bind_planning(py::module_& m) {
   m.def("check_planner_parameters", &check_planner_parameters, py::arg("planner"), py::arg("params"),
         "Check parameter values (as text) as plan_once would, without planning; ValueError names the first bad one.");
 
-  py::class_<PlanOutcome>(m, "PlanOutcome", "One planning attempt's result.")
-      .def_readonly("solved", &PlanOutcome::solved, "Whether a start shape was joined to the goal shape.")
-      .def_readonly("status", &PlanOutcome::status, "OMPL's status, or why a solution was refused.")
-      .def_readonly("refused", &PlanOutcome::refused, "Whether the planner refused the problem (no retry can help).")
-      .def_readonly("path", &PlanOutcome::path, "(k, n_joints) from starts[start_index] to the goal.")
-      .def_readonly("start_index", &PlanOutcome::start_index, "Row of starts the path begins at, -1 if unsolved.")
-      .def_readonly("zpm_entry", &PlanOutcome::zpm_entry, "path[zpm_entry:] lies on the ZPM.")
-      .def_readonly("exact", &PlanOutcome::exact, "ZPM-RRT's path lies on the ZPM throughout.")
-      .def_readonly("smoothing_reduction", &PlanOutcome::smoothing_reduction, "Arc (rad) smoothing removed.")
-      .def_readonly("planning_time", &PlanOutcome::planning_time, "Seconds in the planner.")
-      .def_readonly("tree_size", &PlanOutcome::tree_size, "Vertices in the planner's trees.")
-      .def_readonly("params", &PlanOutcome::params, "Every planner parameter as used.");
+  py::class_<PlanResult>(m, "PlanResult", "One planning attempt's result.")
+      .def_readonly("solved", &PlanResult::solved, "Whether a start shape was joined to the goal shape.")
+      .def_readonly("status", &PlanResult::status, "OMPL's status, or why a solution was refused.")
+      .def_readonly("refused", &PlanResult::refused, "Whether the planner refused the problem (no retry can help).")
+      .def_readonly("path", &PlanResult::path, "(k, n_joints) from starts[start_index] to the goal.")
+      .def_readonly("start_index", &PlanResult::start_index, "Row of starts the path begins at, -1 if unsolved.")
+      .def_readonly("zpm_entry", &PlanResult::zpm_entry, "path[zpm_entry:] lies on the ZPM.")
+      .def_readonly("exact", &PlanResult::exact, "ZPM-RRT's path lies on the ZPM throughout.")
+      .def_readonly("smoothing_reduction", &PlanResult::smoothing_reduction, "Arc (rad) smoothing removed.")
+      .def_readonly("planning_time", &PlanResult::planning_time, "Seconds in the planner.")
+      .def_readonly("tree_size", &PlanResult::tree_size, "Vertices in the planner's trees.")
+      .def_readonly("params", &PlanResult::params, "Every planner parameter as used.");
   m.def(
       "plan_once",
       [](MapPtr model, WorldPtr world, const Eigen::VectorXd& goal, const RowMatrix& starts,
@@ -74,7 +74,7 @@ void bind_planning(py::module_& m) {
           return interrupted;
         };
         PlanRequest request{model, world, goal, starts, planner, params, seed, time_limit, 0.0, interrupt};
-        PlanOutcome outcome;
+        PlanResult outcome;
         {
           py::gil_scoped_release release;
           outcome = plan_once(request);
@@ -105,15 +105,15 @@ void bind_planning(py::module_& m) {
       py::arg("model"), py::arg("world").none(true), py::arg("start"), py::arg("target"), py::arg("dt"), py::arg("max_arc"),
       py::arg("tolerance"), "Steers start towards target along the ZPM; world may be None.");
 
-  py::class_<Connection>(m, "Connection", "An exact ZPM connection's result.")
+  py::class_<ZpmConnection>(m, "ZpmConnection", "An exact ZPM connection's result.")
       .def_property_readonly(
-          "status", [](const Connection& c) { return std::string(to_string(c.status)); }, "Why it stopped.")
-      .def_property_readonly("connected", &Connection::connected, "On b within tolerance and valid throughout.")
-      .def_readonly("path", &Connection::path, "(k, n_joints) from a; the last row within endpoint_error of b.")
-      .def_readonly("arc_length", &Connection::arc_length, "Arc length of path (rad).")
-      .def_readonly("endpoint_error", &Connection::endpoint_error, "``|last row - b|`` of the best curve (rad).")
-      .def_readonly("iterations", &Connection::iterations, "Levenberg-Marquardt iterations over all guesses.")
-      .def_readonly("guesses", &Connection::guesses, "Initial guesses tried.");
+          "status", [](const ZpmConnection& c) { return std::string(to_string(c.status)); }, "Why it stopped.")
+      .def_property_readonly("connected", &ZpmConnection::connected, "On b within tolerance and valid throughout.")
+      .def_readonly("path", &ZpmConnection::path, "(k, n_joints) from a; the last row within endpoint_error of b.")
+      .def_readonly("arc_length", &ZpmConnection::arc_length, "Arc length of path (rad).")
+      .def_readonly("endpoint_error", &ZpmConnection::endpoint_error, "``|last row - b|`` of the best curve (rad).")
+      .def_readonly("iterations", &ZpmConnection::iterations, "Levenberg-Marquardt iterations over all guesses.")
+      .def_readonly("guesses", &ZpmConnection::guesses, "Initial guesses tried.");
   // The connector's settings, with their defaults, ranges and meanings from the core.
   py::class_<ConnectorSettings> settings(m, "ConnectorSettings",
                                          "Settings of the exact ZPM connector (zpm/manifold/zpm_connector.hpp).");

@@ -22,7 +22,7 @@ constexpr double kBracketRankTolerance = 1e-6;
 constexpr double kReachedTolerance = 1e-6;
 
 struct Brackets {
-  BracketGeometry geometry;
+  BracketCurvature geometry;
   Eigen::MatrixXd s_pinv;  // S+, n x r
 };
 
@@ -34,7 +34,7 @@ Brackets brackets_at(const PerturbationMap& map, const Eigen::VectorXd& q, doubl
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(s, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Eigen::VectorXd& sigma = svd.singularValues();
   Brackets out;
-  BracketGeometry& g = out.geometry;
+  BracketCurvature& g = out.geometry;
   g.missing = sigma(0) > 0.0 ? static_cast<int>((sigma.array() > rank_tolerance * sigma(0)).count()) : 0;
   out.s_pinv = svd.matrixV().leftCols(g.missing) * sigma.head(g.missing).cwiseInverse().asDiagonal() *
                svd.matrixU().leftCols(g.missing).transpose();
@@ -61,11 +61,11 @@ Brackets brackets_at(const PerturbationMap& map, const Eigen::VectorXd& q, doubl
 
 }  // namespace
 
-BracketGeometry bracket_geometry(const PerturbationMap& map, const Eigen::Ref<const Eigen::VectorXd>& q,
+BracketCurvature bracket_curvature(const PerturbationMap& map, const Eigen::Ref<const Eigen::VectorXd>& q,
                                  double rank_tolerance) {
   require_size("q", q.size(), map.n_joints());
   require_finite("q", q);
-  BracketGeometry g = brackets_at(map, q, rank_tolerance).geometry;
+  BracketCurvature g = brackets_at(map, q, rank_tolerance).geometry;
   if (g.vertical.cols() > 0) {  // not in brackets_at: zpm_distance needs no rank
     g.singular_values = Eigen::JacobiSVD<Eigen::MatrixXd>(g.vertical).singularValues();
     g.rank = g.singular_values(0) > 0.0
@@ -82,7 +82,7 @@ ZpmDistance zpm_distance(const PerturbationMap& map, const Eigen::Ref<const Eige
   require_size("b", b.size(), map.n_joints());
   require_finite("b", b);
   const Brackets at = brackets_at(map, 0.5 * (a + b), rank_tolerance);
-  const BracketGeometry& g = at.geometry;
+  const BracketCurvature& g = at.geometry;
   const Eigen::VectorXd gap = b - a;
   ZpmDistance out;
   out.horizontal = (g.basis.transpose() * gap).norm();

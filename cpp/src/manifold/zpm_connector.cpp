@@ -241,13 +241,13 @@ bool ZpmConnector::valid(const MotionCheck& motion_valid) {
   return true;
 }
 
-Connection ZpmConnector::connect(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const MotionCheck& motion_valid,
+ZpmConnection ZpmConnector::connect(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const MotionCheck& motion_valid,
                                  const std::function<bool()>& stop, double max_arc) {
   if (a.size() != n_ || !a.allFinite()) throw std::invalid_argument("a must have n_joints finite entries");
   if (b.size() != n_ || !b.allFinite()) throw std::invalid_argument("b must have n_joints finite entries");
   if (std::isnan(max_arc)) throw std::invalid_argument("max_arc must not be NaN");
   const double longest_arc = std::min(max_arc, settings_.max_arc);
-  Connection out;
+  ZpmConnection out;
   bool invalid = false, too_long = false, every_step_failed = true, interrupted = false;
   out.endpoint_error = std::numeric_limits<double>::infinity();
   for (int guess = 0; guess < settings_.guesses; ++guess) {

@@ -120,7 +120,7 @@ void check_planner_parameters(const std::string& planner, const std::map<std::st
   for (const auto& [name, value] : params) set_parameter(instance->params(), name, value);
 }
 
-PlanOutcome plan_once(const PlanRequest& request) {
+PlanResult plan_once(const PlanRequest& request) {
   if (!request.model) throw std::invalid_argument("model must not be null");
   if (!request.world) throw std::invalid_argument("world must not be null");
   const int n = request.world->n_joints();
@@ -146,7 +146,7 @@ PlanOutcome plan_once(const PlanRequest& request) {
   if (request.interrupt) ptc = ob::plannerOrTerminationCondition(ptc, ob::PlannerTerminationCondition(request.interrupt));
   const auto begin = std::chrono::steady_clock::now();
   const ob::PlannerStatus status = planner->solve(ptc);
-  PlanOutcome outcome;
+  PlanResult outcome;
   outcome.planning_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   outcome.status = status.asString();
   // OMPL's start is our goal shape and its goal states our start shapes.

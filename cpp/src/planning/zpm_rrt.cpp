@@ -228,7 +228,7 @@ bool ZPMRRT::joinTrees(Motion* motion, bool in_main_tree, const ob::PlannerTermi
     Motion* main = in_main_tree ? motion : near[k];
     Motion* goal_side = in_main_tree ? near[k] : motion;
     ++join_attempts_;
-    Connection connection =
+    ZpmConnection connection =
         connector_->connect(as_vector(main->state, n), as_vector(goal_side->state, n), motion_valid_,
                             [&ptc] { return ptc.eval(); });
     if (connection.connected()) {
@@ -256,7 +256,7 @@ ZPMRRT::Motion* ZPMRRT::bridgeTowards(Motion* from, const Eigen::VectorXd& targe
   const double fraction = gap > connect_gap_ ? connect_gap_ / gap : 1.0;
   as_vector(scratch_to_, n) = here + fraction * (target - here);
   if (!si_->isValid(scratch_to_)) return nullptr;
-  Connection connection =
+  ZpmConnection connection =
       connector_->connect(here, as_vector(scratch_to_, n), motion_valid_, [&ptc] { return ptc.eval(); });
   if (!connection.connected()) return nullptr;
   // The vertex is the curve's own end (within 1e-10 rad of the point aimed

@@ -53,7 +53,7 @@ class Smoother {
     double old_length = 0.0;
     for (std::size_t k = i; k < j; ++k) old_length += polyline_length(path.vertices[k], path.arcs[k], path.vertices[k + 1]);
     if (refused(path.vertices[i], path.vertices[j])) return false;
-    const Connection connection =
+    const ZpmConnection connection =
         connector_.connect(path.vertices[i], path.vertices[j], motion_valid_, stop_, old_length);
     if (!connection.connected() || connection.arc_length >= old_length) {
       // Not tried again in a later pass: the stretch between the same two

@@ -18,7 +18,7 @@
 
 namespace zpm {
 
-struct BracketGeometry {
+struct BracketCurvature {
   int missing = 0;                  // rank of S(q): the directions the ZPM lacks at q
   int rank = 0;                     // of the brackets' vertical parts: how many of those they reach
   Eigen::MatrixXd basis;            // N, n x k, orthonormal
@@ -28,7 +28,7 @@ struct BracketGeometry {
 
 // The brackets at q; dS by fourth-order central differences of the map's rows.
 // Throws std::invalid_argument naming q unless it has n_joints finite entries.
-BracketGeometry bracket_geometry(const PerturbationMap& map, const Eigen::Ref<const Eigen::VectorXd>& q,
+BracketCurvature bracket_curvature(const PerturbationMap& map, const Eigen::Ref<const Eigen::VectorXd>& q,
                                  double rank_tolerance = kDefaultRankTolerance);
 
 // A sub-Riemannian distance estimate between shapes a and b, from the brackets

@@ -95,7 +95,7 @@ enum class ConnectionStatus {
 
 const char* to_string(ConnectionStatus status);
 
-struct Connection {
+struct ZpmConnection {
   ConnectionStatus status = ConnectionStatus::kNotConverged;
   RowMatrix path;               // (steps + 1) x n from a (steps as refined); the last row within endpoint_error of b
   double arc_length = 0.0;      // rad, of path
@@ -122,7 +122,7 @@ class ZpmConnector {
   // connection shorter than a path it has (a smoothing shortcut) does not
   // pay for refining one that is not. Throws std::invalid_argument if a or b
   // do not have n_joints finite entries.
-  Connection connect(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const MotionCheck& motion_valid,
+  ZpmConnection connect(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const MotionCheck& motion_valid,
                      const std::function<bool()>& stop = {},
                      double max_arc = std::numeric_limits<double>::infinity());
 

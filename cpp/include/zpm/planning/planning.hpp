@@ -31,7 +31,7 @@ struct PlanRequest {
   std::function<bool()> interrupt;            // polled by the planner; true stops it
 };
 
-struct PlanOutcome {
+struct PlanResult {
   bool solved = false;
   std::string status;       // OMPL's status ("Exact solution", "Timeout", ...), or why a solution was refused
   bool refused = false;     // the planner refused the problem (no usable goal or start shape): no retry can help
@@ -67,6 +67,6 @@ void check_planner_parameters(const std::string& planner, const std::map<std::st
 // world, a model and world of different joint counts, goal or starts of the wrong
 // size or not finite, an unknown planner, an unknown parameter or one out of
 // its declared range, a time_limit that is not positive or a negative resolution.
-PlanOutcome plan_once(const PlanRequest& request);
+PlanResult plan_once(const PlanRequest& request);
 
 }  // namespace zpm
