@@ -67,11 +67,11 @@ add_library(zpm_core STATIC
   cpp/src/planar/base_integration.cpp
   cpp/src/planar/chain.cpp
   cpp/src/planar/collision_world.cpp
-  cpp/src/planar/connection.cpp
+  cpp/src/planar/perturbation_model.cpp
   cpp/src/planar/scenario.cpp
   cpp/src/spatial/collision_shape.cpp
   cpp/src/spatial/spatial_collision_world.cpp
-  cpp/src/spatial/spatial_connection.cpp
+  cpp/src/spatial/spatial_model.cpp
   cpp/src/spatial/spatial_tree.cpp
   cpp/src/spatial/urdf_robot.cpp
   cpp/src/manifold/brackets.cpp
@@ -134,10 +134,10 @@ if(ZPM_BUILD_TESTS)
     tests/cpp/test_se3.cpp
     tests/cpp/test_spatial_tree.cpp
     tests/cpp/test_spatial_planning.cpp
-    tests/cpp/test_spatial_connection.cpp
+    tests/cpp/test_spatial_model.cpp
     tests/cpp/test_spatial_collision.cpp
     tests/cpp/test_chain.cpp
-    tests/cpp/test_connection.cpp
+    tests/cpp/test_perturbation_model.cpp
     tests/cpp/test_null_space.cpp
     tests/cpp/test_base_integration.cpp
     tests/cpp/test_collision_world.cpp

@@ -116,7 +116,7 @@ sanitize: $(VENV)/.deps
 	  PYTHONPATH=build/sanitize/python $(PY) tests/sanitize_smoke.py
 
 # ThreadSanitizer: the C++ thread tests (several threads planning on shared
-# models and worlds, a callback connection), then tests/tsan_smoke.py, the
+# models and worlds, a callback model), then tests/tsan_smoke.py, the
 # same through the bindings (a CustomChain's Python callback, the spatial
 # bindings), against a TSan-built zpm._core with libtsan preloaded.
 tsan: $(VENV)/.test-deps

@@ -34,10 +34,10 @@
 #include "zpm/math/null_space.hpp"
 #include "zpm/planar/base_integration.hpp"
 #include "zpm/planar/collision_world.hpp"
-#include "zpm/planar/connection.hpp"
+#include "zpm/planar/perturbation_model.hpp"
 #include "zpm/planar/scenario.hpp"
 #include "zpm/planning/planning.hpp"
-#include "zpm/spatial/spatial_connection.hpp"
+#include "zpm/spatial/spatial_model.hpp"
 #include "zpm/spatial/urdf_robot.hpp"
 
 namespace {
@@ -54,8 +54,8 @@ Eigen::VectorXd test_shape(int n_joints) {
 }
 
 std::shared_ptr<const PerturbationModel> viscous(int n_links) {
-  return std::make_shared<MetricConnection>(
-      viscous_connection(Chain(n_links, (n_links - 1) / 2, 1.0 / n_links), 10.0, kAllComponents));
+  return std::make_shared<MetricModel>(
+      viscous_model(Chain(n_links, (n_links - 1) / 2, 1.0 / n_links), 10.0, kAllComponents));
 }
 
 void BM_PerturbationMapViscous(benchmark::State& state) {
@@ -71,7 +71,7 @@ void BM_PerturbationMapViscous(benchmark::State& state) {
 
 void BM_PerturbationMapFreeFloating(benchmark::State& state) {
   const int n_links = static_cast<int>(state.range(0));
-  const auto model = mechanical_connection(Chain(n_links, (n_links - 1) / 2, 1.0 / n_links), 1.0, 5.0, 0.1,
+  const auto model = mechanical_model(Chain(n_links, (n_links - 1) / 2, 1.0 / n_links), 1.0, 5.0, 0.1,
                                            kAllComponents);
   const Eigen::VectorXd theta = test_shape(n_links - 1);
   ChainState scratch(model.chain());
@@ -162,7 +162,7 @@ Eigen::VectorXd arm_shape(int n) { return 0.5 * Eigen::VectorXd::LinSpaced(n, 0.
 
 // The whole 6 x n P(q) (Pinocchio's computeCentroidalMap does the like).
 void BM_ArmPerturbationMap(benchmark::State& state, const std::string& path) {
-  const SpatialConnection model = spatial_zero_momentum(urdf_tree(path));
+  const SpatialModel model = spatial_zero_momentum(urdf_tree(path));
   const Eigen::VectorXd q = arm_shape(model.n_joints());
   SpatialTreeData data(model.tree());
   Eigen::Matrix<double, 6, Eigen::Dynamic> p(6, model.n_joints());
@@ -175,7 +175,7 @@ void BM_ArmPerturbationMap(benchmark::State& state, const std::string& path) {
 // One fourth-order zero-perturbation step of 0.05 rad keeping the attitude
 // (the arm's planning map), walking from a fixed shape, reset every 20 steps.
 void BM_ArmZpmStep(benchmark::State& state, const std::string& path) {
-  const auto model = std::make_shared<SpatialConnection>(spatial_zero_momentum(urdf_tree(path), kRotation));
+  const auto model = std::make_shared<SpatialModel>(spatial_zero_momentum(urdf_tree(path), kRotation));
   const int n = model->n_joints();
   const SteeringSettings settings;
   ZeroPerturbationStep step(model, settings.max_iterations, settings.residual_tolerance, settings.rank_tolerance);

@@ -1,6 +1,6 @@
 """Threads through the Python bindings, run against a ThreadSanitizer build of zpm._core by `make tsan`.
 
-Several threads at once: planning on one scene (both connections, and RRT), a CustomChain whose Python
+Several threads at once: planning on one scene (both models, and RRT), a CustomChain whose Python
 callback the core calls from each steering thread, queries of shared planar and spatial worlds, and the
 spatial bindings (maps, body poses, base integration). Every thread's answers must equal one thread's;
 ThreadSanitizer, preloaded, halts on any data race it sees.

@@ -87,7 +87,7 @@ inline Eigen::Map<RowMatrix> as_rows(DoubleArray& a, Eigen::Index rows, Eigen::I
 
 // A map of shapes: map(shape, out) writes rows x n for one shape (n,), given
 // as argument `name`; a batch (k, n) gives (k, rows, n) in one loop without
-// the GIL (a callback connection takes it back).
+// the GIL (a callback model takes it back).
 template <class Map>
 DoubleArray map_shapes(const DoubleArray& q, const char* name, Eigen::Index rows, Eigen::Index n, Map&& map) {
   if (q.ndim() != 2) {

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BracketCurvature', 'Chain', 'CollisionShape', 'CollisionWorld', 'ConnectorSettings', 'DEFAULT_RANK_TOLERANCE', 'JointLimits', 'PLANNERS', 'PerturbationMap', 'PerturbationModel', 'PlanResult', 'PlannerParameter', 'Scenario', 'ShapeValidity', 'SpatialCollisionWorld', 'SpatialConnection', 'SpatialTree', 'SteeredPath', 'UrdfRobot', 'ZpmConnection', 'ZpmDistance', 'callback_connection', 'check_planner_parameters', 'connect', 'integrate_base', 'load_emplacement', 'load_stl', 'load_urdf', 'mechanical_connection', 'plan_once', 'planner_parameters', 'spatial_viscous_rods', 'spatial_zero_momentum', 'steer', 'u_shapes', 'viscous_connection', 'with_base_body']
+__all__: list[str] = ['BracketCurvature', 'Chain', 'CollisionShape', 'CollisionWorld', 'ConnectorSettings', 'DEFAULT_RANK_TOLERANCE', 'JointLimits', 'PLANNERS', 'PerturbationMap', 'PerturbationModel', 'PlanResult', 'PlannerParameter', 'Scenario', 'ShapeValidity', 'SpatialCollisionWorld', 'SpatialModel', 'SpatialTree', 'SteeredPath', 'UrdfRobot', 'ZpmConnection', 'ZpmDistance', 'callback_model', 'check_planner_parameters', 'connect', 'integrate_base', 'load_emplacement', 'load_stl', 'load_urdf', 'mechanical_model', 'plan_once', 'planner_parameters', 'spatial_viscous_rods', 'spatial_zero_momentum', 'steer', 'u_shapes', 'viscous_model', 'with_base_body']
 class Chain:
     """
     A planar serial chain: n_links links of equal length, the base frame on base_link.
@@ -176,7 +176,7 @@ class PerturbationModel(PerturbationMap):
     @property
     def parameters(self) -> dict[str, float]:
         """
-        The physical constants a metric connection was built from, by name (empty otherwise).
+        The physical constants a metric model was built from, by name (empty otherwise).
         """
 class ShapeValidity:
     """
@@ -631,7 +631,7 @@ class SpatialTree:
         """
         (n_joints, 4, 4) pose of each joint's frame in its parent body's frame at q = 0.
         """
-class SpatialConnection(PerturbationMap):
+class SpatialModel(PerturbationMap):
     """
     A tree's perturbation map (zero momentum or drag) as a PerturbationMap, for planning.
     """
@@ -720,7 +720,7 @@ class SpatialCollisionWorld(ShapeValidity):
         """
         Pairs of robot shapes checked against each other (indices into robot_shapes).
         """
-def callback_connection(chain: Chain, function: collections.abc.Callable, components: typing.SupportsInt | typing.SupportsIndex) -> PerturbationModel:
+def callback_model(chain: Chain, function: collections.abc.Callable, components: typing.SupportsInt | typing.SupportsIndex) -> PerturbationModel:
     """
     A map given as a Python callable theta -> (3, n_joints) array, called with the GIL.
     """
@@ -748,7 +748,7 @@ def load_urdf(path: str, base_link: str, joints: collections.abc.Sequence[str], 
     """
     Read a URDF file into a floating-base SpatialTree (see zpm/spatial/urdf_robot.hpp).
     """
-def mechanical_connection(chain: Chain, link_mass: typing.SupportsFloat | typing.SupportsIndex, base_mass: typing.SupportsFloat | typing.SupportsIndex, base_inertia: typing.SupportsFloat | typing.SupportsIndex, components: typing.SupportsInt | typing.SupportsIndex) -> PerturbationModel:
+def mechanical_model(chain: Chain, link_mass: typing.SupportsFloat | typing.SupportsIndex, base_mass: typing.SupportsFloat | typing.SupportsIndex, base_inertia: typing.SupportsFloat | typing.SupportsIndex, components: typing.SupportsInt | typing.SupportsIndex) -> PerturbationModel:
     """
     Zero total momentum of uniform rods, M = diag(m, m, m l^2 / 12); the base link's own mass and inertia.
     """
@@ -760,11 +760,11 @@ def planner_parameters(planner: str) -> list[PlannerParameter]:
     """
     The parameters the planner declares, with defaults and ranges.
     """
-def spatial_viscous_rods(tree: SpatialTree, lengths: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], drag_ratio: typing.SupportsFloat | typing.SupportsIndex, radius: typing.SupportsFloat | typing.SupportsIndex, components: typing.SupportsInt | typing.SupportsIndex) -> SpatialConnection:
+def spatial_viscous_rods(tree: SpatialTree, lengths: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], drag_ratio: typing.SupportsFloat | typing.SupportsIndex, radius: typing.SupportsFloat | typing.SupportsIndex, components: typing.SupportsInt | typing.SupportsIndex) -> SpatialModel:
     """
-    Resistive-force theory for bodies that are rods along their x axes (see zpm/spatial/spatial_connection.hpp).
+    Resistive-force theory for bodies that are rods along their x axes (see zpm/spatial/spatial_model.hpp).
     """
-def spatial_zero_momentum(tree: SpatialTree, components: typing.SupportsInt | typing.SupportsIndex) -> SpatialConnection:
+def spatial_zero_momentum(tree: SpatialTree, components: typing.SupportsInt | typing.SupportsIndex) -> SpatialModel:
     """
     Zero total momentum; components: bit mask over (v_x, v_y, v_z, omega_x, omega_y, omega_z), 1 .. 63.
     """
@@ -776,7 +776,7 @@ def u_shapes(chain: Chain) -> typing.Annotated[numpy.typing.NDArray[numpy.float6
     """
     The generalized U-shapes of the chain, one per row.
     """
-def viscous_connection(chain: Chain, drag_ratio: typing.SupportsFloat | typing.SupportsIndex, components: typing.SupportsInt | typing.SupportsIndex) -> PerturbationModel:
+def viscous_model(chain: Chain, drag_ratio: typing.SupportsFloat | typing.SupportsIndex, components: typing.SupportsInt | typing.SupportsIndex) -> PerturbationModel:
     """
     Resistive-force theory for slender links, drag ratio k: M = diag(l, k l, k l^3 / 12).
     """

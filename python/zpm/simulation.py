@@ -63,7 +63,7 @@ class Fluid:
     fluid acts on it with the chain's resistive-force drag,
     ``-c diag(l, k l, k l^3 / 12)`` times the link's body velocity at its
     centre (along, across, turning), ``c = drag_coefficient`` and ``k`` the
-    chain's drag ratio: zpm's viscous connection, which holds where the
+    chain's drag ratio: zpm's viscous model, which holds where the
     links' inertia vanishes. The Reynolds-like number of an execution
     (:meth:`reynolds`) weighs that inertia against the drag.
     """

@@ -2,7 +2,7 @@
 
 :func:`time_parametrize` times a geometric path with TOPP-RA (the ``toppra``
 package): time-optimal under per-joint velocity and acceleration limits,
-from rest to rest. Both connections zpm models make the base's velocity
+from rest to rest. Both models zpm models make the base's velocity
 linear in the joint rates, so a zero-perturbation path stays one under any
 timing; what a timing must not do is leave the path. TOPP-RA needs a path
 that is twice differentiable, so the trajectory follows a cubic spline

@@ -3,7 +3,7 @@
 
 #include <Eigen/Core>
 
-#include "zpm/planar/connection.hpp"
+#include "zpm/planar/perturbation_model.hpp"
 #include "zpm/planar/scenario.hpp"
 #include "zpm/planning/planning.hpp"
 

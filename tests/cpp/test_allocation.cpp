@@ -10,7 +10,7 @@
 #include "zpm/manifold/zpm_steering.hpp"
 #include "zpm/math/null_space.hpp"
 #include "zpm/planar/collision_world.hpp"
-#include "zpm/planar/connection.hpp"
+#include "zpm/planar/perturbation_model.hpp"
 #include "zpm/planar/scenario.hpp"
 
 namespace {

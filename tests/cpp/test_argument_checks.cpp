@@ -11,7 +11,7 @@
 #include "zpm/planar/base_integration.hpp"
 #include "zpm/planar/chain.hpp"
 #include "zpm/planar/collision_world.hpp"
-#include "zpm/planar/connection.hpp"
+#include "zpm/planar/perturbation_model.hpp"
 #include "zpm/planar/scenario.hpp"
 
 namespace {

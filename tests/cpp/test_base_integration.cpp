@@ -22,7 +22,7 @@ RowMatrix three_shape_path() {
 }  // namespace
 
 TEST(BaseIntegration, ReversedPathUndoesTheMotion) {
-  const auto model = viscous_connection(Chain(13, 6, 1.0 / 13), 10.0, kAllComponents);
+  const auto model = viscous_model(Chain(13, 6, 1.0 / 13), 10.0, kAllComponents);
   const RowMatrix path = three_shape_path();
   RowMatrix there_and_back(5, 12);
   there_and_back << path, path.row(1), path.row(0);
@@ -65,7 +65,7 @@ Eigen::Vector3d world_frame_rk4(const PerturbationModel& model, const RowMatrix&
 // Fourth-order convergence to the independent reference: a self-convergence
 // test would also pass for an integrator converging to a wrong pose.
 TEST(BaseIntegration, FourthOrder) {
-  const auto model = viscous_connection(Chain(13, 6, 1.0 / 13), 10.0, kAllComponents);
+  const auto model = viscous_model(Chain(13, 6, 1.0 / 13), 10.0, kAllComponents);
   const RowMatrix path = three_shape_path();
   const Eigen::Vector3d reference = world_frame_rk4(model, path);
   EXPECT_LT((Eigen::Vector3d(integrate_base(model, path, Pose2::Zero(), 1e-3).row(2)) - reference).norm(), 1e-11);

@@ -5,7 +5,7 @@
 
 #include "helpers.hpp"
 #include "zpm/math/null_space.hpp"
-#include "zpm/planar/connection.hpp"
+#include "zpm/planar/perturbation_model.hpp"
 
 using namespace zpm;
 
@@ -15,7 +15,7 @@ const auto rows_at = zpm::testing::selected_rows;
 
 TEST(NullSpace, BasisIsOrthonormalAndAnnihilatesP) {
   const Chain chain(13, 6, 1.0 / 13);
-  const auto model = viscous_connection(chain, 10.0, kAllComponents);
+  const auto model = viscous_model(chain, 10.0, kAllComponents);
   const Eigen::VectorXd theta = Eigen::VectorXd::LinSpaced(12, -1.0, 1.0).array().sin();
   Eigen::MatrixXd basis;
   const Eigen::MatrixXd s = rows_at(model, theta);
@@ -27,7 +27,7 @@ TEST(NullSpace, BasisIsOrthonormalAndAnnihilatesP) {
 
 TEST(NullSpace, ProjectorAgreesWithTheBasisAndFallsBackWhenSingular) {
   const Chain chain(9, 4, 1.0 / 9);
-  const auto model = viscous_connection(chain, 10.0, kAllComponents);
+  const auto model = viscous_model(chain, 10.0, kAllComponents);
   NullSpaceProjector projector(8);
   const Eigen::VectorXd delta = Eigen::VectorXd::LinSpaced(8, 1.0, -2.0);
   Eigen::VectorXd out(8);
@@ -44,7 +44,7 @@ TEST(NullSpace, ProjectorAgreesWithTheBasisAndFallsBackWhenSingular) {
 
 TEST(NullSpace, OrientationOnlyLeavesALargerManifold) {
   const Chain chain(7, 3, 1.0 / 7);
-  const auto model = mechanical_connection(chain, 1.0, 1.0, 1.0 / 588.0, kPsi);
+  const auto model = mechanical_model(chain, 1.0, 1.0, 1.0 / 588.0, kPsi);
   Eigen::MatrixXd basis;
   EXPECT_EQ(null_space_basis(rows_at(model, Eigen::VectorXd::Constant(6, 0.4)), kDefaultRankTolerance, basis), 1);
   EXPECT_EQ(basis.cols(), 5);

@@ -12,7 +12,7 @@
 #include "zpm/planning/planning.hpp"
 #include "zpm/spatial/collision_shape.hpp"
 #include "zpm/spatial/spatial_collision_world.hpp"
-#include "zpm/spatial/spatial_connection.hpp"
+#include "zpm/spatial/spatial_model.hpp"
 
 using namespace zpm;
 
@@ -45,7 +45,7 @@ TEST(SpatialPlanning, ExactPlansKeepTheBasesAttitude) {
   const int n = 10;
   const auto tree = rod_chain(n);
   PlanRequest request;
-  const auto model = std::make_shared<SpatialConnection>(spatial_zero_momentum(tree, kRotation));
+  const auto model = std::make_shared<SpatialModel>(spatial_zero_momentum(tree, kRotation));
   request.model = model;
   RowMatrix limits(n, 2);
   limits.col(0).setConstant(-3.0);
@@ -91,7 +91,7 @@ TEST(SpatialPlanning, ComponentMasksAreChecked) {
   EXPECT_THROW(spatial_viscous_rods(tree, {1.0, 1.0, 1.0, 1.0}, 0.0, 0.01), std::invalid_argument);
   std::vector<Matrix6> asymmetric(4, Matrix6::Identity());
   asymmetric[2](0, 1) = 1.0;
-  EXPECT_THROW(SpatialConnection(tree, asymmetric, kRotation), std::invalid_argument);
+  EXPECT_THROW(SpatialModel(tree, asymmetric, kRotation), std::invalid_argument);
 }
 
 // Among obstacles: spheres placed where the links pass halfway along the
@@ -149,7 +149,7 @@ TEST(SpatialPlanning, ExactPlansAmongObstaclesAreValidAndKeepTheAttitude) {
   ASSERT_FALSE(world->is_motion_valid(chord_start, goal, *query)) << "the obstacles must block the straight line";
 
   PlanRequest request;
-  const auto model = std::make_shared<SpatialConnection>(spatial_zero_momentum(tree, kRotation));
+  const auto model = std::make_shared<SpatialModel>(spatial_zero_momentum(tree, kRotation));
   request.model = model;
   request.world = world;
   request.goal = goal;

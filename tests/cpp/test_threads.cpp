@@ -1,5 +1,5 @@
 // Several threads planning on one model and world, querying shared worlds,
-// and calling a callback connection: the same answers as one thread.
+// and calling a callback model: the same answers as one thread.
 // `make tsan` runs these under ThreadSanitizer, which reports any data race
 // on the way (shared scratch, lazy caches, unsynchronised statics).
 #include <gtest/gtest.h>
@@ -15,7 +15,7 @@
 #include "zpm/planning/planning.hpp"
 #include "zpm/spatial/collision_shape.hpp"
 #include "zpm/spatial/spatial_collision_world.hpp"
-#include "zpm/spatial/spatial_connection.hpp"
+#include "zpm/spatial/spatial_model.hpp"
 
 using namespace zpm;
 
@@ -82,7 +82,7 @@ PlanRequest small_request(std::shared_ptr<const PerturbationModel> model) {
 }
 
 std::shared_ptr<const PerturbationModel> swimmer7() {
-  return std::make_shared<MetricConnection>(viscous_connection(Chain(7, 3, 1.0 / 7), 10.0, kAllComponents));
+  return std::make_shared<MetricModel>(viscous_model(Chain(7, 3, 1.0 / 7), 10.0, kAllComponents));
 }
 
 // Plans request with seeds 0 .. kThreads - 1 (connection by seed) alone, then all at once: the same paths.
@@ -110,7 +110,7 @@ TEST(Threads, PlanarPlansOnASharedSceneMatchOneThread) {
 TEST(Threads, SpatialPlansAndACallbackConnectionFromSeveralThreads) {
   const int n = 6;
   const auto tree = rods(n);
-  const auto spatial = std::make_shared<SpatialConnection>(spatial_zero_momentum(tree, kRotation));
+  const auto spatial = std::make_shared<SpatialModel>(spatial_zero_momentum(tree, kRotation));
   const auto world = std::make_shared<JointLimits>(limits(n, 3.0));
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
@@ -126,7 +126,7 @@ TEST(Threads, SpatialPlansAndACallbackConnectionFromSeveralThreads) {
 
   // A user's map behind a callback, called from every planning thread at once.
   const auto metric = swimmer7();
-  const auto callback = std::make_shared<CallbackConnection>(
+  const auto callback = std::make_shared<CallbackModel>(
       metric->chain(),
       [metric](const Eigen::VectorXd& theta, Eigen::Matrix3Xd& p) { p = zpm::testing::evaluate(*metric, theta); },
       metric->components());

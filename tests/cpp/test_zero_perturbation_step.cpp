@@ -14,15 +14,15 @@
 #include "zpm/manifold/zero_perturbation_step.hpp"
 #include "zpm/manifold/zpm_connector.hpp"
 #include "zpm/math/null_space.hpp"
-#include "zpm/planar/connection.hpp"
+#include "zpm/planar/perturbation_model.hpp"
 
 namespace zpm {
 namespace {
 
 const double kGaussOffset = std::sqrt(3.0) / 6.0;
 
-std::shared_ptr<MetricConnection> swimmer() {
-  return std::make_shared<MetricConnection>(viscous_connection(Chain(13, 6, 1.0 / 13), 10.0, kAllComponents));
+std::shared_ptr<MetricModel> swimmer() {
+  return std::make_shared<MetricModel>(viscous_model(Chain(13, 6, 1.0 / 13), 10.0, kAllComponents));
 }
 
 Eigen::MatrixXd mean_rows(const PerturbationModel& model, const Eigen::VectorXd& c, const Eigen::VectorXd& d) {

@@ -21,8 +21,8 @@ namespace ob = ompl::base;
 namespace {
 
 std::shared_ptr<const zpm::PerturbationModel> swimmer(int n_links) {
-  return std::make_shared<zpm::MetricConnection>(
-      zpm::viscous_connection(zpm::Chain(n_links, (n_links - 1) / 2, 1.0 / n_links), 10.0, zpm::kAllComponents));
+  return std::make_shared<zpm::MetricModel>(
+      zpm::viscous_model(zpm::Chain(n_links, (n_links - 1) / 2, 1.0 / n_links), 10.0, zpm::kAllComponents));
 }
 
 // Pairs (a, b) with a uniform in +-1.5 rad and b a random direction `distance` away.

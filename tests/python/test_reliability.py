@@ -103,6 +103,6 @@ def test_repeated_small_plans_do_not_grow_memory():
     for seed in range(20):  # warm-up
         zpm.plan(scene, seed=seed, time_limit=2.0, connection=("exact", "hop")[seed % 2])
     before = resident_kib()
-    for seed in range(20, 100):  # both connections: exact mode grows two kinds of tree
+    for seed in range(20, 100):  # both models: exact mode grows two kinds of tree
         zpm.plan(scene, seed=seed, time_limit=2.0, connection=("exact", "hop")[seed % 2])
     assert resident_kib() <= before * 1.05 + 1024

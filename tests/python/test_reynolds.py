@@ -2,7 +2,7 @@
 
 Oracles: MuJoCo's own site Jacobians (the drag's generalized forces summed
 link by link, against the callback's vectorized sums), and zpm's kinematic
-viscous connection, which MuJoCo's full dynamics must reproduce as the links'
+viscous model, which MuJoCo's full dynamics must reproduce as the links'
 inertia vanishes (and leave, in proportion, as it grows).
 """
 
@@ -51,7 +51,7 @@ def test_reynolds_number_is_mass_times_rate_over_drag():
 
 
 def base_gap(chain, reynolds: float) -> float:
-    """MuJoCo's final base pose against zpm's viscous connection integrated along the joint path MuJoCo
+    """MuJoCo's final base pose against zpm's viscous model integrated along the joint path MuJoCo
     executed, for a 0.7 s motion at ``reynolds``."""
     rng = np.random.default_rng(0)
     q0 = rng.uniform(-0.5, 0.5, chain.n_joints)

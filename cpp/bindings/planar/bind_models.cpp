@@ -10,7 +10,7 @@
 #include "zpm/math/null_space.hpp"
 #include "zpm/planar/base_integration.hpp"
 #include "zpm/planar/chain.hpp"
-#include "zpm/planar/connection.hpp"
+#include "zpm/planar/perturbation_model.hpp"
 
 namespace zpm::bindings {
 
@@ -214,10 +214,10 @@ void bind_models(py::module_& m) {
       .def_property_readonly(
           "parameters",
           [](const Model& model) {
-            const auto* metric = dynamic_cast<const MetricConnection*>(&model);
+            const auto* metric = dynamic_cast<const MetricModel*>(&model);
             return metric ? metric->parameters() : std::map<std::string, double>{};
           },
-          "The physical constants a metric connection was built from, by name (empty otherwise).")
+          "The physical constants a metric model was built from, by name (empty otherwise).")
       .def("perturbation_map", &perturbation_map, py::arg("theta"),
            "P(theta), shape (3, n_joints), for theta of shape (n_joints,); for (k, n_joints), shape (k, 3, n_joints).")
       .def(
@@ -232,29 +232,29 @@ void bind_models(py::module_& m) {
           py::arg("theta"), "dP/dtheta as 3 x n^2: block j (columns j n .. j n + n - 1) is dP/dtheta_j.");
 
   m.def(
-      "viscous_connection",
+      "viscous_model",
       [](const Chain& chain, double drag_ratio, unsigned components) -> ModelPtr {
-        return std::make_shared<MetricConnection>(viscous_connection(chain, drag_ratio, components));
+        return std::make_shared<MetricModel>(viscous_model(chain, drag_ratio, components));
       },
       py::arg("chain"), py::arg("drag_ratio"), py::arg("components"),
       "Resistive-force theory for slender links, drag ratio k: M = diag(l, k l, k l^3 / 12).");
   m.def(
-      "mechanical_connection",
+      "mechanical_model",
       [](const Chain& chain, double link_mass, double base_mass, double base_inertia, unsigned components) -> ModelPtr {
-        return std::make_shared<MetricConnection>(
-            mechanical_connection(chain, link_mass, base_mass, base_inertia, components));
+        return std::make_shared<MetricModel>(
+            mechanical_model(chain, link_mass, base_mass, base_inertia, components));
       },
       py::arg("chain"), py::arg("link_mass"), py::arg("base_mass"), py::arg("base_inertia"), py::arg("components"),
       "Zero total momentum of uniform rods, M = diag(m, m, m l^2 / 12); the base link's own mass and inertia.");
   m.def(
-      "callback_connection",
+      "callback_model",
       [](const Chain& chain, py::function function, unsigned components) -> ModelPtr {
         // The callable may be reached from threads that released the GIL.
         auto call = [function = std::move(function)](const Eigen::VectorXd& theta, Eigen::Matrix3Xd& p) {
           py::gil_scoped_acquire gil;
           p = function(theta).cast<Eigen::Matrix3Xd>();
         };
-        return std::make_shared<CallbackConnection>(chain, std::move(call), components);
+        return std::make_shared<CallbackModel>(chain, std::move(call), components);
       },
       py::arg("chain"), py::arg("function"), py::arg("components"),
       "A map given as a Python callable theta -> (3, n_joints) array, called with the GIL.");

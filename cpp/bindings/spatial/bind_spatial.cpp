@@ -6,7 +6,7 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
-#include "zpm/spatial/spatial_connection.hpp"
+#include "zpm/spatial/spatial_model.hpp"
 #include "zpm/spatial/spatial_tree.hpp"
 #include "zpm/spatial/urdf_robot.hpp"
 
@@ -66,11 +66,11 @@ struct TreeScratch {
 };
 
 // P(q) for one shape (n,) -> (6, n), or for a batch (k, n) -> (k, 6, n).
-DoubleArray spatial_perturbation_map(const SpatialConnection& connection, const py::handle& q_in) {
+DoubleArray spatial_perturbation_map(const SpatialModel& model, const py::handle& q_in) {
   const DoubleArray q = as_double_array(q_in, "q");
-  TreeScratch& scratch = TreeScratch::for_tree(connection.tree());
-  return map_shapes(q, "q", 6, connection.n_joints(), [&](const ConstVectorMap& shape, auto& out) {
-    connection.perturbation_map(shape, *scratch.data, scratch.p);
+  TreeScratch& scratch = TreeScratch::for_tree(model.tree());
+  return map_shapes(q, "q", 6, model.n_joints(), [&](const ConstVectorMap& shape, auto& out) {
+    model.perturbation_map(shape, *scratch.data, scratch.p);
     out = scratch.p;
   });
 }
@@ -85,15 +85,15 @@ DoubleArray body_poses(const SpatialTree& tree, const py::handle& q_in) {
   return out;
 }
 
-DoubleArray integrate_base(const SpatialConnection& connection, const py::handle& path_in, const py::handle& start_in,
+DoubleArray integrate_base(const SpatialModel& model, const py::handle& path_in, const py::handle& start_in,
                       double max_step) {
   const DoubleArray path = as_double_array(path_in, "path"), start = as_double_array(start_in, "start");
-  const ConstRowMap rows = matrix_arg(path, "path", connection.n_joints(), 1);
+  const ConstRowMap rows = matrix_arg(path, "path", model.n_joints(), 1);
   const Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> g(shaped_arg(start, "start", {4, 4}));
   std::vector<Pose3> poses;
   {
     py::gil_scoped_release release;
-    poses = integrate_base(connection, rows, {g.topLeftCorner<3, 3>(), g.topRightCorner<3, 1>()}, max_step);
+    poses = integrate_base(model, rows, {g.topLeftCorner<3, 3>(), g.topRightCorner<3, 1>()}, max_step);
   }
   DoubleArray out = new_array({static_cast<py::ssize_t>(poses.size()), 4, 4});
   for (std::size_t k = 0; k < poses.size(); ++k)
@@ -164,18 +164,18 @@ void bind_spatial(py::module_& m) {
           "(n_joints, 3) unit axis of each joint in its frame.")
       .def("body_poses", &body_poses, py::arg("q"), "(n_bodies, 4, 4) poses of the bodies in the base frame.");
 
-  py::class_<SpatialConnection, PerturbationMap, std::shared_ptr<SpatialConnection>>(
-      m, "SpatialConnection", "A tree's perturbation map (zero momentum or drag) as a PerturbationMap, for planning.")
-      .def_property_readonly("length_scale", &SpatialConnection::length_scale,
+  py::class_<SpatialModel, PerturbationMap, std::shared_ptr<SpatialModel>>(
+      m, "SpatialModel", "A tree's perturbation map (zero momentum or drag) as a PerturbationMap, for planning.")
+      .def_property_readonly("length_scale", &SpatialModel::length_scale,
                              "The robot's reach: the longest sum of joint offsets to the root.")
-      .def_property_readonly("parameters", &SpatialConnection::parameters, "Physical constants, by name.")
+      .def_property_readonly("parameters", &SpatialModel::parameters, "Physical constants, by name.")
       .def("perturbation_map", &spatial_perturbation_map, py::arg("q"), "P(q), (6, n), for q of shape (n,); for (k, n), shape (k, 6, n).")
       .def("integrate_base", &integrate_base, py::arg("path"), py::arg("start"), py::arg("max_step"),
            "(k, 4, 4) world poses of the base along the joint path (k, n) from start (4, 4).");
   m.def(
       "spatial_zero_momentum",
       [](const TreePtr& tree, unsigned components) {
-        return std::make_shared<SpatialConnection>(spatial_zero_momentum(tree, components));
+        return std::make_shared<SpatialModel>(spatial_zero_momentum(tree, components));
       },
       py::arg("tree"), py::arg("components"),
       "Zero total momentum; components: bit mask over (v_x, v_y, v_z, omega_x, omega_y, omega_z), 1 .. 63.");
@@ -183,10 +183,10 @@ void bind_spatial(py::module_& m) {
       "spatial_viscous_rods",
       [](const TreePtr& tree, const std::vector<double>& lengths, double drag_ratio, double radius,
          unsigned components) {
-        return std::make_shared<SpatialConnection>(spatial_viscous_rods(tree, lengths, drag_ratio, radius, components));
+        return std::make_shared<SpatialModel>(spatial_viscous_rods(tree, lengths, drag_ratio, radius, components));
       },
       py::arg("tree"), py::arg("lengths"), py::arg("drag_ratio"), py::arg("radius"), py::arg("components"),
-      "Resistive-force theory for bodies that are rods along their x axes (see zpm/spatial/spatial_connection.hpp).");
+      "Resistive-force theory for bodies that are rods along their x axes (see zpm/spatial/spatial_model.hpp).");
   m.def(
       "with_base_body",
       [](const SpatialTree& tree, double mass, const Eigen::Vector3d& com, const Eigen::Matrix3d& inertia) {

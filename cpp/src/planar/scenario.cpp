@@ -32,7 +32,7 @@ Scenario load_emplacement(const std::string& path, int n_obstacles) {
   const int n_links = robot.at("n_links");
   const Chain chain(n_links, robot.at("base_link"), 1.0 / n_links);
   const int n = chain.n_joints();
-  const auto model = std::make_shared<MetricConnection>(viscous_connection(chain, robot.at("drag_ratio"), kAllComponents));
+  const auto model = std::make_shared<MetricModel>(viscous_model(chain, robot.at("drag_ratio"), kAllComponents));
   const std::vector<double> goal_values = data.at("goal");
   require_size("goal", static_cast<Eigen::Index>(goal_values.size()), n);
   const Eigen::VectorXd goal = Eigen::Map<const Eigen::VectorXd>(goal_values.data(), n);

@@ -90,7 +90,7 @@ void forward_kinematics(const SpatialTree& tree, const Eigen::Ref<const Eigen::V
   }
 }
 
-void metric_connection_map(const SpatialTree& tree, const std::vector<Matrix6>& metrics,
+void metric_model_map(const SpatialTree& tree, const std::vector<Matrix6>& metrics,
                            const Eigen::Ref<const Eigen::VectorXd>& q, SpatialTreeData& data,
                            Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> p) {
   const int n = tree.n_joints();
@@ -115,7 +115,7 @@ void metric_connection_map(const SpatialTree& tree, const std::vector<Matrix6>& 
 
 void zero_momentum_map(const SpatialTree& tree, const Eigen::Ref<const Eigen::VectorXd>& q, SpatialTreeData& data,
                        Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> p) {
-  metric_connection_map(tree, tree.spatial_inertias(), q, data, p);
+  metric_model_map(tree, tree.spatial_inertias(), q, data, p);
 }
 
 BodyInertia combined(const BodyInertia& a, const BodyInertia& b) {

@@ -3,7 +3,7 @@
 The paper's first open question ("How viable are pfaffian constraint
 approximations for systems that do not exist exactly in high or low Reynolds
 domains?"), measured in MuJoCo. zpm plans the 13-link swimmer with the
-viscous connection, exact where inertia vanishes. Here its plans (ZPM-RRT
+viscous model, exact where inertia vanishes. Here its plans (ZPM-RRT
 exact and hop, RRT; emplacement 1-3 and the obstacle-free scene) are timed
 (:func:`zpm.time_parametrize`, joints at most :data:`JOINT_RATE` rad/s) and
 executed by computed-torque servos on links that have mass, in the fluid's
@@ -181,7 +181,7 @@ def markdown(table: list[dict], answer: dict, meta: dict, rows: list[dict]) -> s
              "(c per unit length along a link, 10 c across), at Reynolds-like numbers Re = m U / (c l) "
              f"(U = {JOINT_RATE:g} rad/s the joints' top rate, l the link length); exact plans also with the "
              "base-feedback tracker (base gain 5/s). Displacement in body lengths, rotation in rad, medians over "
-             "every scene's plans; 'kinematic' is zpm's viscous connection integrated along the executed joint "
+             "every scene's plans; 'kinematic' is zpm's viscous model integrated along the executed joint "
              "path (what the base would do without inertia), 'planned' along the timed plan.", "",
              f"- Exact plans, servos alone: the median final drift first exceeds {DRIFT:g} body lengths at Re = "
              f"{number(answer['servo']['first_above'])} (last below: {number(answer['servo']['last_below'])}).",

@@ -191,7 +191,7 @@ class ViscousChain(ChainModel):
         chain = _chain(n_links, base_link, link_length)
         mask = _component_mask(components)
         drag_ratio = as_positive(drag_ratio, "drag_ratio", MAX_PARAMETER)
-        super().__init__(_core.viscous_connection(chain, drag_ratio, mask))
+        super().__init__(_core.viscous_model(chain, drag_ratio, mask))
 
     @classmethod
     def _from_core(cls, core: _core.PerturbationModel) -> "ViscousChain":
@@ -207,7 +207,7 @@ class ViscousChain(ChainModel):
 
 
 class FreeFloatingChain(ChainModel):
-    """A free-floating chain with zero total momentum (orbital; the mechanical connection).
+    """A free-floating chain with zero total momentum (orbital; the mechanical model).
 
     Links are uniform rods of mass ``link_mass`` (inertia ``m l^2 / 12`` about
     the centre). The base link may carry its own ``base_mass`` and
@@ -234,7 +234,7 @@ class FreeFloatingChain(ChainModel):
         base_inertia = (
             base_mass * l * l / 12.0 if base_inertia is None else as_positive(base_inertia, "base_inertia", MAX_PARAMETER)
         )
-        super().__init__(_core.mechanical_connection(chain, link_mass, base_mass, base_inertia, mask))
+        super().__init__(_core.mechanical_model(chain, link_mass, base_mass, base_inertia, mask))
 
     @property
     def link_mass(self) -> float:
@@ -281,7 +281,7 @@ class CustomChain(ChainModel):
         def checked(theta: np.ndarray) -> np.ndarray:
             return as_array(perturbation_map(theta.copy()), "perturbation_map(theta)", shape)
 
-        super().__init__(_core.callback_connection(chain, checked, mask))
+        super().__init__(_core.callback_model(chain, checked, mask))
         object.__setattr__(self, "_user_map", perturbation_map)
 
     @property

@@ -17,7 +17,7 @@ from typing import Sequence
 import numpy as np
 
 from .. import _core
-from .._core import SpatialConnection, SpatialTree
+from .._core import SpatialModel, SpatialTree
 from .._validation import as_array, as_int, as_positive
 from ..integration import DEFAULT_MAX_STEP
 from ..planar.models import _component_mask
@@ -84,7 +84,7 @@ class FreeFloatingRobot(ZeroPerturbationQueries):
 
     __slots__ = ("_core", "_map", "_joint_names", "_body_names", "_collision", "_urdf_limits", "_urdf_rates")
     _core: SpatialTree
-    _map: SpatialConnection
+    _map: SpatialModel
     _joint_names: tuple[str, ...]
     _body_names: tuple[str, ...]
     _collision: tuple
@@ -105,14 +105,14 @@ class FreeFloatingRobot(ZeroPerturbationQueries):
                    body_names or [f"body_{i}" for i in range(n + 1)],
                    _core.spatial_zero_momentum(tree, _component_mask(components, SPATIAL_COMPONENTS)))
 
-    def _init(self, tree, joint_names, body_names, connection, collision=(), joint_limits=None, rate_limits=None):
+    def _init(self, tree, joint_names, body_names, model, collision=(), joint_limits=None, rate_limits=None):
         if len(joint_names) != tree.n_joints or len(body_names) != tree.n_bodies:
             raise ValueError(f"joint_names and body_names must have {tree.n_joints} and {tree.n_bodies} entries")
         object.__setattr__(self, "_collision", tuple(collision))
         object.__setattr__(self, "_urdf_limits", joint_limits)
         object.__setattr__(self, "_urdf_rates", rate_limits)
         object.__setattr__(self, "_core", tree)
-        object.__setattr__(self, "_map", connection)
+        object.__setattr__(self, "_map", model)
         object.__setattr__(self, "_joint_names", tuple(joint_names))
         object.__setattr__(self, "_body_names", tuple(body_names))
 
@@ -365,10 +365,10 @@ def _rod_tree(n: int, length: float, masses: np.ndarray, radius: float, planar: 
     return _core.SpatialTree(np.arange(n, dtype=float), placements, axes, masses, coms, inertias)
 
 
-def _rod_robot(tree, connection) -> FreeFloatingRobot:
+def _rod_robot(tree, model) -> FreeFloatingRobot:
     robot = FreeFloatingRobot.__new__(FreeFloatingRobot)
     robot._init(tree, [f"joint_{j}" for j in range(tree.n_joints)],
-                ["base"] + [f"link_{j}" for j in range(tree.n_joints)], connection)
+                ["base"] + [f"link_{j}" for j in range(tree.n_joints)], model)
     return robot
 
 

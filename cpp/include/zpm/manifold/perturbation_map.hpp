@@ -2,8 +2,8 @@
 // dimension: the rows of the perturbation map P(q) (xi_b = P(q) q_dot) that
 // count as perturbation, and a size of the base's displacement along a path.
 //
-// Planar chains (SE(2), P 3 x n, connection.hpp) and spatial trees (SE(3),
-// P 6 x n, spatial_connection.hpp) implement it; the zero-perturbation step,
+// Planar chains (SE(2), P 3 x n, perturbation_model.hpp) and spatial trees (SE(3),
+// P 6 x n, spatial_model.hpp) implement it; the zero-perturbation step,
 // steering, the connector, smoothing and ZPMRRT see nothing else, so none of
 // them knows a row count.
 #pragma once

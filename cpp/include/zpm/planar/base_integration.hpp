@@ -7,7 +7,7 @@
 #include "zpm/math/se2.hpp"
 #include "zpm/math/substeps.hpp"
 #include "zpm/math/types.hpp"
-#include "zpm/planar/connection.hpp"
+#include "zpm/planar/perturbation_model.hpp"
 
 namespace zpm {
 

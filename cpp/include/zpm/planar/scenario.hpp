@@ -8,7 +8,7 @@
 
 #include "zpm/math/types.hpp"
 #include "zpm/planar/collision_world.hpp"
-#include "zpm/planar/connection.hpp"
+#include "zpm/planar/perturbation_model.hpp"
 
 namespace zpm {
 

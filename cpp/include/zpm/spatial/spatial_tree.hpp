@@ -93,7 +93,7 @@ void forward_kinematics(const SpatialTree& tree, const Eigen::Ref<const Eigen::V
 // number of bodies). Throws std::invalid_argument if the locked metric is
 // singular at q (all mass, or all drag, on one line), or for metrics not one
 // per body.
-void metric_connection_map(const SpatialTree& tree, const std::vector<Matrix6>& metrics,
+void metric_model_map(const SpatialTree& tree, const std::vector<Matrix6>& metrics,
                            const Eigen::Ref<const Eigen::VectorXd>& q, SpatialTreeData& data,
                            Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> p);
 

@@ -22,14 +22,14 @@ enum SpatialComponent : unsigned {
   kTranslation = 7u, kRotation = 56u, kAllSpatialComponents = 63u
 };
 
-class SpatialConnection final : public PerturbationMap {
+class SpatialModel final : public PerturbationMap {
  public:
   // metrics: one symmetric positive semi-definite 6x6 per body, in its frame
-  // about its origin (see metric_connection_map); parameters: the physical
+  // about its origin (see metric_model_map); parameters: the physical
   // constants they were built from, by name. Throws std::invalid_argument for
   // a null tree, metrics not one per body or not symmetric positive
   // semi-definite, or a mask naming no row or one past the six.
-  SpatialConnection(std::shared_ptr<const SpatialTree> tree, std::vector<Matrix6> metrics, unsigned components,
+  SpatialModel(std::shared_ptr<const SpatialTree> tree, std::vector<Matrix6> metrics, unsigned components,
                     std::map<std::string, double> parameters = {});
 
   const SpatialTree& tree() const { return *tree_; }
@@ -57,10 +57,10 @@ class SpatialConnection final : public PerturbationMap {
 };
 
 // Zero total momentum: the metrics are the bodies' spatial inertias.
-SpatialConnection spatial_zero_momentum(std::shared_ptr<const SpatialTree> tree,
+SpatialModel spatial_zero_momentum(std::shared_ptr<const SpatialTree> tree,
                                         unsigned components = kAllSpatialComponents);
 
-// Resistive-force theory for slender rods, the 3D form of viscous_connection:
+// Resistive-force theory for slender rods, the 3D form of viscous_model:
 // body i is a straight rod of length lengths[i] along its x axis from its
 // origin, drag per unit length 1 along the rod and drag_ratio across it (the
 // drag coefficient cancels), so about the rod's centre the metric is
@@ -70,7 +70,7 @@ SpatialConnection spatial_zero_momentum(std::shared_ptr<const SpatialTree> tree,
 // about its line at no cost (a singular drag matrix). Throws
 // std::invalid_argument for lengths not one per body or not positive, or
 // drag_ratio or radius not positive.
-SpatialConnection spatial_viscous_rods(std::shared_ptr<const SpatialTree> tree, const std::vector<double>& lengths,
+SpatialModel spatial_viscous_rods(std::shared_ptr<const SpatialTree> tree, const std::vector<double>& lengths,
                                        double drag_ratio, double radius,
                                        unsigned components = kAllSpatialComponents);
 
@@ -79,7 +79,7 @@ SpatialConnection spatial_viscous_rods(std::shared_ptr<const SpatialTree> tree, 
 // segment cut into ceil(|delta q| / max_step) equal substeps, each a
 // fourth-order Magnus step (se3.hpp), so the error falls as max_step^4.
 // Returns the k poses.
-std::vector<Pose3> integrate_base(const SpatialConnection& connection, const Eigen::Ref<const RowMatrix>& path,
+std::vector<Pose3> integrate_base(const SpatialModel& model, const Eigen::Ref<const RowMatrix>& path,
                                   const Pose3& start, double max_step);
 
 }  // namespace zpm

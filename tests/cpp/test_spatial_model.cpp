@@ -11,7 +11,7 @@
 #include <random>
 
 #include "spatial_helpers.hpp"
-#include "zpm/spatial/spatial_connection.hpp"
+#include "zpm/spatial/spatial_model.hpp"
 
 using namespace zpm;
 using zpm::testing::body_motions;
@@ -57,13 +57,13 @@ Twist3 drag(const SpatialTree& tree, double l, double k, double radius, const Ei
 
 }  // namespace
 
-TEST(SpatialConnection, ViscousRodsBalanceTheirDrag) {
+TEST(SpatialModel, ViscousRodsBalanceTheirDrag) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const double l = 0.4, k = 2.0, radius = 0.02;
   for (int n : {1, 4, 9}) {
     const auto tree = random_rod_chain(rng, n, l);
-    const SpatialConnection viscous =
+    const SpatialModel viscous =
         spatial_viscous_rods(tree, std::vector<double>(n + 1, l), k, radius, kAllSpatialComponents);
     SpatialTreeData data(*tree);
     Eigen::Matrix<double, 6, Eigen::Dynamic> p(6, n);

@@ -1,4 +1,4 @@
-#include "zpm/spatial/spatial_connection.hpp"
+#include "zpm/spatial/spatial_model.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -31,7 +31,7 @@ void check_positive(const char* name, double value) {
 
 }  // namespace
 
-SpatialConnection::SpatialConnection(std::shared_ptr<const SpatialTree> tree, std::vector<Matrix6> metrics,
+SpatialModel::SpatialModel(std::shared_ptr<const SpatialTree> tree, std::vector<Matrix6> metrics,
                                      unsigned components, std::map<std::string, double> parameters)
     : PerturbationMap(joint_count(tree), 6, components),
       tree_(std::move(tree)),
@@ -54,16 +54,16 @@ SpatialConnection::SpatialConnection(std::shared_ptr<const SpatialTree> tree, st
   if (!(length_scale_ > 0.0)) length_scale_ = 1.0;  // joints all at the base's origin: metres
 }
 
-void SpatialConnection::perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& q, SpatialTreeData& data,
+void SpatialModel::perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& q, SpatialTreeData& data,
                                          Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> p) const {
-  metric_connection_map(*tree_, metrics_, q, data, p);
+  metric_model_map(*tree_, metrics_, q, data, p);
 }
 
-std::unique_ptr<PerturbationMap::Scratch> SpatialConnection::make_scratch() const {
+std::unique_ptr<PerturbationMap::Scratch> SpatialModel::make_scratch() const {
   return std::make_unique<TreeScratch>(*tree_);
 }
 
-void SpatialConnection::selected_rows(const Eigen::Ref<const Eigen::VectorXd>& q, Scratch& scratch,
+void SpatialModel::selected_rows(const Eigen::Ref<const Eigen::VectorXd>& q, Scratch& scratch,
                                       Eigen::Ref<Eigen::MatrixXd> rows) const {
   check_query(q, rows);
   auto& tree_scratch = static_cast<TreeScratch&>(scratch);
@@ -73,19 +73,19 @@ void SpatialConnection::selected_rows(const Eigen::Ref<const Eigen::VectorXd>& q
     if (components() & (1u << c)) rows.row(r++) = tree_scratch.p.row(c);
 }
 
-double SpatialConnection::base_displacement(const Eigen::Ref<const RowMatrix>& path) const {
+double SpatialModel::base_displacement(const Eigen::Ref<const RowMatrix>& path) const {
   // 1e-3 rad substeps of the fourth-order integrator: errors near 1e-12.
   const Pose3 moved = integrate_base(*this, path, Pose3::identity(), 1e-3).back();
   return moved.translation.norm() / length_scale_ + log(moved).tail<3>().norm();
 }
 
-SpatialConnection spatial_zero_momentum(std::shared_ptr<const SpatialTree> tree, unsigned components) {
+SpatialModel spatial_zero_momentum(std::shared_ptr<const SpatialTree> tree, unsigned components) {
   joint_count(tree);  // refuses a null tree before it is read
   std::vector<Matrix6> inertias = tree->spatial_inertias();
-  return SpatialConnection(std::move(tree), std::move(inertias), components);
+  return SpatialModel(std::move(tree), std::move(inertias), components);
 }
 
-SpatialConnection spatial_viscous_rods(std::shared_ptr<const SpatialTree> tree, const std::vector<double>& lengths,
+SpatialModel spatial_viscous_rods(std::shared_ptr<const SpatialTree> tree, const std::vector<double>& lengths,
                                        double drag_ratio, double radius, unsigned components) {
   const int bodies = joint_count(tree) + 1;
   require_size("lengths", static_cast<Eigen::Index>(lengths.size()), bodies);
@@ -102,13 +102,13 @@ SpatialConnection spatial_viscous_rods(std::shared_ptr<const SpatialTree> tree, 
     const Matrix6 to_centre = adjoint(inverse(Pose3{Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.5 * l, 0.0, 0.0)}));
     metrics.push_back(to_centre.transpose() * diagonal.asDiagonal() * to_centre);
   }
-  return SpatialConnection(std::move(tree), std::move(metrics), components,
+  return SpatialModel(std::move(tree), std::move(metrics), components,
                            {{"drag_ratio", drag_ratio}, {"radius", radius}});
 }
 
-std::vector<Pose3> integrate_base(const SpatialConnection& connection, const Eigen::Ref<const RowMatrix>& path,
+std::vector<Pose3> integrate_base(const SpatialModel& model, const Eigen::Ref<const RowMatrix>& path,
                                   const Pose3& start, double max_step) {
-  const int n = connection.n_joints();
+  const int n = model.n_joints();
   if (path.cols() != n) throw std::invalid_argument("path must have n_joints = " + std::to_string(n) + " columns");
   require_finite("path", path);
   require_finite("start", start.matrix());
@@ -117,12 +117,12 @@ std::vector<Pose3> integrate_base(const SpatialConnection& connection, const Eig
     throw std::invalid_argument("start must hold a rotation matrix");
   check_substep_total(path, max_step);
   const double node = std::sqrt(3.0) / 6.0;
-  SpatialTreeData data(connection.tree());
+  SpatialTreeData data(model.tree());
   Eigen::Matrix<double, 6, Eigen::Dynamic> p(6, n);
   Eigen::VectorXd from(n), step(n), q(n);
   auto twist = [&](double fraction) {  // the base twist per substep, at from + fraction * step
     q = from + fraction * step;
-    connection.perturbation_map(q, data, p);
+    model.perturbation_map(q, data, p);
     return Twist3(p * step);
   };
   std::vector<Pose3> poses;

@@ -46,7 +46,7 @@ class PerturbationModel : public PerturbationMap {
   Chain chain_;
 };
 
-// The connection of a chain whose links carry 3x3 metrics M_i in their body
+// The perturbation model of a chain whose links carry 3x3 metrics M_i in their body
 // frames at their centres: sum_i A_i^T M_i xi_i = 0 (force balance for drag,
 // zero momentum for inertia) gives
 //   P = -(sum_i A_i^T M_i A_i)^-1 (sum_i A_i^T M_i J_i).
@@ -54,11 +54,11 @@ class PerturbationModel : public PerturbationMap {
 // J_i = A_i Xi_i (Xi_i holding the base-frame twists of the joints that move
 // link i), column j of the second sum is (sum of W_i over the links that joint
 // j moves) times joint j's twist: one pass over the links, linear in n.
-class MetricConnection final : public PerturbationModel {
+class MetricModel final : public PerturbationModel {
  public:
   // parameters: the physical constants the metrics were built from, by name
   // (e.g. drag_ratio), kept so that the model describes itself.
-  MetricConnection(const Chain& chain, std::vector<Eigen::Matrix3d> metrics, unsigned components,
+  MetricModel(const Chain& chain, std::vector<Eigen::Matrix3d> metrics, unsigned components,
                    std::map<std::string, double> parameters = {});
 
   void perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainState& state,
@@ -74,20 +74,20 @@ class MetricConnection final : public PerturbationModel {
 
 // Resistive-force theory for slender links: M = diag(l, k l, k l^3 / 12),
 // k the ratio of across-body to along-body drag (the drag coefficient cancels).
-MetricConnection viscous_connection(const Chain& chain, double drag_ratio, unsigned components);
+MetricModel viscous_model(const Chain& chain, double drag_ratio, unsigned components);
 
 // Zero total momentum of uniform rods, M = diag(m, m, m l^2 / 12) about each
 // centre; the base link's mass and rotational inertia may be set on their own.
-MetricConnection mechanical_connection(const Chain& chain, double link_mass, double base_mass,
+MetricModel mechanical_model(const Chain& chain, double link_mass, double base_mass,
                                        double base_inertia, unsigned components);
 
 // A map supplied by the user as a function theta -> P (3 x n), for systems
 // zpm does not model. It is called once per evaluation, so it is as fast (and
 // as thread-safe) as the function given.
-class CallbackConnection final : public PerturbationModel {
+class CallbackModel final : public PerturbationModel {
  public:
   using Function = std::function<void(const Eigen::VectorXd&, Eigen::Matrix3Xd&)>;
-  CallbackConnection(const Chain& chain, Function function, unsigned components);
+  CallbackModel(const Chain& chain, Function function, unsigned components);
 
   void perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainState& state,
                         Eigen::Ref<Eigen::Matrix3Xd> p) const override;
@@ -99,7 +99,7 @@ class CallbackConnection final : public PerturbationModel {
 // dP/dtheta by a fourth-order central difference: block j (columns
 // j*n..j*n+n-1) of the 3 x n^2 result is dP/dtheta_j. Step h = 1e-3 rad keeps
 // truncation (~h^4) and rounding (~eps/h) near 1e-13 relative for maps as
-// smooth as the metric connections (tests pin it against complex-step).
+// smooth as the metric models (tests pin it against complex-step).
 void perturbation_map_derivative(const PerturbationModel& model,
                                  const Eigen::Ref<const Eigen::VectorXd>& theta,
                                  Eigen::Ref<Eigen::MatrixXd> derivative);

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "helpers.hpp"
-#include "zpm/planar/connection.hpp"
+#include "zpm/planar/perturbation_model.hpp"
 
 using namespace zpm;
 
@@ -15,20 +15,20 @@ using zpm::testing::evaluate;
 TEST(ZpmConnection, DragCoefficientAndMassScaleCancel) {
   const Chain chain(11, 4, 0.1);
   const Eigen::VectorXd theta = Eigen::VectorXd::LinSpaced(10, -1.0, 1.3);
-  const MetricConnection viscous = viscous_connection(chain, 10.0, kAllComponents);
+  const MetricModel viscous = viscous_model(chain, 10.0, kAllComponents);
   std::vector<Eigen::Matrix3d> scaled = viscous.metrics();
   for (auto& m : scaled) m *= 37.5;  // a drag coefficient c
-  const MetricConnection viscous_c(chain, scaled, kAllComponents);
+  const MetricModel viscous_c(chain, scaled, kAllComponents);
   EXPECT_LT((evaluate(viscous, theta) - evaluate(viscous_c, theta)).cwiseAbs().maxCoeff(), 1e-14);
 
-  const auto light = mechanical_connection(chain, 1.0, 2.0, 0.1, kAllComponents);
-  const auto heavy = mechanical_connection(chain, 5.0, 10.0, 0.5, kAllComponents);
+  const auto light = mechanical_model(chain, 1.0, 2.0, 0.1, kAllComponents);
+  const auto heavy = mechanical_model(chain, 5.0, 10.0, 0.5, kAllComponents);
   EXPECT_LT((evaluate(light, theta) - evaluate(heavy, theta)).cwiseAbs().maxCoeff(), 1e-14);
 }
 
 TEST(ZpmConnection, ReflectionFlipsTheSignPattern) {
   const Chain chain(13, 6, 1.0 / 13);
-  const auto model = viscous_connection(chain, 10.0, kAllComponents);
+  const auto model = viscous_model(chain, 10.0, kAllComponents);
   const Eigen::VectorXd theta = Eigen::VectorXd::LinSpaced(12, -0.8, 1.7);
   const Eigen::Matrix3Xd mirrored = Eigen::Vector3d(-1, 1, 1).asDiagonal() * evaluate(model, theta);
   EXPECT_LT((evaluate(model, -theta) - mirrored).cwiseAbs().maxCoeff(), 1e-14);
@@ -36,8 +36,8 @@ TEST(ZpmConnection, ReflectionFlipsTheSignPattern) {
 
 TEST(ZpmConnection, CallbackAndDerivative) {
   const Chain chain(6, 2, 0.2);
-  const auto metric = viscous_connection(chain, 2.0, kAllComponents);
-  const CallbackConnection callback(
+  const auto metric = viscous_model(chain, 2.0, kAllComponents);
+  const CallbackModel callback(
       chain, [&](const Eigen::VectorXd& t, Eigen::Matrix3Xd& p) { p = evaluate(metric, t); }, kAllComponents);
   const Eigen::VectorXd theta = Eigen::VectorXd::LinSpaced(5, 0.4, -0.9);
   EXPECT_EQ(evaluate(callback, theta), evaluate(metric, theta));
@@ -57,10 +57,10 @@ TEST(ZpmConnection, CallbackAndDerivative) {
 
 TEST(ZpmConnection, RejectsBadParameters) {
   const Chain chain(5, 2, 0.2);
-  EXPECT_THROW(viscous_connection(chain, 0.0, kAllComponents), std::invalid_argument);
-  EXPECT_THROW(mechanical_connection(chain, 1.0, -1.0, 1.0, kAllComponents), std::invalid_argument);
-  EXPECT_THROW(viscous_connection(chain, 2.0, 0u), std::invalid_argument);
-  const CallbackConnection wrong(chain, [](const Eigen::VectorXd&, Eigen::Matrix3Xd& p) { p.resize(3, 2); }, 7u);
+  EXPECT_THROW(viscous_model(chain, 0.0, kAllComponents), std::invalid_argument);
+  EXPECT_THROW(mechanical_model(chain, 1.0, -1.0, 1.0, kAllComponents), std::invalid_argument);
+  EXPECT_THROW(viscous_model(chain, 2.0, 0u), std::invalid_argument);
+  const CallbackModel wrong(chain, [](const Eigen::VectorXd&, Eigen::Matrix3Xd& p) { p.resize(3, 2); }, 7u);
   EXPECT_THROW(evaluate(wrong, Eigen::VectorXd::Zero(4)), std::invalid_argument);
 }
 
@@ -142,13 +142,13 @@ TEST(ZpmConnection, MatchesBalancesOfPointMomentaAndDrags) {
   const double l = 0.2, k = 3.0;
   const Chain chain(n_links, base, l);
   const Eigen::VectorXd theta = Eigen::VectorXd::LinSpaced(n_links - 1, 0.7, -1.2);
-  const auto viscous = viscous_connection(chain, k, kAllComponents);
+  const auto viscous = viscous_model(chain, k, kAllComponents);
   const Eigen::Matrix3Xd drag = balanced_map(theta, n_links, base, l, [&](int, const Eigen::Vector2d& t) {
     return Eigen::Matrix2d(t * t.transpose() + k * (Eigen::Matrix2d::Identity() - t * t.transpose()));
   });
   EXPECT_LT((evaluate(viscous, theta) - drag).cwiseAbs().maxCoeff(), 1e-8);
   // A base rod three times as heavy as the others (its inertia a rod's: point masses carry no other).
-  const auto mechanical = mechanical_connection(chain, 1.0, 3.0, 3.0 * l * l / 12.0, kAllComponents);
+  const auto mechanical = mechanical_model(chain, 1.0, 3.0, 3.0 * l * l / 12.0, kAllComponents);
   const Eigen::Matrix3Xd momentum = balanced_map(theta, n_links, base, l, [&](int i, const Eigen::Vector2d&) {
     return Eigen::Matrix2d((i == base ? 3.0 : 1.0) / l * Eigen::Matrix2d::Identity());
   });

@@ -1,4 +1,4 @@
-#include "zpm/planar/connection.hpp"
+#include "zpm/planar/perturbation_model.hpp"
 #include "zpm/math/checks.hpp"
 
 #include <Eigen/Cholesky>
@@ -51,14 +51,14 @@ double PerturbationModel::base_displacement(const Eigen::Ref<const RowMatrix>& p
   return moved.head<2>().norm() / (chain_.n_links * chain_.link_length) + std::abs(moved.z());
 }
 
-MetricConnection::MetricConnection(const Chain& chain, std::vector<Eigen::Matrix3d> metrics,
+MetricModel::MetricModel(const Chain& chain, std::vector<Eigen::Matrix3d> metrics,
                                    unsigned components, std::map<std::string, double> parameters)
     : PerturbationModel(chain, components), metrics_(std::move(metrics)), parameters_(std::move(parameters)) {
   if (static_cast<int>(metrics_.size()) != chain.n_links)
     throw std::invalid_argument("metrics must hold one 3x3 matrix per link");
 }
 
-void MetricConnection::perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainState& state,
+void MetricModel::perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainState& state,
                                         Eigen::Ref<Eigen::Matrix3Xd> p) const {
   const Chain& c = chain();
   require_size("p columns", p.cols(), c.n_joints());
@@ -118,14 +118,14 @@ void require_positive(double value, const char* name) {
 
 }  // namespace
 
-MetricConnection viscous_connection(const Chain& chain, double drag_ratio, unsigned components) {
+MetricModel viscous_model(const Chain& chain, double drag_ratio, unsigned components) {
   require_positive(drag_ratio, "drag_ratio");
   const double l = chain.link_length;
-  return MetricConnection(chain, uniform_metrics(chain, {l, drag_ratio * l, drag_ratio * l * l * l / 12.0}),
+  return MetricModel(chain, uniform_metrics(chain, {l, drag_ratio * l, drag_ratio * l * l * l / 12.0}),
                           components, {{"drag_ratio", drag_ratio}});
 }
 
-MetricConnection mechanical_connection(const Chain& chain, double link_mass, double base_mass,
+MetricModel mechanical_model(const Chain& chain, double link_mass, double base_mass,
                                        double base_inertia, unsigned components) {
   require_positive(link_mass, "link_mass");
   require_positive(base_mass, "base_mass");
@@ -133,16 +133,16 @@ MetricConnection mechanical_connection(const Chain& chain, double link_mass, dou
   const double l = chain.link_length;
   auto metrics = uniform_metrics(chain, {link_mass, link_mass, link_mass * l * l / 12.0});
   metrics[chain.base_link] = Eigen::Vector3d(base_mass, base_mass, base_inertia).asDiagonal();
-  return MetricConnection(chain, std::move(metrics), components,
+  return MetricModel(chain, std::move(metrics), components,
                           {{"link_mass", link_mass}, {"base_mass", base_mass}, {"base_inertia", base_inertia}});
 }
 
-CallbackConnection::CallbackConnection(const Chain& chain, Function function, unsigned components)
+CallbackModel::CallbackModel(const Chain& chain, Function function, unsigned components)
     : PerturbationModel(chain, components), function_(std::move(function)) {
   if (!function_) throw std::invalid_argument("perturbation_map must be callable");
 }
 
-void CallbackConnection::perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainState&,
+void CallbackModel::perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainState&,
                                           Eigen::Ref<Eigen::Matrix3Xd> p) const {
   require_size("theta", theta.size(), chain().n_joints());
   require_size("p columns", p.cols(), chain().n_joints());
