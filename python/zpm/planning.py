@@ -12,7 +12,7 @@ from . import _core
 from ._validation import as_array, as_int, as_positive, as_real
 from ._parts import Robot, Scene, perturbation_core, scene_core
 from .integration import integrate_base
-from .experiments.metrics import body_length
+from .metrics import body_length
 from .spatial.robots import FreeFloatingRobot
 
 PLANNERS: tuple[str, ...] = tuple(_core.PLANNERS)
@@ -20,10 +20,6 @@ PLANNERS: tuple[str, ...] = tuple(_core.PLANNERS)
 
 MAX_TIME_LIMIT = 1e6
 """Seconds; a longer limit is a mistake, not a plan (OMPL's clock would overflow near 1e300)."""
-
-CONNECTIONS: tuple[str, ...] = ("exact", "hop")
-"""How ZPM-RRT joins a start shape: an exact ZPM connection (default) or the paper's straight hop."""
-
 
 class PlannerParameter(NamedTuple):
     """A parameter a planner declares (OMPL's ``declareParam``), as the core reports it."""

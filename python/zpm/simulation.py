@@ -21,7 +21,7 @@ import numpy as np
 
 from ._validation import as_int, as_positive, as_positive_per_joint, as_real
 from .integration import planar_pose_matrix
-from .experiments.metrics import body_length
+from .metrics import body_length
 from .planar.models import COMPONENTS, FreeFloatingChain, ViscousChain
 from .spatial.robots import SPATIAL_COMPONENTS, FreeFloatingRobot, rotation_vector
 from .trajectory import Trajectory

@@ -18,7 +18,7 @@ import numpy as np
 from tqdm import tqdm
 
 from .. import scenarios
-from .metrics import resample
+from ..metrics import resample
 from ..planning import plan
 from .protocol import SHAPE_TOLERANCE, measure
 from .results import begin, metadata, path_key, write

@@ -37,7 +37,7 @@ from typing import Any
 import numpy as np
 
 from ..collision import CollisionWorld
-from .metrics import SIMULATION_STEP, Execution, body_length, execute, to_world
+from ..metrics import SIMULATION_STEP, Execution, body_length, execute, to_world
 from ..spatial.robots import FreeFloatingRobot, rotation_vector
 
 SHAPE_TOLERANCE = 1e-3

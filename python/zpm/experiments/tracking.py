@@ -34,7 +34,7 @@ import numpy as np
 
 from .._validation import as_array, as_positive, as_real
 from ..integration import integrate_base
-from .metrics import body_length, to_world
+from ..metrics import body_length, to_world
 from ..planar.models import ChainModel, ViscousChain
 
 CONTROLLERS = ("kinematic", "dynamics-aware")

@@ -10,7 +10,7 @@ import numpy as np
 from .. import scenarios
 from ..experiments.paper import CURVE_SAMPLES, METHODS
 from ..integration import integrate_base
-from ..experiments.metrics import Execution, execute, to_world
+from ..metrics import Execution, execute, to_world
 from ..experiments.results import load, load_paths, path_key
 from ..experiments.summary import pareto_rows, planning_rows, write_summary
 from ..experiments.tracking import paper_task

@@ -13,7 +13,7 @@ import numpy as np  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 
 from ..collision import CollisionWorld  # noqa: E402
-from ..experiments.metrics import Execution, to_world  # noqa: E402
+from ..metrics import Execution, to_world  # noqa: E402
 from ..planar.models import ChainModel  # noqa: E402
 
 COLOURS = {"zpm-rrt": "tab:blue", "zpm-rrt-hop": "tab:green", "rrt": "tab:red", "tvlqr": "tab:orange"}

@@ -20,7 +20,7 @@ import numpy as np
 from .._validation import as_array, as_int
 from ..collision import CollisionWorld, SpatialCollisionWorld
 from ..integration import integrate_base, planar_pose_matrix
-from ..experiments.metrics import body_length
+from ..metrics import body_length
 from ..planar.models import ChainModel
 from ..spatial.robots import FreeFloatingRobot
 

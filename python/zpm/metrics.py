@@ -6,9 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import as_array
-from ..integration import integrate_base
-from ..planar.models import ChainModel
+from ._validation import as_array
+from .integration import integrate_base
+from .planar.models import ChainModel
 
 SIMULATION_STEP = 1e-3
 """Substep bound (rad) used to simulate plans; fourth-order, so far below plotting accuracy."""
