@@ -32,7 +32,7 @@ $(VENV)/.deps:
 	$(call apt_install,$(DEBIAN_PACKAGES))
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q "scikit-build-core>=0.8" "pybind11>=2.11" numpy matplotlib tqdm dask distributed pyarrow \
+	$(PY) -m pip install -q "scikit-build-core>=0.8" pybind11==3.1.0 numpy matplotlib tqdm dask distributed pyarrow \
 	  toppra "mujoco>=3.3,<4" viser example-robot-data
 	touch $@
 
@@ -45,8 +45,8 @@ $(VENV)/.deps:
 test-deps: $(VENV)/.test-deps
 $(VENV)/.test-deps: $(VENV)/.deps
 	$(call apt_install,chromium doxygen)
-	$(PY) -m pip install -q pytest pytest-xdist scipy hypothesis pin sphinx myst-parser breathe furo mypy \
-	  pybind11-stubgen
+	$(PY) -m pip install -q pytest pytest-xdist scipy hypothesis pin sphinx myst-parser breathe furo mypy==2.4.1 \
+	  pybind11-stubgen==3.0.0
 	touch $@
 
 # One Release build serves the package and the C++ tests: make ctest adds the
@@ -77,7 +77,9 @@ docs: install $(VENV)/.test-deps
 
 # Types: mypy on the package, against the compiled module's committed stubs
 # (python/zpm/_core.pyi, PEP 561); make stubs rewrites them from the built
-# module, and tests/python/test_stubs.py fails when they are stale.
+# module, and tests/python/test_stubs.py fails when they are stale. pybind11,
+# pybind11-stubgen and mypy are pinned (deps, test-deps): their versions shape
+# the stubs and the verdict.
 typecheck: install $(VENV)/.test-deps
 	$(VENV)/bin/mypy
 
