@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BracketCurvature', 'Chain', 'CollisionShape', 'CollisionWorld', 'ConnectorSettings', 'DEFAULT_RANK_TOLERANCE', 'JointLimits', 'PLANNERS', 'PerturbationMap', 'PerturbationModel', 'PlanResult', 'PlannerParameter', 'Scenario', 'ShapeValidity', 'SpatialCollisionWorld', 'SpatialModel', 'SpatialTree', 'SteeredPath', 'UrdfRobot', 'ZpmConnection', 'ZpmDistance', 'callback_model', 'check_planner_parameters', 'connect', 'integrate_base', 'load_emplacement', 'load_stl', 'load_urdf', 'mechanical_model', 'plan_once', 'planner_parameters', 'spatial_viscous_rods', 'spatial_zero_momentum', 'steer', 'u_shapes', 'viscous_model', 'with_base_body']
+__all__: list[str] = ['BracketCurvature', 'Chain', 'CollisionShape', 'CollisionWorld', 'ConnectorSettings', 'DEFAULT_RANK_TOLERANCE', 'JointLimits', 'PLANNERS', 'PerturbationMap', 'PerturbationModel', 'PlanResult', 'PlannerParameter', 'Scenario', 'ShapeValidity', 'SpatialCollisionWorld', 'SpatialModel', 'SpatialTree', 'SteeredPath', 'SteeringSettings', 'UrdfRobot', 'ZpmConnection', 'ZpmDistance', 'callback_model', 'check_planner_parameters', 'connect', 'integrate_base', 'load_emplacement', 'load_stl', 'load_urdf', 'mechanical_model', 'plan_once', 'planner_parameters', 'spatial_viscous_rods', 'spatial_zero_momentum', 'steer', 'u_shapes', 'viscous_model', 'with_base_body']
 class Chain:
     """
     A planar serial chain: n_links links of equal length, the base frame on base_link.
@@ -347,6 +347,59 @@ class SteeredPath:
         """
         Why steering stopped.
         """
+class SteeringSettings:
+    """
+    Settings of ZPM steering (zpm/manifold/zpm_steering.hpp).
+    """
+    RANGES: typing.ClassVar[dict] = {'dt': (0.005, 0.5), 'max_arc': (0.1, 100.0), 'max_iterations': (1.0, 1000.0), 'residual_tolerance': (1e-16, 1e-06), 'rank_tolerance': (1e-16, 0.5)}
+    def __init__(self) -> None:
+        """
+        The defaults.
+        """
+    def check(self) -> None:
+        """
+        Raises ValueError naming the first setting outside its range.
+        """
+    @property
+    def dt(self) -> float:
+        """
+        Step length in joint space (rad).
+        """
+    @dt.setter
+    def dt(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_arc(self) -> float:
+        """
+        Cap on one extension's arc (rad).
+        """
+    @max_arc.setter
+    def max_arc(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_iterations(self) -> int:
+        """
+        Fixed-point iterations allowed per step.
+        """
+    @max_iterations.setter
+    def max_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def rank_tolerance(self) -> float:
+        """
+        Relative singular-value tolerance of P's rank.
+        """
+    @rank_tolerance.setter
+    def rank_tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def residual_tolerance(self) -> float:
+        """
+        Relative residual ``|S_mean d| / |d|`` at which a step is accepted.
+        """
+    @residual_tolerance.setter
+    def residual_tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class ZpmConnection:
     """
     An exact ZPM connection's result.
@@ -768,9 +821,9 @@ def spatial_zero_momentum(tree: SpatialTree, components: typing.SupportsInt | ty
     """
     Zero total momentum; components: bit mask over (v_x, v_y, v_z, omega_x, omega_y, omega_z), 1 .. 63.
     """
-def steer(model: PerturbationMap, world: ShapeValidity, start: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], target: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], dt: typing.SupportsFloat | typing.SupportsIndex, max_arc: typing.SupportsFloat | typing.SupportsIndex, tolerance: typing.SupportsFloat | typing.SupportsIndex) -> SteeredPath:
+def steer(model: PerturbationMap, world: ShapeValidity, start: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], target: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], settings: SteeringSettings, tolerance: typing.SupportsFloat | typing.SupportsIndex) -> SteeredPath:
     """
-    Steers start towards target along the ZPM; world may be None.
+    Steers start towards target along the ZPM; world may be None; settings are checked.
     """
 def u_shapes(chain: Chain) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
     """

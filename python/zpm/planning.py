@@ -296,15 +296,11 @@ def steer_along_zpm(
     n = model.n_joints
     start = as_array(start, "start", (n,))
     target = as_array(target, "target", (n,))
-    steered = _core.steer(
-        model_core,
-        None if world is None else scene_core(world, n),  # type: ignore[arg-type]  # None: no world
-        start,
-        target,
-        as_real(dt, "dt"),
-        as_real(max_arc, "max_arc"),
-        as_positive(tolerance, "tolerance"),
-    )
+    settings = _core.SteeringSettings()
+    settings.dt, settings.max_arc = as_real(dt, "dt"), as_real(max_arc, "max_arc")
+    settings.check()  # ValueError naming dt or max_arc, from the core's ranges
+    steered = _core.steer(model_core, None if world is None else scene_core(world, n),  # type: ignore[arg-type]
+                          start, target, settings, as_positive(tolerance, "tolerance"))
     return SteeredPath(np.asarray(steered.states), steered.stop)
 
 

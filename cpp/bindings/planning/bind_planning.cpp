@@ -17,6 +17,14 @@ namespace zpm::bindings {
 
 namespace {
 
+// A read-write setting with its meaning, and its range in the class's RANGES.
+template <class Settings, class Member>
+void bind_setting(py::class_<Settings>& settings, const char* name, Member member, const ParameterRange& range,
+                  const char* meaning) {
+  settings.def_readwrite(name, member, meaning);
+  settings.attr("RANGES")[name] = py::make_tuple(range.low, range.high);
+}
+
 using MapPtr = std::shared_ptr<const PerturbationMap>;
 using WorldPtr = std::shared_ptr<const ShapeValidity>;
 
@@ -92,18 +100,32 @@ void bind_planning(py::module_& m) {
           "stop", [](const SteeredPath& s) { return std::string(to_string(s.result.stop)); }, "Why steering stopped.")
       .def_property_readonly(
           "arc_length", [](const SteeredPath& s) { return s.result.arc_length; }, "Arc length travelled (rad).");
+  // ZPM steering's settings, with their defaults, ranges and meanings from the core.
+  py::class_<SteeringSettings> steering(m, "SteeringSettings",
+                                        "Settings of ZPM steering (zpm/manifold/zpm_steering.hpp).");
+  steering.def(py::init<>(), "The defaults.")
+      .def("check", &SteeringSettings::check, "Raises ValueError naming the first setting outside its range.");
+  steering.attr("RANGES") = py::dict();
+  const auto steering_setting = [&](const char* name, auto member, const ParameterRange& range, const char* meaning) {
+    bind_setting(steering, name, member, range, meaning);
+  };
+  steering_setting("dt", &SteeringSettings::dt, kStepSizeRange, "Step length in joint space (rad).");
+  steering_setting("max_arc", &SteeringSettings::max_arc, kMaxArcRange, "Cap on one extension's arc (rad).");
+  steering_setting("max_iterations", &SteeringSettings::max_iterations, SteeringSettings::kMaxIterations,
+                   "Fixed-point iterations allowed per step.");
+  steering_setting("residual_tolerance", &SteeringSettings::residual_tolerance, SteeringSettings::kResidualTolerance,
+                   "Relative residual ``|S_mean d| / |d|`` at which a step is accepted.");
+  steering_setting("rank_tolerance", &SteeringSettings::rank_tolerance, SteeringSettings::kRankTolerance,
+                   "Relative singular-value tolerance of P's rank.");
   m.def(
       "steer",
-      [](MapPtr model, WorldPtr world, const Eigen::VectorXd& start, const Eigen::VectorXd& target, double dt,
-         double max_arc, double tolerance) {
-        SteeringSettings settings;
-        settings.dt = dt;
-        settings.max_arc = max_arc;
+      [](MapPtr model, WorldPtr world, const Eigen::VectorXd& start, const Eigen::VectorXd& target,
+         const SteeringSettings& settings, double tolerance) {
         py::gil_scoped_release release;
         return steer(model, world.get(), start, target, settings, tolerance);
       },
-      py::arg("model"), py::arg("world").none(true), py::arg("start"), py::arg("target"), py::arg("dt"), py::arg("max_arc"),
-      py::arg("tolerance"), "Steers start towards target along the ZPM; world may be None.");
+      py::arg("model"), py::arg("world").none(true), py::arg("start"), py::arg("target"), py::arg("settings"),
+      py::arg("tolerance"), "Steers start towards target along the ZPM; world may be None; settings are checked.");
 
   py::class_<ZpmConnection>(m, "ZpmConnection", "An exact ZPM connection's result.")
       .def_property_readonly(
@@ -119,11 +141,10 @@ void bind_planning(py::module_& m) {
                                          "Settings of the exact ZPM connector (zpm/manifold/zpm_connector.hpp).");
   settings.def(py::init<>(), "The defaults.")
       .def("check", &ConnectorSettings::check, "Raises ValueError naming the first setting outside its range.");
-  const auto setting = [&](const char* name, auto member, const ParameterRange& range, const char* meaning) {
-    settings.def_readwrite(name, member, meaning);
-    settings.attr("RANGES")[name] = py::make_tuple(range.low, range.high);
-  };
   settings.attr("RANGES") = py::dict();
+  const auto setting = [&](const char* name, auto member, const ParameterRange& range, const char* meaning) {
+    bind_setting(settings, name, member, range, meaning);
+  };
   setting("modes", &ConnectorSettings::modes, ConnectorSettings::kModes, "Cosine modes per joint.");
   setting("steps", &ConnectorSettings::steps, ConnectorSettings::kSteps, "Zero-perturbation steps while solving.");
   setting("max_step", &ConnectorSettings::max_step, ConnectorSettings::kMaxStep,

@@ -45,15 +45,6 @@ const char* to_string(ConnectionStatus status) {
   return "unknown";
 }
 
-namespace {
-
-const ConnectorSettings& checked(const ConnectorSettings& settings) {
-  settings.check();
-  return settings;
-}
-
-}  // namespace
-
 void ConnectorSettings::check() const {
   kModes.check("modes", modes);
   kSteps.check("steps", steps);

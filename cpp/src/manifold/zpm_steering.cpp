@@ -9,12 +9,18 @@
 
 namespace zpm {
 
+void SteeringSettings::check() const {
+  kStepSizeRange.check("dt", dt);
+  kMaxArcRange.check("max_arc", max_arc);
+  kMaxIterations.check("max_iterations", max_iterations);
+  kResidualTolerance.check("residual_tolerance", residual_tolerance);
+  kRankTolerance.check("rank_tolerance", rank_tolerance);
+}
+
 ZpmSteering::ZpmSteering(std::shared_ptr<const PerturbationMap> model, const SteeringSettings& settings)
     : model_(std::move(model)),
-      settings_(settings),
+      settings_(checked(settings)),
       zero_step_(model_, settings.max_iterations, settings.residual_tolerance, settings.rank_tolerance) {
-  kStepSizeRange.check("dt", settings.dt);
-  kMaxArcRange.check("max_arc", settings.max_arc);
   const int n = model_->n_joints();
   delta_.resize(n);
   next_.resize(n);

@@ -32,6 +32,12 @@ struct SteeringSettings {
   int max_iterations = 12;           // fixed-point iterations allowed per step
   double residual_tolerance = 1e-10; // |S_mean d| / |d| at which a step is accepted
   double rank_tolerance = kDefaultRankTolerance;
+
+  // The ranges of the settings without one above, declared once: check() and the bindings read them.
+  static constexpr ParameterRange kMaxIterations{1, 1, 1000}, kResidualTolerance{1e-16, 1e-13, 1e-6},
+      kRankTolerance{1e-16, 1e-10, 0.5};
+  // Throws std::invalid_argument naming the first setting outside its range.
+  void check() const;
 };
 
 // Why an extension stopped.

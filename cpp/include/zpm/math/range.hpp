@@ -19,4 +19,12 @@ struct ParameterRange {
 // %g of value: how ranges and values are written in messages and suggestions.
 std::string number_text(double value);
 
+// settings, after settings.check() (which throws naming a setting out of its
+// range): for a constructor's member initializer.
+template <class Settings>
+const Settings& checked(const Settings& settings) {
+  settings.check();
+  return settings;
+}
+
 }  // namespace zpm
