@@ -13,6 +13,7 @@ from __future__ import annotations
 from .collision import CollisionWorld, JointLimits, SpatialCollisionWorld
 from .planar.models import ChainModel
 from .spatial.robots import FreeFloatingRobot
+from .zero_perturbation import ZeroPerturbationQueries
 
 Robot = ChainModel | FreeFloatingRobot
 Scene = CollisionWorld | JointLimits | SpatialCollisionWorld
@@ -20,10 +21,8 @@ Scene = CollisionWorld | JointLimits | SpatialCollisionWorld
 
 def perturbation_core(model, name: str = "model"):
     """The compiled PerturbationMap of ``model``; TypeError naming ``name`` for anything else."""
-    if isinstance(model, ChainModel):
-        return model._core
-    if isinstance(model, FreeFloatingRobot):
-        return model._map
+    if isinstance(model, ZeroPerturbationQueries):
+        return model._perturbation_core()
     raise TypeError(f"{name} must be a zpm chain model or a zpm.FreeFloatingRobot, got {type(model).__name__}")
 
 

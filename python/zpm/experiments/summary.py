@@ -94,7 +94,8 @@ def _table(headings: list[str], rows: list[list]) -> list[str]:
 def write_summary(out: Path) -> Path | None:
     """``summary.md`` from the results files in ``out`` (those present)."""
     lines: list[str] = []
-    tracking = load(out, "tracking")
+    files = {name: load(out, name) for name in ("tracking", "emplacement", "tvlqr")}
+    tracking = files["tracking"]
     if tracking is not None:
         lines += ["## Tracking", ""]
         lines += _table(["controller", "inverse", "posture term", "start curl (rad)", "max tracking error",
@@ -105,7 +106,7 @@ def write_summary(out: Path) -> Path | None:
                       "damped: damped least squares, lambda = damping. Figure 1 shows the first two rows.", ""]
     planning = []
     for name in ("emplacement", "tvlqr"):
-        data = load(out, name)
+        data = files[name]
         if data is not None:
             planning += planning_rows(name, data)
     if planning:
@@ -113,7 +114,7 @@ def write_summary(out: Path) -> Path | None:
         lines += _table(["experiment", "method"] + [PLANNING_HEADINGS[c] for c in COLUMNS],
                         [[r["experiment"], r["method"]] + [r[c] for c in COLUMNS] for r in planning])
         lines += ["", PLANNING_NOTE.format(tol=SHAPE_TOLERANCE), ""]
-    data = load(out, "tvlqr")
+    data = files["tvlqr"]
     if data is not None and data.get("pareto"):
         lines += ["## TVLQR base-weight sweep", ""]
         lines += _table(["base weight", "success", "final displacement", "final rotation (rad)", "max displacement",
@@ -126,8 +127,7 @@ def write_summary(out: Path) -> Path | None:
                       f"; the comparison above runs base weight {data['parameters']['base_weight']:g}.", ""]
     if not lines:
         return None
-    heads = [data for data in (load(out, name) for name in ("tracking", "emplacement", "tvlqr")) if data]
-    made = [describe(head) for head in heads if "machine" in head]  # files made before provenance have none
+    made = [describe(head) for head in files.values() if head and "machine" in head]  # older files have none
     return write_text(Path(out) / "summary.md", "\n".join(made + [""] + lines if made else lines))
 
 
