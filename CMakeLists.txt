@@ -64,7 +64,6 @@ add_library(zpm_core STATIC
   cpp/src/math/range.cpp
   cpp/src/math/se3.cpp
   cpp/src/math/substeps.cpp
-  cpp/src/planar/base_integration.cpp
   cpp/src/planar/chain.cpp
   cpp/src/planar/collision_world.cpp
   cpp/src/planar/perturbation_model.cpp

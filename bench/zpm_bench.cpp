@@ -32,7 +32,7 @@
 #include "zpm/manifold/zpm_connector.hpp"
 #include "zpm/manifold/zpm_steering.hpp"
 #include "zpm/math/null_space.hpp"
-#include "zpm/planar/base_integration.hpp"
+#include "zpm/manifold/base_integration.hpp"
 #include "zpm/planar/collision_world.hpp"
 #include "zpm/planar/perturbation_model.hpp"
 #include "zpm/planar/scenario.hpp"
@@ -61,7 +61,7 @@ std::shared_ptr<const PerturbationModel> viscous(int n_links) {
 void BM_PerturbationMapViscous(benchmark::State& state) {
   const auto model = viscous(static_cast<int>(state.range(0)));
   const Eigen::VectorXd theta = test_shape(model->chain().n_joints());
-  ChainState scratch(model->chain());
+  ChainData scratch(model->chain());
   Eigen::Matrix3Xd p(3, theta.size());
   for (auto _ : state) {
     model->perturbation_map(theta, scratch, p);
@@ -74,7 +74,7 @@ void BM_PerturbationMapFreeFloating(benchmark::State& state) {
   const auto model = mechanical_model(Chain(n_links, (n_links - 1) / 2, 1.0 / n_links), 1.0, 5.0, 0.1,
                                            kAllComponents);
   const Eigen::VectorXd theta = test_shape(n_links - 1);
-  ChainState scratch(model.chain());
+  ChainData scratch(model.chain());
   Eigen::Matrix3Xd p(3, theta.size());
   for (auto _ : state) {
     model.perturbation_map(theta, scratch, p);
@@ -112,7 +112,7 @@ void BM_ZpmStep(benchmark::State& state) {
   const Eigen::VectorXd start = test_shape(n);
   const Eigen::VectorXd target = target_shape(n);
   Eigen::VectorXd theta = start, delta(n), projected(n);
-  ChainState scratch(model->chain());
+  ChainData scratch(model->chain());
   Eigen::Matrix3Xd p(3, n);
   Eigen::MatrixXd rows(3, n), basis;
   NullSpaceProjector projector(n);
@@ -348,7 +348,7 @@ void run_planning(int seeds, double time_limit, const std::string& out) {
         solved += outcome.solved;
         times.push_back(outcome.planning_time);
         if (!outcome.solved) continue;
-        const RowMatrix poses = integrate_base(*scene.model, outcome.path, Pose2::Zero(), 1e-3);
+        const RowMatrix poses = as_rows(integrate_base(*scene.model, outcome.path, Pose2::Zero(), 1e-3));
         double largest = 0.0, arc = 0.0;
         for (Eigen::Index r = 0; r < poses.rows(); ++r)
           largest = std::max({largest, poses.row(r).head<2>().norm() / body, std::abs(poses(r, 2))});

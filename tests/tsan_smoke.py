@@ -45,7 +45,7 @@ def main() -> None:
     robot, spatial_world = satellite.model, satellite.world
     arm_shapes = satellite.goal + rng.uniform(-0.3, 0.3, (12, robot.n_joints))
     same_in_threads(lambda q: (spatial_world.is_valid(q), robot.perturbation_map(q), robot.body_poses(q),
-                               robot.integrate_base(np.array([satellite.goal, q]))), arm_shapes)
+                               zpm.integrate_base(robot, np.array([satellite.goal, q]))), arm_shapes)
     print("tsan smoke: threads agree")
 
 

@@ -12,7 +12,8 @@
 #include <cstdio>
 #include <string>
 
-#include "zpm/planar/base_integration.hpp"
+#include "zpm/manifold/base_integration.hpp"
+#include "zpm/planar/perturbation_model.hpp"
 #include "zpm/planar/scenario.hpp"
 #include "zpm/planning/ompl_space.hpp"
 #include "zpm/planning/zpm_rrt.hpp"
@@ -44,8 +45,8 @@ int main(int argc, char** argv) {
   zpm::RowMatrix rows(solution.getStateCount(), n);
   for (std::size_t k = 0; k < solution.getStateCount(); ++k) rows.row(k) = zpm::as_vector(solution.getState(k), n);
   const std::size_t entry = solution.getStateCount() - planner->getZpmStateCount();
-  const zpm::RowMatrix poses = zpm::integrate_base(*scene.model, rows.bottomRows(rows.rows() - entry),
-                                                   zpm::Pose2::Zero(), 1e-3);
+  const zpm::RowMatrix poses =
+      zpm::as_rows(zpm::integrate_base(*scene.model, rows.bottomRows(rows.rows() - entry), zpm::Pose2::Zero(), 1e-3));
   const Eigen::Vector3d drift = (poses.rowwise() - poses.row(0)).cwiseAbs().colwise().maxCoeff();
   std::printf("path: %zu states, length %.3f rad, ZPM entry at state %zu\n", solution.getStateCount(),
               solution.length(), entry);

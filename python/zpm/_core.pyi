@@ -688,10 +688,6 @@ class SpatialModel(PerturbationMap):
     """
     A tree's perturbation map (zero momentum or drag) as a PerturbationMap, for planning.
     """
-    def integrate_base(self, path: typing.Any, start: typing.Any, max_step: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        (k, 4, 4) world poses of the base along the joint path (k, n) from start (4, 4).
-        """
     def perturbation_map(self, q: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
         """
         P(q), (6, n), for q of shape (n,); for (k, n), shape (k, 6, n).
@@ -785,9 +781,15 @@ def connect(model: PerturbationMap, world: ShapeValidity, a: typing.Annotated[nu
     """
     Joins a to b on the ZPM by shooting; world may be None; settings are checked.
     """
-def integrate_base(model: PerturbationModel, path: typing.Any, start: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], max_step: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+@typing.overload
+def integrate_base(model: PerturbationModel, path: typing.Any, base_pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], max_step: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
     """
     World poses (x, y, psi) of the base along the piecewise-linear joint path (k, n_joints), shape (k, 3); fourth-order Magnus steps of at most max_step rad.
+    """
+@typing.overload
+def integrate_base(model: SpatialModel, path: typing.Any, base_pose: typing.Any, max_step: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    (k, 4, 4) world poses of the base along the joint path (k, n) from base_pose (4, 4); fourth-order Magnus steps of at most max_step rad.
     """
 def load_emplacement(path: str, n_obstacles: typing.SupportsInt | typing.SupportsIndex) -> Scenario:
     """

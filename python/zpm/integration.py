@@ -12,41 +12,54 @@ DEFAULT_MAX_STEP = 1e-2
 """Default substep bound (rad, joint-space norm) of :func:`integrate_base`."""
 
 
-def integrate_base(model: ChainModel, path, base_pose=(0.0, 0.0, 0.0), max_step: float | None = None) -> np.ndarray:
-    """World poses of the base along a piecewise-linear joint path.
+def integrate_base(model, path, base_pose=None, max_step: float | None = None) -> np.ndarray:
+    """World poses of the base along a piecewise-linear joint path, planar or 3D.
 
-    Integrates ``g_dot = g * hat(xi)``, ``xi = P(theta) theta_dot`` (the base
-    body velocity), with linear interpolation between consecutive rows of
-    ``path`` as the executed motion. Each segment is cut into equal substeps
-    of joint-space length at most ``max_step``; each substep is a fourth-order
-    Magnus step (two Gauss points, exact SE(2) exponential), so the error falls
-    as ``max_step**4``.
+    Integrates ``g_dot = g * hat(xi)``, ``xi = P(q) q_dot`` (the base body
+    velocity), with linear interpolation between consecutive rows of ``path``
+    as the executed motion. Each segment is cut into equal substeps of
+    joint-space length at most ``max_step``; each substep is a fourth-order
+    Magnus step (two Gauss points, the group's exact exponential), so the
+    error falls as ``max_step**4``. One integrator in the core serves both
+    groups; the poses come back in the group's own form.
 
     Parameters
     ----------
-    model : ChainModel
-        The chain and its perturbation map.
+    model : ChainModel or FreeFloatingRobot
+        A planar chain model (base on SE(2)) or a 3D robot (base on SE(3)).
     path : array_like, shape (k, n_joints)
-        Shapes (rad), one per row, k >= 1.
-    base_pose : array_like, shape (3,)
-        World pose ``(x, y, psi)`` of the base at ``path[0]``.
+        Joint configurations (rad), one per row, k >= 1.
+    base_pose : array_like, optional
+        World pose of the base at ``path[0]``: ``(x, y, psi)`` for a planar
+        model (default zeros), a 4 x 4 homogeneous matrix for a 3D robot
+        (default identity).
     max_step : float, optional
         Substep bound in rad; default :data:`DEFAULT_MAX_STEP`.
 
     Returns
     -------
-    numpy.ndarray, shape (k, 3)
-        World pose ``(x, y, psi)`` of the base at each row of ``path``; psi is
-        not wrapped.
+    numpy.ndarray
+        Planar: shape (k, 3), ``(x, y, psi)`` per row with psi not wrapped (so
+        a base that turned twice reads 4 pi). 3D: shape (k, 4, 4), homogeneous
+        world poses of the base.
     """
-    if not isinstance(model, ChainModel):
-        raise TypeError(f"model must be a zpm chain model, got {type(model).__name__}")
+    from .spatial.robots import FreeFloatingRobot  # the robots module imports this one
+
+    core: _core.PerturbationModel | _core.SpatialModel
+    start_shape: tuple[int, ...]
+    default_start: np.ndarray
+    if isinstance(model, ChainModel):
+        core, start_shape, default_start = model._core, (3,), np.zeros(3)
+    elif isinstance(model, FreeFloatingRobot):
+        core, start_shape, default_start = model._map, (4, 4), np.eye(4)
+    else:
+        raise TypeError(f"model must be a zpm chain model or FreeFloatingRobot, got {type(model).__name__}")
     path = as_array(path, "path", (None, model.n_joints))
     if path.shape[0] == 0:
         raise ValueError("path must have at least one row")
-    base_pose = as_array(base_pose, "base_pose", (3,))
+    start = default_start if base_pose is None else as_array(base_pose, "base_pose", start_shape)
     step = DEFAULT_MAX_STEP if max_step is None else as_positive(max_step, "max_step")
-    return _core.integrate_base(model._core, path, base_pose, step)  # the core refuses paths too long for step
+    return _core.integrate_base(core, path, start, step)  # the core refuses paths too long for step
 
 
 def planar_pose_matrix(pose) -> np.ndarray:

@@ -10,7 +10,7 @@
 namespace zpm::testing {
 
 inline Eigen::Matrix3Xd evaluate(const PerturbationModel& model, const Eigen::VectorXd& theta) {
-  ChainState state(model.chain());
+  ChainData state(model.chain());
   Eigen::Matrix3Xd p(3, model.chain().n_joints());
   model.perturbation_map(theta, state, p);
   return p;

@@ -43,7 +43,7 @@ const zpm::Scenario& scene() {
 TEST(Allocation, ZpmStepWithTheProjector) {
   const auto& model = *scene().model;
   const int n = model.chain().n_joints();
-  zpm::ChainState state(model.chain());
+  zpm::ChainData state(model.chain());
   zpm::NullSpaceProjector projector(n);
   Eigen::Matrix3Xd p(3, n);
   Eigen::MatrixXd rows(3, n);

@@ -8,7 +8,7 @@
 #include "zpm/manifold/zpm_connector.hpp"
 #include "zpm/manifold/zpm_steering.hpp"
 #include "zpm/math/null_space.hpp"
-#include "zpm/planar/base_integration.hpp"
+#include "zpm/manifold/base_integration.hpp"
 #include "zpm/planar/chain.hpp"
 #include "zpm/planar/collision_world.hpp"
 #include "zpm/planar/perturbation_model.hpp"
@@ -38,11 +38,11 @@ TEST(ArgumentChecks, EveryEntryPointNamesTheWrongSizedArgument) {
   const zpm::Chain& chain = model.chain();
   const int n = chain.n_joints();
   const Eigen::VectorXd short_theta = Eigen::VectorXd::Zero(n - 1), theta = Eigen::VectorXd::Zero(n);
-  zpm::ChainState state(chain);
+  zpm::ChainData state(chain);
   Eigen::Matrix3Xd p(3, n);
 
   EXPECT_TRUE(names(refusal([&] { zpm::forward_kinematics(chain, short_theta, state); }), "theta"));
-  zpm::ChainState other(zpm::Chain(5, 2, 0.2));
+  zpm::ChainData other(zpm::Chain(5, 2, 0.2));
   EXPECT_TRUE(names(refusal([&] { zpm::forward_kinematics(chain, theta, other); }), "state"));
   EXPECT_TRUE(names(refusal([&] { model.perturbation_map(short_theta, state, p); }), "theta"));
   Eigen::Matrix3Xd narrow(3, n - 1);

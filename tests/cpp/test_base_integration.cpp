@@ -3,7 +3,8 @@
 
 #include <cmath>
 
-#include "zpm/planar/base_integration.hpp"
+#include "zpm/manifold/base_integration.hpp"
+#include "zpm/planar/perturbation_model.hpp"
 
 using namespace zpm;
 
@@ -26,9 +27,9 @@ TEST(BaseIntegration, ReversedPathUndoesTheMotion) {
   const RowMatrix path = three_shape_path();
   RowMatrix there_and_back(5, 12);
   there_and_back << path, path.row(1), path.row(0);
-  const RowMatrix poses = integrate_base(model, there_and_back, Pose2::Zero(), 0.05);
-  EXPECT_GT(poses.row(2).norm(), 1e-2);
-  EXPECT_LT(poses.row(4).norm(), 1e-12);
+  const std::vector<Pose2> poses = integrate_base(model, there_and_back, Pose2::Zero(), 0.05);
+  EXPECT_GT(poses[2].norm(), 1e-2);
+  EXPECT_LT(poses[4].norm(), 1e-12);
 }
 
 namespace {
@@ -37,7 +38,7 @@ namespace {
 // 20000 steps per segment: a reference that shares nothing with the Magnus
 // steps and SE(2) exponentials under test but P itself.
 Eigen::Vector3d world_frame_rk4(const PerturbationModel& model, const RowMatrix& path) {
-  ChainState state(model.chain());
+  ChainData state(model.chain());
   Eigen::Matrix3Xd p(3, path.cols());
   Eigen::Vector3d g = Eigen::Vector3d::Zero();
   const int steps = 20000;
@@ -68,10 +69,10 @@ TEST(BaseIntegration, FourthOrder) {
   const auto model = viscous_model(Chain(13, 6, 1.0 / 13), 10.0, kAllComponents);
   const RowMatrix path = three_shape_path();
   const Eigen::Vector3d reference = world_frame_rk4(model, path);
-  EXPECT_LT((Eigen::Vector3d(integrate_base(model, path, Pose2::Zero(), 1e-3).row(2)) - reference).norm(), 1e-11);
+  EXPECT_LT((integrate_base(model, path, Pose2::Zero(), 1e-3)[2] - reference).norm(), 1e-11);
   double previous = 0.0;
   for (double h : {0.8, 0.4, 0.2}) {
-    const double error = (Eigen::Vector3d(integrate_base(model, path, Pose2::Zero(), h).row(2)) - reference).norm();
+    const double error = (integrate_base(model, path, Pose2::Zero(), h)[2] - reference).norm();
     if (previous > 0.0) EXPECT_GT(std::log2(previous / error), 3.5) << h;
     previous = error;
   }

@@ -15,7 +15,7 @@ TEST(Chain, RejectsBadDescriptions) {
 
 TEST(Chain, JointsAreLinkEndsAndTheBaseIsTheOrigin) {
   const Chain chain(9, 3, 0.25);
-  ChainState state(chain);
+  ChainData state(chain);
   Eigen::VectorXd theta = Eigen::VectorXd::LinSpaced(8, -1.4, 1.9);
   forward_kinematics(chain, theta, state);
   EXPECT_LT(state.link_poses.col(3).norm(), 1e-15);
@@ -30,7 +30,7 @@ TEST(Chain, JointsAreLinkEndsAndTheBaseIsTheOrigin) {
 
 TEST(Chain, HandJacobianMatchesFiniteDifferences) {
   const Chain chain(8, 5, 0.3);
-  ChainState state(chain);
+  ChainData state(chain);
   const Eigen::VectorXd theta = Eigen::VectorXd::LinSpaced(7, 0.9, -1.1);
   Eigen::Matrix<double, 4, Eigen::Dynamic> jacobian(4, 7), numeric(4, 7);
   forward_kinematics(chain, theta, state);
@@ -51,7 +51,7 @@ TEST(Chain, HandJacobianMatchesFiniteDifferences) {
 
 TEST(Chain, CachedDirectionsMatchTheAngles) {
   const Chain chain(7, 2, 0.3);
-  ChainState state(chain);
+  ChainData state(chain);
   forward_kinematics(chain, Eigen::VectorXd::LinSpaced(6, -2.0, 1.5), state);
   for (int i = 0; i < chain.n_links; ++i) {
     EXPECT_NEAR(state.directions(0, i), std::cos(state.link_poses(2, i)), 1e-15);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <random>
 
+#include "zpm/manifold/base_integration.hpp"
 #include "zpm/manifold/shape_validity.hpp"
 #include "zpm/math/se3.hpp"
 #include "zpm/planning/planning.hpp"

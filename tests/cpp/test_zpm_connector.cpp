@@ -10,7 +10,8 @@
 
 #include "helpers.hpp"
 #include "zpm/manifold/zpm_connector.hpp"
-#include "zpm/planar/base_integration.hpp"
+#include "zpm/manifold/base_integration.hpp"
+#include "zpm/planar/perturbation_model.hpp"
 #include "zpm/planar/scenario.hpp"
 #include "zpm/planning/ompl_space.hpp"
 #include "zpm/planning/zpm_rrt.hpp"
@@ -42,7 +43,7 @@ std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> random_pairs(int n, int
 
 // Largest |(x, y)| / body length and |psi| of the base along a path (fourth-order integrator, fine substeps).
 double largest_displacement(const zpm::PerturbationModel& model, const zpm::RowMatrix& path) {
-  const zpm::RowMatrix poses = zpm::integrate_base(model, path, zpm::Pose2::Zero(), 1e-3);
+  const zpm::RowMatrix poses = zpm::as_rows(zpm::integrate_base(model, path, zpm::Pose2::Zero(), 1e-3));
   const double body = model.chain().n_links * model.chain().link_length;
   double largest = 0.0;
   for (Eigen::Index r = 0; r < poses.rows(); ++r)
@@ -278,7 +279,7 @@ TEST(ZPMRRT, HopModeTakesTheHopOfLeastDisplacement) {
   zpm::CollisionWorld::Scratch query(*problem.world);
   // The hop's end pose by a first-order Euler reference (2e5 substeps), not the planner's integrator.
   const auto hop_displacement = [&](const Eigen::VectorXd& to) {
-    zpm::ChainState state(problem.model->chain());
+    zpm::ChainData state(problem.model->chain());
     Eigen::Matrix3Xd p(3, 6);
     zpm::Pose2 g = zpm::Pose2::Zero();
     const int substeps = 200000;

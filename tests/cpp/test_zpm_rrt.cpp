@@ -7,7 +7,8 @@
 
 #include "helpers.hpp"
 #include "zpm/manifold/zpm_singularity.hpp"
-#include "zpm/planar/base_integration.hpp"
+#include "zpm/manifold/base_integration.hpp"
+#include "zpm/planar/perturbation_model.hpp"
 #include "zpm/planar/scenario.hpp"
 #include "zpm/planning/ompl_space.hpp"
 #include "zpm/planning/planning.hpp"
@@ -122,7 +123,7 @@ TEST(ZPMRRT, SolvesEmplacementOnTheManifold) {
   ASSERT_LE(on_zpm, path.getStateCount());
   zpm::RowMatrix rows(on_zpm, n);
   for (std::size_t k = 0; k < on_zpm; ++k) rows.row(k) = zpm::as_vector(path.getState(k), n);
-  const zpm::RowMatrix poses = zpm::integrate_base(*problem.scene.model, rows, zpm::Pose2::Zero(), 1e-3);
+  const zpm::RowMatrix poses = zpm::as_rows(zpm::integrate_base(*problem.scene.model, rows, zpm::Pose2::Zero(), 1e-3));
   EXPECT_LT(poses.cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_EQ(on_zpm, path.getStateCount());  // exact mode: on the ZPM throughout
 
@@ -163,7 +164,7 @@ TEST(ZPMRRT, BridgesTreesThatMeetOnlyAcrossGaps) {
   const zpm::PlanResult outcome = zpm::plan_once(request);
   ASSERT_TRUE(outcome.solved) << outcome.status;
   EXPECT_TRUE(outcome.exact);
-  const zpm::RowMatrix poses = zpm::integrate_base(*scene.model, outcome.path, zpm::Pose2::Zero(), 1e-3);
+  const zpm::RowMatrix poses = zpm::as_rows(zpm::integrate_base(*scene.model, outcome.path, zpm::Pose2::Zero(), 1e-3));
   EXPECT_LT(poses.cwiseAbs().maxCoeff(), 1e-7);
 }
 

@@ -14,7 +14,8 @@
 #include "helpers.hpp"
 #include "zpm/manifold/zpm_singularity.hpp"
 #include "zpm/math/null_space.hpp"
-#include "zpm/planar/base_integration.hpp"
+#include "zpm/manifold/base_integration.hpp"
+#include "zpm/planar/perturbation_model.hpp"
 #include "zpm/planar/scenario.hpp"
 #include "zpm/planning/planning.hpp"
 
@@ -43,7 +44,7 @@ std::pair<int, int> second_order_signs(const zpm::PerturbationModel& model, cons
     zpm::RowMatrix path(2, n);
     path.row(0) = c.transpose();
     path.row(1) = (c + length * v).transpose();
-    return y.dot(Eigen::Vector3d(zpm::integrate_base(model, path, zpm::Pose2::Zero(), 1e-5).row(1)));
+    return y.dot(zpm::integrate_base(model, path, zpm::Pose2::Zero(), 1e-5)[1]);
   };
   int positive = 0, negative = 0;
   for (int k = 0; k < 100; ++k) {

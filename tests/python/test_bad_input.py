@@ -50,6 +50,13 @@ def test_bad_integration_arguments():
         zpm.integrate_base(model, np.zeros((2, 4)), base_pose=(0, 0))
     with pytest.raises(TypeError, match="model"):
         zpm.integrate_base("swimmer", np.zeros((2, 4)))
+    robot = zpm.spatial.robots.rod_chain(3)
+    with pytest.raises(ValueError, match="base_pose"):
+        zpm.integrate_base(robot, np.zeros((2, 3)), base_pose=2.0 * np.eye(4))  # not a rotation
+    with pytest.raises(ValueError, match="base_pose"):
+        zpm.integrate_base(robot, np.zeros((2, 3)), base_pose=np.eye(3))
+    with pytest.raises(ValueError, match="path"):
+        zpm.integrate_base(robot, np.full((2, 3), np.nan))
 
 
 def test_bad_collision_arguments():

@@ -79,4 +79,4 @@ def test_the_core_refuses_paths_too_long_for_the_substep_planar_and_spatial():
         zpm.integrate_base(chain, far, max_step=1e-5)
     arm = zpm.spatial.robots.rod_chain(4)
     with pytest.raises(ValueError, match="too long for max_step"):
-        arm.integrate_base(far, max_step=1e-5)
+        zpm.integrate_base(arm, far, max_step=1e-5)

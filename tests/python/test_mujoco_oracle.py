@@ -13,6 +13,7 @@ import re
 import numpy as np
 import pytest
 
+import zpm
 from zpm.spatial.robots import FreeFloatingRobot, example_robot_urdf
 
 import mujoco  # an oracle: make test installs it, and a missing one fails the run
@@ -82,7 +83,7 @@ def test_base_pose_agrees_with_mujocos_simulation(robot):
     rng = np.random.default_rng(3)
     q0 = rng.uniform(-1.0, 1.0, zpm_robot.n_joints)
     path, mujoco_pose = simulate(model, q0, q0 + rng.uniform(-1.0, 1.0, zpm_robot.n_joints))
-    zpm_pose = zpm_robot.integrate_base(path, np.eye(4), max_step=1e-3)[-1]
+    zpm_pose = zpm.integrate_base(zpm_robot, path, np.eye(4), max_step=1e-3)[-1]
     assert np.linalg.norm(mujoco_pose[:3, 3]) > 1e-2  # the base does move and turn
     assert np.arccos((np.trace(mujoco_pose[:3, :3]) - 1) / 2) > 0.1
     np.testing.assert_allclose(zpm_pose, mujoco_pose, rtol=0, atol=1e-6)

@@ -85,7 +85,7 @@ def test_a_chain_in_a_plane_reproduces_the_planar_free_floating_map():
     # Integrated along a path, the base moves as zpm's planar integrator says.
     path = np.cumsum(rng.uniform(-0.2, 0.2, (12, n)), axis=0)
     planar_poses = zpm.integrate_base(planar, path, max_step=1e-2)
-    spatial_poses = robot.integrate_base(path[:, order], max_step=1e-2)
+    spatial_poses = zpm.integrate_base(robot, path[:, order], max_step=1e-2)
     np.testing.assert_allclose(spatial_poses[:, :2, 3], planar_poses[:, :2], atol=1e-12)
     np.testing.assert_allclose(np.arctan2(spatial_poses[:, 1, 0], spatial_poses[:, 0, 0]),
                                np.angle(np.exp(1j * planar_poses[:, 2])), atol=1e-12)
@@ -106,13 +106,13 @@ def test_base_integration_keeps_the_centre_of_mass_still_and_converges_at_fourth
     path = np.cumsum(rng.uniform(-0.15, 0.15, (25, robot.n_joints)), axis=0)
     start = np.eye(4)
     start[:3, 3] = [0.4, -0.2, 1.0]
-    poses = robot.integrate_base(path, base_pose=start, max_step=1e-3)
+    poses = zpm.integrate_base(robot, path, base_pose=start, max_step=1e-3)
     assert np.linalg.norm(poses[-1, :3, 3] - start[:3, 3]) > 1e-3  # the base does move
     origin = world_centre_of_mass(robot, path[0], start)
     for q, pose in zip(path, poses):
         np.testing.assert_allclose(world_centre_of_mass(robot, q, pose), origin, atol=1e-10)
     reference = poses[-1]
-    errors = [np.abs(robot.integrate_base(path, start, max_step=h)[-1] - reference).max() for h in (0.08, 0.04, 0.02)]
+    errors = [np.abs(zpm.integrate_base(robot, path, start, max_step=h)[-1] - reference).max() for h in (0.08, 0.04, 0.02)]
     orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
     assert np.all((orders > 3.5) & (orders < 4.6)), orders
 

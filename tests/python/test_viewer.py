@@ -32,7 +32,7 @@ def robot_points(scene, path, frame_end: bool) -> np.ndarray:
     """World vertices of the satellite's shapes at the path's start or end, by the robot's own kinematics."""
     robot = scene.model
     q = path[-1] if frame_end else path[0]
-    base = robot.integrate_base(path)[-1] if frame_end else np.eye(4)
+    base = zpm.integrate_base(robot, path)[-1] if frame_end else np.eye(4)
     poses = base @ robot.body_poses(q)
     points = []
     for shape in robot.collision_shapes:

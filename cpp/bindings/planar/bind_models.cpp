@@ -8,7 +8,7 @@
 #include "zpm/manifold/brackets.hpp"
 #include "zpm/manifold/zpm_singularity.hpp"
 #include "zpm/math/null_space.hpp"
-#include "zpm/planar/base_integration.hpp"
+#include "zpm/manifold/base_integration.hpp"
 #include "zpm/planar/chain.hpp"
 #include "zpm/planar/perturbation_model.hpp"
 
@@ -23,7 +23,7 @@ using ModelPtr = std::shared_ptr<Model>;
 struct Scratch {
   explicit Scratch(const Model& model) : state(model.chain()), p(3, model.chain().n_joints()) {}
   bool fits(const Model& model) const { return state.link_poses.cols() == model.chain().n_links; }
-  ChainState state;
+  ChainData state;
   Eigen::Matrix3Xd p;
 };
 
@@ -58,9 +58,9 @@ class ScratchLease {
   bool* busy_ = nullptr;
 };
 
-ChainState kinematics(const Chain& chain, const py::handle& theta_in) {
+ChainData kinematics(const Chain& chain, const py::handle& theta_in) {
   const DoubleArray theta = as_double_array(theta_in, "theta");
-  ChainState state(chain);
+  ChainData state(chain);
   forward_kinematics(chain, vector_arg(theta, "theta", chain.n_joints()), state);
   return state;
 }
@@ -265,9 +265,9 @@ void bind_models(py::module_& m) {
         const DoubleArray path = as_double_array(path_in, "path");
         const ConstRowMap rows = matrix_arg(path, "path", model.chain().n_joints(), 1);
         py::gil_scoped_release release;
-        return integrate_base(model, rows, start, max_step);
+        return zpm::as_rows(integrate_base(model, rows, start, max_step));
       },
-      py::arg("model"), py::arg("path"), py::arg("start"), py::arg("max_step"),
+      py::arg("model"), py::arg("path"), py::arg("base_pose"), py::arg("max_step"),
       "World poses (x, y, psi) of the base along the piecewise-linear joint path (k, n_joints), shape (k, 3); "
       "fourth-order Magnus steps of at most max_step rad.");
 }

@@ -6,6 +6,7 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "zpm/manifold/base_integration.hpp"
 #include "zpm/spatial/spatial_model.hpp"
 #include "zpm/spatial/spatial_tree.hpp"
 #include "zpm/spatial/urdf_robot.hpp"
@@ -85,15 +86,15 @@ DoubleArray body_poses(const SpatialTree& tree, const py::handle& q_in) {
   return out;
 }
 
-DoubleArray integrate_base(const SpatialModel& model, const py::handle& path_in, const py::handle& start_in,
-                      double max_step) {
-  const DoubleArray path = as_double_array(path_in, "path"), start = as_double_array(start_in, "start");
+DoubleArray base_poses(const SpatialModel& model, const py::handle& path_in, const py::handle& pose_in,
+                       double max_step) {
+  const DoubleArray path = as_double_array(path_in, "path"), pose = as_double_array(pose_in, "base_pose");
   const ConstRowMap rows = matrix_arg(path, "path", model.n_joints(), 1);
-  const Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> g(shaped_arg(start, "start", {4, 4}));
+  const Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> g(shaped_arg(pose, "base_pose", {4, 4}));
   std::vector<Pose3> poses;
   {
     py::gil_scoped_release release;
-    poses = integrate_base(model, rows, {g.topLeftCorner<3, 3>(), g.topRightCorner<3, 1>()}, max_step);
+    poses = zpm::integrate_base(model, rows, {g.topLeftCorner<3, 3>(), g.topRightCorner<3, 1>()}, max_step);
   }
   DoubleArray out = new_array({static_cast<py::ssize_t>(poses.size()), 4, 4});
   for (std::size_t k = 0; k < poses.size(); ++k)
@@ -169,9 +170,10 @@ void bind_spatial(py::module_& m) {
       .def_property_readonly("length_scale", &SpatialModel::length_scale,
                              "The robot's reach: the longest sum of joint offsets to the root.")
       .def_property_readonly("parameters", &SpatialModel::parameters, "Physical constants, by name.")
-      .def("perturbation_map", &spatial_perturbation_map, py::arg("q"), "P(q), (6, n), for q of shape (n,); for (k, n), shape (k, 6, n).")
-      .def("integrate_base", &integrate_base, py::arg("path"), py::arg("start"), py::arg("max_step"),
-           "(k, 4, 4) world poses of the base along the joint path (k, n) from start (4, 4).");
+      .def("perturbation_map", &spatial_perturbation_map, py::arg("q"), "P(q), (6, n), for q of shape (n,); for (k, n), shape (k, 6, n).");
+  m.def("integrate_base", &base_poses, py::arg("model"), py::arg("path"), py::arg("base_pose"), py::arg("max_step"),
+        "(k, 4, 4) world poses of the base along the joint path (k, n) from base_pose (4, 4); fourth-order Magnus "
+        "steps of at most max_step rad.");
   m.def(
       "spatial_zero_momentum",
       [](const TreePtr& tree, unsigned components) {

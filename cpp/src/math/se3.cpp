@@ -2,6 +2,10 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "zpm/math/checks.hpp"
 
 namespace zpm {
 
@@ -132,6 +136,13 @@ Twist3 bracket(const Twist3& a, const Twist3& b) {
 Pose3 magnus4_step(const Pose3& g, const Twist3& xi1, const Twist3& xi2, double h) {
   const Twist3 omega = (0.5 * h) * (xi1 + xi2) + (std::sqrt(3.0) / 12.0 * h * h) * bracket(xi1, xi2);
   return compose(g, exp(omega));
+}
+
+void require_pose(const char* name, const Pose3& pose) {
+  require_finite(name, pose.matrix());
+  if ((pose.rotation.transpose() * pose.rotation - Eigen::Matrix3d::Identity()).norm() > 1e-9 ||
+      pose.rotation.determinant() < 0.0)
+    throw std::invalid_argument(std::string(name) + " must hold a rotation matrix");
 }
 
 }  // namespace zpm

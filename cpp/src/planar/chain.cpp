@@ -16,11 +16,11 @@ Chain::Chain(int n_links_, int base_link_, double link_length_)
     throw std::invalid_argument("link_length must be positive and finite");
 }
 
-ChainState::ChainState(const Chain& chain)
+ChainData::ChainData(const Chain& chain)
     : link_poses(3, chain.n_links), directions(2, chain.n_links), joint_points(2, chain.n_joints()) {}
 
 void forward_kinematics(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& theta,
-                        ChainState& state) {
+                        ChainData& state) {
   require_size("theta", theta.size(), chain.n_joints());
   require_size("state.link_poses", state.link_poses.cols(), chain.n_links);
   const int b = chain.base_link;
@@ -48,7 +48,7 @@ void forward_kinematics(const Chain& chain, const Eigen::Ref<const Eigen::Vector
   }
 }
 
-Eigen::Matrix2d hand_positions(const Chain& chain, const ChainState& state) {
+Eigen::Matrix2d hand_positions(const Chain& chain, const ChainData& state) {
   require_size("state.link_poses", state.link_poses.cols(), chain.n_links);
   const double half = 0.5 * chain.link_length;
   const auto& p = state.link_poses;
@@ -60,7 +60,7 @@ Eigen::Matrix2d hand_positions(const Chain& chain, const ChainState& state) {
   return hands;
 }
 
-void hand_jacobian(const Chain& chain, const ChainState& state,
+void hand_jacobian(const Chain& chain, const ChainData& state,
                    Eigen::Ref<Eigen::Matrix<double, 4, Eigen::Dynamic>> jacobian) {
   require_size("jacobian columns", jacobian.cols(), chain.n_joints());
   const Eigen::Matrix2d hands = hand_positions(chain, state);

@@ -8,7 +8,7 @@
 #include <utility>
 
 #include "zpm/math/se2.hpp"
-#include "zpm/planar/base_integration.hpp"
+#include "zpm/manifold/base_integration.hpp"
 
 namespace zpm {
 
@@ -28,7 +28,7 @@ namespace {
 
 struct ChainScratch final : PerturbationMap::Scratch {
   explicit ChainScratch(const Chain& chain) : state(chain), p(3, chain.n_joints()) {}
-  ChainState state;
+  ChainData state;
   Eigen::Matrix3Xd p;
 };
 
@@ -47,7 +47,7 @@ void PerturbationModel::selected_rows(const Eigen::Ref<const Eigen::VectorXd>& q
 
 double PerturbationModel::base_displacement(const Eigen::Ref<const RowMatrix>& path) const {
   // 1e-3 rad substeps of the fourth-order integrator: errors near 1e-12.
-  const Pose2 moved = integrate_base(*this, path, Pose2::Zero(), 1e-3).bottomRows<1>().transpose();
+  const Pose2 moved = integrate_base(*this, path, Pose2::Zero(), 1e-3).back();
   return moved.head<2>().norm() / (chain_.n_links * chain_.link_length) + std::abs(moved.z());
 }
 
@@ -58,7 +58,7 @@ MetricModel::MetricModel(const Chain& chain, std::vector<Eigen::Matrix3d> metric
     throw std::invalid_argument("metrics must hold one 3x3 matrix per link");
 }
 
-void MetricModel::perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainState& state,
+void MetricModel::perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainData& state,
                                         Eigen::Ref<Eigen::Matrix3Xd> p) const {
   const Chain& c = chain();
   require_size("p columns", p.cols(), c.n_joints());
@@ -142,7 +142,7 @@ CallbackModel::CallbackModel(const Chain& chain, Function function, unsigned com
   if (!function_) throw std::invalid_argument("perturbation_map must be callable");
 }
 
-void CallbackModel::perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainState&,
+void CallbackModel::perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainData&,
                                           Eigen::Ref<Eigen::Matrix3Xd> p) const {
   require_size("theta", theta.size(), chain().n_joints());
   require_size("p columns", p.cols(), chain().n_joints());
@@ -161,7 +161,7 @@ void perturbation_map_derivative(const PerturbationModel& model, const Eigen::Re
   constexpr double h = 1e-3;
   static constexpr double offsets[4] = {-2.0, -1.0, 1.0, 2.0};
   static constexpr double weights[4] = {1.0 / 12.0, -8.0 / 12.0, 8.0 / 12.0, -1.0 / 12.0};
-  ChainState state(model.chain());
+  ChainData state(model.chain());
   Eigen::VectorXd shifted = theta;
   Eigen::Matrix3Xd p(3, n);
   for (int j = 0; j < n; ++j) {

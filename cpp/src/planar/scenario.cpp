@@ -55,7 +55,7 @@ Scenario load_emplacement(const std::string& path, int n_obstacles) {
   RowMatrix starts(static_cast<Eigen::Index>(free.size()), n);
   for (std::size_t k = 0; k < free.size(); ++k) starts.row(static_cast<Eigen::Index>(k)) = all.row(free[k]);
 
-  ChainState state(chain);
+  ChainData state(chain);
   forward_kinematics(chain, goal, state);
   const Eigen::Matrix2d targets = hand_positions(chain, state).transpose();
   return make_scenario(n_obstacles == 0 ? "obstacle-free" : "emplacement-" + key, model, world, goal,

@@ -7,6 +7,7 @@
 #include <string>
 #include <utility>
 
+#include "zpm/manifold/base_integration.hpp"
 #include "zpm/math/checks.hpp"
 #include "zpm/math/substeps.hpp"
 
@@ -104,43 +105,6 @@ SpatialModel spatial_viscous_rods(std::shared_ptr<const SpatialTree> tree, const
   }
   return SpatialModel(std::move(tree), std::move(metrics), components,
                            {{"drag_ratio", drag_ratio}, {"radius", radius}});
-}
-
-std::vector<Pose3> integrate_base(const SpatialModel& model, const Eigen::Ref<const RowMatrix>& path,
-                                  const Pose3& start, double max_step) {
-  const int n = model.n_joints();
-  if (path.cols() != n) throw std::invalid_argument("path must have n_joints = " + std::to_string(n) + " columns");
-  require_finite("path", path);
-  require_finite("start", start.matrix());
-  if ((start.rotation.transpose() * start.rotation - Eigen::Matrix3d::Identity()).norm() > 1e-9 ||
-      start.rotation.determinant() < 0.0)
-    throw std::invalid_argument("start must hold a rotation matrix");
-  check_substep_total(path, max_step);
-  const double node = std::sqrt(3.0) / 6.0;
-  SpatialTreeData data(model.tree());
-  Eigen::Matrix<double, 6, Eigen::Dynamic> p(6, n);
-  Eigen::VectorXd from(n), step(n), q(n);
-  auto twist = [&](double fraction) {  // the base twist per substep, at from + fraction * step
-    q = from + fraction * step;
-    model.perturbation_map(q, data, p);
-    return Twist3(p * step);
-  };
-  std::vector<Pose3> poses;
-  poses.reserve(path.rows());
-  Pose3 g = start;
-  for (Eigen::Index k = 0; k < path.rows(); ++k) {
-    if (k > 0) {
-      const Eigen::VectorXd delta = path.row(k).transpose() - path.row(k - 1).transpose();
-      const long substeps = substep_count(delta.norm(), max_step);
-      step = delta / static_cast<double>(substeps);
-      for (long m = 0; m < substeps; ++m) {
-        from = path.row(k - 1).transpose() + static_cast<double>(m) * step;
-        g = magnus4_step(g, twist(0.5 - node), twist(0.5 + node), 1.0);
-      }
-    }
-    poses.push_back(g);
-  }
-  return poses;
 }
 
 }  // namespace zpm

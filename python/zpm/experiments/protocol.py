@@ -37,6 +37,7 @@ from typing import Any
 import numpy as np
 
 from ..collision import CollisionWorld
+from ..integration import integrate_base
 from ..metrics import SIMULATION_STEP, Execution, body_length, execute, to_world
 from ..spatial.robots import FreeFloatingRobot, rotation_vector
 
@@ -108,7 +109,7 @@ def measure(scenario, path, planning_time: float | None, claimed: bool = True, z
 
 def _measure_spatial(scenario, path: np.ndarray, row: dict) -> dict:
     robot = scenario.model
-    poses = robot.integrate_base(path, max_step=SIMULATION_STEP)  # the planar rows' step
+    poses = integrate_base(robot, path, max_step=SIMULATION_STEP)  # the planar rows' step
     displacement = np.linalg.norm(poses[:, :3, 3] - poses[0, :3, 3], axis=1) / robot.length_scale
     rotation = np.array([np.linalg.norm(rotation_vector(poses[0, :3, :3].T @ pose[:3, :3])) for pose in poses])
     row.update(

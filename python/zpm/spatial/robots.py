@@ -19,7 +19,7 @@ import numpy as np
 from .. import _core
 from .._core import SpatialModel, SpatialTree
 from .._validation import as_array, as_int, as_positive
-from ..integration import DEFAULT_MAX_STEP
+from ..integration import integrate_base
 from ..planar.models import _component_mask
 from ..zero_perturbation import ZeroPerturbationQueries
 
@@ -295,37 +295,13 @@ class FreeFloatingRobot(ZeroPerturbationQueries):
         """Homogeneous poses of the bodies in the base frame, shape (n_bodies, 4, 4)."""
         return self._core.body_poses(q)
 
-    def integrate_base(self, path, base_pose=None, max_step: float = DEFAULT_MAX_STEP) -> np.ndarray:
-        """World poses of the base along a piecewise-linear joint path (``xi_b = P(q) q_dot`` throughout).
-
-        Integrates ``g_dot = g hat(P(q) q_dot)`` with each segment cut into
-        equal substeps of joint-space length at most ``max_step`` (rad), each a
-        fourth-order Magnus step, so the error falls as ``max_step**4``.
-
-        Parameters
-        ----------
-        path : array_like, shape (k, n)
-            Configurations, k >= 1.
-        base_pose : array_like, shape (4, 4), optional
-            World pose of the base at ``path[0]`` (default identity).
-        max_step : float
-            Substep bound (rad).
-
-        Returns
-        -------
-        numpy.ndarray, shape (k, 4, 4)
-        """
-        start = np.eye(4) if base_pose is None else as_array(base_pose, "base_pose", (4, 4))
-        return self._map.integrate_base(as_array(path, "path", (None, self.n_joints)), start,
-                                        as_positive(max_step, "max_step"))
-
     def base_displacement(self, path, max_step: float = 1e-3) -> np.ndarray:
         """The base's motion from ``path[0]`` to ``path[-1]`` in its start frame, shape (6,).
 
         ``(dx, dy, dz)`` in :attr:`length_scale` units, then the rotation
-        vector (rad); the whole path is integrated (see :meth:`integrate_base`).
+        vector (rad); the whole path is integrated (see :func:`zpm.integrate_base`).
         """
-        end = self.integrate_base(path, max_step=max_step)[-1]
+        end = integrate_base(self, path, max_step=max_step)[-1]
         return np.concatenate([end[:3, 3] / self.length_scale, rotation_vector(end[:3, :3])])
 
 

@@ -6,7 +6,7 @@ satellite's bus); rod chains, which have none, as cylinders between their
 joints. A planar chain is drawn in the z = 0 plane: its links are their
 collision capsules extruded along z, its circular obstacles cylinders and its
 hands' targets small spheres. The base moves as integrated along a path
-(:func:`zpm.integrate_base`, :meth:`zpm.FreeFloatingRobot.integrate_base`) or
+(:func:`zpm.integrate_base`) or
 as simulated in an execution (:func:`zpm.simulate`).
 """
 
@@ -150,10 +150,8 @@ class SceneGeometry:
         return planar_pose_matrix(self.base_pose)
 
     def _integrated_base(self, rows: np.ndarray) -> np.ndarray:
-        robot = self.robot
-        if isinstance(robot, FreeFloatingRobot):
-            return robot.integrate_base(rows, self.base_pose)
-        return planar_pose_matrix(integrate_base(robot, rows, self.base_pose))
+        poses = integrate_base(self.robot, rows, self.base_pose)
+        return poses if self.spatial else planar_pose_matrix(poses)
 
 
 def _frames(count: int, at_most: int = MAX_FRAMES) -> np.ndarray:

@@ -7,6 +7,11 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "zpm/math/types.hpp"
 
 namespace zpm {
 
@@ -56,6 +61,25 @@ inline Pose2 exp(const Twist2& xi) {
 // Lie bracket [a, b] = hat(a) hat(b) - hat(b) hat(a), as a twist.
 inline Twist2 bracket(const Twist2& a, const Twist2& b) {
   return Twist2(-a.z() * b.y() + b.z() * a.y(), a.z() * b.x() - b.z() * a.x(), 0.0);
+}
+
+// One fourth-order Magnus step of length h for g_dot = g hat(xi(t)), from the
+// body twists at the two Gauss points (as in se3.hpp's magnus4_step).
+inline Pose2 magnus4_step(const Pose2& g, const Twist2& xi1, const Twist2& xi2, double h) {
+  const Twist2 omega = (0.5 * h) * (xi1 + xi2) + (std::sqrt(3.0) / 12.0 * h * h) * bracket(xi1, xi2);
+  return compose(g, exp(omega));
+}
+
+// Throws std::invalid_argument naming the argument unless pose is finite.
+inline void require_pose(const char* name, const Pose2& pose) {
+  if (!pose.allFinite()) throw std::invalid_argument(std::string(name) + " must be finite (no NaN or inf)");
+}
+
+// Poses stacked as the rows (x, y, psi) of a k x 3 matrix.
+inline RowMatrix as_rows(const std::vector<Pose2>& poses) {
+  RowMatrix rows(static_cast<Eigen::Index>(poses.size()), 3);
+  for (std::size_t k = 0; k < poses.size(); ++k) rows.row(static_cast<Eigen::Index>(k)) = poses[k].transpose();
+  return rows;
 }
 
 }  // namespace zpm

@@ -54,4 +54,8 @@ Twist3 bracket(const Twist3& a, const Twist3& b);
 // g on the left). Global error O(h^4).
 Pose3 magnus4_step(const Pose3& g, const Twist3& xi1, const Twist3& xi2, double h);
 
+// Throws std::invalid_argument naming the argument unless pose is finite and
+// its rotation orthonormal (to 1e-9) with determinant +1.
+void require_pose(const char* name, const Pose3& pose);
+
 }  // namespace zpm

@@ -31,8 +31,8 @@ struct Chain {
 };
 
 // Per-query results of forward kinematics; sized once for a chain.
-struct ChainState {
-  explicit ChainState(const Chain& chain);
+struct ChainData {
+  explicit ChainData(const Chain& chain);
   Eigen::Matrix3Xd link_poses;    // column i: (x, y, angle) of link i's centre
   Eigen::Matrix2Xd directions;    // column i: (cos, sin) of link i's angle
   Eigen::Matrix2Xd joint_points;  // column j: position of joint j
@@ -40,15 +40,15 @@ struct ChainState {
 
 // Fills state with the link poses and joint positions for theta (n_joints).
 void forward_kinematics(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& theta,
-                        ChainState& state);
+                        ChainData& state);
 
 // Hands from a state filled by forward_kinematics: column 0 the free end of
 // link 0 (left hand), column 1 that of the last link (right hand).
-Eigen::Matrix2d hand_positions(const Chain& chain, const ChainState& state);
+Eigen::Matrix2d hand_positions(const Chain& chain, const ChainData& state);
 
 // d(hand position)/d(theta) in the base frame with the base held fixed:
 // rows 0-1 the left hand, rows 2-3 the right hand.
-void hand_jacobian(const Chain& chain, const ChainState& state,
+void hand_jacobian(const Chain& chain, const ChainData& state,
                    Eigen::Ref<Eigen::Matrix<double, 4, Eigen::Dynamic>> jacobian);
 
 }  // namespace zpm

@@ -41,7 +41,7 @@ class CollisionWorld final : public ShapeValidity {
 
    private:
     friend class CollisionWorld;
-    ChainState state;
+    ChainData state;
     Eigen::VectorXd shape;
     Eigen::VectorXd turned;  // prefix sums of |delta theta| of the motion being certified
     std::vector<fcl::Transform3d> link_transforms;

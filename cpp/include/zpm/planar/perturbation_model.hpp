@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "zpm/manifold/perturbation_map.hpp"
+#include "zpm/math/se2.hpp"
 #include "zpm/planar/chain.hpp"
 
 namespace zpm {
@@ -29,8 +30,14 @@ class PerturbationModel : public PerturbationMap {
 
   const Chain& chain() const { return chain_; }
 
+  // The base's group and the kinematic workspace, for integrate_base (manifold/base_integration.hpp).
+  using Pose = Pose2;
+  using Data = ChainData;
+  static constexpr int kTwistSize = 3;
+  Data make_data() const { return Data(chain_); }
+
   // Writes P(theta) (3 x n_joints) into p. state is scratch of this chain.
-  virtual void perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainState& state,
+  virtual void perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainData& state,
                                 Eigen::Ref<Eigen::Matrix3Xd> p) const = 0;
 
   // Copies the selected rows of p (3 x n) into rows (n_selected x n).
@@ -61,7 +68,7 @@ class MetricModel final : public PerturbationModel {
   MetricModel(const Chain& chain, std::vector<Eigen::Matrix3d> metrics, unsigned components,
                    std::map<std::string, double> parameters = {});
 
-  void perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainState& state,
+  void perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainData& state,
                         Eigen::Ref<Eigen::Matrix3Xd> p) const override;
 
   const std::vector<Eigen::Matrix3d>& metrics() const { return metrics_; }
@@ -89,7 +96,7 @@ class CallbackModel final : public PerturbationModel {
   using Function = std::function<void(const Eigen::VectorXd&, Eigen::Matrix3Xd&)>;
   CallbackModel(const Chain& chain, Function function, unsigned components);
 
-  void perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainState& state,
+  void perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainData& state,
                         Eigen::Ref<Eigen::Matrix3Xd> p) const override;
 
  private:

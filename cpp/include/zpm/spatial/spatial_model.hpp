@@ -39,6 +39,12 @@ class SpatialModel final : public PerturbationMap {
   // to the root, at its longest (the reach of a serial arm).
   double length_scale() const { return length_scale_; }
 
+  // The base's group and the kinematic workspace, for integrate_base (manifold/base_integration.hpp).
+  using Pose = Pose3;
+  using Data = SpatialTreeData;
+  static constexpr int kTwistSize = 6;
+  Data make_data() const { return Data(*tree_); }
+
   // The whole P(q), 6 x n_joints (every row, selected or not).
   void perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& q, SpatialTreeData& data,
                         Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> p) const;
@@ -74,12 +80,5 @@ SpatialModel spatial_viscous_rods(std::shared_ptr<const SpatialTree> tree, const
                                        double drag_ratio, double radius,
                                        unsigned components = kAllSpatialComponents);
 
-// The world pose of the base along the piecewise-linear joint path whose rows
-// are configurations (k x n), from `start`: g_dot = g hat(P(q) q_dot), each
-// segment cut into ceil(|delta q| / max_step) equal substeps, each a
-// fourth-order Magnus step (se3.hpp), so the error falls as max_step^4.
-// Returns the k poses.
-std::vector<Pose3> integrate_base(const SpatialModel& model, const Eigen::Ref<const RowMatrix>& path,
-                                  const Pose3& start, double max_step);
 
 }  // namespace zpm
