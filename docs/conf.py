@@ -42,4 +42,6 @@ html_title = "zpm"
 
 # numpy-style types such as "shape (k, n_joints)" become cross-references, and n_joints names an attribute of
 # several classes; Sphinx then links the first, which is harmless, and warns, which -W would make fatal.
-suppress_warnings = ["ref.python"]
+# Each header's doxygenfile directive declares the namespace zpm its header opens, once per header: a
+# duplicate the C++ domain warns of although nothing is declared twice.
+suppress_warnings = ["ref.python", "duplicate_declaration.cpp"]

@@ -1,11 +1,12 @@
-// Base reconstruction: the world pose of the base along a joint path, one
-// integrator for every model whose base moves on a Lie group (the planar
-// models on SE(2), the spatial ones on SE(3)).
-//
-// A Model provides `Pose` (its group element), `Data` (kinematic workspace,
-// from model.make_data()), kTwistSize and perturbation_map(q, data, p) with
-// p kTwistSize x n_joints; the group (math/se2.hpp, math/se3.hpp) provides
-// magnus4_step and require_pose.
+/// @file
+/// Base reconstruction: the world pose of the base along a joint path, one
+/// integrator for every model whose base moves on a Lie group (the planar
+/// models on SE(2), the spatial ones on SE(3)).
+///
+/// A Model provides `Pose` (its group element), `Data` (kinematic workspace,
+/// from model.make_data()), kTwistSize and perturbation_map(q, data, p) with
+/// p kTwistSize x n_joints; the group (math/se2.hpp, math/se3.hpp) provides
+/// magnus4_step and require_pose.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,14 +23,14 @@
 
 namespace zpm {
 
-// Integrates g_dot = g hat(xi), xi = P(q) q_dot, along the piecewise-linear
-// joint path whose rows are configurations (k x n), from `base_pose`. Each
-// segment is cut into ceil(|delta q| / max_step) equal substeps (max_step in
-// rad, Euclidean norm in joint space), each a fourth-order Magnus step with
-// two Gauss points and the group's exact exponential, so the global error
-// falls as max_step^4. Returns the k poses, the first equal to base_pose. Throws
-// std::invalid_argument for a path of the wrong width or not finite, a
-// base_pose that is not a pose, or a path needing over kMaxSubsteps substeps.
+/// Integrates g_dot = g hat(xi), xi = P(q) q_dot, along the piecewise-linear
+/// joint path whose rows are configurations (k x n), from `base_pose`. Each
+/// segment is cut into ceil(|delta q| / max_step) equal substeps (max_step in
+/// rad, Euclidean norm in joint space), each a fourth-order Magnus step with
+/// two Gauss points and the group's exact exponential, so the global error
+/// falls as max_step^4. Returns the k poses, the first equal to base_pose. Throws
+/// std::invalid_argument for a path of the wrong width or not finite, a
+/// base_pose that is not a pose, or a path needing over kMaxSubsteps substeps.
 template <class Model>
 std::vector<typename Model::Pose> integrate_base(const Model& model, const Eigen::Ref<const RowMatrix>& path,
                                                  const typename Model::Pose& base_pose, double max_step) {

@@ -1,11 +1,12 @@
-// What ZPM planning needs of a floating-base system, whatever its base's
-// dimension: the rows of the perturbation map P(q) (xi_b = P(q) q_dot) that
-// count as perturbation, and a size of the base's displacement along a path.
-//
-// Planar chains (SE(2), P 3 x n, perturbation_model.hpp) and spatial trees (SE(3),
-// P 6 x n, spatial_model.hpp) implement it; the zero-perturbation step,
-// steering, the connector, smoothing and ZPMRRT see nothing else, so none of
-// them knows a row count.
+/// @file
+/// What ZPM planning needs of a floating-base system, whatever its base's
+/// dimension: the rows of the perturbation map P(q) (xi_b = P(q) q_dot) that
+/// count as perturbation, and a size of the base's displacement along a path.
+///
+/// Planar chains (SE(2), P 3 x n, perturbation_model.hpp) and spatial trees (SE(3),
+/// P 6 x n, spatial_model.hpp) implement it; the zero-perturbation step,
+/// steering, the connector, smoothing and ZPMRRT see nothing else, so none of
+/// them knows a row count.
 #pragma once
 
 #include <Eigen/Core>
@@ -17,14 +18,14 @@ namespace zpm {
 
 class PerturbationMap {
  public:
-  // Per-query scratch of one map's evaluations; one per thread.
+  /// Per-query scratch of one map's evaluations; one per thread.
   class Scratch {
    public:
     virtual ~Scratch() = default;
   };
 
-  // n_rows: the base's dimension (3 or 6); selected: bit mask over those
-  // rows of the ones that count as perturbation (at least one).
+  /// n_rows: the base's dimension (3 or 6); selected: bit mask over those
+  /// rows of the ones that count as perturbation (at least one).
   PerturbationMap(int n_joints, int n_rows, unsigned selected);
   virtual ~PerturbationMap() = default;
 
@@ -35,19 +36,19 @@ class PerturbationMap {
 
   virtual std::unique_ptr<Scratch> make_scratch() const = 0;
 
-  // Writes the selected rows of P(q) (n_selected x n_joints) into rows, in
-  // row order. scratch must come from this map's make_scratch().
+  /// Writes the selected rows of P(q) (n_selected x n_joints) into rows, in
+  /// row order. scratch must come from this map's make_scratch().
   virtual void selected_rows(const Eigen::Ref<const Eigen::VectorXd>& q, Scratch& scratch,
                              Eigen::Ref<Eigen::MatrixXd> rows) const = 0;
 
-  // How far the base moves along the piecewise-linear joint path (k x n)
-  // from rest at the identity, integrated to well below 1e-6: its final
-  // translation in the model's length scale plus its rotation angle in rad.
-  // Ranks candidate motions (ZPMRRT's hop), so only its order matters.
+  /// How far the base moves along the piecewise-linear joint path (k x n)
+  /// from rest at the identity, integrated to well below 1e-6: its final
+  /// translation in the model's length scale plus its rotation angle in rad.
+  /// Ranks candidate motions (ZPMRRT's hop), so only its order matters.
   virtual double base_displacement(const Eigen::Ref<const RowMatrix>& path) const = 0;
 
  protected:
-  // Throws std::invalid_argument naming q or rows if not of this map's sizes.
+  /// Throws std::invalid_argument naming q or rows if not of this map's sizes.
   void check_query(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::MatrixXd>& rows) const;
 
  private:
@@ -56,9 +57,9 @@ class PerturbationMap {
   int n_selected_;
 };
 
-// Median seconds per selected_rows() evaluation at q over `batches` batches of
-// `calls`: how fast this machine evaluates P, recorded beside every result
-// (P at 13 links compares machines, whose speeds differ by up to 2x).
+/// Median seconds per selected_rows() evaluation at q over `batches` batches of
+/// `calls`: how fast this machine evaluates P, recorded beside every result
+/// (P at 13 links compares machines, whose speeds differ by up to 2x).
 double time_selected_rows(const PerturbationMap& map, const Eigen::Ref<const Eigen::VectorXd>& q, int calls,
                           int batches);
 

@@ -1,7 +1,8 @@
-// Argument checks of the core's entry points. Each throws
-// std::invalid_argument naming the argument, the one exception type of the
-// core (the OMPL planner layer throws ompl::Exception); pybind11 turns it into
-// Python's ValueError. They cost a comparison or two, nothing in a hot loop.
+/// @file
+/// Argument checks of the core's entry points. Each throws
+/// std::invalid_argument naming the argument, the one exception type of the
+/// core (the OMPL planner layer throws ompl::Exception); pybind11 turns it into
+/// Python's ValueError. They cost a comparison or two, nothing in a hot loop.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,7 +1,8 @@
-// The joint space of a robot as an OMPL space: RealVectorStateSpace bounded
-// by the joint limits, the scene as validity checker and a certified motion
-// validator (ShapeValidity::is_motion_valid), and a state
-// sampler seeded so that a plan is reproducible.
+/// @file
+/// The joint space of a robot as an OMPL space: RealVectorStateSpace bounded
+/// by the joint limits, the scene as validity checker and a certified motion
+/// validator (ShapeValidity::is_motion_valid), and a state
+/// sampler seeded so that a plan is reproducible.
 #pragma once
 
 #include <ompl/base/MotionValidator.h>
@@ -26,8 +27,8 @@ inline Eigen::Map<Eigen::VectorXd> as_vector(ompl::base::State* state, int n) {
   return {state->as<ompl::base::RealVectorStateSpace::StateType>()->values, n};
 }
 
-// OMPL calls a SpaceInformation's checkers from one planning thread, so each
-// owns one scratch Scratch; the scene itself is shared read-only.
+/// OMPL calls a SpaceInformation's checkers from one planning thread, so each
+/// owns one scratch Scratch; the scene itself is shared read-only.
 class WorldValidityChecker : public ompl::base::StateValidityChecker {
  public:
   WorldValidityChecker(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const ShapeValidity> world);
@@ -52,15 +53,15 @@ class CertifiedMotionValidator : public ompl::base::MotionValidator {
   std::unique_ptr<ShapeValidity::Scratch> query_;
 };
 
-// A set-up SpaceInformation for the scene's joints; its state samplers draw
-// from an RNG seeded with seed.
+/// A set-up SpaceInformation for the scene's joints; its state samplers draw
+/// from an RNG seeded with seed.
 ompl::base::SpaceInformationPtr make_space_information(std::shared_ptr<const ShapeValidity> world,
                                                        std::uint_fast32_t seed);
 
-// zpm's problem in OMPL's terms: the tree's root, OMPL's start state, is the
-// goal shape; the acceptable start shapes (rows of starts) are a GoalStates.
-// Throws std::invalid_argument naming goal_shape or starts if not of the
-// space's dimension.
+/// zpm's problem in OMPL's terms: the tree's root, OMPL's start state, is the
+/// goal shape; the acceptable start shapes (rows of starts) are a GoalStates.
+/// Throws std::invalid_argument naming goal_shape or starts if not of the
+/// space's dimension.
 void define_problem(ompl::base::ProblemDefinition& problem, const Eigen::VectorXd& goal_shape,
                     const RowMatrix& starts);
 

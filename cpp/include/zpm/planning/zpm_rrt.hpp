@@ -1,5 +1,6 @@
-// ZPM-RRT: an RRT whose every edge lies on the zero-perturbation manifold
-// (the paper's Algorithms 1 and 2).
+/// @file
+/// ZPM-RRT: an RRT whose every edge lies on the zero-perturbation manifold
+/// (the paper's Algorithms 1 and 2).
 #pragma once
 
 #include <ompl/base/Planner.h>
@@ -40,8 +41,8 @@ namespace zpm {
    B. A. Bittner, J. Reid, K. C. Wolfe, Floating-base manipulation on
    zero-perturbation manifolds.
 */
-// Methods follow OMPL's naming (camelCase), as in every OMPL planner; data
-// members and the rest of zpm's C++ are snake_case.
+/// Methods follow OMPL's naming (camelCase), as in every OMPL planner; data
+/// members and the rest of zpm's C++ are snake_case.
 class ZPMRRT : public ompl::base::Planner {
  public:
   ZPMRRT(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const PerturbationMap> model);
@@ -118,71 +119,71 @@ class ZPMRRT : public ompl::base::Planner {
     explicit Motion(const ompl::base::SpaceInformationPtr& si) : state(si->allocState()) {}
     ompl::base::State* state;
     Motion* parent{nullptr};
-    // Steering states strictly between the parent and this vertex, in order.
+    /// Steering states strictly between the parent and this vertex, in order.
     std::vector<Eigen::VectorXd> arc;
-    // exhausted[i]: steering from here towards goal state i was tried, or this
-    // vertex lies on such a steering curve. Steering is deterministic, so
-    // trying again would retrace the same curve.
+    /// exhausted[i]: steering from here towards goal state i was tried, or this
+    /// vertex lies on such a steering curve. Steering is deterministic, so
+    /// trying again would retrace the same curve.
     std::vector<bool> exhausted;
-    // In a goal-state tree (exact mode): the index of the goal state at its root; -1 in the main tree.
+    /// In a goal-state tree (exact mode): the index of the goal state at its root; -1 in the main tree.
     int root_goal{-1};
   };
   using Tree = ompl::NearestNeighbors<Motion*>;
 
-  // solve()'s steps. addRoots: the main tree's new roots and (exact mode) the
-  // goal-state trees; UNKNOWN when planning can go on, else why not.
+  /// solve()'s steps. addRoots: the main tree's new roots and (exact mode) the
+  /// goal-state trees; UNKNOWN when planning can go on, else why not.
   ompl::base::PlannerStatus addRoots(const ompl::base::GoalStates& goal, std::vector<Motion*>& new_roots);
-  // Whether state is an isolated point of the ZPM in exact mode (then skipped, and logged as a `role` state).
+  /// Whether state is an isolated point of the ZPM in exact mode (then skipped, and logged as a `role` state).
   bool isolatedInExactMode(const ompl::base::State* state, const char* role) const;
-  // The sampler, steering and connector for this solve, and the join state reset.
+  /// The sampler, steering and connector for this solve, and the join state reset.
   void prepareSearch();
-  // Grows the trees until a vertex reaches a goal state (true) or ptc fires.
+  /// Grows the trees until a vertex reaches a goal state (true) or ptc fires.
   bool growUntilJoined(const ompl::base::GoalStates& goal, const std::vector<Eigen::VectorXd>& goals,
                        const std::vector<Motion*>& new_roots, const ompl::base::PlannerTerminationCondition& ptc);
-  // Whether a new main-tree vertex reaches a goal state: by a join (exact) or a hop.
+  /// Whether a new main-tree vertex reaches a goal state: by a join (exact) or a hop.
   bool reachesGoal(Motion* vertex, const std::vector<Eigen::VectorXd>& goals,
                    const ompl::base::PlannerTerminationCondition& ptc);
-  // Exact mode, after each main-tree extension: the goal-state trees grow
-  // towards target_state and, while joins are rare, a stalled one bridges.
+  /// Exact mode, after each main-tree extension: the goal-state trees grow
+  /// towards target_state and, while joins are rare, a stalled one bridges.
   bool growGoalTreesTowards(const ompl::base::State* target_state, std::size_t extensions,
                             const ompl::base::PlannerTerminationCondition& ptc);
-  // The solution from OMPL's start state to goals[goal_reached_] (set here in exact mode).
+  /// The solution from OMPL's start state to goals[goal_reached_] (set here in exact mode).
   ZpmPath solutionPath();
-  // Adds the dense path, and the hop to goal_shape if it does not end there, to the problem definition.
+  /// Adds the dense path, and the hop to goal_shape if it does not end there, to the problem definition.
   void publishPath(const ZpmPath& path, const Eigen::VectorXd& goal_shape);
 
   void freeMemory();
   static void freeTree(Tree& tree, const ompl::base::SpaceInformationPtr& si);
   double distanceFunction(const Motion* a, const Motion* b) const { return si_->distance(a->state, b->state); }
   Motion* addVertex(Tree& tree, Motion* parent, std::vector<Eigen::VectorXd>& arc, const Eigen::VectorXd& shape);
-  // ExtendAlongZPM from `from` towards target, adding vertices to tree every
-  // vertex_spacing of arc and at the extension's end (marked exhausted for
-  // goal state `towards` if >= 0); on_vertex is called for each and stops the
-  // extension by returning true. Returns the last vertex added, or nullptr,
-  // and sets *stop (if given) to why steering stopped.
+  /// ExtendAlongZPM from `from` towards target, adding vertices to tree every
+  /// vertex_spacing of arc and at the extension's end (marked exhausted for
+  /// goal state `towards` if >= 0); on_vertex is called for each and stops the
+  /// extension by returning true. Returns the last vertex added, or nullptr,
+  /// and sets *stop (if given) to why steering stopped.
   Motion* extendTree(Tree& tree, Motion* from, const Eigen::VectorXd& target, int towards,
                      const std::function<bool(Motion*)>& on_vertex, const ompl::base::PlannerTerminationCondition& ptc,
                      SteeringStop* stop = nullptr);
-  // Exact mode: the vertex a goal-state tree gains by an exact connection
-  // from `from` towards target (see bridge_radius), or nullptr if the
-  // connection fails or its end is invalid.
+  /// Exact mode: the vertex a goal-state tree gains by an exact connection
+  /// from `from` towards target (see bridge_radius), or nullptr if the
+  /// connection fails or its end is invalid.
   Motion* bridgeTowards(Motion* from, const Eigen::VectorXd& target, const ompl::base::PlannerTerminationCondition& ptc);
-  // Exact mode: tries exact connections from motion (of the main tree if
-  // in_main_tree, else of a goal-state tree) to the nearest vertices of the
-  // other trees; on success records the pair and the connection.
+  /// Exact mode: tries exact connections from motion (of the main tree if
+  /// in_main_tree, else of a goal-state tree) to the nearest vertices of the
+  /// other trees; on success records the pair and the connection.
   bool joinTrees(Motion* motion, bool in_main_tree, const ompl::base::PlannerTerminationCondition& ptc);
-  // The nearest vertex to goal state `goal` (held in sample) not yet exhausted
-  // for it; null if none is, or if ptc fires first (the search widens by
-  // doubling k, and a wide one over a large tree takes milliseconds).
+  /// The nearest vertex to goal state `goal` (held in sample) not yet exhausted
+  /// for it; null if none is, or if ptc fires first (the search widens by
+  /// doubling k, and a wide one over a large tree takes milliseconds).
   Motion* nearestFresh(const Motion* sample, std::size_t goal, const ompl::base::PlannerTerminationCondition& ptc);
-  // Hop mode: the goal state within alpha of shape whose valid hop moves the base least, or -1.
+  /// Hop mode: the goal state within alpha of shape whose valid hop moves the base least, or -1.
   int hopWithLeastDisplacement(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals) const;
   bool motionValid(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const;
-  // value if range allows it; else throws ompl::Exception naming the parameter.
+  /// value if range allows it; else throws ompl::Exception naming the parameter.
   double checked(const ParameterRange& range, const std::string& name, double value) const;
 
   std::shared_ptr<const PerturbationMap> model_;
-  const MotionCheck motion_valid_;  // motionValid, for steering, connections and smoothing
+  const MotionCheck motion_valid_;  ///< motionValid, for steering, connections and smoothing
   SteeringSettings steering_settings_;
   std::unique_ptr<ZpmSteering> steering_;
   std::unique_ptr<ZpmConnector> connector_;
@@ -190,19 +191,19 @@ class ZPMRRT : public ompl::base::Planner {
   double connect_radius_{0.5};
   double connect_gap_{0.12};
   double bridge_radius_{1.0};
-  std::size_t join_attempts_{0};  // exact connections joinTrees tried in this solve
-  // Exact mode: the chord's first-order base motion |S((a + b) / 2) (b - a)|, compared with connect_gap.
+  std::size_t join_attempts_{0};  ///< exact connections joinTrees tried in this solve
+  /// Exact mode: the chord's first-order base motion |S((a + b) / 2) (b - a)|, compared with connect_gap.
   double chordGap(const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b);
-  // Exact mode: rows of P at a chord's midpoint, for chordGap.
+  /// Exact mode: rows of P at a chord's midpoint, for chordGap.
   std::unique_ptr<PerturbationMap::Scratch> map_scratch_;
   Eigen::MatrixXd chord_rows_;
   Eigen::VectorXd chord_mid_;
-  // Exact mode: the connection found, from joined_main_ (main tree) to joined_goal_ (a goal-state tree).
+  /// Exact mode: the connection found, from joined_main_ (main tree) to joined_goal_ (a goal-state tree).
   RowMatrix connection_path_;
   Motion* joined_main_{nullptr};
   Motion* joined_goal_{nullptr};
-  Motion* hop_vertex_{nullptr};  // hop mode: the vertex that hops to goals[goal_reached_]
-  int goal_reached_{-1};         // the goal state the solution reaches
+  Motion* hop_vertex_{nullptr};  ///< hop mode: the vertex that hops to goals[goal_reached_]
+  int goal_reached_{-1};         ///< the goal state the solution reaches
   double smoothing_reduction_{0.0};
   double vertex_spacing_{0.5};
   double goal_bias_{0.5};
@@ -210,8 +211,8 @@ class ZPMRRT : public ompl::base::Planner {
   int smoothing_passes_{3};
 
   ompl::base::StateSamplerPtr sampler_;
-  std::shared_ptr<Tree> nn_;        // the main tree, rooted at OMPL's start state
-  std::shared_ptr<Tree> goal_trees_;  // exact mode: the trees rooted at the goal states
+  std::shared_ptr<Tree> nn_;        ///< the main tree, rooted at OMPL's start state
+  std::shared_ptr<Tree> goal_trees_;  ///< exact mode: the trees rooted at the goal states
   ompl::RNG rng_;
   Motion* last_goal_motion_{nullptr};
   std::size_t zpm_state_count_{0};

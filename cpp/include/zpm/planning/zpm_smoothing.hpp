@@ -1,15 +1,16 @@
-// ZPM smoothing (the paper's Smooth): shortcuts by exact ZPM connections
-// between the ends of a segment of vertices, kept when the connection is
-// valid and shorter than the stretch it replaces; otherwise the segment is
-// split at a random vertex and both halves are tried, until segments are two
-// vertices. A connection longer than the stretch is refused before the
-// connector refines it, and a pair of vertices refused once is not tried
-// again in a later pass, where it would be refused again.
-//
-// The paper shortcuts by ZPM steering, which on a non-integrable ZPM
-// practically never lands on the far vertex (its eq. 3); the ZpmConnector
-// lands on it to within its tolerance (1e-10 rad), so a shortcut adds no
-// off-ZPM chord worth counting.
+/// @file
+/// ZPM smoothing (the paper's Smooth): shortcuts by exact ZPM connections
+/// between the ends of a segment of vertices, kept when the connection is
+/// valid and shorter than the stretch it replaces; otherwise the segment is
+/// split at a random vertex and both halves are tried, until segments are two
+/// vertices. A connection longer than the stretch is refused before the
+/// connector refines it, and a pair of vertices refused once is not tried
+/// again in a later pass, where it would be refused again.
+///
+/// The paper shortcuts by ZPM steering, which on a non-integrable ZPM
+/// practically never lands on the far vertex (its eq. 3); the ZpmConnector
+/// lands on it to within its tolerance (1e-10 rad), so a shortcut adds no
+/// off-ZPM chord worth counting.
 #pragma once
 
 #include <ompl/util/RandomNumbers.h>
@@ -22,22 +23,22 @@
 
 namespace zpm {
 
-// A path on the ZPM: vertices, and between vertices k and k+1 the dense
-// states arcs[k] (neither end included).
+/// A path on the ZPM: vertices, and between vertices k and k+1 the dense
+/// states arcs[k] (neither end included).
 struct ZpmPath {
   std::vector<Eigen::VectorXd> vertices;
   std::vector<std::vector<Eigen::VectorXd>> arcs;
 
-  // Every state in order: vertices with their arcs between them.
+  /// Every state in order: vertices with their arcs between them.
   std::vector<Eigen::VectorXd> dense() const;
-  // Joint-space length of the dense polyline (rad).
+  /// Joint-space length of the dense polyline (rad).
   double arc_length() const;
 };
 
-// passes rounds of recursive shortcutting; returns how many shortcuts were kept.
-// Once stop() returns true no further shortcut is tried (and one under way is
-// abandoned), so the path stays as valid as it was: a planner's time limit
-// bounds smoothing too.
+/// passes rounds of recursive shortcutting; returns how many shortcuts were kept.
+/// Once stop() returns true no further shortcut is tried (and one under way is
+/// abandoned), so the path stays as valid as it was: a planner's time limit
+/// bounds smoothing too.
 int smooth_zpm_path(ZpmPath& path, ZpmConnector& connector, const MotionCheck& motion_valid,
                     ompl::RNG& rng, int passes, const std::function<bool()>& stop);
 

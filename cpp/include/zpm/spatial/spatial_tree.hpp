@@ -1,15 +1,16 @@
-// Spatial kinematic trees of rigid bodies joined by revolute joints, on a
-// floating base, and their zero-momentum perturbation map.
-//
-// Body 0 is the base (the URDF root on a free joint); body i >= 1 hangs from
-// body parent[i] < i by revolute joint i - 1, so q[i - 1] is that joint's
-// angle and the joints are numbered in topological order, as Pinocchio
-// numbers them. Poses and twists follow se3.hpp: a twist is (v, omega),
-// linear part first. The base twist xi_b is the body twist of the base, in
-// the base frame (Pinocchio's free-flyer velocity, v[0:6]).
-//
-// Sizes are checked: a q or matrix of the wrong size throws
-// std::invalid_argument naming the argument (zpm/math/checks.hpp).
+/// @file
+/// Spatial kinematic trees of rigid bodies joined by revolute joints, on a
+/// floating base, and their zero-momentum perturbation map.
+///
+/// Body 0 is the base (the URDF root on a free joint); body i >= 1 hangs from
+/// body parent[i] < i by revolute joint i - 1, so q[i - 1] is that joint's
+/// angle and the joints are numbered in topological order, as Pinocchio
+/// numbers them. Poses and twists follow se3.hpp: a twist is (v, omega),
+/// linear part first. The base twist xi_b is the body twist of the base, in
+/// the base frame (Pinocchio's free-flyer velocity, v[0:6]).
+///
+/// Sizes are checked: a q or matrix of the wrong size throws
+/// std::invalid_argument naming the argument (zpm/math/checks.hpp).
 #pragma once
 
 #include <Eigen/Core>
@@ -20,42 +21,42 @@
 
 namespace zpm {
 
-// Mass, centre of mass (body frame) and rotational inertia about the centre of
-// mass (body axes) of one body.
+/// Mass, centre of mass (body frame) and rotational inertia about the centre of
+/// mass (body axes) of one body.
 struct BodyInertia {
   double mass = 0.0;
   Eigen::Vector3d com = Eigen::Vector3d::Zero();
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
 
-  // The 6x6 spatial inertia about the body origin, (v, omega) order:
-  // [[m I, -m skew(c)], [m skew(c), I_c - m skew(c)^2]].
+  /// The 6x6 spatial inertia about the body origin, (v, omega) order:
+  /// [[m I, -m skew(c)], [m skew(c), I_c - m skew(c)^2]].
   Matrix6 spatial() const;
 };
 
-// A revolute joint: its frame in the parent body's frame at q = 0, and its unit
-// axis in that frame. The child body's frame is the joint frame turned by q.
+/// A revolute joint: its frame in the parent body's frame at q = 0, and its unit
+/// axis in that frame. The child body's frame is the joint frame turned by q.
 struct RevoluteJoint {
   int parent = 0;
   Pose3 placement;
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
 };
 
-// The constant description of a tree: the base inertia, then per joint its
-// geometry and the inertia of the body it carries.
+/// The constant description of a tree: the base inertia, then per joint its
+/// geometry and the inertia of the body it carries.
 class SpatialTree {
  public:
-  // Throws std::invalid_argument for a joint whose parent is not an earlier
-  // body, an axis that is not of unit length, an inertia that is not
-  // symmetric positive semi-definite, a negative mass, or a total mass <= 0.
+  /// Throws std::invalid_argument for a joint whose parent is not an earlier
+  /// body, an axis that is not of unit length, an inertia that is not
+  /// symmetric positive semi-definite, a negative mass, or a total mass <= 0.
   SpatialTree(const BodyInertia& base, std::vector<RevoluteJoint> joints, std::vector<BodyInertia> bodies);
 
   int n_joints() const { return static_cast<int>(joints_.size()); }
   int n_bodies() const { return n_joints() + 1; }
   const RevoluteJoint& joint(int j) const { return joints_[j]; }
-  // Body 0 is the base, body j + 1 the one joint j carries.
+  /// Body 0 is the base, body j + 1 the one joint j carries.
   const BodyInertia& body(int i) const { return bodies_[i]; }
   int parent(int body) const { return body == 0 ? -1 : joints_[body - 1].parent; }
-  // body(i).spatial(), computed once, for every body.
+  /// body(i).spatial(), computed once, for every body.
   const std::vector<Matrix6>& spatial_inertias() const { return spatial_; }
 
  private:
@@ -64,40 +65,40 @@ class SpatialTree {
   std::vector<Matrix6> spatial_;
 };
 
-// Two rigidly joined bodies as one (both in the same frame): masses add, the
-// centre of mass is the weighted mean, inertias move to it by the
-// parallel-axis theorem.
+/// Two rigidly joined bodies as one (both in the same frame): masses add, the
+/// centre of mass is the weighted mean, inertias move to it by the
+/// parallel-axis theorem.
 BodyInertia combined(const BodyInertia& a, const BodyInertia& b);
 
-// The tree with `extra` fixed to its base (in the base's frame): a satellite's
-// bus under an arm read from a URDF, say.
+/// The tree with `extra` fixed to its base (in the base's frame): a satellite's
+/// bus under an arm read from a URDF, say.
 SpatialTree with_base_body(const SpatialTree& tree, const BodyInertia& extra);
 
-// Per-query scratch, sized once for a tree: no allocation per query.
+/// Per-query scratch, sized once for a tree: no allocation per query.
 struct SpatialTreeData {
   explicit SpatialTreeData(const SpatialTree& tree);
-  std::vector<Pose3> poses;              // body i in the base frame
-  std::vector<Twist3> joint_twists;      // unit twist of joint j, in the base frame
-  std::vector<Matrix6> composite;        // spatial inertia of the subtree of body i, base frame
+  std::vector<Pose3> poses;              ///< body i in the base frame
+  std::vector<Twist3> joint_twists;      ///< unit twist of joint j, in the base frame
+  std::vector<Matrix6> composite;        ///< spatial inertia of the subtree of body i, base frame
 };
 
-// Fills data.poses and data.joint_twists for the joint angles q (n_joints).
+/// Fills data.poses and data.joint_twists for the joint angles q (n_joints).
 void forward_kinematics(const SpatialTree& tree, const Eigen::Ref<const Eigen::VectorXd>& q, SpatialTreeData& data);
 
-// P(q), 6 x n_joints, with xi_b = P(q) q_dot for a connection given by one
-// symmetric positive semi-definite 6x6 metric per body (body frame, about
-// its origin, (v, omega) order): sum_i Ad_i^T M_i Ad_i (xi_b + sum_{j <= i}
-// S_j q_dot_j) = 0, momentum for inertias, force balance for drag. So
-// P = -(M_total)^-1 [M_subtree(j) S_j]_j with the metrics moved to the base
-// frame and S_j the joint twists there (composite bodies, linear in the
-// number of bodies). Throws std::invalid_argument if the locked metric is
-// singular at q (all mass, or all drag, on one line), or for metrics not one
-// per body.
+/// P(q), 6 x n_joints, with xi_b = P(q) q_dot for a connection given by one
+/// symmetric positive semi-definite 6x6 metric per body (body frame, about
+/// its origin, (v, omega) order): sum_i Ad_i^T M_i Ad_i (xi_b + sum_{j <= i}
+/// S_j q_dot_j) = 0, momentum for inertias, force balance for drag. So
+/// P = -(M_total)^-1 [M_subtree(j) S_j]_j with the metrics moved to the base
+/// frame and S_j the joint twists there (composite bodies, linear in the
+/// number of bodies). Throws std::invalid_argument if the locked metric is
+/// singular at q (all mass, or all drag, on one line), or for metrics not one
+/// per body.
 void metric_model_map(const SpatialTree& tree, const std::vector<Matrix6>& metrics,
                            const Eigen::Ref<const Eigen::VectorXd>& q, SpatialTreeData& data,
                            Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> p);
 
-// Zero total momentum: the metrics are the bodies' spatial inertias.
+/// Zero total momentum: the metrics are the bodies' spatial inertias.
 void zero_momentum_map(const SpatialTree& tree, const Eigen::Ref<const Eigen::VectorXd>& q, SpatialTreeData& data,
                        Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> p);
 
