@@ -6,6 +6,7 @@ or by the same matplotlib axes the renderer draws in; the pictures come from hea
 viser's page, and from the PNG the renderer wrote.
 """
 
+import json
 import time
 
 import numpy as np
@@ -189,6 +190,12 @@ def test_cli_view_and_render(tmp_path):
     np.save(rows, np.array([scene.starts[0], scene.goal]))
     assert main(["render", "emplacement-2", str(tmp_path / "e.png"), "--path", str(rows), "--frames", "0", "1"]) == 0
     assert Image.open(tmp_path / "e.png").size == (960, 480)
+    made = json.loads((tmp_path / "e.png.json").read_text())
+    assert made["scene"] == "emplacement-2" and made["path"] == str(rows) and made["plan"] is None
+    assert made["command"].startswith("zpm render emplacement-2 ") and made["machine"]["p13_ns"] > 0
+    assert main(["render", "emplacement-2", str(tmp_path / "p.png"), "--plan", "zpm-rrt", "--time-limit", "5"]) == 0
+    planned = json.loads((tmp_path / "p.png.json").read_text())["plan"]
+    assert planned["method"] == "zpm-rrt" and planned["rows"] > 2 and planned["base_moved"] < 1e-6
     assert main(["view", "emplacement-2", "--path", str(rows), "--seconds", "0.5"]) == 0
     assert main(["render", "emplacement-2", str(tmp_path / "e.png"), "--path", str(tmp_path / "none.npy")]) == 2
     assert main(["render", "emplacement-2", str(tmp_path / "e.mp4"), "--path", str(rows)]) == 2

@@ -45,7 +45,8 @@ def machine() -> dict:
 
 def command_line() -> str:
     """The command this process runs: ``zpm ...`` from the command line, else Python's own."""
-    if Path(sys.argv[0]).name in ("zpm", "__main__.py"):
+    script = Path(sys.argv[0])
+    if script.name == "zpm" or script.resolve() == Path(__file__).resolve().parents[1] / "__main__.py":
         return shlex.join(["zpm", *sys.argv[1:]])
     return shlex.join([Path(sys.executable).name, *sys.argv])
 

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import json
 import os
+import shlex
 import sys
 import tempfile
 import time
@@ -24,6 +26,12 @@ from ..experiments import benchmark, dof_study, execution_study, paper, reynolds
 from ..visualization.drawing import draw
 from ..experiments.protocol import SHAPE_TOLERANCE
 from ..experiments.summary import one_line
+from ._provenance import provenance
+
+
+def invoked(args) -> str:
+    """The command line that ran this command, as the results files record it."""
+    return shlex.join(["zpm", *args.argv])
 
 
 class CommandError(Exception):
@@ -253,7 +261,7 @@ def _study_command(args, study, name: str, **options) -> int:
         if args.report:
             study.rewrite_report(out)
         else:
-            rows = study.run_study(out, **options, workers=args.workers, command="zpm " + " ".join(args.argv))
+            rows = study.run_study(out, **options, workers=args.workers, command=invoked(args))
             print(f"{len(rows)} runs")
     except (OSError, ValueError, ImportError) as error:
         raise CommandError(str(error)) from error
@@ -288,7 +296,9 @@ def shown_motion(args):
         result = plan(scene, seed=args.seed, time_limit=args.time_limit, attempts=1, **paper.METHODS[args.plan])
         if not result.solved:
             raise CommandError(f"{args.plan} found no plan for {args.scene} in {args.time_limit:g} s (seed {args.seed})")
-        print(f"{args.plan}: {len(result.path)} rows, base moved by {np.linalg.norm(result.base_displacement):.3g}")
+        args.planned = {"method": args.plan, "rows": len(result.path),
+                        "base_moved": float(np.linalg.norm(result.base_displacement))}
+        print(f"{args.plan}: {args.planned['rows']} rows, base moved by {args.planned['base_moved']:.3g}")
         return scene, result.path
     if not args.path:
         return scene, None
@@ -333,7 +343,12 @@ def run_render(args) -> int:
         written = render(scene, path, args.file, frames=frames)
     except ValueError as error:
         raise CommandError(str(error)) from error
-    print(f"wrote {written}")
+    # What made the figure, beside it: the docs quote the plan's numbers from this file.
+    made = {**provenance(invoked(args)), "scene": args.scene, "seed": args.seed, "path": args.path,
+            "plan": getattr(args, "planned", None)}
+    record = Path(f"{written}.json")
+    record.write_text(json.dumps(made, indent=1) + "\n")
+    print(f"wrote {written} and {record}")
     return 0
 
 
