@@ -139,6 +139,7 @@ if(ZPM_BUILD_TESTS)
     tests/cpp/test_perturbation_model.cpp
     tests/cpp/test_null_space.cpp
     tests/cpp/test_base_integration.cpp
+    tests/cpp/test_brackets.cpp
     tests/cpp/test_collision_world.cpp
     tests/cpp/test_zpm_rrt.cpp
     tests/cpp/test_zpm_connector.cpp

@@ -20,6 +20,9 @@ constexpr double kBracketRankTolerance = 1e-6;
 // A gap counts as reached when the least-squares area leaves less than this
 // fraction of it unexplained.
 constexpr double kReachedTolerance = 1e-6;
+// A vertical part this small (rad) is rounding, or below what the connector
+// resolves (it lands within 1e-10 rad): no loop is needed for it.
+constexpr double kNegligibleGap = 1e-10;
 
 struct Brackets {
   BracketCurvature geometry;
@@ -81,25 +84,37 @@ ZpmDistance zpm_distance(const PerturbationMap& map, const Eigen::Ref<const Eige
   require_finite("a", a);
   require_size("b", b.size(), map.n_joints());
   require_finite("b", b);
-  const Brackets at = brackets_at(map, 0.5 * (a + b), rank_tolerance);
-  const BracketCurvature& g = at.geometry;
-  const Eigen::VectorXd gap = b - a;
+  ZpmDistanceEstimate estimate(map, rank_tolerance);
+  estimate.at(0.5 * (a + b));
+  return estimate.of(b - a);
+}
+
+ZpmDistanceEstimate::ZpmDistanceEstimate(const PerturbationMap& map, double rank_tolerance)
+    : map_(&map), rank_tolerance_(rank_tolerance) {}
+
+void ZpmDistanceEstimate::at(const Eigen::Ref<const Eigen::VectorXd>& q) {
+  Brackets at = brackets_at(*map_, q, rank_tolerance_);
+  basis_ = std::move(at.geometry.basis);
+  brackets_ = std::move(at.geometry.vertical);
+  vertical_.compute(brackets_);
+}
+
+ZpmDistance ZpmDistanceEstimate::of(const Eigen::Ref<const Eigen::VectorXd>& gap) const {
   ZpmDistance out;
-  out.horizontal = (g.basis.transpose() * gap).norm();
-  const Eigen::VectorXd vertical = gap - g.basis * (g.basis.transpose() * gap);
+  out.horizontal = (basis_.transpose() * gap).norm();
+  const Eigen::VectorXd vertical = gap - basis_ * (basis_.transpose() * gap);
   out.vertical = vertical.norm();
-  if (out.vertical == 0.0) return out;
-  if (g.vertical.cols() == 0) {
+  if (out.vertical <= kNegligibleGap) return out;
+  const int k = static_cast<int>(basis_.cols());
+  if (k < 2) {
     out.loop = std::numeric_limits<double>::infinity();
     return out;
   }
-  const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> solve(g.vertical);
-  const Eigen::VectorXd area = solve.solve(vertical);
-  if ((g.vertical * area - vertical).norm() > kReachedTolerance * out.vertical) {
+  const Eigen::VectorXd area = vertical_.solve(vertical);
+  if ((brackets_ * area - vertical).norm() > kReachedTolerance * out.vertical) {
     out.loop = std::numeric_limits<double>::infinity();
     return out;
   }
-  const int k = static_cast<int>(g.basis.cols());
   Eigen::MatrixXd areas = Eigen::MatrixXd::Zero(k, k);
   for (int i = 0, column = 0; i < k; ++i)
     for (int j = i + 1; j < k; ++j, ++column) areas(i, j) = area(column), areas(j, i) = -area(column);

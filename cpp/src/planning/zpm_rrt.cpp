@@ -216,14 +216,22 @@ bool ZPMRRT::joinTrees(Motion* motion, bool in_main_tree, const ob::PlannerTermi
   std::vector<Motion*> near;
   other.nearestR(motion, connect_radius_, near);
   // Pairs whose chord leaves the ZPM by more than connect_gap are not tried:
-  // the loops that cancel a wide gap are wide, and wide loops collide.
+  // the loops that cancel a wide gap are wide, and wide loops collide. The
+  // rest are tried cheapest first by the estimate of what joining costs;
+  // those the first brackets cannot join (infinite) last, for higher ones may.
   const auto here = as_vector(motion->state, n);
   near.erase(std::remove_if(near.begin(), near.end(),
                             [&](const Motion* m) { return chordGap(here, as_vector(m->state, n)) > connect_gap_; }),
              near.end());
-  std::sort(near.begin(), near.end(), [&](const Motion* a, const Motion* b) {
-    return distanceFunction(a, motion) < distanceFunction(b, motion);
-  });
+  if (near.empty()) return false;
+  distance_estimate_->at(here);
+  std::vector<std::pair<double, Motion*>> ranked;
+  ranked.reserve(near.size());
+  for (Motion* m : near) ranked.emplace_back(distance_estimate_->of(as_vector(m->state, n) - here).total(), m);
+  std::sort(ranked.begin(), ranked.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  near.clear();
+  for (const auto& [cost, m] : ranked) near.push_back(m);
   for (std::size_t k = 0; k < std::min(near.size(), kConnectionsPerVertex) && !ptc; ++k) {
     Motion* main = in_main_tree ? motion : near[k];
     Motion* goal_side = in_main_tree ? near[k] : motion;
@@ -372,6 +380,7 @@ void ZPMRRT::prepareSearch() {
   goal_reached_ = -1;
   join_attempts_ = 0;
   if (!map_scratch_) map_scratch_ = model_->make_scratch();
+  if (!distance_estimate_) distance_estimate_ = std::make_unique<ZpmDistanceEstimate>(*model_);
   chord_rows_.resize(model_->n_selected(), n);
 }
 

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/QR>
 
 #include "zpm/manifold/perturbation_map.hpp"
 #include "zpm/math/null_space.hpp"
@@ -46,5 +47,25 @@ struct ZpmDistance {
 /// Throws std::invalid_argument naming a or b unless they have n_joints finite entries.
 ZpmDistance zpm_distance(const PerturbationMap& map, const Eigen::Ref<const Eigen::VectorXd>& a,
                          const Eigen::Ref<const Eigen::VectorXd>& b, double rank_tolerance = kDefaultRankTolerance);
+
+/// The estimate of zpm_distance for many displacements from brackets taken
+/// once, at a shape near all of them: what a planner ranks the neighbours of
+/// one vertex by. Holds its scratch and the brackets' decomposition; not
+/// shared between threads.
+class ZpmDistanceEstimate {
+ public:
+  explicit ZpmDistanceEstimate(const PerturbationMap& map, double rank_tolerance = kDefaultRankTolerance);
+  /// Takes the brackets at q (n_joints entries, finite: not checked here).
+  void at(const Eigen::Ref<const Eigen::VectorXd>& q);
+  /// The estimate for the displacement gap = b - a with a, b near the shape of at().
+  ZpmDistance of(const Eigen::Ref<const Eigen::VectorXd>& gap) const;
+
+ private:
+  const PerturbationMap* map_;
+  double rank_tolerance_;
+  Eigen::MatrixXd basis_;     ///< N at the shape
+  Eigen::MatrixXd brackets_;  ///< F at the shape
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> vertical_;  ///< of F
+};
 
 }  // namespace zpm

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "zpm/manifold/brackets.hpp"
 #include "zpm/manifold/perturbation_map.hpp"
 #include "zpm/manifold/zpm_connector.hpp"
 #include "zpm/manifold/zpm_steering.hpp"
@@ -198,6 +199,8 @@ class ZPMRRT : public ompl::base::Planner {
   std::unique_ptr<PerturbationMap::Scratch> map_scratch_;
   Eigen::MatrixXd chord_rows_;
   Eigen::VectorXd chord_mid_;
+  /// Exact mode: ranks the pairs joinTrees tries, by the sub-Riemannian estimate from the new vertex's brackets.
+  std::unique_ptr<ZpmDistanceEstimate> distance_estimate_;
   /// Exact mode: the connection found, from joined_main_ (main tree) to joined_goal_ (a goal-state tree).
   RowMatrix connection_path_;
   Motion* joined_main_{nullptr};
