@@ -70,6 +70,30 @@ def test_bracket_ranks_match_outside_measurements():
         assert curvature.spans == (rank == missing)
 
 
+def test_with_too_few_joints_loops_reach_only_what_the_first_brackets_span():
+    """swimmer_3d(10) holds six base components with nine joints; its first brackets reach 3 of the 6 directions
+    the ZPM lacks. Integrated small loops move the shape along those three, not the others (to second order), and
+    the distance estimate is finite for gaps along the reached directions only."""
+    model = scenarios.swimmer_3d(10).model
+    rng = np.random.default_rng(8)
+    q0 = rng.uniform(-1.2, 1.2, model.n_joints)
+    curvature = zpm.bracket_curvature(model, q0)
+    assert (curvature.rank, curvature.missing) == (3, 6)
+    n = curvature.basis
+    vertical = np.linalg.svd(selected_rows(model, q0))[2][:6].T  # the row space of S: off the ZPM
+    reached = np.linalg.svd(curvature.vertical)[0][:, :3]
+    unreached = vertical - reached @ (reached.T @ vertical)
+    unreached = np.linalg.svd(unreached)[0][:, :3]
+    for _ in range(3):
+        u, v = np.linalg.qr(n @ rng.normal(size=(n.shape[1], 2)))[0].T
+        moved = horizontal_loop(model, q0, u, v, 0.02) - q0
+        off = vertical @ (vertical.T @ moved)
+        assert np.linalg.norm(off) > 1e-6  # the loop did leave the ZPM's leaf
+        assert np.linalg.norm(unreached.T @ off) < 0.1 * np.linalg.norm(off)
+    assert np.isfinite(zpm.zpm_distance(model, q0 - 0.005 * reached[:, 0], q0 + 0.005 * reached[:, 0]))
+    assert np.isinf(zpm.zpm_distance(model, q0 - 0.005 * unreached[:, 0], q0 + 0.005 * unreached[:, 0]))
+
+
 def test_the_distance_estimate_ranks_pairs_as_the_connectors_arcs_do():
     """On the 13-link swimmer, b = a + eps w with w a unit vector in the row space of P(a): the estimate's order
     over shapes follows the connector's arcs, and its size is theirs within a factor 2."""
