@@ -25,6 +25,7 @@ import numpy as np
 
 import zpm
 from zpm.scenarios import emplacement, small
+from zpm.tools._provenance import provenance
 
 
 def resident_kib() -> int:
@@ -120,12 +121,13 @@ def main() -> int:
     parser.add_argument("--soak", type=int, default=10_000, help="plans in the soak run (default 10000)")
     parser.add_argument("--out", default="bench/results/reliability.json")
     args = parser.parse_args()
-    results = {"time_limits": time_limits(), "interrupt": interrupt_latency(),
+    results = {**provenance(), "time_limits": time_limits(), "interrupt": interrupt_latency(),
                "interrupt_exact": interrupt_latency(connection="exact"), "threads": threads(),
                "soak": soak(args.soak)}
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(json.dumps(results, indent=1))
-    print(json.dumps({k: {kk: vv for kk, vv in v.items() if kk != "samples"} for k, v in results.items()}, indent=1))
+    print(json.dumps({k: {kk: vv for kk, vv in v.items() if kk != "samples"} if isinstance(v, dict) else v
+                      for k, v in results.items()}, indent=1))
     return 0
 
 
