@@ -37,6 +37,9 @@ breathe_projects = {"zpm": str(DOCS.parent / "build" / "docs" / "doxygen" / "xml
 breathe_default_project = "zpm"
 breathe_default_members = ("members",)
 
+# Commands in the text keep their "--" options (smart quotes would turn them into dashes).
+smartquotes = False
+
 html_theme = "furo"
 html_title = "zpm"
 
