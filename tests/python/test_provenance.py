@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import zpm
-from zpm.tools._provenance import describe, provenance, sweep_machine
+from zpm.tools._provenance import describe, provenance, rows_made, sweep_machine
 
 
 def test_provenance_names_code_command_date_and_machine():
@@ -39,3 +39,12 @@ def test_timing_of_p_refuses_bad_counts():
         chain._core.time_selected_rows(np.zeros(4), 0, 3)
     with pytest.raises(ValueError, match="theta"):
         chain._core.time_selected_rows(np.zeros(3), 10, 3)
+
+
+def test_rows_made_names_each_revision_once_with_its_machine():
+    rows = [{"git_revision": "aaa", "cpu": "X", "cores": 2, "p13_ns": 700.0},
+            {"git_revision": "aaa", "cpu": "Y", "cores": 8, "p13_ns": 300.0},
+            {"git_revision": "bbb", "cpu": "Y", "cores": 8, "p13_ns": 300.0}]
+    assert rows_made(rows) == ("at aaa on X (2 cores; P at 13 links 700 ns); "
+                               "at bbb on Y (8 cores; P at 13 links 300 ns)")
+    assert rows_made([]) == "no rows"

@@ -22,7 +22,7 @@ from typing import Sequence
 import numpy as np
 
 from .._io import write_text
-from ..tools._provenance import sweep_machine
+from ..tools._provenance import rows_made
 from .paper import METHODS
 from .results import write_csv
 from .scaling import cell_statistics
@@ -96,8 +96,9 @@ def markdown(table: list[dict], rows: list[dict]) -> str:
         f"Scenes `zpm.scenarios.swimmer_3d` and `free_floating_arm` (free space, joint limits +-2.5 rad; goal "
         f"uniform in [-1, 1] rad per joint, five starts within +-1 rad of it), seeds "
         f"{seeds[0] if seeds else '-'}..{seeds[-1] if seeds else '-'}, one attempt of "
-        f"{first.get('time_limit', float('nan')):g} s per plan; zpm {first.get('zpm_version', '?')} at "
-        f"{first.get('git_revision', '?')}, on {sweep_machine(first)}. Success: a path reaching the goal shape within the joint limits "
+        f"{first.get('time_limit', float('nan')):g} s per plan; zpm {first.get('zpm_version', '?')} (each robot's "
+        "rows say below at which revision and on which machine they ran). Success: a path reaching the goal shape "
+        "within the joint limits "
         "(`zpm.experiments.protocol`). Displacement: the base's position change over the whole path, in reach units (the "
         "robot's length); rotation: its attitude change (rad); both unregulated, medians over the solved plans.",
         "",
@@ -111,6 +112,7 @@ def markdown(table: list[dict], rows: list[dict]) -> str:
         if not cells:
             continue
         lines += [f"## {robot}: {description}", "",
+                  f"Rows made {rows_made([r for r in rows if r.get('model') == robot])}.", "",
                   "| joints | " + " | ".join(methods) + " |", "|---:|" + "---|" * len(methods)]
         for n in joints:
             lines.append(f"| {n} | " + " | ".join(_cell(cells.get((m, n))) for m in methods) + " |")

@@ -71,3 +71,11 @@ def sweep_machine(row: dict) -> str:
     if not row.get("cpu"):
         return "a machine the rows do not record"
     return f"{row['cpu']} ({row.get('cores', '?')} cores; P at {P_TIMING_LINKS} links {row.get('p13_ns', 0):g} ns)"
+
+
+def rows_made(rows: list[dict]) -> str:
+    """Where and with which code sweep rows ran: each revision once, with the machine of its first row."""
+    first: dict[str, dict] = {}
+    for row in rows:
+        first.setdefault(row.get("git_revision", "?"), row)
+    return "; ".join(f"at {revision} on {sweep_machine(row)}" for revision, row in first.items()) or "no rows"
