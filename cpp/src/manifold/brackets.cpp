@@ -29,11 +29,11 @@ struct Brackets {
   Eigen::MatrixXd s_pinv;  // S+, n x r
 };
 
-Brackets brackets_at(const PerturbationMap& map, const Eigen::VectorXd& q, double rank_tolerance) {
+Brackets brackets_at(const PerturbationMap& map, const Eigen::VectorXd& q, double rank_tolerance,
+                     PerturbationMap::Scratch& scratch) {
   const int n = map.n_joints(), r = map.n_selected();
-  const auto scratch = map.make_scratch();
   Eigen::MatrixXd s(r, n);
-  map.selected_rows(q, *scratch, s);
+  map.selected_rows(q, scratch, s);
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(s, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Eigen::VectorXd& sigma = svd.singularValues();
   Brackets out;
@@ -50,7 +50,7 @@ Brackets brackets_at(const PerturbationMap& map, const Eigen::VectorXd& q, doubl
   for (int i = 0; i < k; ++i) {
     along[i].setZero();
     for (int t = 0; t < 4; ++t) {
-      map.selected_rows(q + offsets[t] * kDifferenceStep * g.basis.col(i), *scratch, at);
+      map.selected_rows(q + offsets[t] * kDifferenceStep * g.basis.col(i), scratch, at);
       along[i] += weights[t] * at;
     }
     along[i] /= 12.0 * kDifferenceStep;
@@ -68,7 +68,7 @@ BracketCurvature bracket_curvature(const PerturbationMap& map, const Eigen::Ref<
                                  double rank_tolerance) {
   require_size("q", q.size(), map.n_joints());
   require_finite("q", q);
-  BracketCurvature g = brackets_at(map, q, rank_tolerance).geometry;
+  BracketCurvature g = brackets_at(map, q, rank_tolerance, *map.make_scratch()).geometry;
   if (g.vertical.cols() > 0) {  // not in brackets_at: zpm_distance needs no rank
     g.singular_values = Eigen::JacobiSVD<Eigen::MatrixXd>(g.vertical).singularValues();
     g.rank = g.singular_values(0) > 0.0
@@ -90,10 +90,10 @@ ZpmDistance zpm_distance(const PerturbationMap& map, const Eigen::Ref<const Eige
 }
 
 ZpmDistanceEstimate::ZpmDistanceEstimate(const PerturbationMap& map, double rank_tolerance)
-    : map_(&map), rank_tolerance_(rank_tolerance) {}
+    : map_(&map), rank_tolerance_(rank_tolerance), scratch_(map.make_scratch()) {}
 
 void ZpmDistanceEstimate::at(const Eigen::Ref<const Eigen::VectorXd>& q) {
-  Brackets at = brackets_at(*map_, q, rank_tolerance_);
+  Brackets at = brackets_at(*map_, q, rank_tolerance_, *scratch_);
   basis_ = std::move(at.geometry.basis);
   brackets_ = std::move(at.geometry.vertical);
   vertical_.compute(brackets_);

@@ -230,11 +230,9 @@ bool ZPMRRT::joinTrees(Motion* motion, bool in_main_tree, const ob::PlannerTermi
   for (Motion* m : near) ranked.emplace_back(distance_estimate_->of(as_vector(m->state, n) - here).total(), m);
   std::sort(ranked.begin(), ranked.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });
-  near.clear();
-  for (const auto& [cost, m] : ranked) near.push_back(m);
-  for (std::size_t k = 0; k < std::min(near.size(), kConnectionsPerVertex) && !ptc; ++k) {
-    Motion* main = in_main_tree ? motion : near[k];
-    Motion* goal_side = in_main_tree ? near[k] : motion;
+  for (std::size_t k = 0; k < std::min(ranked.size(), kConnectionsPerVertex) && !ptc; ++k) {
+    Motion* main = in_main_tree ? motion : ranked[k].second;
+    Motion* goal_side = in_main_tree ? ranked[k].second : motion;
     ++join_attempts_;
     ZpmConnection connection =
         connector_->connect(as_vector(main->state, n), as_vector(goal_side->state, n), motion_valid_,

@@ -60,10 +60,7 @@ SpatialTree::SpatialTree(const BodyInertia& base, std::vector<RevoluteJoint> joi
       throw std::invalid_argument(name + ".parent must be an earlier body (0 .. " + std::to_string(j) + "), got " +
                                   std::to_string(joint.parent));
     if (std::abs(joint.axis.norm() - 1.0) > 1e-9) throw std::invalid_argument(name + ".axis must be a unit vector");
-    require_finite((name + ".placement").c_str(), joint.placement.matrix());
-    if ((joint.placement.rotation.transpose() * joint.placement.rotation - Eigen::Matrix3d::Identity()).norm() > 1e-9 ||
-        joint.placement.rotation.determinant() < 0.0)
-      throw std::invalid_argument(name + ".placement must hold a rotation matrix");
+    require_pose((name + ".placement").c_str(), joint.placement);
   }
   spatial_.reserve(bodies_.size());
   for (const BodyInertia& body : bodies_) spatial_.push_back(body.spatial());

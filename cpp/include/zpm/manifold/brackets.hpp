@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/QR>
+#include <memory>
 
 #include "zpm/manifold/perturbation_map.hpp"
 #include "zpm/math/null_space.hpp"
@@ -63,6 +64,7 @@ class ZpmDistanceEstimate {
  private:
   const PerturbationMap* map_;
   double rank_tolerance_;
+  std::unique_ptr<PerturbationMap::Scratch> scratch_;  ///< the map's, for every at()
   Eigen::MatrixXd basis_;     ///< N at the shape
   Eigen::MatrixXd brackets_;  ///< F at the shape
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> vertical_;  ///< of F
