@@ -11,7 +11,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import shlex
 import subprocess
 import sys
 import tempfile
@@ -388,7 +387,3 @@ def run(out: Path, binary: str | None, seeds: int, time_limit: float, min_time: 
     (out / "latest.json").write_text(json.dumps(results, indent=1))
     (out / "latest.md").write_text(markdown(results))
     return results
-
-
-def default_command(argv: list[str]) -> str:
-    return "zpm " + " ".join(shlex.quote(a) for a in argv)

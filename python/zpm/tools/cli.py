@@ -188,7 +188,7 @@ def run_bench(args) -> int:
     out = output_dir(args.out)
     try:
         results = benchmark.run(out, args.binary, args.planning_seeds, args.time_limit, args.min_time,
-                                args.repetitions, benchmark.default_command(args.argv), args.connection_pairs, args.sweep_plans)
+                                args.repetitions, invoked(args), args.connection_pairs, args.sweep_plans)
     except FileNotFoundError as error:
         raise CommandError(str(error)) from error
     print(benchmark.markdown(results))
@@ -282,7 +282,8 @@ def run_dof_study(args) -> int:
 
 
 def shown_motion(args):
-    """The scene and the path ``zpm view`` and ``zpm render`` show: read from ``--path``, or planned by ``--plan``."""
+    """The scene and the path ``zpm view`` and ``zpm render`` show, read from ``--path`` or planned by ``--plan``,
+    and what a planned path is (method, rows, base motion; None for a path read or no path)."""
     from ..planning import plan
     from ..trajectory import Trajectory
 
@@ -296,20 +297,20 @@ def shown_motion(args):
         result = plan(scene, seed=args.seed, time_limit=args.time_limit, attempts=1, **paper.METHODS[args.plan])
         if not result.solved:
             raise CommandError(f"{args.plan} found no plan for {args.scene} in {args.time_limit:g} s (seed {args.seed})")
-        args.planned = {"method": args.plan, "rows": len(result.path),
-                        "base_moved": float(np.linalg.norm(result.base_displacement))}
-        print(f"{args.plan}: {args.planned['rows']} rows, base moved by {args.planned['base_moved']:.3g}")
-        return scene, result.path
+        planned = {"method": args.plan, "rows": len(result.path),
+                   "base_moved": float(np.linalg.norm(result.base_displacement))}
+        print(f"{args.plan}: {planned['rows']} rows, base moved by {planned['base_moved']:.3g}")
+        return scene, result.path, planned
     if not args.path:
-        return scene, None
+        return scene, None, None
     path = Path(args.path)
     try:
         if path.suffix == ".json":
-            return scene, Trajectory.from_json(path)
+            return scene, Trajectory.from_json(path), None
         if path.suffix == ".csv":
-            return scene, Trajectory.from_csv(path)
+            return scene, Trajectory.from_csv(path), None
         if path.suffix == ".npy":
-            return scene, np.load(path, allow_pickle=False)
+            return scene, np.load(path, allow_pickle=False), None
     except (OSError, ValueError, KeyError) as error:
         raise CommandError(f"--path {path}: {error}") from error
     raise CommandError(f"--path must be a trajectory (.json, .csv, from zpm.Trajectory) or rows (.npy), got {path}")
@@ -318,7 +319,7 @@ def shown_motion(args):
 def run_view(args) -> int:
     from ..visualization.viewer import view
 
-    scene, path = shown_motion(args)
+    scene, path, _ = shown_motion(args)
     try:
         viewer = view(scene, path, port=args.port)
     except (ImportError, ValueError) as error:
@@ -335,7 +336,7 @@ def run_view(args) -> int:
 def run_render(args) -> int:
     from ..visualization.rendering import render
 
-    scene, path = shown_motion(args)
+    scene, path, planned = shown_motion(args)
     frames = args.frames
     if frames is not None and len(frames) == 1 and float(frames[0]).is_integer() and frames[0] > 1:
         frames = int(frames[0])
@@ -345,7 +346,7 @@ def run_render(args) -> int:
         raise CommandError(str(error)) from error
     # What made the figure, beside it: the docs quote the plan's numbers from this file.
     made = {**provenance(invoked(args)), "scene": args.scene, "seed": args.seed, "path": args.path,
-            "plan": getattr(args, "planned", None)}
+            "plan": planned}
     record = Path(f"{written}.json")
     record.write_text(json.dumps(made, indent=1) + "\n")
     print(f"wrote {written} and {record}")
