@@ -3,7 +3,7 @@
 The paper's open question ("How easy is it to execute trajectories along
 this manifold with conventional hardware?"), measured in MuJoCo. Per robot
 (:func:`zpm.scenarios.satellite_arm`, :func:`zpm.scenarios.free_floating_arm`
-with 10 joints), method (ZPM-RRT exact and hop, RRT) and seed, the plan is
+with 7 and 10 joints), method (ZPM-RRT exact and hop, RRT) and seed, the plan is
 timed by :func:`zpm.time_parametrize` and executed by :func:`zpm.simulate`
 under each condition of :data:`CONDITIONS`: one factor at a time around the
 default (PD servos at :data:`~zpm.simulation.DEFAULT_BANDWIDTH`, the
@@ -41,9 +41,13 @@ TIME_LIMIT = 20.0
 PANDA_ACCELERATION = (15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0)
 """The Panda's joint acceleration limits (rad/s^2, Franka's datasheet); its velocity limits come from the URDF."""
 
-ROBOTS = ("satellite-arm", "free-floating-arm-10")
-"""The robots: the Panda on a 100 kg bus (attitude and, by its starts, position unchanged), and a 10-joint rod
-arm on a base of ten link masses (attitude held), joint rates 2 rad/s and accelerations 10 rad/s^2 at most."""
+ARM_JOINTS = (7, 10)
+"""Joint counts of the rod arms studied."""
+
+ROBOTS = ("satellite-arm", *(f"free-floating-arm-{n}" for n in ARM_JOINTS))
+"""The robots: the Panda on a 100 kg bus (attitude and, by its starts, position unchanged), and rod arms of 7
+and 10 joints on a base of ten link masses (attitude held), joint rates 2 rad/s and accelerations 10 rad/s^2
+at most."""
 
 
 @dataclass(frozen=True)
@@ -78,8 +82,9 @@ def scene(robot: str, seed: int):
     if robot == "satellite-arm":
         satellite = scenarios.satellite_arm()
         return satellite, satellite.model.urdf_velocity_limits, np.array(PANDA_ACCELERATION)
-    if robot == "free-floating-arm-10":
-        return scenarios.free_floating_arm(10, seed=seed), np.full(10, 2.0), np.full(10, 10.0)
+    for n in ARM_JOINTS:
+        if robot == f"free-floating-arm-{n}":
+            return scenarios.free_floating_arm(n, seed=seed), np.full(n, 2.0), np.full(n, 10.0)
     raise ValueError(f"robot must be one of {ROBOTS}, got {robot!r}")
 
 
@@ -228,7 +233,7 @@ def markdown(table: list[dict], answer: dict, meta: dict) -> str:
              "1e-4 rad joint-sensor noise (`noise`) and a one-period delay (`delay`), computed-torque servos "
              "(`pd+ff`) and the base-feedback tracker on them (`tracker`, base gain `k<g>` per second). "
              "`satellite-arm`: the Panda on a 100 kg bus, URDF velocity limits, Franka's acceleration limits; "
-             "`free-floating-arm-10`: 10 rods of 0.1 m and 1 kg on a 10 kg base, 2 rad/s and 10 rad/s^2.",
+             "`free-floating-arm-<n>`: n rods of 1/n m and 1 kg on a 10 kg base, 2 rad/s and 10 rad/s^2.",
              ""]
     for robot, found in answer.items():
         solved = ", ".join(f"{m} {k}" for m, k in found["solved"].items())

@@ -489,7 +489,7 @@ def build_parser() -> argparse.ArgumentParser:
                                   "bandwidths, timings, sensor noise, delay and the base-feedback tracker.")
     execute.add_argument("--out", default="zpm-out/execution", help="output directory (default: zpm-out/execution)")
     execute.add_argument("--robots", nargs="+", default=list(execution_study.ROBOTS),
-                         choices=list(execution_study.ROBOTS), help="robots (default: both)")
+                         choices=list(execution_study.ROBOTS), help="robots (default: all)")
     study_options(execute, execution_study, "execution", "robot and method")
     execute.set_defaults(run=run_execute)
 
