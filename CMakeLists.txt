@@ -84,6 +84,7 @@ add_library(zpm_core STATIC
   cpp/src/planning/parameters.cpp
   cpp/src/planning/planning.cpp
   cpp/src/planning/zpm_rrt.cpp
+  cpp/src/planning/zpm_rrt_star.cpp
   cpp/src/planning/zpm_smoothing.cpp
 )
 target_include_directories(zpm_core PUBLIC
@@ -142,6 +143,7 @@ if(ZPM_BUILD_TESTS)
     tests/cpp/test_brackets.cpp
     tests/cpp/test_collision_world.cpp
     tests/cpp/test_zpm_rrt.cpp
+    tests/cpp/test_zpm_rrt_star.cpp
     tests/cpp/test_zpm_connector.cpp
     tests/cpp/test_zero_perturbation_step.cpp
     tests/cpp/test_zpm_singularity.cpp

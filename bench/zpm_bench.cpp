@@ -23,6 +23,8 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <iterator>
+#include <limits>
 #include <memory>
 #include <random>
 #include <string>
@@ -311,19 +313,41 @@ constexpr int kTvlqrStarts[30] = {30, 17, 30, 29, 26, 24, 16, 34, 25, 15, 27, 4,
 struct Method {
   std::string label, planner;
   std::map<std::string, std::string> params;
+  double time_limit = 0.0;  ///< seconds per plan; 0: the run's
 };
+
+// ZPM-RRT* is anytime: it plans for its whole limit, and is judged at 5 s.
+constexpr double kAnytimeLimit = 5.0;
+constexpr double kCostCheckpoints[] = {1.0, 2.0, 5.0};
+
+// The best cost (rad) at `seconds` from a cost history, infinite before the first solution.
+double best_cost_at(const std::vector<std::pair<double, double>>& history, double seconds) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& [at, cost] : history)
+    if (at <= seconds) best = cost;
+  return best;
+}
+
+std::string json_number(double value) {
+  if (!std::isfinite(value)) return "null";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4f", value);
+  return text;
+}
 
 // Planning trials: each emplacement scene with the U set, and the obstacle-free
 // scene from the single U-shape the TVLQR comparison draws for the seed
 // (seed mod 30); ZPM-RRT
-// exact, ZPM-RRT hop and RRT; seeds 0..seeds-1, one attempt of time_limit
+// exact, ZPM-RRT hop, ZPM-RRT* (kAnytimeLimit seconds, its best cost logged
+// at kCostCheckpoints) and RRT; seeds 0..seeds-1, one attempt of time_limit
 // seconds each (success means first attempt). Whole-path base displacement
 // (the largest of |(x, y)| in body lengths and |psi| along the executed
-// path, integrated at 1e-3 rad substeps) and arc length of solved plans.
+// path, integrated at 1e-3 rad substeps) and arc length of solved plans, per
+// seed too (null where unsolved) so that methods compare on the same seeds.
 void run_planning(int seeds, double time_limit, const std::string& out) {
   const std::vector<Method> methods{
       {"zpm-rrt", "zpm-rrt", {{"connection", "exact"}}}, {"zpm-rrt-hop", "zpm-rrt", {{"connection", "hop"}}},
-      {"rrt", "rrt", {}}};
+      {"zpm-rrt*", "zpm-rrt*", {}, kAnytimeLimit}, {"rrt", "rrt", {}}};
   std::string json = "[\n";
   bool first = true;
   for (int layout : {1, 2, 3, 0}) {
@@ -332,7 +356,10 @@ void run_planning(int seeds, double time_limit, const std::string& out) {
     if (layout == 0) scene.name += " single-U";
     const double body = scene.model->chain().n_links * scene.model->chain().link_length;
     for (const Method& method : methods) {
+      if (layout == 0 && method.time_limit > 0.0) continue;  // ZPM-RRT* is judged on the emplacement scenes
       std::vector<double> times, displacements, arcs;
+      std::vector<std::vector<double>> costs_at(std::size(kCostCheckpoints));
+      std::string seed_arcs;
       int solved = 0;
       for (int seed = 0; seed < seeds; ++seed) {
         PlanRequest request;
@@ -343,11 +370,17 @@ void run_planning(int seeds, double time_limit, const std::string& out) {
         request.planner = method.planner;
         request.params = method.params;
         request.seed = static_cast<std::uint32_t>(seed);
-        request.time_limit = time_limit;
+        request.time_limit = method.time_limit > 0.0 ? method.time_limit : time_limit;
         const PlanResult outcome = plan_once(request);
         solved += outcome.solved;
         times.push_back(outcome.planning_time);
-        if (!outcome.solved) continue;
+        for (std::size_t c = 0; c < std::size(kCostCheckpoints) && method.time_limit > 0.0; ++c)
+          costs_at[c].push_back(best_cost_at(outcome.cost_history, kCostCheckpoints[c]));
+        seed_arcs += seed_arcs.empty() ? "" : ", ";
+        if (!outcome.solved) {
+          seed_arcs += "null";
+          continue;
+        }
         const RowMatrix poses = as_rows(integrate_base(*scene.model, outcome.path, Pose2::Zero(), 1e-3));
         double largest = 0.0, arc = 0.0;
         for (Eigen::Index r = 0; r < poses.rows(); ++r)
@@ -355,6 +388,7 @@ void run_planning(int seeds, double time_limit, const std::string& out) {
         for (Eigen::Index r = 1; r < outcome.path.rows(); ++r) arc += (outcome.path.row(r) - outcome.path.row(r - 1)).norm();
         displacements.push_back(largest);
         arcs.push_back(arc);
+        seed_arcs += json_number(arc);
       }
       const double median = percentile(times, 0.5), p90 = percentile(times, 0.9);
       const double d_median = displacements.empty() ? NAN : percentile(displacements, 0.5);
@@ -371,6 +405,17 @@ void run_planning(int seeds, double time_limit, const std::string& out) {
                     first ? "" : ",\n", scene.name.c_str(), method.label.c_str(), seeds, time_limit, solved, median,
                     p90, *std::max_element(times.begin(), times.end()), d_median, d_max, arc_median);
       json += row;
+      json.pop_back();  // the closing brace: per-seed arcs and, for ZPM-RRT*, its best cost over time follow
+      json += ", \"time_limit_used\": " + json_number(method.time_limit > 0.0 ? method.time_limit : time_limit) +
+              ", \"arcs\": [" + seed_arcs + "]";
+      if (method.time_limit > 0.0) {
+        json += ", \"best_cost_median_at\": {";
+        for (std::size_t c = 0; c < std::size(kCostCheckpoints); ++c)
+          json += (c ? ", \"" : "\"") + json_number(kCostCheckpoints[c]) + "\": " +
+                  json_number(percentile(costs_at[c], 0.5));
+        json += "}";
+      }
+      json += "}";
       first = false;
     }
   }

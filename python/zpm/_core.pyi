@@ -274,6 +274,11 @@ class PlanResult:
     One planning attempt's result.
     """
     @property
+    def cost_history(self) -> list[tuple[float, float]]:
+        """
+        ZPM-RRT*: (seconds into planning, arc of the best path) at each improvement.
+        """
+    @property
     def exact(self) -> bool:
         """
         ZPM-RRT's path lies on the ZPM throughout.
@@ -840,4 +845,4 @@ def with_base_body(tree: SpatialTree, mass: typing.SupportsFloat | typing.Suppor
     The tree with a body (mass, centre of mass in the base frame, inertia about it) fixed to its base.
     """
 DEFAULT_RANK_TOLERANCE: float = 1e-09
-PLANNERS: list = ['zpm-rrt', 'rrt']
+PLANNERS: list = ['zpm-rrt', 'zpm-rrt*', 'rrt']

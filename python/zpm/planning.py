@@ -1,4 +1,4 @@
-"""Planning on a scenario: ZPM-RRT, OMPL's RRT baseline, and ZPM steering."""
+"""Planning on a scenario: ZPM-RRT, the anytime ZPM-RRT*, OMPL's RRT baseline, and ZPM steering."""
 
 from __future__ import annotations
 
@@ -128,6 +128,9 @@ class PlanResult:
         Vertices in the tree of the last attempt.
     params : dict
         Every parameter of the planner as used (OMPL's names, as strings).
+    cost_history : numpy.ndarray, shape (k, 2)
+        ZPM-RRT*: seconds into the last attempt and the arc (rad) of the best
+        path then, at each improvement; empty (0, 2) for the other planners.
     planner, seed, message
         The planner's name, the seed given, and a sentence saying what happened.
     """
@@ -143,6 +146,7 @@ class PlanResult:
     attempts: int
     tree_size: int
     params: dict = field(default_factory=dict)
+    cost_history: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     planner: str = "zpm-rrt"
     seed: int = 0
     message: str = ""
@@ -175,9 +179,11 @@ def plan(
         FreeFloatingRobot), ``goal`` (n,), ``starts`` (m, n), and ``world``
         (CollisionWorld or JointLimits), such as
         :func:`zpm.scenarios.emplacement`.
-    planner : {"zpm-rrt", "rrt"}
-        ZPM-RRT, or OMPL's geometric RRT on the same space, validity checker
-        and start set (no dynamics knowledge).
+    planner : {"zpm-rrt", "zpm-rrt*", "rrt"}
+        ZPM-RRT; ZPM-RRT*, its anytime, asymptotically optimal sibling
+        (exact connections only), which plans for the whole ``time_limit``
+        and returns the shortest path found; or OMPL's geometric RRT on the
+        same space, validity checker and start set (no dynamics knowledge).
     seed : int
         Seeds every random choice; the same seed gives the same path.
     time_limit : float
@@ -232,7 +238,8 @@ def plan(
         if outcome.solved or outcome.refused:  # a refusal (e.g. only isolated start shapes) repeats
             break
     common: dict[str, Any] = dict(planning_time=total_time, attempts=attempt + 1, tree_size=outcome.tree_size,
-                  params=dict(outcome.params), planner=planner, seed=seed)
+                  params=dict(outcome.params), planner=planner, seed=seed,
+                  cost_history=np.array(outcome.cost_history, dtype=float).reshape(-1, 2))
     if outcome.solved:
         path = np.asarray(outcome.path)
         return PlanResult(solved=True, path=path, start_index=int(usable[outcome.start_index]),

@@ -1,4 +1,4 @@
-// Planning: one attempt of ZPM-RRT or RRT, planner parameters, ZPM steering
+// Planning: one attempt of ZPM-RRT, ZPM-RRT* or RRT, planner parameters, ZPM steering
 // and exact ZPM connections.
 #include <pybind11/eigen.h>
 #include <pybind11/functional.h>
@@ -62,7 +62,9 @@ void bind_planning(py::module_& m) {
       .def_readonly("smoothing_reduction", &PlanResult::smoothing_reduction, "Arc (rad) smoothing removed.")
       .def_readonly("planning_time", &PlanResult::planning_time, "Seconds in the planner.")
       .def_readonly("tree_size", &PlanResult::tree_size, "Vertices in the planner's trees.")
-      .def_readonly("params", &PlanResult::params, "Every planner parameter as used.");
+      .def_readonly("params", &PlanResult::params, "Every planner parameter as used.")
+      .def_readonly("cost_history", &PlanResult::cost_history,
+                    "ZPM-RRT*: (seconds into planning, arc of the best path) at each improvement.");
   m.def(
       "plan_once",
       [](MapPtr model, WorldPtr world, const Eigen::VectorXd& goal, const RowMatrix& starts,

@@ -14,6 +14,7 @@
 #include "zpm/planning/ompl_space.hpp"
 #include "zpm/planning/parameters.hpp"
 #include "zpm/planning/zpm_rrt.hpp"
+#include "zpm/planning/zpm_rrt_star.hpp"
 
 namespace zpm {
 
@@ -32,6 +33,11 @@ class SeededRRT : public og::RRT {
 ob::PlannerPtr make_planner(const PlanRequest& request, const ob::SpaceInformationPtr& si) {
   if (request.planner == "zpm-rrt") {
     auto planner = std::make_shared<ZPMRRT>(si, request.model);
+    planner->setLocalSeed(request.seed);
+    return planner;
+  }
+  if (request.planner == "zpm-rrt*") {
+    auto planner = std::make_shared<ZPMRRTstar>(si, request.model);
     planner->setLocalSeed(request.seed);
     return planner;
   }
@@ -66,7 +72,7 @@ RowMatrix densify(const std::vector<Eigen::VectorXd>& states, double resolution,
 }  // namespace
 
 const std::vector<std::string>& planner_names() {
-  static const std::vector<std::string> names{"zpm-rrt", "rrt"};
+  static const std::vector<std::string> names{"zpm-rrt", "zpm-rrt*", "rrt"};
   return names;
 }
 
@@ -104,7 +110,9 @@ std::vector<PlannerParameter> planner_parameters(const std::string& planner) {
       {"intermediate_states", "keep RRT's intermediate states along each extension (0 or 1)"},
       {"range", "RRT's longest extension (rad; 0: chosen by OMPL from the space)"},
   };
-  const auto& descriptions = planner == "zpm-rrt" ? ZPMRRT::parameterDescriptions() : rrt;
+  const auto& descriptions = planner == "zpm-rrt"    ? ZPMRRT::parameterDescriptions()
+                            : planner == "zpm-rrt*" ? ZPMRRTstar::parameterDescriptions()
+                                                    : rrt;
   const ob::PlannerPtr instance = reference_planner(planner);
   std::vector<PlannerParameter> out;
   for (const auto& [name, param] : instance->params().getParams()) {
@@ -159,6 +167,7 @@ PlanResult plan_once(const PlanRequest& request) {
   ob::PlannerData data(si);
   planner->getPlannerData(data);
   outcome.tree_size = data.numVertices();
+  if (const auto* star = dynamic_cast<const ZPMRRTstar*>(planner.get())) outcome.cost_history = star->getCostHistory();
   if (status != ob::PlannerStatus::EXACT_SOLUTION) return outcome;
 
   // OMPL order: goal shape -> ... -> a start shape. Executed in reverse.

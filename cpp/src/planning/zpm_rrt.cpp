@@ -147,6 +147,8 @@ ZPMRRT::Motion* ZPMRRT::addVertex(Tree& tree, Motion* parent, std::vector<Eigen:
   motion->root_goal = parent->root_goal;
   as_vector(motion->state, model_->n_joints()) = shape;
   motion->parent = parent;
+  motion->cost = parent->cost + polyline_length(as_vector(parent->state, model_->n_joints()), arc, shape);
+  parent->children.push_back(motion);
   motion->arc = std::move(arc);
   arc.clear();
   tree.add(motion);
@@ -227,7 +229,11 @@ bool ZPMRRT::joinTrees(Motion* motion, bool in_main_tree, const ob::PlannerTermi
   distance_estimate_->at(here);
   std::vector<std::pair<double, Motion*>> ranked;
   ranked.reserve(near.size());
-  for (Motion* m : near) ranked.emplace_back(distance_estimate_->of(as_vector(m->state, n) - here).total(), m);
+  for (Motion* m : near) {
+    const double estimate = distance_estimate_->of(as_vector(m->state, n) - here).total();
+    if (in_main_tree ? worthJoining(motion, m, estimate) : worthJoining(m, motion, estimate))
+      ranked.emplace_back(estimate, m);
+  }
   std::sort(ranked.begin(), ranked.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });
   for (std::size_t k = 0; k < std::min(ranked.size(), kConnectionsPerVertex) && !ptc; ++k) {
@@ -238,13 +244,23 @@ bool ZPMRRT::joinTrees(Motion* motion, bool in_main_tree, const ob::PlannerTermi
         connector_->connect(as_vector(main->state, n), as_vector(goal_side->state, n), motion_valid_,
                             [&ptc] { return ptc.eval(); });
     if (connection.connected()) {
-      connection_path_ = std::move(connection.path);
-      joined_main_ = main;
-      joined_goal_ = goal_side;
+      joined(main, goal_side, std::move(connection));
       return true;
     }
   }
   return false;
+}
+
+bool ZPMRRT::worthJoining(const Motion*, const Motion*, double) const { return true; }
+
+void ZPMRRT::joined(Motion* main, Motion* goal_side, ZpmConnection&& connection) {
+  connection_path_ = std::move(connection.path);
+  joined_main_ = main;
+  joined_goal_ = goal_side;
+}
+
+bool ZPMRRT::vertexAdded(Motion* vertex, bool in_main_tree, const ob::PlannerTerminationCondition& ptc) {
+  return in_main_tree ? reachesGoal(vertex, ptc) : joinTrees(vertex, false, ptc);
 }
 
 double ZPMRRT::chordGap(const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b) {
@@ -271,37 +287,43 @@ ZPMRRT::Motion* ZPMRRT::bridgeTowards(Motion* from, const Eigen::VectorXd& targe
   return addVertex(*goal_trees_, from, arc, connection.path.row(connection.path.rows() - 1).transpose());
 }
 
-int ZPMRRT::hopWithLeastDisplacement(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals) const {
+int ZPMRRT::hopWithLeastDisplacement(const Eigen::VectorXd& shape) const {
   RowMatrix hop(2, model_->n_joints());
   int best = -1;
   double least = std::numeric_limits<double>::infinity();
-  for (const auto& [distance, index] : goals_within(shape, goals, alpha_)) {
-    if (!motionValid(shape, goals[index])) continue;
+  for (const auto& [distance, index] : goals_within(shape, goals_, alpha_)) {
+    if (!motionValid(shape, goals_[index])) continue;
     hop.row(0) = shape.transpose();
-    hop.row(1) = goals[index].transpose();
+    hop.row(1) = goals_[index].transpose();
     const double displacement = model_->base_displacement(hop);
     if (displacement < least) least = displacement, best = index;
   }
   return best;
 }
 
-ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
+ob::PlannerStatus ZPMRRT::startSearch(const ob::GoalStates*& goal, std::vector<Motion*>& new_roots) {
   checkValidity();
-  const auto* goal = dynamic_cast<const ob::GoalStates*>(pdef_->getGoal().get());
+  goal = dynamic_cast<const ob::GoalStates*>(pdef_->getGoal().get());
   if (goal == nullptr || goal->getStateCount() == 0) {
     OMPL_ERROR("%s: the goal must be an ompl::base::GoalStates with at least one state", getName().c_str());
     return ob::PlannerStatus::INVALID_GOAL;
   }
   const int n = model_->n_joints();
-  std::vector<Eigen::VectorXd> goals;
-  for (std::size_t i = 0; i < goal->getStateCount(); ++i) goals.emplace_back(as_vector(goal->getState(i), n));
-
-  std::vector<Motion*> new_roots;
+  goals_.clear();
+  for (std::size_t i = 0; i < goal->getStateCount(); ++i) goals_.emplace_back(as_vector(goal->getState(i), n));
   if (const ob::PlannerStatus refused = addRoots(*goal, new_roots); refused != ob::PlannerStatus::UNKNOWN)
     return refused;
   prepareSearch();
+  return ob::PlannerStatus::UNKNOWN;
+}
+
+ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
+  const ob::GoalStates* goal = nullptr;
+  std::vector<Motion*> new_roots;
+  if (const ob::PlannerStatus refused = startSearch(goal, new_roots); refused != ob::PlannerStatus::UNKNOWN)
+    return refused;
   OMPL_INFORM("%s: starting planning with %u states already in datastructure", getName().c_str(), nn_->size());
-  if (!growUntilJoined(*goal, goals, new_roots, ptc)) {
+  if (!growUntilJoined(*goal, new_roots, ptc)) {
     OMPL_INFORM("%s: no goal state reached; created %u states", getName().c_str(), nn_->size() + goal_trees_->size());
     return ob::PlannerStatus::TIMEOUT;
   }
@@ -309,7 +331,7 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
   const double unsmoothed = path.arc_length();
   smooth_zpm_path(path, *connector_, motion_valid_, rng_, smoothing_passes_, [&ptc] { return ptc.eval(); });
   smoothing_reduction_ = unsmoothed - path.arc_length();
-  publishPath(path, goals[goal_reached_]);
+  publishPath(path, goals_[goal_reached_]);
   return ob::PlannerStatus::EXACT_SOLUTION;
 }
 
@@ -382,20 +404,19 @@ void ZPMRRT::prepareSearch() {
   chord_rows_.resize(model_->n_selected(), n);
 }
 
-bool ZPMRRT::reachesGoal(Motion* vertex, const std::vector<Eigen::VectorXd>& goals,
-                         const ob::PlannerTerminationCondition& ptc) {
+bool ZPMRRT::reachesGoal(Motion* vertex, const ob::PlannerTerminationCondition& ptc) {
   if (connection_ == "exact") return joinTrees(vertex, true, ptc);
-  goal_reached_ = hopWithLeastDisplacement(as_vector(vertex->state, model_->n_joints()), goals);
+  goal_reached_ = hopWithLeastDisplacement(as_vector(vertex->state, model_->n_joints()));
   if (goal_reached_ < 0) return false;
   hop_vertex_ = vertex;
   return true;
 }
 
-bool ZPMRRT::growUntilJoined(const ob::GoalStates& goal, const std::vector<Eigen::VectorXd>& goals,
-                             const std::vector<Motion*>& new_roots, const ob::PlannerTerminationCondition& ptc) {
+bool ZPMRRT::growUntilJoined(const ob::GoalStates& goal, const std::vector<Motion*>& new_roots,
+                             const ob::PlannerTerminationCondition& ptc) {
   bool solved = false;
   for (Motion* root : new_roots)
-    if (!solved && !ptc) solved = reachesGoal(root, goals, ptc);
+    if (!solved && !ptc) solved = vertexAdded(root, true, ptc);
 
   const int n = model_->n_joints();
   Motion sample_motion(si_);
@@ -404,7 +425,7 @@ bool ZPMRRT::growUntilJoined(const ob::GoalStates& goal, const std::vector<Eigen
     ++extensions;
     int towards = -1;  // the goal state sampled, if any
     if (rng_.uniform01() < goal_bias_) {
-      towards = rng_.uniformInt(0, static_cast<int>(goals.size()) - 1);
+      towards = rng_.uniformInt(0, static_cast<int>(goals_.size()) - 1);
       si_->copyState(sample_motion.state, goal.getState(towards));
     } else {
       sampler_->sampleUniform(sample_motion.state);
@@ -414,7 +435,7 @@ bool ZPMRRT::growUntilJoined(const ob::GoalStates& goal, const std::vector<Eigen
     if (towards >= 0) parent->exhausted[towards] = true;
     const Eigen::VectorXd sample = as_vector(sample_motion.state, n);
     Motion* newest = extendTree(
-        *nn_, parent, sample, towards, [&](Motion* v) { return solved = reachesGoal(v, goals, ptc); }, ptc);
+        *nn_, parent, sample, towards, [&](Motion* v) { return solved = vertexAdded(v, true, ptc); }, ptc);
     if (!solved && !ptc && connection_ == "exact" && goal_trees_->size() > 0)
       solved = growGoalTreesTowards(newest ? newest->state : sample_motion.state, extensions, ptc);
   }
@@ -431,7 +452,7 @@ bool ZPMRRT::growGoalTreesTowards(const ob::State* target_state, std::size_t ext
   const Eigen::VectorXd target = as_vector(target_motion.state, model_->n_joints());
   si_->freeState(target_motion.state);
   bool solved = false;
-  const auto join = [&](Motion* w) { return solved = joinTrees(w, false, ptc); };
+  const auto join = [&](Motion* w) { return solved = vertexAdded(w, false, ptc); };
   SteeringStop stop = SteeringStop::kReached;
   Motion* end = extendTree(*goal_trees_, from, target, -1, join, ptc, &stop);
   if (solved || ptc || stop != SteeringStop::kNoProgress || bridge_radius_ <= 0.0 ||

@@ -6,8 +6,6 @@
 
 namespace zpm {
 
-namespace {
-
 double polyline_length(const Eigen::VectorXd& from, const std::vector<Eigen::VectorXd>& arc,
                        const Eigen::VectorXd& to) {
   double length = 0.0;
@@ -18,6 +16,8 @@ double polyline_length(const Eigen::VectorXd& from, const std::vector<Eigen::Vec
   }
   return length + (to - *previous).norm();
 }
+
+namespace {
 
 class Smoother {
  public:

@@ -299,18 +299,44 @@ def targets(kernels: list, planning: list, python: dict, api: dict, connections:
                         f"workers {two['imbalance_s']:.2f} s of {two['elapsed_s']:.1f} s",
             "met": worst <= 0.05,
         })
+    hop = {row["scenario"]: row for row in planning if row["planner"] == "zpm-rrt-hop"}
     for row in planning:
-        if row["planner"] == "zpm-rrt":  # exact mode
-            met = (row["solved"] >= row["seeds"] - row["seeds"] // 30 and row["median_s"] <= 0.25 and row["p90_s"] <= 2.0
-                   and row["displacement_median"] is not None and row["displacement_median"] <= 1e-7
-                   and row["displacement_max"] <= 1e-6)
+        same_scene_hop = hop.get(row["scenario"])
+        displaced = (row["displacement_median"] is not None and row["displacement_median"] <= 1e-7
+                     and row["displacement_max"] <= 1e-6)
+        if row["planner"] == "zpm-rrt" and "single-U" in row["scenario"]:
+            reachable = single_u_reachable(row["seeds"])
             out.append({
-                "target": f"ZPM-RRT exact on {row['scenario']}: >= {row['seeds'] - row['seeds'] // 30}/{row['seeds']} "
-                          "in one attempt, median <= 0.25 s, p90 <= 2 s, whole-path base displacement median <= 1e-7, "
+                "target": f"ZPM-RRT exact from the single U-shape: every seed whose start is not an isolated point "
+                          f"of the ZPM solved ({reachable} of {row['seeds']})",
+                "measured": f"{row['solved']}/{row['seeds']}",
+                "met": row["solved"] >= reachable,
+            })
+        elif row["planner"] == "zpm-rrt" and same_scene_hop is not None:
+            ratio = row["median_s"] / same_scene_hop["median_s"]
+            out.append({
+                "target": f"ZPM-RRT exact on {row['scenario']}: {row['seeds']}/{row['seeds']} in one attempt, median "
+                          "<= 2x the hop mode's in the same run, p90 <= 0.6 s, whole-path base displacement median "
+                          "<= 1e-7, max <= 1e-6",
+                "measured": f"{row['solved']}/{row['seeds']}, median {row['median_s']:.3f} s ({ratio:.1f}x the hop's "
+                            f"{same_scene_hop['median_s']:.3f} s), p90 {row['p90_s']:.3f} s, displacement median "
+                            f"{_number(row['displacement_median'])}, max {_number(row['displacement_max'])}",
+                "met": row["solved"] == row["seeds"] and ratio <= 2.0 and row["p90_s"] <= 0.6 and displaced,
+            })
+        elif row["planner"] == "zpm-rrt*" and same_scene_hop is not None and "single-U" not in row["scenario"]:
+            pairs = [(a, b) for a, b in zip(row.get("arcs", []), same_scene_hop.get("arcs", []))
+                     if a is not None and b is not None]
+            ratio = (float(np.median([a for a, _ in pairs])) / float(np.median([b for _, b in pairs]))
+                     if pairs else math.nan)
+            out.append({
+                "target": f"ZPM-RRT* on {row['scenario']} after {row.get('time_limit_used', 5):g} s: median arc "
+                          "<= 1.3x the hop mode's on the same seeds, whole-path base displacement median <= 1e-7, "
                           "max <= 1e-6",
-                "measured": f"{row['solved']}/{row['seeds']}, median {row['median_s']:.3f} s, p90 {row['p90_s']:.3f} s, "
-                            f"displacement median {_number(row['displacement_median'])}, max {_number(row['displacement_max'])}",
-                "met": met,
+                "measured": f"{row['solved']}/{row['seeds']} solved, arc ratio {ratio:.2f} on {len(pairs)} seeds "
+                            f"(median arc {_arc(row.get('arc_median'))} against {_arc(same_scene_hop.get('arc_median'))} "
+                            f"rad), displacement median {_number(row['displacement_median'])}, max "
+                            f"{_number(row['displacement_max'])}",
+                "met": bool(pairs) and ratio <= 1.3 and displaced,
             })
         elif row["planner"] == "zpm-rrt-hop" and "single-U" not in row["scenario"]:
             met = row["solved"] == row["seeds"] and row["median_s"] <= 0.1 and row["p90_s"] < 0.5
@@ -325,6 +351,20 @@ def targets(kernels: list, planning: list, python: dict, api: dict, connections:
 
 def _number(value) -> str:
     return "-" if value is None else f"{value:.1e}"
+
+
+def _arc(value) -> str:
+    return "-" if value is None else f"{value:.2f}"
+
+
+def single_u_reachable(seeds: int) -> int:
+    """Of the single-U trials' seeds (zpm_bench's kTvlqrStarts: the U-shape numpy's generator draws for the
+    seed), those whose start is not an isolated point of the ZPM, where no exact plan can begin."""
+    from ..scenarios import obstacle_free
+
+    scene = obstacle_free()
+    starts = [scene.starts[np.random.default_rng(seed % 30).integers(len(scene.starts))] for seed in range(seeds)]
+    return sum(not scene.model.isolated_on_zpm(start) for start in starts)
 
 
 def markdown(results: dict) -> str:

@@ -24,7 +24,7 @@ struct PlanRequest {
   std::shared_ptr<const ShapeValidity> world;
   Eigen::VectorXd goal;                       ///< the shape to reach precisely (the tree's root)
   RowMatrix starts;                           ///< acceptable start shapes, one per row
-  std::string planner = "zpm-rrt";            ///< "zpm-rrt" or "rrt"
+  std::string planner = "zpm-rrt";            ///< "zpm-rrt", "zpm-rrt*" or "rrt"
   std::map<std::string, std::string> params;  ///< planner parameters by their declared names (planner_parameters)
   std::uint32_t seed = 0;
   double time_limit = 10.0;                   ///< seconds
@@ -44,6 +44,8 @@ struct PlanResult {
   double planning_time = 0.0;
   std::size_t tree_size = 0;
   std::map<std::string, std::string> params;  ///< every parameter of the planner as used
+  /// ZPM-RRT*: (seconds into planning, arc of the best path) at each improvement.
+  std::vector<std::pair<double, double>> cost_history;
 };
 
 /// Names accepted by PlanRequest::planner.
@@ -68,6 +70,7 @@ void check_planner_parameters(const std::string& planner, const std::map<std::st
 /// world, a model and world of different joint counts, goal or starts of the wrong
 /// size or not finite, an unknown planner, an unknown parameter or one out of
 /// its declared range, a time_limit that is not positive or a negative resolution.
+/// ZPM-RRT* runs until time_limit (or interrupt), returning the best path found.
 PlanResult plan_once(const PlanRequest& request);
 
 }  // namespace zpm

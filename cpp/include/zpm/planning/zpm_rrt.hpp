@@ -128,27 +128,40 @@ class ZPMRRT : public ompl::base::Planner {
     std::vector<bool> exhausted;
     /// In a goal-state tree (exact mode): the index of the goal state at its root; -1 in the main tree.
     int root_goal{-1};
+    /// Arc (rad) from the tree's root down to this vertex, and the vertices whose parent it is.
+    double cost{0.0};
+    std::vector<Motion*> children;
   };
   using Tree = ompl::NearestNeighbors<Motion*>;
 
-  /// solve()'s steps. addRoots: the main tree's new roots and (exact mode) the
-  /// goal-state trees; UNKNOWN when planning can go on, else why not.
+  /// solve()'s steps, each returning UNKNOWN when planning can go on, else why
+  /// not. startSearch: the goal states, addRoots and prepareSearch.
+  ompl::base::PlannerStatus startSearch(const ompl::base::GoalStates*& goal, std::vector<Motion*>& new_roots);
+  /// The main tree's new roots and (exact mode) the goal-state trees.
   ompl::base::PlannerStatus addRoots(const ompl::base::GoalStates& goal, std::vector<Motion*>& new_roots);
   /// Whether state is an isolated point of the ZPM in exact mode (then skipped, and logged as a `role` state).
   bool isolatedInExactMode(const ompl::base::State* state, const char* role) const;
   /// The sampler, steering and connector for this solve, and the join state reset.
   void prepareSearch();
   /// Grows the trees until a vertex reaches a goal state (true) or ptc fires.
-  bool growUntilJoined(const ompl::base::GoalStates& goal, const std::vector<Eigen::VectorXd>& goals,
-                       const std::vector<Motion*>& new_roots, const ompl::base::PlannerTerminationCondition& ptc);
+  bool growUntilJoined(const ompl::base::GoalStates& goal, const std::vector<Motion*>& new_roots,
+                       const ompl::base::PlannerTerminationCondition& ptc);
   /// Whether a new main-tree vertex reaches a goal state: by a join (exact) or a hop.
-  bool reachesGoal(Motion* vertex, const std::vector<Eigen::VectorXd>& goals,
-                   const ompl::base::PlannerTerminationCondition& ptc);
+  bool reachesGoal(Motion* vertex, const ompl::base::PlannerTerminationCondition& ptc);
+  /// Called for every vertex the trees gain (of the main tree if in_main_tree);
+  /// true stops the search. Here: whether the vertex reaches a goal state or
+  /// joins the main tree.
+  virtual bool vertexAdded(Motion* vertex, bool in_main_tree, const ompl::base::PlannerTerminationCondition& ptc);
+  /// Whether joinTrees should try to join main to goal_side, whose joining the
+  /// estimate puts at `estimate` rad. Here: always.
+  virtual bool worthJoining(const Motion* main, const Motion* goal_side, double estimate) const;
+  /// Records the connection joinTrees found from main to goal_side.
+  virtual void joined(Motion* main, Motion* goal_side, ZpmConnection&& connection);
   /// Exact mode, after each main-tree extension: the goal-state trees grow
   /// towards target_state and, while joins are rare, a stalled one bridges.
   bool growGoalTreesTowards(const ompl::base::State* target_state, std::size_t extensions,
                             const ompl::base::PlannerTerminationCondition& ptc);
-  /// The solution from OMPL's start state to goals[goal_reached_] (set here in exact mode).
+  /// The solution from OMPL's start state to goals_[goal_reached_] (set here in exact mode).
   ZpmPath solutionPath();
   /// Adds the dense path, and the hop to goal_shape if it does not end there, to the problem definition.
   void publishPath(const ZpmPath& path, const Eigen::VectorXd& goal_shape);
@@ -171,14 +184,14 @@ class ZPMRRT : public ompl::base::Planner {
   Motion* bridgeTowards(Motion* from, const Eigen::VectorXd& target, const ompl::base::PlannerTerminationCondition& ptc);
   /// Exact mode: tries exact connections from motion (of the main tree if
   /// in_main_tree, else of a goal-state tree) to the nearest vertices of the
-  /// other trees; on success records the pair and the connection.
+  /// other trees; on success hands the pair and the connection to joined().
   bool joinTrees(Motion* motion, bool in_main_tree, const ompl::base::PlannerTerminationCondition& ptc);
   /// The nearest vertex to goal state `goal` (held in sample) not yet exhausted
   /// for it; null if none is, or if ptc fires first (the search widens by
   /// doubling k, and a wide one over a large tree takes milliseconds).
   Motion* nearestFresh(const Motion* sample, std::size_t goal, const ompl::base::PlannerTerminationCondition& ptc);
   /// Hop mode: the goal state within alpha of shape whose valid hop moves the base least, or -1.
-  int hopWithLeastDisplacement(const Eigen::VectorXd& shape, const std::vector<Eigen::VectorXd>& goals) const;
+  int hopWithLeastDisplacement(const Eigen::VectorXd& shape) const;
   bool motionValid(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const;
   /// value if range allows it; else throws ompl::Exception naming the parameter.
   double checked(const ParameterRange& range, const std::string& name, double value) const;
@@ -205,7 +218,8 @@ class ZPMRRT : public ompl::base::Planner {
   RowMatrix connection_path_;
   Motion* joined_main_{nullptr};
   Motion* joined_goal_{nullptr};
-  Motion* hop_vertex_{nullptr};  ///< hop mode: the vertex that hops to goals[goal_reached_]
+  Motion* hop_vertex_{nullptr};  ///< hop mode: the vertex that hops to goals_[goal_reached_]
+  std::vector<Eigen::VectorXd> goals_;  ///< the goal states of this solve
   int goal_reached_{-1};         ///< the goal state the solution reaches
   double smoothing_reduction_{0.0};
   double vertex_spacing_{0.5};

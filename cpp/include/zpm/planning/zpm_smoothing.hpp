@@ -35,6 +35,10 @@ struct ZpmPath {
   double arc_length() const;
 };
 
+/// Joint-space length (rad) of the polyline from, arc..., to.
+double polyline_length(const Eigen::VectorXd& from, const std::vector<Eigen::VectorXd>& arc,
+                       const Eigen::VectorXd& to);
+
 /// passes rounds of recursive shortcutting; returns how many shortcuts were kept.
 /// Once stop() returns true no further shortcut is tried (and one under way is
 /// abandoned), so the path stays as valid as it was: a planner's time limit

@@ -1,0 +1,128 @@
+// ZPM-RRT* as an OMPL planner: its parameters, the improving solutions it
+// publishes on the manifold, and its trees' costs after rewiring.
+#include <gtest/gtest.h>
+#include <ompl/base/goals/GoalStates.h>
+#include <ompl/geometric/SimpleSetup.h>
+
+#include <limits>
+#include <string>
+
+#include "zpm/manifold/base_integration.hpp"
+#include "zpm/planar/perturbation_model.hpp"
+#include "zpm/planar/scenario.hpp"
+#include "zpm/planning/ompl_space.hpp"
+#include "zpm/planning/zpm_rrt_star.hpp"
+#include "zpm/planning/zpm_smoothing.hpp"
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace {
+
+// The planner's trees, open to the test.
+class InspectedRRTstar : public zpm::ZPMRRTstar {
+ public:
+  using ZPMRRTstar::ZPMRRTstar;
+
+  // Largest |cost - (parent's cost + arc of the edge)| over both kinds of tree,
+  // and whether every vertex is among its parent's children exactly once.
+  std::pair<double, bool> costConsistency() const {
+    const int n = model_->n_joints();
+    std::vector<Motion*> motions;
+    nn_->list(motions);
+    std::vector<Motion*> goal_side;
+    goal_trees_->list(goal_side);
+    motions.insert(motions.end(), goal_side.begin(), goal_side.end());
+    double worst = 0.0;
+    bool linked = true;
+    for (const Motion* m : motions) {
+      if (m->parent == nullptr) {
+        worst = std::max(worst, std::abs(m->cost));
+        continue;
+      }
+      const double edge = zpm::polyline_length(zpm::as_vector(m->parent->state, n), m->arc, zpm::as_vector(m->state, n));
+      worst = std::max(worst, std::abs(m->cost - (m->parent->cost + edge)));
+      linked &= std::count(m->parent->children.begin(), m->parent->children.end(), m) == 1;
+    }
+    return {worst, linked};
+  }
+};
+
+// Emplacement-1, seed 8 (as test_zpm_rrt.cpp), planned until the trees hold
+// `vertices` after a first solution: the same run whatever the machine's speed.
+struct Problem {
+  zpm::Scenario scene = zpm::load_emplacement(ZPM_DATA_DIR "/emplacement.json", 1);
+  og::SimpleSetup setup{zpm::make_space_information(scene.world, 8)};
+  std::shared_ptr<InspectedRRTstar> planner =
+      std::make_shared<InspectedRRTstar>(setup.getSpaceInformation(), scene.model);
+
+  Problem() {
+    planner->setLocalSeed(8);
+    setup.setPlanner(planner);
+    zpm::define_problem(*setup.getProblemDefinition(), scene.goal, scene.starts);
+  }
+
+  ob::PlannerStatus solveUntil(int vertices) {
+    const auto progress = planner->getPlannerProgressProperties();
+    const auto joins = progress.at("joins INTEGER"), count = progress.at("vertices INTEGER");
+    return setup.solve(ob::plannerOrTerminationCondition(
+        ob::timedPlannerTerminationCondition(300.0), ob::PlannerTerminationCondition([&] {
+          return std::stoi(joins()) > 0 && std::stoi(count()) >= vertices;
+        })));
+  }
+};
+
+}  // namespace
+
+TEST(ZPMRRTstar, DeclaresItsParametersAndNoneOfTheHopModes) {
+  Problem problem;
+  for (const char* name : {"dt", "vertex_spacing", "goal_bias", "max_extension", "connect_radius", "connect_gap",
+                           "bridge_radius", "rewire_factor", "rewire_attempts"})
+    EXPECT_TRUE(problem.planner->params().hasParam(name)) << name;
+  for (const char* name : {"connection", "alpha", "smoothing_passes"})
+    EXPECT_FALSE(problem.planner->params().hasParam(name)) << name;
+  EXPECT_THROW(problem.planner->setRewireFactor(0.0), ompl::Exception);
+  EXPECT_THROW(problem.planner->setRewireAttempts(21), ompl::Exception);
+  EXPECT_TRUE(problem.planner->getSpecs().optimizingPaths);
+  EXPECT_EQ(problem.planner->getBestCost(), std::numeric_limits<double>::infinity());
+}
+
+TEST(ZPMRRTstar, PublishesEachCheaperPathOnTheManifold) {
+  Problem problem;
+  ASSERT_EQ(problem.solveUntil(1000), ob::PlannerStatus::EXACT_SOLUTION);
+  const og::PathGeometric& path = problem.setup.getSolutionPath();
+  const int n = problem.scene.model->chain().n_joints();
+  EXPECT_EQ(zpm::as_vector(path.getState(0), n), problem.scene.goal);
+  EXPECT_TRUE(path.check());
+  EXPECT_EQ(problem.planner->getZpmStateCount(), path.getStateCount());
+
+  // Every state on the ZPM: the base, integrated along the whole path, stays put.
+  zpm::RowMatrix rows(path.getStateCount(), n);
+  for (std::size_t k = 0; k < path.getStateCount(); ++k) rows.row(k) = zpm::as_vector(path.getState(k), n);
+  const zpm::RowMatrix poses = zpm::as_rows(zpm::integrate_base(*problem.scene.model, rows, zpm::Pose2::Zero(), 1e-3));
+  EXPECT_LT(poses.cwiseAbs().maxCoeff(), 1e-6);
+
+  // The best cost is the published path's length as OMPL measures it, and only falls.
+  const auto& history = problem.planner->getCostHistory();
+  ASSERT_FALSE(history.empty());
+  for (std::size_t k = 1; k < history.size(); ++k) {
+    EXPECT_LT(history[k].second, history[k - 1].second);
+    EXPECT_GE(history[k].first, history[k - 1].first);
+  }
+  EXPECT_NEAR(history.back().second, path.length(), 1e-9 * path.length());
+  EXPECT_EQ(history.back().second, problem.planner->getBestCost());
+  const std::string reported = problem.planner->getPlannerProgressProperties().at("best cost REAL")();
+  EXPECT_NEAR(std::stod(reported), path.length(), 1e-5 * path.length());
+}
+
+TEST(ZPMRRTstar, RewiringKeepsEveryCostTheArcFromItsRoot) {
+  Problem problem;
+  ASSERT_EQ(problem.solveUntil(3000), ob::PlannerStatus::EXACT_SOLUTION);
+  ASSERT_GT(problem.planner->getRewireCount(), 0u);  // else this run tests nothing
+  const auto [worst, linked] = problem.planner->costConsistency();
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_TRUE(linked);
+  problem.setup.clear();
+  EXPECT_EQ(problem.planner->getRewireCount(), 0u);
+  EXPECT_EQ(problem.planner->getBestCost(), std::numeric_limits<double>::infinity());
+}
