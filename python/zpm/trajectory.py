@@ -158,6 +158,9 @@ def _spline_through(path: np.ndarray, tolerance: float):
         far = _stray(CubicSpline(knots, rows, bc_type="natural"), knots, rows) > tolerance
         if not far.any():
             return knots, rows
+        # Their neighbours too: halving one interval alone moves the spline's ringing next door, one a pass.
+        far[1:] |= far[:-1].copy()
+        far[:-1] |= far[1:].copy()
         midpoints = 0.5 * (rows[:-1] + rows[1:])[far]
         rows = np.insert(rows, np.flatnonzero(far) + 1, midpoints, axis=0)
     raise ValueError(f"tolerance {tolerance:g} rad not met after {MAX_REFINEMENTS} refinements; the path has "

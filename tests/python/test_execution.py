@@ -6,8 +6,10 @@ import (its mass matrix against the model zpm builds), and MuJoCo's rigid-body
 dynamics against zpm's integration of the executed joint path.
 """
 
+import json
 import re
 import xml.etree.ElementTree as ElementTree
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -43,6 +45,22 @@ def test_limits_hold_at_rest_ends_on_the_path():
     u = np.clip(np.einsum("kij,ij->ki", trajectory.q[:, None, :] - a, b - a) / np.sum((b - a) ** 2, axis=1), 0, 1)
     distance = np.linalg.norm(trajectory.q[:, None, :] - (a + u[..., None] * (b - a)), axis=2).min(axis=1)
     assert distance.max() < 1.5e-5
+
+
+def polyline_distance(points: np.ndarray, path: np.ndarray) -> np.ndarray:
+    """Each point's distance to the polyline through path's rows (projection onto every segment)."""
+    a, d = path[:-1], np.diff(path, axis=0)
+    t = np.clip(np.einsum("psn,sn->ps", points[:, None, :] - a[None], d) / np.einsum("sn,sn->s", d, d), 0.0, 1.0)
+    return np.linalg.norm(points[:, None, :] - (a[None] + t[..., None] * d[None]), axis=2).min(axis=1)
+
+
+def test_spline_refinement_converges_where_the_stray_used_to_march():
+    # A stretch of a 7-joint exact plan whose timing failed in the execution study: halving only the
+    # intervals that strayed passed the stray to their neighbours, one interval per refinement.
+    data = json.loads((Path(__file__).parent / "data" / "marching_spline_path.json").read_text())
+    path = np.array(data["path"])
+    timed = time_parametrize(path, 2.0, 10.0, tolerance=1e-5)
+    assert polyline_distance(timed.q, path).max() <= 1.05e-5
 
 
 def test_a_straight_path_takes_the_trapezoidal_time():
@@ -202,3 +220,18 @@ def test_execution_study_writes_its_report(tmp_path):
     first = [(tmp_path / name).read_text() for name in ("execution_cells.csv", "execution.md", "execution.json")]
     execution_study.rewrite_report(tmp_path)
     assert [(tmp_path / name).read_text() for name in ("execution_cells.csv", "execution.md", "execution.json")] == first
+
+
+def test_a_plan_that_cannot_be_timed_is_reported_not_fatal(tmp_path, monkeypatch):
+    from zpm.experiments import execution_study
+    from zpm import trajectory
+
+    def refuse(*args, **kwargs):
+        raise ValueError("tolerance 1e-05 rad not met after 24 refinements")
+
+    monkeypatch.setattr(trajectory, "time_parametrize", refuse)
+    rows = execution_study.run_study(tmp_path, robots=["satellite-arm"], methods=["rrt"], seeds=1,
+                                     conditions=[execution_study.Condition("pd-10hz")], workers=1, command="test")
+    assert len(rows) == 1 and rows[0]["solved"] and "24 refinements" in rows[0]["timing_error"]
+    report = (tmp_path / "execution.md").read_text()
+    assert "Not timed (TOPP-RA's spline tolerance not met): rrt seed 0." in report

@@ -110,7 +110,10 @@ def run_task(robot: str, method: str, seed: int, conditions: Sequence[Condition]
     if not result.solved:
         return [base]
     robot_model = scenario.model
-    trajectory = time_parametrize(result.path, velocity, acceleration, joint_names=robot_model.joint_names)
+    try:
+        trajectory = time_parametrize(result.path, velocity, acceleration, joint_names=robot_model.joint_names)
+    except ValueError as error:  # a plan that cannot be timed is a finding, not the end of the study
+        return [{**base, "timing_error": str(error)}]
     plan_rotation = float(np.linalg.norm(result.base_displacement[3:]))
     promised = robot_model.base_displacement(trajectory.q, max_step=1e-3)
     rows = []
@@ -138,6 +141,11 @@ def run_task(robot: str, method: str, seed: int, conditions: Sequence[Condition]
     return rows
 
 
+def _executed(row: dict) -> bool:
+    """Whether the row is a run: of a solved plan that could be timed (else it has no condition)."""
+    return bool(row["solved"]) and row.get("condition") is not None
+
+
 def _task(args):
     return run_task(*args)
 
@@ -156,11 +164,12 @@ def cells(rows: list[dict]) -> list[dict]:
     measures = ("final_rotation", "max_rotation", "final_displacement", "max_displacement", "tracking_error",
                 "final_joint_error", "promised_rotation", "plan_rotation", "duration")
     table = []
-    keys = sorted({(r["robot"], r["method"], r["condition"]) for r in rows if r["solved"]},
+    rows = [r for r in rows if _executed(r)]
+    keys = sorted({(r["robot"], r["method"], r["condition"]) for r in rows},
                   key=lambda k: (k[0], list(METHODS).index(k[1]), [c.name for c in CONDITIONS].index(k[2])
                                  if k[2] in [c.name for c in CONDITIONS] else 99))
     for robot, method, condition in keys:
-        every = [r for r in rows if r["solved"] and (r["robot"], r["method"], r["condition"]) == (robot, method,
+        every = [r for r in rows if (r["robot"], r["method"], r["condition"]) == (robot, method,
                                                                                                   condition)]
         runs = [r for r in every if not r["diverged"]]
         ratios = [r["final_rotation"] / r["promised_rotation"] for r in runs if r["promised_rotation"] > 0]
@@ -172,11 +181,12 @@ def cells(rows: list[dict]) -> list[dict]:
     return table
 
 
-def findings(table: list[dict]) -> dict:
+def findings(table: list[dict], robots: Sequence[str] = ()) -> dict:
     """The numbers the issue asks for, per robot: exact against RRT at the default, the bandwidth at which
-    the exact plans' median final rotation falls to 1e-3 rad, and the tracker under noise and delay."""
+    the exact plans' median final rotation falls to 1e-3 rad, and the tracker under noise and delay; for
+    every robot of the table or of ``robots`` (NaN where nothing ran)."""
     answer = {}
-    for robot in sorted({c["robot"] for c in table}):
+    for robot in sorted({c["robot"] for c in table} | set(robots)):
         cell = {(c["method"], c["condition"]): c for c in table if c["robot"] == robot}
         default = "pd-10hz"
         exact, rrt = cell.get(("zpm-rrt", default)), cell.get(("rrt", default))
@@ -210,11 +220,13 @@ def write_report(out: Path, rows: list[dict], meta: dict) -> list[Path]:
     """``execution.csv``, ``execution_cells.csv``, ``execution.json`` (what ran, and the findings),
     ``execution.md`` and the figure ``execution.png``."""
     table = cells(rows)
-    answer = findings(table)
+    answer = findings(table, [r["robot"] for r in rows])
     for robot in answer:
         plans = {(r["method"], r["seed"]): r["solved"] for r in rows if r["robot"] == robot}
         answer[robot]["solved"] = {m: f"{sum(v for (k, _), v in plans.items() if k == m)}/"
                                       f"{sum(1 for (k, _) in plans if k == m)}" for m in METHODS}
+        answer[robot]["untimed"] = sorted({f"{r['method']} seed {r['seed']}" for r in rows
+                                           if r["robot"] == robot and r.get("timing_error")})
     written = [write_csv(out / "execution.csv", rows), write_csv(out / "execution_cells.csv", table),
                write_text(out / "execution.json", json.dumps({**meta, "findings": answer}, indent=1))]
     written.append(write_text(out / "execution.md", markdown(table, answer, meta)))
@@ -237,7 +249,9 @@ def markdown(table: list[dict], answer: dict, meta: dict) -> str:
              ""]
     for robot, found in answer.items():
         solved = ", ".join(f"{m} {k}" for m, k in found["solved"].items())
-        lines += [f"## {robot}", "", f"Plans solved: {solved}.", "",
+        untimed = f" Not timed (TOPP-RA's spline tolerance not met): {', '.join(found['untimed'])}." \
+            if found.get("untimed") else ""
+        lines += [f"## {robot}", "", f"Plans solved: {solved}.{untimed}", "",
                   f"- Default PD servos (10 Hz): exact {found['exact_default']:.2g} rad, RRT "
                   f"{found['rrt_default']:.2g} rad ({found['rrt_over_exact']:.3g}x).",
                   "- Lowest bandwidth at which the exact plans' median falls to 1e-3 rad: "
@@ -272,13 +286,14 @@ def figure(rows: list[dict], stem: Path) -> list[Path]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    robots = sorted({r["robot"] for r in rows if r["solved"]})
+    rows = [r for r in rows if _executed(r)]
+    robots = sorted({r["robot"] for r in rows})
     fig, axes = plt.subplots(1, max(1, len(robots)), figsize=(5.5 * max(1, len(robots)), 4), squeeze=False)
     sweep = [c for c in CONDITIONS if c.name.startswith("pd-") and c.name.endswith("hz")]
     for ax, robot in zip(axes[0], robots):
         for method, colour in zip(METHODS, ("C0", "C1", "C3")):
             points = [(c.bandwidth, r["final_rotation"]) for c in sweep for r in rows
-                      if r["solved"] and not r["diverged"] and r["robot"] == robot and r["method"] == method and r["condition"] == c.name]
+                      if not r["diverged"] and r["robot"] == robot and r["method"] == method and r["condition"] == c.name]
             if not points:
                 continue
             b, value = np.array(points).T
