@@ -181,3 +181,34 @@ def test_zpm_bench_single_u_table_matches_the_tvlqr_draws():
     table = re.search(r"kTvlqrStarts\[30\] = \{([^}]*)\}", source).group(1)
     drawn = [int(np.random.default_rng(s).integers(36)) for s in range(30)]
     assert [int(x) for x in table.split(",")] == drawn
+
+
+def test_single_u_reachable_counts_the_starts_that_are_not_isolated():
+    from zpm.experiments.benchmark import single_u_reachable
+
+    # Issue 27 counts them from outside: of the 30 seeds' U-shapes, 28 are not isolated points of the ZPM.
+    assert single_u_reachable(30) == 28
+
+
+def test_planning_targets_compare_with_the_hop_on_the_same_seeds():
+    from zpm.experiments.benchmark import planning_targets
+
+    common = dict(seeds=3, p90_s=0.5, max_s=1.0, displacement_median=2e-9, displacement_max=5e-8)
+    rows = [
+        {**common, "scenario": "emplacement-1", "planner": "zpm-rrt-hop", "solved": 3, "median_s": 0.1,
+         "arcs": [3.0, 4.0, 10.0], "arc_median": 4.0},
+        {**common, "scenario": "emplacement-1", "planner": "zpm-rrt", "solved": 3, "median_s": 0.19,
+         "arcs": [9.0, 9.0, 9.0], "arc_median": 9.0},
+        {**common, "scenario": "emplacement-1", "planner": "zpm-rrt*", "solved": 2, "median_s": 5.0,
+         "time_limit_used": 5.0, "arcs": [4.0, 5.0, None], "arc_median": 4.5},
+    ]
+    exact, star = planning_targets(rows)[1:]
+    assert exact["met"] and "1.9x" in exact["measured"]  # 0.19 s against 0.1 s, p90 0.5 s
+    # On seeds 0 and 1 only: 4.5 against 3.5 rad, 1.29x (against the hop's median over all three, 4 rad, 1.13x).
+    assert star["met"] and "ratio 1.29 on 2 seeds" in star["measured"]
+    rows[2]["arcs"] = [5.0, 6.0, None]  # 5.5 against 3.5
+    assert not planning_targets(rows)[2]["met"]
+    rows[1]["p90_s"] = 0.7
+    assert not planning_targets(rows)[1]["met"]
+    rows[1]["p90_s"], rows[1]["median_s"] = 0.5, 0.21  # 2.1x the hop's
+    assert not planning_targets(rows)[1]["met"]

@@ -299,6 +299,13 @@ def targets(kernels: list, planning: list, python: dict, api: dict, connections:
                         f"workers {two['imbalance_s']:.2f} s of {two['elapsed_s']:.1f} s",
             "met": worst <= 0.05,
         })
+    return out + planning_targets(planning)
+
+
+def planning_targets(planning: list[dict]) -> list[dict]:
+    """The planning trials' targets (issue 27's for exact mode and ZPM-RRT*), each against the hop mode's row of
+    the same scene in the same run."""
+    out = []
     hop = {row["scenario"]: row for row in planning if row["planner"] == "zpm-rrt-hop"}
     for row in planning:
         same_scene_hop = hop.get(row["scenario"])
@@ -398,7 +405,16 @@ def markdown(results: dict) -> str:
                          f"{_number(row.get('arc_median'))} rad |")
         lines += ["", "Base displacement: the largest of |(x, y)| (body lengths) and |psi| (rad) along the executed "
                   "path, unregulated, integrated at 1e-3 rad substeps. single-U: the obstacle-free scene from the "
-                  "U-shape the TVLQR comparison draws for the seed."]
+                  "U-shape the TVLQR comparison draws for the seed. zpm-rrt* plans for its whole limit (the "
+                  "time columns are that limit); its arc is the best after it."]
+        anytime = [row for row in results["planning"] if row.get("best_cost_median_at")]
+        if anytime:
+            at = list(anytime[0]["best_cost_median_at"])
+            lines += ["", "| scenario | " + " | ".join(f"ZPM-RRT* best arc at {t} s (median)" for t in at) + " |",
+                      "|---|" + "---|" * len(at)]
+            lines += [f"| {row['scenario']} | " + " | ".join(
+                "-" if row["best_cost_median_at"][t] is None else f"{row['best_cost_median_at'][t]:.2f} rad"
+                for t in at) + " |" for row in anytime]
     return "\n".join(lines) + "\n"
 
 
