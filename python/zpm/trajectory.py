@@ -147,8 +147,8 @@ def _stray(spline, knots: np.ndarray, rows: np.ndarray) -> np.ndarray:
 
 
 def _spline_through(path: np.ndarray, tolerance: float):
-    """A cubic spline in arc length through the rows of ``path``, with knots added on its chords (midpoints)
-    until it strays from every chord by at most ``tolerance``: its knots and rows (natural end conditions;
+    """A cubic spline in arc length through the rows of ``path``, with knots added on its chords (midpoints of
+    the straying ones and their neighbours) until it strays from every chord by at most ``tolerance``: its knots and rows (natural end conditions;
     two rows give their chord)."""
     from scipy.interpolate import CubicSpline
 
@@ -175,7 +175,7 @@ def time_parametrize(path, velocity_limits, acceleration_limits, *, rate: float 
     between grid points, so every sample is the path at its arc length)
     times a cubic spline through the path's rows, parametrized by arc length.
     The spline passes through every row and is refined (knots inserted at
-    chord midpoints) until it strays from every chord of the polyline by at
+    the midpoints of the chords it strays from and of their neighbours) until it strays from every chord of the polyline by at
     most ``tolerance``. That stray is the only departure from the plan, and
     it moves the base: ``zpm execute`` records what it costs for every plan
     it times (``promised_rotation`` in ``docs/results/execution``).
