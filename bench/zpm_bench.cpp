@@ -318,7 +318,7 @@ struct Method {
 
 // ZPM-RRT* is anytime: it plans for its whole limit, and is judged at 5 s.
 constexpr double kAnytimeLimit = 5.0;
-constexpr double kCostCheckpoints[] = {1.0, 2.0, 5.0};
+constexpr double kCostCheckpoints[] = {1.0, 2.0, 5.0};  // whole seconds: they name JSON keys
 
 // The best cost (rad) at `seconds` from a cost history, infinite before the first solution.
 double best_cost_at(const std::vector<std::pair<double, double>>& history, double seconds) {
@@ -411,7 +411,7 @@ void run_planning(int seeds, double time_limit, const std::string& out) {
       if (method.time_limit > 0.0) {
         json += ", \"best_cost_median_at\": {";
         for (std::size_t c = 0; c < std::size(kCostCheckpoints); ++c)
-          json += (c ? ", \"" : "\"") + json_number(kCostCheckpoints[c]) + "\": " +
+          json += (c ? ", \"" : "\"") + std::to_string(static_cast<int>(kCostCheckpoints[c])) + "\": " +
                   json_number(percentile(costs_at[c], 0.5));
         json += "}";
       }
