@@ -77,9 +77,9 @@ struct Problem {
 TEST(ZPMRRTstar, DeclaresItsParametersAndNoneOfTheHopModes) {
   Problem problem;
   for (const char* name : {"dt", "vertex_spacing", "goal_bias", "max_extension", "connect_radius", "connect_gap",
-                           "bridge_radius", "rewire_factor", "rewire_attempts"})
+                           "bridge_radius", "smoothing_passes", "rewire_factor", "rewire_attempts"})
     EXPECT_TRUE(problem.planner->params().hasParam(name)) << name;
-  for (const char* name : {"connection", "alpha", "smoothing_passes"})
+  for (const char* name : {"connection", "alpha"})
     EXPECT_FALSE(problem.planner->params().hasParam(name)) << name;
   EXPECT_THROW(problem.planner->setRewireFactor(0.0), ompl::Exception);
   EXPECT_THROW(problem.planner->setRewireAttempts(21), ompl::Exception);

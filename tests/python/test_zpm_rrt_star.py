@@ -48,7 +48,8 @@ def test_other_planners_have_no_cost_history(scene1):
 
 @pytest.mark.parametrize("params, name", [
     ({"connection": "hop"}, "connection"),  # every edge of ZPM-RRT* is exact
-    ({"smoothing_passes": 2}, "smoothing_passes"),
+    ({"alpha": 0.4}, "alpha"),
+    ({"smoothing_passes": 11}, "smoothing_passes"),
     ({"rewire_factor": 0.0}, "rewire_factor"),
     ({"rewire_attempts": -1}, "rewire_attempts"),
     ({"rewire_attempts": 2.5}, "rewire_attempts"),

@@ -8,23 +8,26 @@
 #include <limits>
 
 #include "zpm/planning/ompl_space.hpp"
+#include "zpm/planning/zpm_smoothing.hpp"
 
 namespace zpm {
 
 namespace ob = ompl::base;
 
 ZPMRRTstar::ZPMRRTstar(const ob::SpaceInformationPtr& si, std::shared_ptr<const PerturbationMap> model)
-    : ZPMRRT(si, std::move(model)), best_cost_(std::numeric_limits<double>::infinity()) {
+    : ZPMRRT(si, std::move(model)),
+      best_cost_(std::numeric_limits<double>::infinity()),
+      published_cost_(std::numeric_limits<double>::infinity()) {
   setName("ZPMRRTstar");
   specs_.optimizingPaths = true;
   specs_.canReportIntermediateSolutions = true;
-  // Every edge is exact, and the path is optimised by rewiring, not smoothed.
-  for (const char* name : {"connection", "alpha", "smoothing_passes"}) params().remove(name);
+  // Every edge is exact.
+  for (const char* name : {"connection", "alpha"}) params().remove(name);
   declareParam<double>("rewire_factor", this, &ZPMRRTstar::setRewireFactor, &ZPMRRTstar::getRewireFactor,
                        kRewireFactorRange.suggestion());
   declareParam<int>("rewire_attempts", this, &ZPMRRTstar::setRewireAttempts, &ZPMRRTstar::getRewireAttempts,
                     kRewireAttemptsRange.suggestion());
-  addPlannerProgressProperty("best cost REAL", [this] { return std::to_string(best_cost_); });
+  addPlannerProgressProperty("best cost REAL", [this] { return std::to_string(published_cost_); });
   addPlannerProgressProperty("joins INTEGER", [this] { return std::to_string(joins_.size()); });
   addPlannerProgressProperty("rewirings INTEGER", [this] { return std::to_string(rewires_); });
   addPlannerProgressProperty("vertices INTEGER", [this] {
@@ -35,7 +38,9 @@ ZPMRRTstar::ZPMRRTstar(const ob::SpaceInformationPtr& si, std::shared_ptr<const 
 const std::map<std::string, std::string>& ZPMRRTstar::parameterDescriptions() {
   static const std::map<std::string, std::string> descriptions = [] {
     std::map<std::string, std::string> all = ZPMRRT::parameterDescriptions();
-    for (const char* name : {"connection", "alpha", "smoothing_passes"}) all.erase(name);
+    for (const char* name : {"connection", "alpha"}) all.erase(name);
+    all["smoothing_passes"] = "passes of ZPM smoothing on each cheaper path the trees give before it is published "
+                              "(0: the trees' paths as they are)";
     all["connect_radius"] = "largest distance (rad) at which vertices try an exact connection: the cap on the "
                             "RRT* radius for parents and rewiring, and the reach of joins";
     all["rewire_factor"] = "scales the RRT* radius above its asymptotic bound (as OMPL's RRTstar)";
@@ -50,7 +55,7 @@ void ZPMRRTstar::clear() {
   ZPMRRT::clear();
   joins_.clear();
   rewires_ = 0;
-  best_cost_ = std::numeric_limits<double>::infinity();
+  best_cost_ = published_cost_ = std::numeric_limits<double>::infinity();
   cost_history_.clear();
 }
 
@@ -150,7 +155,9 @@ void ZPMRRTstar::reparent(Motion* child, Motion* parent, const RowMatrix& connec
 }
 
 bool ZPMRRTstar::vertexAdded(Motion* vertex, bool in_main_tree, const ob::PlannerTerminationCondition& ptc) {
-  if (vertex->parent != nullptr) {
+  // Until the first solution the trees grow as ZPM-RRT's, which find one
+  // sooner: rewiring costs connections and shortens only what is joined.
+  if (vertex->parent != nullptr && !joins_.empty()) {
     distance_estimate_->at(as_vector(vertex->state, model_->n_joints()));
     const std::vector<Motion*> near = neighbourhood(vertex, in_main_tree);
     chooseParent(vertex, near, ptc);
@@ -181,16 +188,21 @@ void ZPMRRTstar::publishIfBetter() {
   joined_main_ = best->main;
   joined_goal_ = best->goal_side;
   connection_path_ = best->path;
-  const ZpmPath path = solutionPath();
+  ZpmPath path = solutionPath();
+  smooth_zpm_path(path, *connector_, motion_valid_, rng_, smoothing_passes_, stop_);
+  const double arc = path.arc_length();
+  if (arc >= published_cost_ - 1e-9) return;
+  published_cost_ = arc;
   pdef_->clearSolutionPaths();
   publishPath(path, goals_[goal_reached_]);
   cost_history_.emplace_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count(),
-                             best_cost_);
+                             published_cost_);
 }
 
 ob::PlannerStatus ZPMRRTstar::solve(const ob::PlannerTerminationCondition& ptc) {
   started_ = std::chrono::steady_clock::now();
   cost_history_.clear();
+  stop_ = [&ptc] { return ptc.eval(); };
   opt_ = pdef_->hasOptimizationObjective() ? pdef_->getOptimizationObjective()
                                            : std::make_shared<ob::PathLengthOptimizationObjective>(si_);
   if (dynamic_cast<const ob::PathLengthOptimizationObjective*>(opt_.get()) == nullptr) {
@@ -222,6 +234,7 @@ ob::PlannerStatus ZPMRRTstar::solve(const ob::PlannerTerminationCondition& ptc) 
                      std::pow(si_->getSpaceMeasure() / ompl::unitNBallMeasure(dimension), 1.0 / d);
 
   growUntilJoined(*goal, new_roots, ptc);
+  stop_ = nullptr;  // it refers to ptc
   OMPL_INFORM("%s: created %u states, %zu joins, best cost %g", getName().c_str(),
               nn_->size() + goal_trees_->size(), joins_.size(), best_cost_);
   return joins_.empty() ? ob::PlannerStatus::TIMEOUT : ob::PlannerStatus::EXACT_SOLUTION;

@@ -6,6 +6,7 @@
 #include <ompl/base/OptimizationObjective.h>
 
 #include <chrono>
+#include <functional>
 #include <map>
 #include <string>
 #include <utility>
@@ -26,10 +27,12 @@ namespace zpm {
    connect_radius, whose decay the ball dimension of the ZPM's sub-Riemannian
    geometry (its Hausdorff dimension) sets; they are tried in the order of
    the sub-Riemannian distance estimate (ZpmDistanceEstimate) and skipped
-   where even the chord, a lower bound on any curve, cannot pay. Every join of the
-   trees is kept, and the cheapest path through one is published whenever it
-   improves, until the termination condition or the objective's cost
-   threshold. It minimises OMPL's path length (the arc of the dense path).
+   where even the chord, a lower bound on any curve, cannot pay. Until the
+   first join the trees grow as ZPM-RRT's, which find one sooner. Every join
+   of the trees is kept; whenever the cheapest path through one falls, it is
+   smoothed (smoothing_passes) and published if shorter than the last, until
+   the termination condition or the objective's cost threshold. It minimises
+   OMPL's path length (the arc of the dense path).
 
    @par External documentation
    S. Karaman, E. Frazzoli, Sampling-based optimal motion planning for
@@ -51,8 +54,8 @@ class ZPMRRTstar : public ZPMRRT {
   }
   int getRewireAttempts() const { return rewire_attempts_; }
 
-  /** Arc (rad) of the best path found so far; infinite before the first. */
-  double getBestCost() const { return best_cost_; }
+  /** Arc (rad) of the best path published so far; infinite before the first. */
+  double getBestCost() const { return published_cost_; }
   /** (seconds since solve began, best cost) at every improvement of the last solve. */
   const std::vector<std::pair<double, double>>& getCostHistory() const { return cost_history_; }
   /** Vertices given a cheaper parent (when added, or by rewiring) since clear(). */
@@ -98,7 +101,9 @@ class ZPMRRTstar : public ZPMRRT {
   int rewire_attempts_{2};
   std::vector<Join> joins_;
   std::size_t rewires_{0};
-  double best_cost_;
+  double best_cost_;       ///< of the cheapest join, through the trees
+  double published_cost_;  ///< of the path published, smoothed
+  std::function<bool()> stop_;  ///< the termination condition of the solve under way
   double ball_dimension_{0.0};
   double radius_constant_{0.0};
   ompl::base::OptimizationObjectivePtr opt_;
