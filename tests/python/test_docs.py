@@ -4,6 +4,8 @@ Every ```python block of a page runs, in order, in one namespace per page (so a 
 its earlier names); ```py blocks are shown, not run (the sweep's script needs a ``__main__`` guard and a cluster).
 """
 
+import csv
+import json
 import pathlib
 import re
 
@@ -34,3 +36,21 @@ def test_quickstart_prints_the_zpm_basis(capsys):
     namespace = {}
     exec(compile(BLOCK.findall((ROOT / "docs" / "quickstart.md").read_text())[0], "quickstart", "exec"), namespace)
     assert "ZPM basis shape: (12, 9)" in capsys.readouterr().out
+
+
+def test_readme_states_the_execution_findings_of_the_committed_results():
+    # The README cannot render from the results as the site does; this fails when they go stale.
+    found = json.loads((ROOT / "docs/results/execution/execution.json").read_text())["findings"]
+    table = {(r["robot"], r["method"], r["condition"]): float(r["median_final_rotation"])
+             for r in csv.DictReader((ROOT / "docs/results/execution/execution_cells.csv").open())}
+    satellite, arm7, arm10 = found["satellite-arm"], found["free-floating-arm-7"], found["free-floating-arm-10"]
+    stated = [f"{satellite['exact_default']:.2g} rad, {satellite['rrt_over_exact']:.0f}x",
+              f"from {satellite['bandwidth_for_1e-3']:g} Hz",
+              f"{arm7['exact_default']:.2g} rad with 7 joints, {arm10['exact_default']:.2g} rad with 10",
+              f"{max(f['tracker_noise_delay'] for f in found.values()):.2g} rad or less"]
+    readme = " ".join((ROOT / "README.md").read_text().split())
+    for text in stated:
+        assert text in readme, text
+    # "unless the plan is timed 5x slower": then both arms' exact plans fall below 1e-3 rad at 10 Hz.
+    for arm in ("free-floating-arm-7", "free-floating-arm-10"):
+        assert table[(arm, "zpm-rrt", "pd-slow5")] < 1e-3 < table[(arm, "zpm-rrt", "pd-10hz")], arm
