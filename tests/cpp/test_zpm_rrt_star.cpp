@@ -2,6 +2,7 @@
 // publishes on the manifold, and its trees' costs after rewiring.
 #include <gtest/gtest.h>
 #include <ompl/base/goals/GoalStates.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/geometric/SimpleSetup.h>
 
 #include <limits>
@@ -125,4 +126,16 @@ TEST(ZPMRRTstar, RewiringKeepsEveryCostTheArcFromItsRoot) {
   problem.setup.clear();
   EXPECT_EQ(problem.planner->getRewireCount(), 0u);
   EXPECT_EQ(problem.planner->getBestCost(), std::numeric_limits<double>::infinity());
+}
+
+TEST(ZPMRRTstar, StopsOnceThePathMeetsTheObjectivesThreshold) {
+  Problem problem;
+  auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(problem.setup.getSpaceInformation());
+  objective->setCostThreshold(ob::Cost(1e3));  // any path will do
+  problem.setup.setOptimizationObjective(objective);
+  // Left alone, the run would go on to 3000 vertices (solveUntil's other stop).
+  ASSERT_EQ(problem.solveUntil(3000), ob::PlannerStatus::EXACT_SOLUTION);
+  const auto progress = problem.planner->getPlannerProgressProperties();
+  EXPECT_LT(std::stoi(progress.at("vertices INTEGER")()), 3000);
+  EXPECT_EQ(problem.planner->getCostHistory().size(), 1u);
 }

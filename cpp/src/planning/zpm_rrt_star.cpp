@@ -165,7 +165,7 @@ bool ZPMRRTstar::vertexAdded(Motion* vertex, bool in_main_tree, const ob::Planne
     publishIfBetter();
   }
   if (!ptc) joinTrees(vertex, in_main_tree, ptc);
-  return opt_->isSatisfied(ob::Cost(best_cost_));
+  return opt_->isSatisfied(ob::Cost(published_cost_));
 }
 
 bool ZPMRRTstar::worthJoining(const Motion* main, const Motion* goal_side, double) const {
