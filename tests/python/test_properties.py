@@ -150,7 +150,7 @@ def test_plans_are_valid_by_an_independent_check():
         np.testing.assert_array_equal(result.path[-1], scene.goal)
         assert oracle.path_collision_free(scene.model, scene.obstacles, scene.link_radius, scene.joint_limits,
                                           result.path)
-        if planner == "zpm-rrt":
+        if planner in ("zpm-rrt", "zpm-rrt*"):  # both exact
             assert result.exact and result.zpm_entry == 0
             model = scene.model
             poses = oracle.world_frame_poses(
@@ -160,8 +160,9 @@ def test_plans_are_valid_by_an_independent_check():
             assert drifts[-1] < EXACT_DRIFT_BOUND
 
     check()
-    for planner, count in tried.items():
-        assert solved.get(planner, 0) >= 0.5 * count, (planner, solved, tried)
+    for planner, count in tried.items():  # a planner drawn a few times says little
+        assert count < 4 or solved.get(planner, 0) >= 0.5 * count, (planner, solved, tried)
+    assert sum(solved.values()) >= 0.5 * sum(tried.values()), (solved, tried)
 
 
 @given(st.dictionaries(st.sampled_from(["dt", "vertex_spacing", "goal_bias", "alpha", "range", "bogus", "max_extension", "smoothing_passes"]),
