@@ -51,13 +51,13 @@ class InspectedRRTstar : public zpm::ZPMRRTstar {
 
 // Emplacement-1, seed 8 (as test_zpm_rrt.cpp), planned until the trees hold
 // `vertices` after a first solution: the same run whatever the machine's speed.
-struct Problem {
+struct StarProblem {
   zpm::Scenario scene = zpm::load_emplacement(ZPM_DATA_DIR "/emplacement.json", 1);
   og::SimpleSetup setup{zpm::make_space_information(scene.world, 8)};
   std::shared_ptr<InspectedRRTstar> planner =
       std::make_shared<InspectedRRTstar>(setup.getSpaceInformation(), scene.model);
 
-  Problem() {
+  StarProblem() {
     planner->setLocalSeed(8);
     setup.setPlanner(planner);
     zpm::define_problem(*setup.getProblemDefinition(), scene.goal, scene.starts);
@@ -76,7 +76,7 @@ struct Problem {
 }  // namespace
 
 TEST(ZPMRRTstar, DeclaresItsParametersAndNoneOfTheHopModes) {
-  Problem problem;
+  StarProblem problem;
   for (const char* name : {"dt", "vertex_spacing", "goal_bias", "max_extension", "connect_radius", "connect_gap",
                            "bridge_radius", "smoothing_passes", "rewire_factor", "rewire_attempts"})
     EXPECT_TRUE(problem.planner->params().hasParam(name)) << name;
@@ -89,7 +89,7 @@ TEST(ZPMRRTstar, DeclaresItsParametersAndNoneOfTheHopModes) {
 }
 
 TEST(ZPMRRTstar, PublishesEachCheaperPathOnTheManifold) {
-  Problem problem;
+  StarProblem problem;
   ASSERT_EQ(problem.solveUntil(1000), ob::PlannerStatus::EXACT_SOLUTION);
   const og::PathGeometric& path = problem.setup.getSolutionPath();
   const int n = problem.scene.model->chain().n_joints();
@@ -117,7 +117,7 @@ TEST(ZPMRRTstar, PublishesEachCheaperPathOnTheManifold) {
 }
 
 TEST(ZPMRRTstar, RewiringKeepsEveryCostTheArcFromItsRoot) {
-  Problem problem;
+  StarProblem problem;
   ASSERT_EQ(problem.solveUntil(3000), ob::PlannerStatus::EXACT_SOLUTION);
   ASSERT_GT(problem.planner->getRewireCount(), 0u);  // else this run tests nothing
   const auto [worst, linked] = problem.planner->costConsistency();
@@ -129,7 +129,7 @@ TEST(ZPMRRTstar, RewiringKeepsEveryCostTheArcFromItsRoot) {
 }
 
 TEST(ZPMRRTstar, StopsOnceThePathMeetsTheObjectivesThreshold) {
-  Problem problem;
+  StarProblem problem;
   auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(problem.setup.getSpaceInformation());
   objective->setCostThreshold(ob::Cost(1e3));  // any path will do
   problem.setup.setOptimizationObjective(objective);
