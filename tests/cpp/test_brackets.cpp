@@ -62,3 +62,21 @@ TEST(ZpmDistanceEstimate, BracketsAtTheVertexRankNeighboursAsTheMidpointEstimate
     EXPECT_LT(spearman(euclidean, from_midpoint), 0.9) << "vertex " << vertex;
   }
 }
+
+TEST(ZpmDistanceEstimate, AtANewShapeTakesItsBracketsAndAtTheSameShapeKeepsThem) {
+  const auto model = viscous_model(Chain(13, 6, 1.0 / 13), 10.0, kAllComponents);
+  const int n = model.n_joints();
+  const Eigen::VectorXd a = Eigen::VectorXd::LinSpaced(n, -0.8, 0.9), b = 0.7 * a.reverse();
+  const Eigen::VectorXd gap = 0.05 * Eigen::VectorXd::LinSpaced(n, 1.0, -0.5).normalized();
+  ZpmDistanceEstimate estimate(model), fresh_a(model), fresh_b(model);
+  fresh_a.at(a);
+  fresh_b.at(b);
+  estimate.at(a);
+  estimate.at(a);
+  EXPECT_EQ(estimate.of(gap).total(), fresh_a.of(gap).total());
+  estimate.at(b);
+  EXPECT_EQ(estimate.of(gap).total(), fresh_b.of(gap).total());
+  EXPECT_NE(fresh_a.of(gap).total(), fresh_b.of(gap).total());
+  estimate.at(a);
+  EXPECT_EQ(estimate.of(gap).total(), fresh_a.of(gap).total());
+}

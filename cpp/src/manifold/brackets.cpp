@@ -93,10 +93,13 @@ ZpmDistanceEstimate::ZpmDistanceEstimate(const PerturbationMap& map, double rank
     : map_(&map), rank_tolerance_(rank_tolerance), scratch_(map.make_scratch()) {}
 
 void ZpmDistanceEstimate::at(const Eigen::Ref<const Eigen::VectorXd>& q) {
+  // ZPM-RRT* asks at a new vertex when it rewires and again when it joins.
+  if (shape_.size() == q.size() && shape_ == q) return;
   Brackets at = brackets_at(*map_, q, rank_tolerance_, *scratch_);
   basis_ = std::move(at.geometry.basis);
   brackets_ = std::move(at.geometry.vertical);
   vertical_.compute(brackets_);
+  shape_ = q;
 }
 
 ZpmDistance ZpmDistanceEstimate::of(const Eigen::Ref<const Eigen::VectorXd>& gap) const {

@@ -56,7 +56,8 @@ ZpmDistance zpm_distance(const PerturbationMap& map, const Eigen::Ref<const Eige
 class ZpmDistanceEstimate {
  public:
   explicit ZpmDistanceEstimate(const PerturbationMap& map, double rank_tolerance = kDefaultRankTolerance);
-  /// Takes the brackets at q (n_joints entries, finite: not checked here).
+  /// Takes the brackets at q (n_joints entries, finite: not checked here);
+  /// a no-op when q is the shape of the last call.
   void at(const Eigen::Ref<const Eigen::VectorXd>& q);
   /// The estimate for the displacement gap = b - a with a, b near the shape of at().
   ZpmDistance of(const Eigen::Ref<const Eigen::VectorXd>& gap) const;
@@ -65,6 +66,7 @@ class ZpmDistanceEstimate {
   const PerturbationMap* map_;
   double rank_tolerance_;
   std::unique_ptr<PerturbationMap::Scratch> scratch_;  ///< the map's, for every at()
+  Eigen::VectorXd shape_;     ///< of the last at()
   Eigen::MatrixXd basis_;     ///< N at the shape
   Eigen::MatrixXd brackets_;  ///< F at the shape
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> vertical_;  ///< of F
