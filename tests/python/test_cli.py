@@ -42,6 +42,8 @@ def run_cli(*args):
         ["execute", "--robots", "mars-rover"],
         ["reynolds", "--reynolds", "-1"],
         ["reynolds", "--report", "--out", "/tmp/zpm-test-cli-no-results"],
+        ["satellite-reach", "--turn", "nan"],
+        ["satellite-reach", "--turn", "3.5"],
     ],
 )
 def test_bad_arguments_exit_nonzero_without_traceback(args):

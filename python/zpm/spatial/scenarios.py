@@ -92,7 +92,7 @@ SATELLITE_GOAL = (0.0, -0.4, 0.0, -2.52, 0.54, 1.79, -0.38)
 inside the truss, reached from the last stowed shape by the elbow and wrist mostly. Shoulder
 motions turn the bus 10 to 200 times more per radian than the wrist's (the columns of P), so
 a goal that turns the shoulder by a radian takes wrist loops of many radians to keep the
-attitude: one such goal was not reached in exact mode in 120 s."""
+attitude: :mod:`zpm.experiments.satellite_reach` plans to such goals."""
 
 SATELLITE_STOWED = (
     (0.0, -1.2, 0.0, -2.8, 0.0, 1.7, 0.785),
@@ -118,7 +118,8 @@ def _onto_centre_of_mass(robot: FreeFloatingRobot, shape: np.ndarray, target: np
     raise ValueError("a stowed shape could not be moved onto the goal's centre of mass")
 
 
-def satellite_arm(base_mass: float = 100.0, base_size: float = 0.6, base_inertia=None, urdf=None) -> SpatialScenario:
+def satellite_arm(base_mass: float = 100.0, base_size: float = 0.6, base_inertia=None, urdf=None,
+                  goal=None) -> SpatialScenario:
     """A 7-joint arm on a free-flying satellite reaching, from a stowed shape, for a target inside a truss.
 
     The satellite's bus is a cube of ``base_mass`` (kg) and edge
@@ -129,7 +130,8 @@ def satellite_arm(base_mass: float = 100.0, base_size: float = 0.6, base_inertia
     its collision meshes and joint limits. Obstacles, in the world frame with
     the base at the identity: a truss of three square beams (two uprights
     and a crossbar at x = 0.55 m) and the target, a sphere of radius 0.08 m
-    between the uprights. The goal is :data:`SATELLITE_GOAL`.
+    between the uprights. The goal is ``goal`` (7 joint angles, rad; default
+    :data:`SATELLITE_GOAL`).
 
     The base's position and attitude must end unchanged. Its attitude is a
     path property, held by planning on the ZPM of the rows wx, wy, wz of P.
@@ -145,6 +147,8 @@ def satellite_arm(base_mass: float = 100.0, base_size: float = 0.6, base_inertia
     ------
     FileNotFoundError
         Without ``urdf``, if example-robot-data is not installed.
+    ValueError
+        If ``goal`` is not 7 finite angles, collides or leaves the joint limits.
     """
     mass = as_positive(base_mass, "base_mass")
     edge = as_positive(base_size, "base_size", 10.0)
@@ -166,7 +170,9 @@ def satellite_arm(base_mass: float = 100.0, base_size: float = 0.6, base_inertia
         shapes.sphere(0.08, [0.55, 0.0, 0.45]),
     ]
     world = SpatialCollisionWorld(robot, obstacles)
-    goal = np.array(SATELLITE_GOAL)
+    goal = np.array(as_array(SATELLITE_GOAL if goal is None else goal, "goal", (arm.n_joints,)), dtype=float)
+    if not world.is_valid(goal):
+        raise ValueError("goal collides with the truss, the target or the arm itself, or leaves the joint limits")
     target = robot.centre_of_mass(goal)
     starts = np.array([_onto_centre_of_mass(robot, np.array(q), target) for q in SATELLITE_STOWED])
     if not all(world.is_valid(q) for q in starts):

@@ -22,7 +22,8 @@ except ImportError as missing:
 
 from .. import __version__, scenarios
 
-from ..experiments import benchmark, dof_study, execution_study, paper, reynolds_study, scaling, sweeps, tvlqr
+from ..experiments import (benchmark, dof_study, execution_study, paper, reynolds_study, satellite_reach, scaling,
+                           sweeps, tvlqr)
 from ..visualization.drawing import draw
 from ..experiments.protocol import SHAPE_TOLERANCE
 from ..experiments.summary import one_line
@@ -254,18 +255,24 @@ def run_reynolds(args) -> int:
                           first_seed=args.seed, reynolds=args.reynolds, time_limit=args.time_limit)
 
 
+def run_satellite_reach(args) -> int:
+    return _study_command(args, satellite_reach, "reach", turn=args.turn, seeds=args.seeds, first_seed=args.seed,
+                          time_limit=args.time_limit)
+
+
 def _study_command(args, study, name: str, **options) -> int:
     """Run ``study`` into ``args.out``, or with ``--report`` only redraw its report from the CSV there."""
     out = output_dir(args.out)
     try:
         if args.report:
-            study.rewrite_report(out)
+            written = study.rewrite_report(out)
         else:
             rows = study.run_study(out, **options, workers=args.workers, command=invoked(args))
             print(f"{len(rows)} runs")
+            written = sorted(out.glob(f"{name}*"))
     except (OSError, ValueError, ImportError) as error:
         raise CommandError(str(error)) from error
-    print(f"wrote {out}/{name}.md, {name}.csv, {name}_cells.csv, {name}.json, {name}.png")
+    print("wrote " + ", ".join(str(path) for path in written))
     return 0
 
 
@@ -388,7 +395,7 @@ def tvlqr_options(sub: argparse.ArgumentParser) -> None:
 
 
 def study_options(parser, study, name: str, cell: str) -> None:
-    """The options the execution and Reynolds studies share."""
+    """The options the studies on a process pool (execution, Reynolds, satellite reach) share."""
     parser.add_argument("--seeds", type=positive_int, default=study.SEEDS,
                         help=f"plans per {cell} (default {study.SEEDS})")
     parser.add_argument("--seed", type=non_negative_int, default=0, help="first seed (default 0)")
@@ -505,6 +512,16 @@ def build_parser() -> argparse.ArgumentParser:
                           help=f"Reynolds-like numbers (default {' '.join(f'{r:g}' for r in reynolds_study.REYNOLDS)})")
     study_options(reynolds, reynolds_study, "reynolds", "scene and method")
     reynolds.set_defaults(run=run_reynolds)
+
+    reach = commands.add_parser("satellite-reach", help="exact plans of the satellite arm to a goal that turns "
+                                "the shoulder", description="ZPM-RRT in exact mode on the satellite arm, to its goal "
+                                "with the shoulder (panda_joint1) turned, one attempt per seed: success, time, arc "
+                                "and the bus's attitude change.")
+    reach.add_argument("--out", default="zpm-out/satellite", help="output directory (default: zpm-out/satellite)")
+    reach.add_argument("--turn", type=float, default=satellite_reach.TURN,
+                       help=f"the shoulder's turn, rad (default {satellite_reach.TURN:g})")
+    study_options(reach, satellite_reach, "reach", "turn")
+    reach.set_defaults(run=run_satellite_reach)
 
     viewing = commands.add_parser("view", help="show a scene and a path in the browser (viser)",
                                   description="Serve an interactive 3D view of a scene playing a saved or newly "
