@@ -64,7 +64,7 @@ class Condition:
 
 
 CONDITIONS = (
-    *(Condition(f"pd-{b:g}hz", bandwidth=b) for b in (0.2, 0.5, 2.0, 5.0, 10.0, 20.0, 50.0)),
+    *(Condition(f"pd-{b:g}hz", bandwidth=b) for b in (0.2, 0.5, 2.0, 5.0, 10.0, 20.0, 30.0, 40.0, 50.0)),
     Condition("pd-slow2", slowdown=2.0), Condition("pd-slow5", slowdown=5.0),
     Condition("pd-noise", noise=1e-4), Condition("pd-delay", delay=1), Condition("pd-noise-delay", noise=1e-4, delay=1),
     Condition("pd+ff", controller="pd+ff"), Condition("pd+ff-noise-delay", controller="pd+ff", noise=1e-4, delay=1),
