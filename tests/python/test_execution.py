@@ -7,6 +7,7 @@ dynamics against zpm's integration of the executed joint path.
 """
 
 import json
+import math
 import re
 import xml.etree.ElementTree as ElementTree
 from pathlib import Path
@@ -235,3 +236,17 @@ def test_a_plan_that_cannot_be_timed_is_reported_not_fatal(tmp_path, monkeypatch
     assert len(rows) == 1 and rows[0]["solved"] and "24 refinements" in rows[0]["timing_error"]
     report = (tmp_path / "execution.md").read_text()
     assert "Not timed (TOPP-RA's spline tolerance not met): rrt seed 0." in report
+
+
+def test_the_bandwidth_reaching_1e_3_is_the_lowest_and_says_how_many_runs_diverged_there():
+    from zpm.experiments import execution_study
+
+    def cell(condition, rotation, diverged=0):
+        return {"robot": "arm", "method": "zpm-rrt", "condition": condition, "runs": 10 - diverged,
+                "diverged": diverged, "median_final_rotation": rotation}
+
+    table = [cell("pd-20hz", 5e-3), cell("pd-50hz", 2e-4, diverged=4), cell("pd-30hz", 6e-4, diverged=1),
+             cell("pd-40hz", 2.0, diverged=2)]
+    found = execution_study.findings(table)["arm"]
+    assert (found["bandwidth_for_1e-3"], found["diverged_at_1e-3"], found["runs_at_1e-3"]) == (30.0, 1, 10)
+    assert math.isnan(execution_study.findings(table[:1])["arm"]["bandwidth_for_1e-3"])

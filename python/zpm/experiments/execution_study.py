@@ -190,9 +190,11 @@ def findings(table: list[dict], robots: Sequence[str] = ()) -> dict:
         cell = {(c["method"], c["condition"]): c for c in table if c["robot"] == robot}
         default = "pd-10hz"
         exact, rrt = cell.get(("zpm-rrt", default)), cell.get(("rrt", default))
-        bandwidths = sorted((c.bandwidth, cell[("zpm-rrt", c.name)]["median_final_rotation"]) for c in CONDITIONS
-                            if c.name.startswith("pd-") and c.name.endswith("hz") and ("zpm-rrt", c.name) in cell)
-        reached = [b for b, value in bandwidths if value <= 1e-3]
+        sweep = sorted(((c.bandwidth, cell[("zpm-rrt", c.name)]) for c in CONDITIONS
+                        if c.name.startswith("pd-") and c.name.endswith("hz") and ("zpm-rrt", c.name) in cell),
+                       key=lambda point: point[0])
+        reached = [(b, c) for b, c in sweep if c["median_final_rotation"] <= 1e-3]
+        first = reached[0][1] if reached else None
         trackers = [cell[key] for key in cell if key[0] == "zpm-rrt" and key[1].startswith("tracker-noise-delay")]
         tracker = min(trackers, key=lambda c: c["median_final_rotation"], default=None)
         pd_noisy = cell.get(("zpm-rrt", "pd-noise-delay"))
@@ -201,7 +203,9 @@ def findings(table: list[dict], robots: Sequence[str] = ()) -> dict:
             "rrt_default": rrt["median_final_rotation"] if rrt else math.nan,
             "rrt_over_exact": (rrt["median_final_rotation"] / exact["median_final_rotation"]) if exact and rrt
             else math.nan,
-            "bandwidth_for_1e-3": min(reached) if reached else math.nan,
+            "bandwidth_for_1e-3": reached[0][0] if reached else math.nan,
+            "diverged_at_1e-3": first["diverged"] if first else 0,
+            "runs_at_1e-3": first["runs"] + first["diverged"] if first else 0,
             "tracker_noise_delay": tracker["median_final_rotation"] if tracker else math.nan,
             "tracker_condition": tracker["condition"] if tracker else "",
             "pd_noise_delay": pd_noisy["median_final_rotation"] if pd_noisy else math.nan,
@@ -256,7 +260,9 @@ def markdown(table: list[dict], answer: dict, meta: dict) -> str:
                   f"{found['rrt_default']:.2g} rad ({found['rrt_over_exact']:.3g}x).",
                   "- Lowest bandwidth at which the exact plans' median falls to 1e-3 rad: "
                   + ("none of the bandwidths swept." if math.isnan(found["bandwidth_for_1e-3"])
-                     else f"{found['bandwidth_for_1e-3']:g} Hz."),
+                     else f"{found['bandwidth_for_1e-3']:g} Hz" + (
+                         f" (the median of the runs that did not diverge: {found['diverged_at_1e-3']} of "
+                         f"{found['runs_at_1e-3']} diverged there)." if found["diverged_at_1e-3"] else ".")),
                   f"- Under 1e-4 rad noise and a one-period delay: PD {found['pd_noise_delay']:.2g} rad, "
                   f"tracker at its best gain ({found['tracker_condition']}) {found['tracker_noise_delay']:.2g} "
                   "rad.", "",
