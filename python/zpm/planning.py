@@ -187,7 +187,8 @@ def plan(
     seed : int
         Seeds every random choice; the same seed gives the same path.
     time_limit : float
-        Seconds per attempt.
+        Seconds per attempt of the search. A solved plan's path is then
+        integrated for :attr:`PlanResult.base_displacement`, outside the limit.
     attempts : int
         Attempts in all, at least 1.
     **params

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import zpm
+from zpm.planning import base_displacement
 from zpm.scenarios import emplacement, obstacle_free, small
 
 BENCH = pathlib.Path(__file__).resolve().parents[2] / "bench"
@@ -28,7 +29,15 @@ def test_time_limit_is_honoured(planner, limit):
     elapsed = time.monotonic() - begin
     if planner == "zpm-rrt":
         assert not result.solved
-    assert elapsed <= 1.05 * limit + 0.02, elapsed
+    assert result.planning_time <= 1.05 * limit + 0.02, result.planning_time
+    # After the search a solved plan's path is integrated for its base_displacement (ZPM-RRT*, which
+    # searches to the limit, returns that much later); nothing else may take long.
+    integration = 0.0
+    if result.solved:
+        begin = time.monotonic()
+        base_displacement(scene.model, result.path)
+        integration = time.monotonic() - begin
+    assert elapsed <= 1.05 * limit + 0.02 + 1.5 * integration, (elapsed, integration)
 
 
 @pytest.mark.timing
