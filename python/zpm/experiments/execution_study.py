@@ -194,7 +194,7 @@ def findings(table: list[dict], robots: Sequence[str] = ()) -> dict:
                         if c.name.startswith("pd-") and c.name.endswith("hz") and ("zpm-rrt", c.name) in cell),
                        key=lambda point: point[0])
         reached = [(b, c) for b, c in sweep if c["median_final_rotation"] <= 1e-3]
-        first = reached[0][1] if reached else None
+        lowest, first = reached[0] if reached else (math.nan, None)
         trackers = [cell[key] for key in cell if key[0] == "zpm-rrt" and key[1].startswith("tracker-noise-delay")]
         tracker = min(trackers, key=lambda c: c["median_final_rotation"], default=None)
         pd_noisy = cell.get(("zpm-rrt", "pd-noise-delay"))
@@ -203,7 +203,7 @@ def findings(table: list[dict], robots: Sequence[str] = ()) -> dict:
             "rrt_default": rrt["median_final_rotation"] if rrt else math.nan,
             "rrt_over_exact": (rrt["median_final_rotation"] / exact["median_final_rotation"]) if exact and rrt
             else math.nan,
-            "bandwidth_for_1e-3": reached[0][0] if reached else math.nan,
+            "bandwidth_for_1e-3": lowest,
             "diverged_at_1e-3": first["diverged"] if first else 0,
             "runs_at_1e-3": first["runs"] + first["diverged"] if first else 0,
             "tracker_noise_delay": tracker["median_final_rotation"] if tracker else math.nan,

@@ -74,16 +74,14 @@ def run_study(out: Path, turn: float = TURN, seeds: int = SEEDS, first_seed: int
 
 
 def findings(rows: list[dict]) -> dict:
-    """Solved plans, and over them the planning time's median and largest and the largest final attitude change."""
+    """Solved plans, and over them the planning time's median and largest, the largest attitude change along
+    a path, and whether it stays within :data:`ATTITUDE`."""
     solved = [r for r in rows if r["success"]]
-
-    def largest(name: str) -> float:
-        return max((r[name] for r in solved), default=math.nan)
-
+    turned = max((r["max_rotation"] for r in solved), default=math.nan)
     return {"plans": len(rows), "solved": len(solved),
             "median_time": float(np.median([r["planning_time"] for r in solved])) if solved else math.nan,
-            "max_time": largest("planning_time"), "max_final_rotation": largest("final_rotation"),
-            "max_rotation": largest("max_rotation"), "attitude_kept": bool(solved) and largest("max_rotation") <= ATTITUDE}
+            "max_time": max((r["planning_time"] for r in solved), default=math.nan),
+            "max_rotation": turned, "attitude_kept": bool(solved) and turned <= ATTITUDE}
 
 
 def write_report(out: Path, rows: list[dict], meta: dict) -> list[Path]:
@@ -115,12 +113,13 @@ def markdown(rows: list[dict], answer: dict, meta: dict) -> str:
         "| final displacement | vertices |",
         "|---:|---|---:|---:|---:|---:|---:|---:|",
     ]
+    def measured(row: dict, name: str) -> str:
+        return f"{row[name]:.3g}" if row["success"] else ""
+
     for r in rows:
-        def value(name: str) -> str:
-            return "" if r.get(name) is None or not r["success"] else f"{r[name]:.3g}"
         lines.append(f"| {r['seed']} | {'yes' if r['success'] else 'no'} | {r['planning_time']:.3g} | "
-                     f"{value('arc_length')} | {value('final_rotation')} | {value('max_rotation')} | "
-                     f"{value('final_displacement')} | {r['tree_size']} |")
+                     f"{measured(r, 'arc_length')} | {measured(r, 'final_rotation')} | {measured(r, 'max_rotation')} | "
+                     f"{measured(r, 'final_displacement')} | {r['tree_size']} |")
     lines += ["", "Rotation: the bus's attitude change (rad); displacement: its position change in reach units, "
               "along the whole path (zero-momentum integration of the path)."]
     return "\n".join(lines) + "\n"

@@ -170,7 +170,7 @@ def satellite_arm(base_mass: float = 100.0, base_size: float = 0.6, base_inertia
         shapes.sphere(0.08, [0.55, 0.0, 0.45]),
     ]
     world = SpatialCollisionWorld(robot, obstacles)
-    goal = np.array(as_array(SATELLITE_GOAL if goal is None else goal, "goal", (arm.n_joints,)), dtype=float)
+    goal = as_array(SATELLITE_GOAL if goal is None else goal, "goal", (arm.n_joints,)).copy()
     if not world.is_valid(goal):
         raise ValueError("goal collides with the truss, the target or the arm itself, or leaves the joint limits")
     target = robot.centre_of_mass(goal)
