@@ -458,6 +458,14 @@ class ConnectorSettings:
         Raises ValueError naming the first setting outside its range.
         """
     @property
+    def bracket_guess(self) -> bool:
+        """
+        Whether the first guess adds the loop the first brackets price for the chord's vertical part (with at least 3 modes).
+        """
+    @bracket_guess.setter
+    def bracket_guess(self, arg0: bool) -> None:
+        ...
+    @property
     def check_error(self) -> float:
         """
         Endpoint error (rad) below which the coarse curve is checked once (0: never).

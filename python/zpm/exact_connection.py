@@ -62,6 +62,7 @@ def connect_on_zpm(
     spread: float = _DEFAULTS.spread,
     tolerance: float = _DEFAULTS.tolerance,
     max_arc: float = _DEFAULTS.max_arc,
+    bracket_guess: bool = _DEFAULTS.bracket_guess,
     seed: int = 0,
 ) -> ZpmConnection:
     """Join shape ``a`` to shape ``b`` by a curve on the zero-perturbation manifold.
@@ -89,6 +90,13 @@ def connect_on_zpm(
         listed under Notes). A solve also stops early once it
         stalls: its endpoint error still above 3e-2 rad and down by less than
         a tenth over its last 6 iterations.
+    bracket_guess : bool
+        Whether the first guess (the chord) also carries the loop that the
+        first brackets at the chord's midpoint price for its vertical part
+        (see :func:`zpm.zpm_distance`), along the dominant plane of its area
+        matrix, in cosine modes 1 and 2 (so with ``modes`` >= 3). A chord
+        across the ZPM alone projects to no motion, and the solve cannot
+        start from it.
     seed : int
         Seeds the random guesses.
 
@@ -121,6 +129,9 @@ def connect_on_zpm(
                 kind is int and not float(value).is_integer()):
             raise TypeError(f"{name} must be {'an integer' if kind is int else 'a number'}, got {value!r}")
         setattr(settings, name, kind(value))
+    if not isinstance(bracket_guess, (bool, np.bool_)):
+        raise TypeError(f"bracket_guess must be a bool, got {bracket_guess!r}")
+    settings.bracket_guess = bool(bracket_guess)
     settings.check()  # ValueError naming the setting, from the core's ranges
     result = _core.connect(model_core, world_core, a, b, settings,  # type: ignore[arg-type]  # None: no world
                            as_int(seed, "seed", 0, 2**32 - 1))

@@ -212,6 +212,8 @@ TEST(ZpmConnector, AbandonsSolvesThatStall) {
   zpm::ConnectorSettings settings;
   settings.guesses = 1;
   settings.max_iterations = 60;
+  // The chord's solves, whose stalls this draw was chosen for (the loop's far curves: see the tuning notes).
+  settings.bracket_guess = false;
   zpm::ZpmConnector connector(model, settings, 3);
   int not_converged = 0, abandoned = 0;
   for (const auto& [a, b] : random_pairs(model->chain().n_joints(), 16, 1.5, 11)) {

@@ -94,6 +94,20 @@ def test_with_too_few_joints_loops_reach_only_what_the_first_brackets_span():
     assert np.isinf(zpm.zpm_distance(model, q0 - 0.005 * unreached[:, 0], q0 + 0.005 * unreached[:, 0]))
 
 
+def test_a_zpm_of_one_dimension_has_no_brackets_and_joins_only_along_itself():
+    """A 4-joint arm holding its base's attitude: the ZPM is a line field, which no loop can leave."""
+    model = scenarios.free_floating_arm(4).model
+    q0 = np.random.default_rng(9).uniform(-1.0, 1.0, model.n_joints)
+    curvature = zpm.bracket_curvature(model, q0)
+    assert (curvature.missing, curvature.rank, curvature.vertical.shape[1]) == (3, 0, 0)
+    along = curvature.basis[:, 0]
+    across = np.linalg.svd(selected_rows(model, q0))[2][0]
+    # Gaps about q0, where the estimate takes the brackets.
+    assert zpm.zpm_distance(model, q0 - 1e-3 * along, q0 + 1e-3 * along) == pytest.approx(2e-3, rel=1e-9)
+    assert np.isinf(zpm.zpm_distance(model, q0 - 1e-3 * across, q0 + 1e-3 * across))
+    assert not zpm.connect_on_zpm(model, q0 - 1e-3 * across, q0 + 1e-3 * across).connected
+
+
 def test_the_distance_estimate_ranks_pairs_as_the_connectors_arcs_do():
     """On the 13-link swimmer, b = a + eps w with w a unit vector in the row space of P(a): the estimate's order
     over shapes follows the connector's arcs, and its size is theirs within a factor 2."""

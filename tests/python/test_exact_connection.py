@@ -39,6 +39,37 @@ def test_random_connections_succeed_nine_times_in_ten():
     assert sum(connected) >= 9
 
 
+@pytest.mark.parametrize("robot", ["swimmer", "arm"])
+def test_the_brackets_loop_joins_shapes_straight_across_the_zpm(robot):
+    # b - a orthogonal to the ZPM at a: the chord projects to no motion, so only a loop can join them.
+    model = zpm.ViscousChain(13) if robot == "swimmer" else zpm.scenarios.free_floating_arm(7).model
+    rng = np.random.default_rng(4)
+    connected = 0
+    for _ in range(6):
+        a = rng.uniform(-1.0, 1.0, model.n_joints)
+        basis = zpm.bracket_curvature(model, a).basis
+        w = rng.normal(size=model.n_joints)
+        w -= basis @ (basis.T @ w)
+        b = a + 0.01 * w / np.linalg.norm(w)
+        assert not zpm.connect_on_zpm(model, a, b, guesses=1, bracket_guess=False).connected
+        connection = zpm.connect_on_zpm(model, a, b, guesses=1)
+        if not connection.connected:
+            continue
+        connected += 1
+        assert np.linalg.norm(connection.path[-1] - b) <= 1e-9
+        if robot == "swimmer":  # the oracle's independent resistive-force P, integrated by an ODE solver
+            poses = world_frame_poses(lambda t: viscous_p(t, model.base_link, model.link_length, 10.0),
+                                      connection.path)
+            chord = world_frame_poses(lambda t: viscous_p(t, model.base_link, model.link_length, 10.0), [a, b])
+            assert np.abs(poses).max() <= 1e-8 < np.abs(chord[-1]).max()
+        else:  # the attitude the arm holds; |R - I|_F / sqrt(2) = 2 sin(angle / 2), exact where arccos is not
+            def largest_turn(path):
+                rotations = zpm.integrate_base(model, path, max_step=1e-3)[:, :3, :3]
+                return (np.linalg.norm(rotations - np.eye(3), axis=(1, 2)) / np.sqrt(2)).max()
+            assert largest_turn(connection.path) <= 1e-8 < 1e-3 < largest_turn([a, b])
+    assert connected >= 5
+
+
 def test_connection_respects_the_world():
     scene = zpm.scenarios.emplacement(1)
     starts, ends = random_pairs(12, 60, 0.3, 3)
@@ -96,6 +127,8 @@ def test_bad_arguments_name_themselves():
         zpm.connect_on_zpm(model, np.zeros(6), np.full(6, np.nan))
     with pytest.raises(ValueError, match="modes"):
         zpm.connect_on_zpm(model, np.zeros(6), np.ones(6), modes=0)
+    with pytest.raises(TypeError, match="bracket_guess"):
+        zpm.connect_on_zpm(model, np.zeros(6), np.ones(6), bracket_guess=1)
     with pytest.raises(ValueError, match="connection"):
         zpm.plan(zpm.scenarios.small(), connection="straight")
     with pytest.raises(ValueError, match="connect_radius"):

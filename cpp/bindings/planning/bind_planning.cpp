@@ -170,6 +170,9 @@ void bind_planning(py::module_& m) {
           "Iteration at which the coarse curve is checked for validity (0: never).");
   setting("check_error", &ConnectorSettings::check_error, ConnectorSettings::kCheckError,
           "Endpoint error (rad) below which the coarse curve is checked once (0: never).");
+  settings.def_readwrite("bracket_guess", &ConnectorSettings::bracket_guess,
+                         "Whether the first guess adds the loop the first brackets price for the chord's vertical "
+                         "part (with at least 3 modes).");
   m.def(
       "connect",
       [](MapPtr model, WorldPtr world, const Eigen::VectorXd& a, const Eigen::VectorXd& b,

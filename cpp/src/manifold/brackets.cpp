@@ -98,31 +98,31 @@ void ZpmDistanceEstimate::at(const Eigen::Ref<const Eigen::VectorXd>& q) {
   Brackets at = brackets_at(*map_, q, rank_tolerance_, *scratch_);
   basis_ = std::move(at.geometry.basis);
   brackets_ = std::move(at.geometry.vertical);
-  vertical_.compute(brackets_);
+  if (brackets_.cols() > 0) vertical_.compute(brackets_);  // a ZPM of one dimension has no brackets
   shape_ = q;
+}
+
+bool ZpmDistanceEstimate::loop_areas(const Eigen::Ref<const Eigen::VectorXd>& gap, Eigen::MatrixXd& areas) const {
+  const Eigen::VectorXd vertical = gap - basis_ * (basis_.transpose() * gap);
+  const int k = static_cast<int>(basis_.cols());
+  if (vertical.norm() <= kNegligibleGap || k < 2) return false;
+  const Eigen::VectorXd area = vertical_.solve(vertical);
+  if ((brackets_ * area - vertical).norm() > kReachedTolerance * vertical.norm()) return false;
+  areas = Eigen::MatrixXd::Zero(k, k);
+  for (int i = 0, column = 0; i < k; ++i)
+    for (int j = i + 1; j < k; ++j, ++column) areas(i, j) = area(column), areas(j, i) = -area(column);
+  return true;
 }
 
 ZpmDistance ZpmDistanceEstimate::of(const Eigen::Ref<const Eigen::VectorXd>& gap) const {
   ZpmDistance out;
   out.horizontal = (basis_.transpose() * gap).norm();
-  const Eigen::VectorXd vertical = gap - basis_ * (basis_.transpose() * gap);
-  out.vertical = vertical.norm();
+  out.vertical = (gap - basis_ * (basis_.transpose() * gap)).norm();
   if (out.vertical <= kNegligibleGap) return out;
-  const int k = static_cast<int>(basis_.cols());
-  if (k < 2) {
-    out.loop = std::numeric_limits<double>::infinity();
-    return out;
-  }
-  const Eigen::VectorXd area = vertical_.solve(vertical);
-  if ((brackets_ * area - vertical).norm() > kReachedTolerance * out.vertical) {
-    out.loop = std::numeric_limits<double>::infinity();
-    return out;
-  }
-  Eigen::MatrixXd areas = Eigen::MatrixXd::Zero(k, k);
-  for (int i = 0, column = 0; i < k; ++i)
-    for (int j = i + 1; j < k; ++j, ++column) areas(i, j) = area(column), areas(j, i) = -area(column);
-  const double nuclear = Eigen::JacobiSVD<Eigen::MatrixXd>(areas).singularValues().sum();
-  out.loop = std::sqrt(2.0 * M_PI * nuclear);
+  Eigen::MatrixXd areas;
+  out.loop = loop_areas(gap, areas)
+                 ? std::sqrt(2.0 * M_PI * Eigen::JacobiSVD<Eigen::MatrixXd>(areas).singularValues().sum())
+                 : std::numeric_limits<double>::infinity();
   return out;
 }
 

@@ -1,6 +1,8 @@
 #include "zpm/manifold/zpm_connector.hpp"
 #include "zpm/math/checks.hpp"
 
+#include <Eigen/SVD>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -65,6 +67,7 @@ ZpmConnector::ZpmConnector(std::shared_ptr<const PerturbationMap> model, const C
                            std::uint_fast32_t seed)
     : model_(std::move(model)),
       settings_(checked(settings)),
+      estimate_(*model_, settings.rank_tolerance),
       zero_step_(model_, settings.step_iterations, settings.step_residual, settings.rank_tolerance),
       n_(model_->n_joints()),
       lu_(n_),
@@ -232,6 +235,15 @@ bool ZpmConnector::valid(const MotionCheck& motion_valid) {
   return true;
 }
 
+void ZpmConnector::add_bracket_loop(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  estimate_.at(0.5 * (a + b));
+  if (!estimate_.loop_areas(b - a, areas_)) return;
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(areas_, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const double gain = M_PI * std::sqrt(1.5 * svd.singularValues()(0));
+  coefficients_.segment(n_, n_) += gain * (estimate_.basis() * svd.matrixV().col(0));
+  coefficients_.segment(2 * n_, n_) += gain * (estimate_.basis() * svd.matrixU().col(0));
+}
+
 ZpmConnection ZpmConnector::connect(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const MotionCheck& motion_valid,
                                  const std::function<bool()>& stop, double max_arc) {
   if (a.size() != n_ || !a.allFinite()) throw std::invalid_argument("a must have n_joints finite entries");
@@ -248,6 +260,7 @@ ZpmConnection ZpmConnector::connect(const Eigen::VectorXd& a, const Eigen::Vecto
     }
     coefficients_.setZero();
     coefficients_.head(n_) = b - a;
+    if (guess == 0 && settings_.bracket_guess && settings_.modes >= 3) add_bracket_loop(a, b);
     if (guess > 0)
       for (Eigen::Index i = n_; i < coefficients_.size(); ++i) coefficients_(i) = rng_.gaussian(0.0, settings_.spread);
     bool step_failed = false;

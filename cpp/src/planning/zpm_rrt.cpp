@@ -393,6 +393,9 @@ void ZPMRRT::prepareSearch() {
   // refined all the same) and an earlier collision check make them cheaper.
   connector_settings.steps = 16;
   connector_settings.check_iteration = 4;
+  // The brackets' loop joined more of the bridges' gaps, but its loops then
+  // left the joint limits or collided: no plan was faster (tuning notes).
+  connector_settings.bracket_guess = false;
   connector_ = std::make_unique<ZpmConnector>(model_, connector_settings,
                                               static_cast<std::uint_fast32_t>(rng_.uniformInt(0, 1 << 30)));
   connection_path_.resize(0, 0);

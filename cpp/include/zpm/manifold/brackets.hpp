@@ -61,6 +61,13 @@ class ZpmDistanceEstimate {
   void at(const Eigen::Ref<const Eigen::VectorXd>& q);
   /// The estimate for the displacement gap = b - a with a, b near the shape of at().
   ZpmDistance of(const Eigen::Ref<const Eigen::VectorXd>& gap) const;
+  /// The area matrix of the loop that estimate prices (k x k, skew, on the
+  /// basis): sum_{i<j} areas_ij F_ij is the vertical part of gap. False, and
+  /// areas untouched, when that part is negligible or the first brackets do
+  /// not reach it.
+  bool loop_areas(const Eigen::Ref<const Eigen::VectorXd>& gap, Eigen::MatrixXd& areas) const;
+  /// N at the shape of at(), n x k, orthonormal.
+  const Eigen::MatrixXd& basis() const { return basis_; }
 
  private:
   const PerturbationMap* map_;

@@ -40,6 +40,15 @@
 /// the chord (c_0 = b - a), the others add random cosine modes (spread rad per
 /// coefficient) from the connector's seeded generator, so that the search
 /// sweeps different homotopy classes of curves around obstacles.
+///
+/// With bracket_guess, the first guess also carries the loop the first
+/// brackets at the chord's midpoint price for its vertical part (brackets.hpp):
+/// a chord across the ZPM projects to no motion at all, and near such a curve
+/// the end's sensitivity to c lacks the vertical directions, so the chord
+/// alone cannot start a solve there. Modes 1 and 2 along the loop's dominant
+/// plane (r, l) of the area matrix K, c_1 = g N r and c_2 = g N l, enclose the
+/// area 2 g^2 / (3 pi^2) in it; g is chosen so that this is K's largest
+/// singular value.
 #pragma once
 
 #include <ompl/util/RandomNumbers.h>
@@ -53,6 +62,7 @@
 #include <memory>
 #include <vector>
 
+#include "zpm/manifold/brackets.hpp"
 #include "zpm/manifold/perturbation_map.hpp"
 #include "zpm/manifold/zero_perturbation_step.hpp"
 #include "zpm/math/range.hpp"
@@ -74,6 +84,7 @@ struct ConnectorSettings {
   double rank_tolerance = kDefaultRankTolerance;
   int check_iteration = 8;            ///< the coarse curve is checked for validity at this iteration (0: never)
   double check_error = 3e-2;          ///< rad; and when its endpoint error first falls below this (0: never)
+  bool bracket_guess = true;          ///< the first guess adds the brackets' loop (needs modes >= 3)
 
   /// Each setting's range, declared once: check() and the bindings read them.
   static constexpr ParameterRange kModes{1, 1, 16}, kSteps{4, 1, 1000}, kMaxStep{1e-6, 0.01, 1.0},
@@ -145,6 +156,9 @@ class ZpmConnector {
   double solve(const Eigen::VectorXd& a, const Eigen::VectorXd& b, int& iterations, bool& step_failed,
                const std::function<bool()>& stop, const MotionCheck* motion_valid = nullptr,
                bool* collided = nullptr);
+  /// Adds to coefficients_ the modes 1 and 2 of the loop the brackets at the
+  /// midpoint of a and b price for the vertical part of b - a, if any.
+  void add_bracket_loop(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
   double arc_length() const;
   double longest_step() const;
   /// Sizes the buffers for this many steps (allocates only when it changes).
@@ -153,6 +167,8 @@ class ZpmConnector {
 
   std::shared_ptr<const PerturbationMap> model_;
   ConnectorSettings settings_;
+  ZpmDistanceEstimate estimate_;  ///< the brackets of bracket_guess
+  Eigen::MatrixXd areas_;         ///< k x k, the loop's areas
   ZeroPerturbationStep zero_step_;
   ompl::RNG rng_;
   int n_;
