@@ -104,8 +104,12 @@ void ZpmDistanceEstimate::at(const Eigen::Ref<const Eigen::VectorXd>& q) {
 
 bool ZpmDistanceEstimate::loop_areas(const Eigen::Ref<const Eigen::VectorXd>& gap, Eigen::MatrixXd& areas) const {
   const Eigen::VectorXd vertical = gap - basis_ * (basis_.transpose() * gap);
+  return vertical.norm() > kNegligibleGap && areas_for(vertical, areas);
+}
+
+bool ZpmDistanceEstimate::areas_for(const Eigen::VectorXd& vertical, Eigen::MatrixXd& areas) const {
   const int k = static_cast<int>(basis_.cols());
-  if (vertical.norm() <= kNegligibleGap || k < 2) return false;
+  if (k < 2) return false;
   const Eigen::VectorXd area = vertical_.solve(vertical);
   if ((brackets_ * area - vertical).norm() > kReachedTolerance * vertical.norm()) return false;
   areas = Eigen::MatrixXd::Zero(k, k);
@@ -116,11 +120,13 @@ bool ZpmDistanceEstimate::loop_areas(const Eigen::Ref<const Eigen::VectorXd>& ga
 
 ZpmDistance ZpmDistanceEstimate::of(const Eigen::Ref<const Eigen::VectorXd>& gap) const {
   ZpmDistance out;
-  out.horizontal = (basis_.transpose() * gap).norm();
-  out.vertical = (gap - basis_ * (basis_.transpose() * gap)).norm();
+  const Eigen::VectorXd along = basis_.transpose() * gap;
+  const Eigen::VectorXd vertical = gap - basis_ * along;
+  out.horizontal = along.norm();
+  out.vertical = vertical.norm();
   if (out.vertical <= kNegligibleGap) return out;
   Eigen::MatrixXd areas;
-  out.loop = loop_areas(gap, areas)
+  out.loop = areas_for(vertical, areas)
                  ? std::sqrt(2.0 * M_PI * Eigen::JacobiSVD<Eigen::MatrixXd>(areas).singularValues().sum())
                  : std::numeric_limits<double>::infinity();
   return out;

@@ -70,6 +70,9 @@ class ZpmDistanceEstimate {
   const Eigen::MatrixXd& basis() const { return basis_; }
 
  private:
+  /// loop_areas for the vertical part itself, not negligible.
+  bool areas_for(const Eigen::VectorXd& vertical, Eigen::MatrixXd& areas) const;
+
   const PerturbationMap* map_;
   double rank_tolerance_;
   std::unique_ptr<PerturbationMap::Scratch> scratch_;  ///< the map's, for every at()
