@@ -55,8 +55,8 @@ TEST(ZPMRRT, SettersRefuseValuesOutsideTheirDeclaredRanges) {
   EXPECT_DOUBLE_EQ(planner.getAlpha(), 0.5);  // unchanged by the refused values
   EXPECT_EQ(planner.getConnection(), "exact");
   try {
-    planner.setConnectRadius(0.0);
-    FAIL() << "connect_radius 0 accepted";
+    planner.setConnectRadius(-0.5);
+    FAIL() << "connect_radius -0.5 accepted";
   } catch (const ompl::Exception& error) {
     EXPECT_NE(std::string(error.what()).find("connect_radius"), std::string::npos) << error.what();
   }
@@ -69,6 +69,27 @@ TEST(ZPMRRT, SettersRefuseValuesOutsideTheirDeclaredRanges) {
     EXPECT_TRUE(param->setValue(std::to_string(low)) && param->setValue(std::to_string(high))) << name;
     EXPECT_THROW(param->setValue(std::to_string(high + 1.0)), ompl::Exception) << name;
   }
+}
+
+TEST(ZPMRRT, DerivesItsJoinReachFromTheSceneUnlessSet) {
+  Problem cluttered;  // emplacement-1: obstacles and self-collision
+  cluttered.planner->setup();
+  EXPECT_EQ(cluttered.planner->getConnectRadius(), zpm::ZPMRRT::kClutteredJoins.radius);
+  EXPECT_EQ(cluttered.planner->getConnectGap(), zpm::ZPMRRT::kClutteredJoins.gap);
+
+  const auto box = std::make_shared<zpm::JointLimits>(cluttered.scene.world->joint_limits());
+  zpm::ZPMRRT open(zpm::make_space_information(box, 8), cluttered.scene.model);
+  open.setConnectGap(0.3);
+  open.setup();
+  EXPECT_EQ(open.getConnectRadius(), zpm::ZPMRRT::kOpenJoins.radius);
+  EXPECT_EQ(open.getConnectGap(), 0.3);  // set by the user, kept
+
+  // A validity checker zpm does not know could hide obstacles: the cluttered reach.
+  const ob::SpaceInformationPtr foreign = zpm::make_space_information(box, 8);
+  foreign->setStateValidityChecker([](const ob::State*) { return true; });
+  zpm::ZPMRRT unknown(foreign, cluttered.scene.model);
+  unknown.setup();
+  EXPECT_EQ(unknown.getConnectRadius(), zpm::ZPMRRT::kClutteredJoins.radius);
 }
 
 TEST(Planning, RefusesUnknownAndOutOfRangeParametersForEveryPlanner) {

@@ -127,9 +127,11 @@ def test_failure_is_reported_not_raised(scene3):
 
 def test_defaults_and_ranges_come_from_the_planner_itself(scene3, plans):
     declared = zpm.planner_parameters("zpm-rrt")
-    # A plan with no parameters given reports the declared defaults as used.
-    assert {name: p.default for name, p in declared.items()} == {
-        name: value for name, value in plans["zpm-rrt"][0].params.items() if name in declared}
+    # A plan with no parameters given reports the declared defaults as used, but for the join reaches the planner
+    # derives from the scene (test_join_reach_follows_the_scene_unless_given).
+    derived = {"connect_radius", "connect_gap"}
+    assert {name: p.default for name, p in declared.items() if name not in derived} == {
+        name: value for name, value in plans["zpm-rrt"][0].params.items() if name in declared and name not in derived}
     assert set(declared) >= {"goal_bias", "connection", "connect_radius", "dt"}
     assert set(zpm.planner_parameters("rrt")) == {"range", "goal_bias", "intermediate_states"}
     for planner in zpm.PLANNERS:
@@ -139,6 +141,21 @@ def test_defaults_and_ranges_come_from_the_planner_itself(scene3, plans):
     # Every RRT parameter is accepted at a value within its range.
     result = zpm.plan(scene3, planner="rrt", seed=0, time_limit=5.0, range=0.5, goal_bias=0.1, intermediate_states=True)
     assert result.solved and result.params["intermediate_states"] == "1"
+
+
+def test_join_reach_follows_the_scene_unless_given(plans):
+    derived = ("connect_radius", "connect_gap")
+    assert all(float(zpm.planner_parameters()[name].default) == 0.0 for name in derived)
+    amid_obstacles = plans["zpm-rrt"][0].params
+    arm = zpm.scenarios.free_floating_arm(7, seed=0, spread=0.5)  # joint limits alone: no join can collide
+    wide = zpm.plan(arm, seed=0, time_limit=10.0, attempts=1)
+    assert wide.solved
+    assert all(float(wide.params[name]) > float(amid_obstacles[name]) > 0.0 for name in derived)
+    # The reaches reported are the reaches used: given explicitly, they plan the same path; other values are kept.
+    again = zpm.plan(arm, seed=0, time_limit=10.0, attempts=1, **{name: float(wide.params[name]) for name in derived})
+    np.testing.assert_array_equal(again.path, wide.path)
+    narrow = zpm.plan(arm, seed=0, time_limit=0.05, attempts=1, connect_radius=0.3, connect_gap=0.05)
+    assert (float(narrow.params["connect_radius"]), float(narrow.params["connect_gap"])) == (0.3, 0.05)
 
 
 def test_result_records_parameters(scene3, plans):

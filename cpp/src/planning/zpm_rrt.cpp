@@ -50,8 +50,10 @@ const std::map<std::string, std::string>& ZPMRRT::parameterDescriptions() {
       {"bridge_radius", "exact mode: distance (rad) within which a stalled goal-state tree bridges towards its "
                         "target by an exact connection (0: never)"},
       {"connect_gap", "exact mode: largest first-order base motion, the norm of S((a + b) / 2) (b - a), of "
-                      "the chord between two vertices that try an exact connection"},
-      {"connect_radius", "exact mode: distance (rad) at which vertices of the two sides try an exact connection"},
+                      "the chord between two vertices that try an exact connection (0: derived from the scene, "
+                      "wider where its valid shapes are convex)"},
+      {"connect_radius", "exact mode: distance (rad) at which vertices of the two sides try an exact connection "
+                         "(0: derived from the scene, wider where its valid shapes are convex)"},
       {"connection", "\"exact\" (every edge on the ZPM) or \"hop\" (the paper's straight hop to a start shape)"},
       {"dt", "steering step (rad), also the resolution of the returned path off the ZPM"},
       {"goal_bias", "probability of sampling one of the planner's goal states (a start shape)"},
@@ -92,6 +94,10 @@ void ZPMRRT::setup() {
   }
   if (!scratch_from_) scratch_from_ = si_->allocState();
   if (!scratch_to_) scratch_to_ = si_->allocState();
+  const auto* checker = dynamic_cast<const WorldValidityChecker*>(si_->getStateValidityChecker().get());
+  const JoinReach& reach = checker && checker->world().is_convex() ? kOpenJoins : kClutteredJoins;
+  if (connect_radius_ == 0.0) connect_radius_ = reach.radius;
+  if (connect_gap_ == 0.0) connect_gap_ = reach.gap;
 }
 
 void ZPMRRT::clear() {

@@ -42,7 +42,8 @@ const std::map<std::string, std::string>& ZPMRRTstar::parameterDescriptions() {
     all["smoothing_passes"] = "passes of ZPM smoothing on each cheaper path the trees give before it is published "
                               "(0: the trees' paths as they are)";
     all["connect_radius"] = "largest distance (rad) at which vertices try an exact connection: the cap on the "
-                            "RRT* radius for parents and rewiring, and the reach of joins";
+                            "RRT* radius for parents and rewiring, and the reach of joins (0: derived from the scene as "
+                            "ZPM-RRT's)";
     all["rewire_factor"] = "scales the RRT* radius above its asymptotic bound (as OMPL's RRTstar)";
     all["rewire_attempts"] = "exact connections a new vertex tries for a cheaper parent, and again to rewire "
                              "its neighbours";

@@ -35,6 +35,9 @@ class ShapeValidity {
   /// A distance to the nearest invalid shape's boundary, in the scene's own
   /// measure (zero or negative inside), +inf with nothing to measure against.
   virtual double clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, Scratch& query) const = 0;
+  /// Whether the valid shapes form a convex set, so that no straight motion between two valid shapes collides;
+  /// a scene of obstacles or self-collision answers false, whatever its layout.
+  virtual bool is_convex() const = 0;
   /// Valid throughout, not only at samples; last_valid, if given, receives the
   /// fraction of the motion certified from a when it is not.
   virtual bool is_motion_valid(const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b,
@@ -94,6 +97,7 @@ class JointLimits final : public ShapeValidity {
   std::unique_ptr<Scratch> make_scratch() const override { return std::make_unique<Scratch>(); }
   bool is_valid(const Eigen::Ref<const Eigen::VectorXd>& theta, Scratch& query) const override;
   double clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, Scratch& query) const override;
+  bool is_convex() const override { return true; }
   bool is_motion_valid(const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b,
                        Scratch& query, double* last_valid = nullptr) const override;
 

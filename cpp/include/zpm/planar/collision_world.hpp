@@ -69,6 +69,7 @@ class CollisionWorld final : public ShapeValidity {
   /// unless two link axes cross, where it is -2 link_radius). Joint limits do
   /// not enter; +inf with nothing to measure against.
   double clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, ShapeValidity::Scratch& query) const override;
+  bool is_convex() const override { return false; }
 
   /// Whether the straight joint motion a -> b is valid throughout, not only at
   /// samples. Along the motion the gap between two links changes only through

@@ -71,11 +71,13 @@ class ZPMRRT : public ompl::base::Planner {
   /** How the tree joins a goal state: "exact" (an exact ZPM connection) or "hop" (a straight hop). */
   void setConnection(const std::string& connection);
   const std::string& getConnection() const { return connection_; }
-  /** Distance (rad) from a vertex to a goal state at which an exact connection is tried. */
+  /** Distance (rad) from a vertex to a goal state at which an exact connection is tried; 0 (the default):
+      derived from the scene in setup (kOpenJoins where its valid shapes are convex, else kClutteredJoins). */
   void setConnectRadius(double radius) { connect_radius_ = checked(kConnectRadiusRange, "connect_radius", radius); }
   double getConnectRadius() const { return connect_radius_; }
   /** Largest first-order base motion |S((a + b) / 2) (b - a)| of the chord
-      (model length scale and rad) between two vertices that try an exact connection. */
+      (model length scale and rad) between two vertices that try an exact connection; 0 (the default): derived
+      from the scene in setup, as connect_radius. */
   void setConnectGap(double gap) { connect_gap_ = checked(kConnectGapRange, "connect_gap", gap); }
   double getConnectGap() const { return connect_gap_; }
   /** Distance (rad) within which a stalled goal-state tree bridges towards its target (exact mode; 0: never). */
@@ -108,8 +110,18 @@ class ZPMRRT : public ompl::base::Planner {
 
   static constexpr ParameterRange kVertexSpacingRange{0.01, 0.01, 2.0};
   static constexpr ParameterRange kGoalBiasRange{0.0, 0.05, 1.0};
-  static constexpr ParameterRange kConnectRadiusRange{0.01, 0.01, 3.0};
-  static constexpr ParameterRange kConnectGapRange{0.01, 0.01, 10.0};
+  static constexpr ParameterRange kConnectRadiusRange{0.0, 0.01, 3.0};
+  static constexpr ParameterRange kConnectGapRange{0.0, 0.01, 10.0};
+
+  /// connect_radius and connect_gap as setup derives them from the scene.
+  struct JoinReach {
+    double radius;
+    double gap;
+  };
+  /// Amid obstacles, where most joins end colliding (docs/performance/tuning.md).
+  static constexpr JoinReach kClutteredJoins{0.5, 0.12};
+  /// Where the valid shapes are convex (a joint box alone), so no join collides: wider joins pay.
+  static constexpr JoinReach kOpenJoins{1.0, 0.2};
   static constexpr ParameterRange kBridgeRadiusRange{0.0, 0.05, 3.0};
   static constexpr ParameterRange kAlphaRange{0.01, 0.01, 3.0};
   static constexpr ParameterRange kSmoothingPassesRange{0, 1, 10};
@@ -202,8 +214,8 @@ class ZPMRRT : public ompl::base::Planner {
   std::unique_ptr<ZpmSteering> steering_;
   std::unique_ptr<ZpmConnector> connector_;
   std::string connection_{"exact"};
-  double connect_radius_{0.5};
-  double connect_gap_{0.12};
+  double connect_radius_{0.0};  ///< 0 until setup derives it (setConnectRadius)
+  double connect_gap_{0.0};     ///< 0 until setup derives it (setConnectGap)
   double bridge_radius_{1.0};
   std::size_t join_attempts_{0};  ///< exact connections joinTrees tried in this solve
   /// Exact mode: the chord's first-order base motion |S((a + b) / 2) (b - a)|, compared with connect_gap.

@@ -66,6 +66,7 @@ class SpatialCollisionWorld final : public ShapeValidity {
   /// The least gap between two shapes that may not touch, 0 when some touch
   /// (FCL measures no penetration depth for meshes); +inf with no such pair.
   double clearance(const Eigen::Ref<const Eigen::VectorXd>& theta, ShapeValidity::Scratch& query) const override;
+  bool is_convex() const override { return false; }
   /// Valid throughout: along a straight joint motion, a point of a shape moves
   /// relative to another shape by at most sum_j |delta theta_j| r_j over the
   /// joints between them, r_j bounding its distance from joint j's axis (the
