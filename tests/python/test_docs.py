@@ -48,7 +48,6 @@ def test_readme_states_the_execution_findings_of_the_committed_results():
     stated = [f"{satellite['exact_default']:.2g} rad, {satellite['rrt_over_exact']:.0f}x",
               f"from {satellite['bandwidth_for_1e-3']:g} Hz",
               f"{arm7['exact_default']:.2g} rad with 7 joints, {arm10['exact_default']:.2g} rad with 10",
-              f"with 7 joints, the servos reach {arm7['bandwidth_for_1e-3']:g} Hz",
               f"{max(f['tracker_noise_delay'] for f in found.values()):.2g} rad or less"]
     readme = " ".join((ROOT / "README.md").read_text().split())
     for text in stated:
@@ -56,5 +55,5 @@ def test_readme_states_the_execution_findings_of_the_committed_results():
     # "unless the plan is timed 5x slower": then both arms' exact plans fall below 1e-3 rad at 10 Hz.
     for arm in ("free-floating-arm-7", "free-floating-arm-10"):
         assert table[(arm, "zpm-rrt", "pd-slow5")] < 1e-3 < table[(arm, "zpm-rrt", "pd-10hz")], arm
-    # "with 10, the servos turn unstable before they keep the base": no bandwidth swept brings it to 1e-3 rad.
-    assert math.isnan(arm10["bandwidth_for_1e-3"])
+    # "stiffer servos turn unstable before they keep the base": no bandwidth swept brings either arm to 1e-3 rad.
+    assert math.isnan(arm7["bandwidth_for_1e-3"]) and math.isnan(arm10["bandwidth_for_1e-3"])
