@@ -83,6 +83,8 @@ TEST(ZPMRRT, DerivesItsJoinReachFromTheSceneUnlessSet) {
   open.setup();
   EXPECT_EQ(open.getConnectRadius(), zpm::ZPMRRT::kOpenJoins.radius);
   EXPECT_EQ(open.getConnectGap(), 0.3);  // set by the user, kept
+  open.setConnectGap(0.0);               // after setup, which does not run again: derived at once
+  EXPECT_EQ(open.getConnectGap(), zpm::ZPMRRT::kOpenJoins.gap);
 
   // A validity checker zpm does not know could hide obstacles: the cluttered reach.
   const ob::SpaceInformationPtr foreign = zpm::make_space_information(box, 8);

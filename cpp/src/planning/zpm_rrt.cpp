@@ -94,10 +94,25 @@ void ZPMRRT::setup() {
   }
   if (!scratch_from_) scratch_from_ = si_->allocState();
   if (!scratch_to_) scratch_to_ = si_->allocState();
+  deriveJoinReach();
+}
+
+void ZPMRRT::deriveJoinReach() {
   const auto* checker = dynamic_cast<const WorldValidityChecker*>(si_->getStateValidityChecker().get());
   const JoinReach& reach = checker && checker->world().is_convex() ? kOpenJoins : kClutteredJoins;
   if (connect_radius_ == 0.0) connect_radius_ = reach.radius;
   if (connect_gap_ == 0.0) connect_gap_ = reach.gap;
+}
+
+// A 0 set after setup is derived at once: setup does not run again, and a reach of 0 would join nothing.
+void ZPMRRT::setConnectRadius(double radius) {
+  connect_radius_ = checked(kConnectRadiusRange, "connect_radius", radius);
+  if (isSetup()) deriveJoinReach();
+}
+
+void ZPMRRT::setConnectGap(double gap) {
+  connect_gap_ = checked(kConnectGapRange, "connect_gap", gap);
+  if (isSetup()) deriveJoinReach();
 }
 
 void ZPMRRT::clear() {

@@ -73,12 +73,12 @@ class ZPMRRT : public ompl::base::Planner {
   const std::string& getConnection() const { return connection_; }
   /** Distance (rad) from a vertex to a goal state at which an exact connection is tried; 0 (the default):
       derived from the scene in setup (kOpenJoins where its valid shapes are convex, else kClutteredJoins). */
-  void setConnectRadius(double radius) { connect_radius_ = checked(kConnectRadiusRange, "connect_radius", radius); }
+  void setConnectRadius(double radius);
   double getConnectRadius() const { return connect_radius_; }
   /** Largest first-order base motion |S((a + b) / 2) (b - a)| of the chord
       (model length scale and rad) between two vertices that try an exact connection; 0 (the default): derived
       from the scene in setup, as connect_radius. */
-  void setConnectGap(double gap) { connect_gap_ = checked(kConnectGapRange, "connect_gap", gap); }
+  void setConnectGap(double gap);
   double getConnectGap() const { return connect_gap_; }
   /** Distance (rad) within which a stalled goal-state tree bridges towards its target (exact mode; 0: never). */
   void setBridgeRadius(double radius) { bridge_radius_ = checked(kBridgeRadiusRange, "bridge_radius", radius); }
@@ -205,6 +205,8 @@ class ZPMRRT : public ompl::base::Planner {
   /// Hop mode: the goal state within alpha of shape whose valid hop moves the base least, or -1.
   int hopWithLeastDisplacement(const Eigen::VectorXd& shape) const;
   bool motionValid(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const;
+  /// Replaces a connect_radius or connect_gap of 0 by the scene's value (kOpenJoins or kClutteredJoins).
+  void deriveJoinReach();
   /// value if range allows it; else throws ompl::Exception naming the parameter.
   double checked(const ParameterRange& range, const std::string& name, double value) const;
 
