@@ -52,6 +52,13 @@ def as_int(value, name: str, minimum: int | None = None, maximum: int | None = N
     return value
 
 
+def as_bool(value, name: str) -> bool:
+    """Return ``value`` as a bool; numbers are refused (a 1 is not a yes)."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} must be a bool, got {value!r}")
+    return bool(value)
+
+
 def as_positive(value, name: str, maximum: float | None = None) -> float:
     """Return ``value`` as a finite float > 0 (and <= ``maximum`` if given)."""
     number = as_real(value, name)

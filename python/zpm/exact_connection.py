@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _core
-from ._validation import as_array, as_int
+from ._validation import as_array, as_bool, as_int
 from ._parts import Robot, Scene, perturbation_core, scene_core
 
 
@@ -129,9 +129,7 @@ def connect_on_zpm(
                 kind is int and not float(value).is_integer()):
             raise TypeError(f"{name} must be {'an integer' if kind is int else 'a number'}, got {value!r}")
         setattr(settings, name, kind(value))
-    if not isinstance(bracket_guess, (bool, np.bool_)):
-        raise TypeError(f"bracket_guess must be a bool, got {bracket_guess!r}")
-    settings.bracket_guess = bool(bracket_guess)
+    settings.bracket_guess = as_bool(bracket_guess, "bracket_guess")
     settings.check()  # ValueError naming the setting, from the core's ranges
     result = _core.connect(model_core, world_core, a, b, settings,  # type: ignore[arg-type]  # None: no world
                            as_int(seed, "seed", 0, 2**32 - 1))

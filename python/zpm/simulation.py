@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._validation import as_int, as_positive, as_positive_per_joint, as_real
+from ._validation import as_bool, as_int, as_positive, as_positive_per_joint, as_real
 from .integration import planar_pose_matrix
 from .metrics import body_length
 from .planar.models import COMPONENTS, FreeFloatingChain, ViscousChain
@@ -311,8 +311,12 @@ class PDServo:
       ``tau_j = M_j (w^2 (q_ref - q) + 2 zeta w (qd_ref - qd))``, with ``M_j``
       the inertia joint j meets with the base and the other joints free
       (``1 / (M^-1)_jj`` of the Schur complement of MuJoCo's mass matrix over
-      the base, at the start shape), so every joint alone responds like a
-      second-order system of that bandwidth however light the base.
+      the base), so every joint alone responds like a second-order system of
+      that bandwidth however light the base. ``M_j`` is taken at the start
+      shape, as a stock arm's fixed gains, or with ``scheduled=True`` at the
+      measured shape every period (gains scheduled on the inertia: fixed
+      gains exceed the control rate's stability limit where the arm folds to
+      a smaller inertia).
     - ``feedforward=True``, computed torque: the torques MuJoCo's inverse
       dynamics gives, base free, at the measured state, for the joint
       acceleration ``qdd_ref + w^2 (q_ref - q) + 2 zeta w (qd_ref - qd)``:
@@ -327,21 +331,28 @@ class PDServo:
         Damping ratio zeta (1: critically damped).
     feedforward : bool
         Computed torque instead of independent joint servos.
+    scheduled : bool
+        Independent servos' gains from the inertia at the measured shape,
+        every period, instead of at the start shape (computed torque always
+        works at the measured state).
     """
 
     bandwidth: float = DEFAULT_BANDWIDTH
     damping: float = 1.0
     feedforward: bool = False
+    scheduled: bool = False
 
     def __post_init__(self):
         as_positive(self.bandwidth, "bandwidth", 1e4)
         as_positive(self.damping, "damping", 100.0)
+        as_bool(self.feedforward, "feedforward")
+        as_bool(self.scheduled, "scheduled")
 
-    def gains(self, plant: "_Plant") -> tuple[np.ndarray, np.ndarray]:
+    def gains(self, plant: "_Plant", data) -> tuple[np.ndarray, np.ndarray]:
         """Position and rate gains as joint accelerations per unit error: ``(w^2, 2 zeta w)``, scaled by each
-        joint's inertia for the independent servos (torques)."""
+        joint's inertia at ``data``'s shape for the independent servos (torques)."""
         w = 2 * np.pi * self.bandwidth
-        scale = 1.0 if self.feedforward else 1.0 / np.diag(np.linalg.inv(plant.joint_inertia(plant.data)))
+        scale = 1.0 if self.feedforward else 1.0 / np.diag(np.linalg.inv(plant.joint_inertia(data)))
         return np.asarray(scale * w * w), np.asarray(scale * 2 * self.damping * w)
 
 
@@ -546,7 +557,7 @@ def _run(plant, robot, trajectory, controller, noise, delay, settle, limit, rng,
     data.qpos[plant.qpos] = trajectory.q[0]
     mujoco.mj_forward(model, data)
     servo = controller.servo if isinstance(controller, Tracker) else controller
-    kp, kd = servo.gains(plant)
+    kp, kd = servo.gains(plant, data)  # at the start shape, unless scheduled
     belief = mujoco.MjData(model)  # the controller's model state, set from the measurements
     rows = _held_rows(robot)
 
@@ -583,11 +594,14 @@ def _run(plant, robot, trajectory, controller, noise, delay, settle, limit, rng,
             q_ref, qd_ref = reference, rate_ref
         else:
             q_ref, qd_ref = q_plan, qd_plan
-        correction = kp * (q_ref - q_meas) + kd * (qd_ref - qd_meas)
-        if servo.feedforward:
+        if servo.feedforward or servo.scheduled:
             belief.qpos[:], belief.qvel[:] = qpos_meas, qvel_meas
             belief.qpos[plant.qpos], belief.qvel[plant.dof] = q_meas, qd_meas
             mujoco.mj_forward(model, belief)
+        if servo.scheduled:
+            kp, kd = servo.gains(plant, belief)
+        correction = kp * (q_ref - q_meas) + kd * (qd_ref - qd_meas)
+        if servo.feedforward:
             tau = plant.free_base_torque(belief, qdd_plan + correction)
         else:
             tau = correction

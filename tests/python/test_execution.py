@@ -186,6 +186,22 @@ def test_tracker_ends_closer_than_the_servos_alone(satellite_exact):
     assert alone.final_rotation < 1e-5  # the exact plan, executed: far below the RRT plans' 1e-3
 
 
+def test_scheduled_gains_keep_servos_stable_where_the_arm_folds():
+    # Folding the 10-rod arm from straight shrinks the inertia each joint meets: gains fixed at the start
+    # shape then exceed what 1 kHz control can damp, and the arm flails; gains scheduled on the inertia track.
+    n = 10
+    arm = zpm.scenarios.free_floating_arm(n, seed=0)
+    curl = np.r_[0.0, np.full(n - 1, 3.0 / (n - 1))]
+    trajectory = time_parametrize(np.linspace(np.zeros(n), curl, 20), np.full(n, 2.0), np.full(n, 10.0))
+    travel = np.linalg.norm(curl)
+    fixed = zpm.simulate(arm, trajectory, zpm.PDServo(bandwidth=30.0), settle=0.5)
+    scheduled = zpm.simulate(arm, trajectory, zpm.PDServo(bandwidth=30.0, scheduled=True), settle=0.5)
+    assert fixed.tracking_error > travel
+    assert scheduled.tracking_error < 0.5 * travel
+    with pytest.raises(TypeError, match="scheduled"):
+        zpm.PDServo(scheduled=1)
+
+
 def test_simulate_refuses_a_trajectory_for_another_robot():
     chain = zpm.FreeFloatingChain(5)
     trajectory = time_parametrize(np.array([np.zeros(3), np.ones(3)]), 1.0, 1.0)
@@ -250,3 +266,8 @@ def test_the_bandwidth_reaching_1e_3_is_the_lowest_and_says_how_many_runs_diverg
     found = execution_study.findings(table)["arm"]
     assert (found["bandwidth_for_1e-3"], found["diverged_at_1e-3"], found["runs_at_1e-3"]) == (30.0, 1, 10)
     assert math.isnan(execution_study.findings(table[:1])["arm"]["bandwidth_for_1e-3"])
+    # Scheduled gains are a sweep of their own: their 20 Hz cell does not count for the fixed gains.
+    table.append(cell("pd-scheduled-20hz", 5e-4))
+    found = execution_study.findings(table)["arm"]
+    assert found["bandwidth_for_1e-3"] == 30.0 and found["bandwidth_for_1e-3_scheduled"] == 20.0
+    assert math.isnan(execution_study.findings(table[:1])["arm"]["bandwidth_for_1e-3_scheduled"])

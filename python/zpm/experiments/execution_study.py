@@ -61,10 +61,12 @@ class Condition:
     noise: float = 0.0
     delay: int = 0
     base_gain: float = 5.0
+    scheduled: bool = False  # PD gains from the inertia at the measured shape
 
 
 CONDITIONS = (
     *(Condition(f"pd-{b:g}hz", bandwidth=b) for b in (0.2, 0.5, 2.0, 5.0, 10.0, 20.0, 30.0, 40.0, 50.0)),
+    *(Condition(f"pd-scheduled-{b:g}hz", bandwidth=b, scheduled=True) for b in (10.0, 20.0, 30.0, 40.0, 50.0)),
     Condition("pd-slow2", slowdown=2.0), Condition("pd-slow5", slowdown=5.0),
     Condition("pd-noise", noise=1e-4), Condition("pd-delay", delay=1), Condition("pd-noise-delay", noise=1e-4, delay=1),
     Condition("pd+ff", controller="pd+ff"), Condition("pd+ff-noise-delay", controller="pd+ff", noise=1e-4, delay=1),
@@ -73,6 +75,12 @@ CONDITIONS = (
       for k in (1.0, 5.0, 20.0)),
 )
 """The conditions every plan is executed under; noise in rad, delay in control periods."""
+
+
+def bandwidth_sweep(scheduled: bool = False) -> list[Condition]:
+    """The conditions that vary only the PD servos' bandwidth (with fixed or scheduled gains)."""
+    return [c for c in CONDITIONS if c.controller == "pd" and c.scheduled == scheduled and c.slowdown == 1.0
+            and c.noise == 0.0 and c.delay == 0]
 
 
 def scene(robot: str, seed: int):
@@ -91,7 +99,8 @@ def scene(robot: str, seed: int):
 def _controller(condition: Condition):
     from ..simulation import PDServo, Tracker
 
-    servo = PDServo(bandwidth=condition.bandwidth, feedforward=condition.controller != "pd")
+    servo = PDServo(bandwidth=condition.bandwidth, feedforward=condition.controller != "pd",
+                    scheduled=condition.scheduled)
     return Tracker(servo=servo, base_gain=condition.base_gain) if condition.controller == "tracker" else servo
 
 
@@ -190,11 +199,16 @@ def findings(table: list[dict], robots: Sequence[str] = ()) -> dict:
         cell = {(c["method"], c["condition"]): c for c in table if c["robot"] == robot}
         default = "pd-10hz"
         exact, rrt = cell.get(("zpm-rrt", default)), cell.get(("rrt", default))
-        sweep = sorted(((c.bandwidth, cell[("zpm-rrt", c.name)]) for c in CONDITIONS
-                        if c.name.startswith("pd-") and c.name.endswith("hz") and ("zpm-rrt", c.name) in cell),
-                       key=lambda point: point[0])
-        reached = [(b, c) for b, c in sweep if c["median_final_rotation"] <= 1e-3]
-        lowest, first = reached[0] if reached else (math.nan, None)
+        reach: dict[str, float] = {}
+        for scheduled in (False, True):
+            sweep = sorted(((c.bandwidth, cell[("zpm-rrt", c.name)]) for c in bandwidth_sweep(scheduled)
+                            if ("zpm-rrt", c.name) in cell), key=lambda point: point[0])
+            reached = [(b, c) for b, c in sweep if c["median_final_rotation"] <= 1e-3]
+            lowest, first = reached[0] if reached else (math.nan, None)
+            suffix = "_scheduled" if scheduled else ""
+            reach |= {f"bandwidth_for_1e-3{suffix}": lowest,
+                      f"diverged_at_1e-3{suffix}": first["diverged"] if first else 0,
+                      f"runs_at_1e-3{suffix}": first["runs"] + first["diverged"] if first else 0}
         trackers = [cell[key] for key in cell if key[0] == "zpm-rrt" and key[1].startswith("tracker-noise-delay")]
         tracker = min(trackers, key=lambda c: c["median_final_rotation"], default=None)
         pd_noisy = cell.get(("zpm-rrt", "pd-noise-delay"))
@@ -203,9 +217,7 @@ def findings(table: list[dict], robots: Sequence[str] = ()) -> dict:
             "rrt_default": rrt["median_final_rotation"] if rrt else math.nan,
             "rrt_over_exact": (rrt["median_final_rotation"] / exact["median_final_rotation"]) if exact and rrt
             else math.nan,
-            "bandwidth_for_1e-3": lowest,
-            "diverged_at_1e-3": first["diverged"] if first else 0,
-            "runs_at_1e-3": first["runs"] + first["diverged"] if first else 0,
+            **reach,
             "tracker_noise_delay": tracker["median_final_rotation"] if tracker else math.nan,
             "tracker_condition": tracker["condition"] if tracker else "",
             "pd_noise_delay": pd_noisy["median_final_rotation"] if pd_noisy else math.nan,
@@ -245,7 +257,8 @@ def markdown(table: list[dict], answer: dict, meta: dict) -> str:
              "Each plan (one attempt) is timed by `zpm.time_parametrize` (TOPP-RA, time-optimal, tolerance "
              "1e-5 rad) and executed in MuJoCo by `zpm.simulate` (1 kHz control, four RK4 steps per period, "
              "0.5 s held at the goal), under one condition at a time: PD servos of 0.2 to 50 Hz bandwidth "
-             "(`pd-<f>hz`; the default is 10 Hz), the time-optimal timing 2x and 5x slower (`pd-slow<s>`), "
+             "(`pd-<f>hz`; the default is 10 Hz; gains fixed at the start shape, or scheduled on the inertia at the "
+             "measured shape, `pd-scheduled-<f>hz`), the time-optimal timing 2x and 5x slower (`pd-slow<s>`), "
              "1e-4 rad joint-sensor noise (`noise`) and a one-period delay (`delay`), computed-torque servos "
              "(`pd+ff`) and the base-feedback tracker on them (`tracker`, base gain `k<g>` per second). "
              "`satellite-arm`: the Panda on a 100 kg bus, URDF velocity limits, Franka's acceleration limits; "
@@ -259,10 +272,7 @@ def markdown(table: list[dict], answer: dict, meta: dict) -> str:
                   f"- Default PD servos (10 Hz): exact {found['exact_default']:.2g} rad, RRT "
                   f"{found['rrt_default']:.2g} rad ({found['rrt_over_exact']:.3g}x).",
                   "- Lowest bandwidth at which the exact plans' median falls to 1e-3 rad: "
-                  + ("none of the bandwidths swept." if math.isnan(found["bandwidth_for_1e-3"])
-                     else f"{found['bandwidth_for_1e-3']:g} Hz" + (
-                         f" (the median of the runs that did not diverge: {found['diverged_at_1e-3']} of "
-                         f"{found['runs_at_1e-3']} diverged there)." if found["diverged_at_1e-3"] else ".")),
+                  f"{_reach(found, '')} with fixed gains, {_reach(found, '_scheduled')} with scheduled gains.",
                   f"- Under 1e-4 rad noise and a one-period delay: PD {found['pd_noise_delay']:.2g} rad, "
                   f"tracker at its best gain ({found['tracker_condition']}) {found['tracker_noise_delay']:.2g} "
                   "rad.", "",
@@ -285,8 +295,18 @@ def markdown(table: list[dict], answer: dict, meta: dict) -> str:
     return "\n".join(lines)
 
 
+def _reach(found: dict, suffix: str) -> str:
+    bandwidth = found[f"bandwidth_for_1e-3{suffix}"]
+    if math.isnan(bandwidth):
+        return "none of the bandwidths swept"
+    diverged = found[f"diverged_at_1e-3{suffix}"]
+    return f"{bandwidth:g} Hz" + (f" (the median of the runs that did not diverge: {diverged} of "
+                                  f"{found[f'runs_at_1e-3{suffix}']} diverged there)" if diverged else "")
+
+
 def figure(rows: list[dict], stem: Path) -> list[Path]:
-    """Final rotation against servo bandwidth, per robot and method (medians and every run)."""
+    """Final rotation against servo bandwidth, per robot and method (medians and every run; the exact plans
+    with scheduled gains dashed)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -295,17 +315,18 @@ def figure(rows: list[dict], stem: Path) -> list[Path]:
     rows = [r for r in rows if _executed(r)]
     robots = sorted({r["robot"] for r in rows})
     fig, axes = plt.subplots(1, max(1, len(robots)), figsize=(5.5 * max(1, len(robots)), 4), squeeze=False)
-    sweep = [c for c in CONDITIONS if c.name.startswith("pd-") and c.name.endswith("hz")]
+    lines = [(method, colour, bandwidth_sweep(), "-", method) for method, colour in zip(METHODS, ("C0", "C1", "C3"))]
+    lines.append(("zpm-rrt", "C0", bandwidth_sweep(scheduled=True), "--", "zpm-rrt, scheduled gains"))
     for ax, robot in zip(axes[0], robots):
-        for method, colour in zip(METHODS, ("C0", "C1", "C3")):
+        for method, colour, sweep, style, label in lines:
             points = [(c.bandwidth, r["final_rotation"]) for c in sweep for r in rows
                       if not r["diverged"] and r["robot"] == robot and r["method"] == method and r["condition"] == c.name]
             if not points:
                 continue
             b, value = np.array(points).T
-            ax.scatter(b, np.maximum(value, 1e-12), s=6, color=colour, alpha=0.3)
+            ax.scatter(b, np.maximum(value, 1e-12), s=6, color=colour, alpha=0.3, marker="o" if style == "-" else "x")
             medians = [np.median(value[b == x]) for x in sorted(set(b))]
-            ax.plot(sorted(set(b)), np.maximum(medians, 1e-12), color=colour, label=method)
+            ax.plot(sorted(set(b)), np.maximum(medians, 1e-12), color=colour, ls=style, label=label)
         ax.set(xscale="log", yscale="log", xlabel="servo bandwidth (Hz)", ylabel="final base rotation (rad)",
                title=robot)
         ax.axhline(1e-3, color="grey", lw=0.5, ls="--")
