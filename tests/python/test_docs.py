@@ -55,5 +55,8 @@ def test_readme_states_the_execution_findings_of_the_committed_results():
     # "unless the plan is timed 5x slower": then both arms' exact plans fall below 1e-3 rad at 10 Hz.
     for arm in ("free-floating-arm-7", "free-floating-arm-10"):
         assert table[(arm, "zpm-rrt", "pd-slow5")] < 1e-3 < table[(arm, "zpm-rrt", "pd-10hz")], arm
-    # "stiffer servos turn unstable before they keep the base": no bandwidth swept brings either arm to 1e-3 rad.
+    # "with gains fixed at the start shape stiffer servos turn unstable first": no fixed-gain bandwidth swept
+    # brings either arm to 1e-3 rad; scheduled gains do, from the bandwidths stated.
     assert math.isnan(arm7["bandwidth_for_1e-3"]) and math.isnan(arm10["bandwidth_for_1e-3"])
+    assert (f"below 1e-3 rad from {arm7['bandwidth_for_1e-3_scheduled']:g} Hz (7 joints) and "
+            f"{arm10['bandwidth_for_1e-3_scheduled']:g} Hz (10 joints)") in readme

@@ -258,7 +258,7 @@ def markdown(table: list[dict], answer: dict, meta: dict) -> str:
              "1e-5 rad) and executed in MuJoCo by `zpm.simulate` (1 kHz control, four RK4 steps per period, "
              "0.5 s held at the goal), under one condition at a time: PD servos of 0.2 to 50 Hz bandwidth "
              "(`pd-<f>hz`; the default is 10 Hz; gains fixed at the start shape, or scheduled on the inertia at the "
-             "measured shape, `pd-scheduled-<f>hz`), the time-optimal timing 2x and 5x slower (`pd-slow<s>`), "
+             "measured shape, `pd-scheduled-<f>hz`, 10 to 50 Hz), the time-optimal timing 2x and 5x slower (`pd-slow<s>`), "
              "1e-4 rad joint-sensor noise (`noise`) and a one-period delay (`delay`), computed-torque servos "
              "(`pd+ff`) and the base-feedback tracker on them (`tracker`, base gain `k<g>` per second). "
              "`satellite-arm`: the Panda on a 100 kg bus, URDF velocity limits, Franka's acceleration limits; "
