@@ -1,6 +1,8 @@
 """ZPM-RRT and the RRT baseline: validity by independent checks, drift, reproducibility, bad input."""
 
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -151,6 +153,11 @@ def test_join_reach_follows_the_scene_unless_given(plans):
     wide = zpm.plan(arm, seed=0, time_limit=10.0, attempts=1)
     assert wide.solved
     assert all(float(wide.params[name]) > float(amid_obstacles[name]) > 0.0 for name in derived)
+    # The planning guide states both reaches; it goes stale with them.
+    guide = " ".join((Path(__file__).parents[2] / "docs/guide/planning.md").read_text().split())
+    for params, where in ((amid_obstacles, "amid obstacles"), (wide.params, "where the valid shapes are convex")):
+        stated = f"{float(params['connect_radius']):.1f} rad and {float(params['connect_gap']):g} {where}"
+        assert stated in guide, stated
     # The reaches reported are the reaches used: given explicitly, they plan the same path; other values are kept.
     again = zpm.plan(arm, seed=0, time_limit=10.0, attempts=1, **{name: float(wide.params[name]) for name in derived})
     np.testing.assert_array_equal(again.path, wide.path)
