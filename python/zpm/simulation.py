@@ -23,7 +23,7 @@ from ._validation import as_bool, as_int, as_positive, as_positive_per_joint, as
 from .integration import planar_pose_matrix
 from .metrics import body_length
 from .planar.models import COMPONENTS, FreeFloatingChain, ViscousChain
-from .spatial.robots import SPATIAL_COMPONENTS, FreeFloatingRobot, rotation_vector
+from .spatial.robots import SPATIAL_COMPONENTS, FreeFloatingRobot, rotation_vector, turned_angles
 from .trajectory import Trajectory
 
 _PASSIVE_CALLBACK = threading.RLock()
@@ -422,7 +422,7 @@ class Execution:
     @property
     def rotation(self) -> np.ndarray:
         """Angle (rad) the base has turned by at each row."""
-        return np.array([np.linalg.norm(rotation_vector(g[:3, :3])) for g in self.base_pose])
+        return turned_angles(self.base_pose)
 
     @property
     def displacement(self) -> np.ndarray:

@@ -231,6 +231,9 @@ def test_execution_study_writes_its_report(tmp_path):
     errors = [abs(r["final_rotation"] - r["promised_rotation"]) for r in rows]
     assert rows[0]["promised_rotation"] > 1e-4 and errors[0] < 0.1 * rows[0]["promised_rotation"]
     assert errors[0] < errors[1]
+    # Its base swings on the way at least as far as it ends; servos that follow it do not tumble.
+    assert rows[0]["promised_max_rotation"] >= rows[0]["promised_rotation"]
+    assert not any(execution_study.tumbled(r) for r in rows)
     for name in ("execution.csv", "execution_cells.csv", "execution.json", "execution.md", "execution.png"):
         assert (tmp_path / name).stat().st_size > 0
     # The report drawn again from the CSV alone is the same.
@@ -257,17 +260,36 @@ def test_a_plan_that_cannot_be_timed_is_reported_not_fatal(tmp_path, monkeypatch
 def test_the_bandwidth_reaching_1e_3_is_the_lowest_and_says_how_many_runs_diverged_there():
     from zpm.experiments import execution_study
 
-    def cell(condition, rotation, diverged=0):
+    def cell(condition, rotation, diverged=0, tumbled=0):
         return {"robot": "arm", "method": "zpm-rrt", "condition": condition, "runs": 10 - diverged,
-                "diverged": diverged, "median_final_rotation": rotation}
+                "diverged": diverged, "tumbled": tumbled, "median_final_rotation": rotation}
 
-    table = [cell("pd-20hz", 5e-3), cell("pd-50hz", 2e-4, diverged=4), cell("pd-30hz", 6e-4, diverged=1),
+    table = [cell("pd-20hz", 5e-3), cell("pd-50hz", 2e-4, diverged=4), cell("pd-30hz", 6e-4, diverged=1, tumbled=2),
              cell("pd-40hz", 2.0, diverged=2)]
     found = execution_study.findings(table)["arm"]
     assert (found["bandwidth_for_1e-3"], found["diverged_at_1e-3"], found["runs_at_1e-3"]) == (30.0, 1, 10)
+    assert found["tumbled_at_1e-3"] == 2
     assert math.isnan(execution_study.findings(table[:1])["arm"]["bandwidth_for_1e-3"])
     # Scheduled gains are a sweep of their own: their 20 Hz cell does not count for the fixed gains.
     table.append(cell("pd-scheduled-20hz", 5e-4))
     found = execution_study.findings(table)["arm"]
     assert found["bandwidth_for_1e-3"] == 30.0 and found["bandwidth_for_1e-3_scheduled"] == 20.0
     assert math.isnan(execution_study.findings(table[:1])["arm"]["bandwidth_for_1e-3_scheduled"])
+
+
+def test_a_run_tumbles_when_its_base_turns_far_beyond_the_plans_own_largest_turn():
+    from zpm.experiments import execution_study
+
+    def run(method, seed, largest, promised_largest, diverged=False):
+        return {"robot": "arm", "method": method, "seed": seed, "solved": True, "condition": "pd-30hz",
+                "diverged": diverged, "max_rotation": largest, "promised_max_rotation": promised_largest,
+                **{m: 0.1 for m in ("final_rotation", "final_displacement", "max_displacement", "tracking_error",
+                                    "final_joint_error", "promised_rotation", "plan_rotation", "duration")}}
+
+    rows = [run("rrt", 0, 1.9, 1.2),  # swings as far as its plan does: not tumbled
+            run("rrt", 1, 2.5, 1.2),
+            run("zpm-rrt", 0, 1.2, 1e-9),
+            run("zpm-rrt", 1, 0.9, 1e-9),
+            run("zpm-rrt", 2, math.nan, 1e-9, diverged=True)]
+    counts = {c["method"]: (c["runs"], c["diverged"], c["tumbled"]) for c in execution_study.cells(rows)}
+    assert counts == {"rrt": (2, 0, 1), "zpm-rrt": (2, 1, 1)}

@@ -34,6 +34,9 @@ MEASURES = ("final_rotation", "max_rotation", "final_displacement", "max_displac
             "final_joint_error", "simulation_seconds")
 """What each run measures (NaN where the simulation diverged)."""
 
+TUMBLE_MARGIN = 1.0
+"""How far (rad) beyond the plan's own largest turn a run's base must turn to count as tumbled."""
+
 SEEDS = 10
 TIME_LIMIT = 20.0
 """Plans per robot and method, and seconds per plan (one attempt)."""
@@ -108,8 +111,10 @@ def run_task(robot: str, method: str, seed: int, conditions: Sequence[Condition]
              time_limit: float = TIME_LIMIT) -> list[dict]:
     """Plan once, time the plan, execute it under every condition: one row per condition (one row with
     ``solved`` False if the plan failed)."""
+    from ..integration import integrate_base
     from ..planning import plan
     from ..simulation import SimulationDiverged, simulate
+    from ..spatial.robots import turned_angles
     from ..trajectory import time_parametrize
 
     scenario, velocity, acceleration = scene(robot, seed)
@@ -124,7 +129,7 @@ def run_task(robot: str, method: str, seed: int, conditions: Sequence[Condition]
     except ValueError as error:  # a plan that cannot be timed is a finding, not the end of the study
         return [{**base, "timing_error": str(error)}]
     plan_rotation = float(np.linalg.norm(result.base_displacement[3:]))
-    promised = robot_model.base_displacement(trajectory.q, max_step=1e-3)
+    promised = turned_angles(integrate_base(robot_model, trajectory.q, max_step=1e-3))
     rows = []
     for condition in conditions:
         # Limits divided by s and s^2 time the same path s times slower, uniformly.
@@ -135,7 +140,8 @@ def run_task(robot: str, method: str, seed: int, conditions: Sequence[Condition]
         row = {**base, "condition": condition.name, "controller": condition.controller,
                "bandwidth": condition.bandwidth, "slowdown": condition.slowdown, "noise": condition.noise,
                "delay": condition.delay, "base_gain": condition.base_gain, "duration": timed.duration,
-               "plan_rotation": plan_rotation, "promised_rotation": float(np.linalg.norm(promised[3:]))}
+               "plan_rotation": plan_rotation, "promised_rotation": float(promised[-1]),
+               "promised_max_rotation": float(promised.max())}
         try:
             run = simulate(scenario, timed, _controller(condition), noise=condition.noise, delay=condition.delay,
                            seed=seed)
@@ -148,6 +154,13 @@ def run_task(robot: str, method: str, seed: int, conditions: Sequence[Condition]
                      "final_joint_error": float(np.linalg.norm(run.q[-1] - run.reference[-1])),
                      "simulation_seconds": time.perf_counter() - start})
     return rows
+
+
+def tumbled(row: dict) -> bool:
+    """Whether an executed run turned the base more than :data:`TUMBLE_MARGIN` beyond the largest turn of
+    the timed plan itself: the servos lost the path, where a run of a plan that swings the base (RRT's) may
+    well turn far beyond where it ends."""
+    return bool(row["max_rotation"] > row["promised_max_rotation"] + TUMBLE_MARGIN)
 
 
 def _executed(row: dict) -> bool:
@@ -171,7 +184,7 @@ def run_study(out: Path, robots: Sequence[str] = ROBOTS, methods: Sequence[str] 
 def cells(rows: list[dict]) -> list[dict]:
     """Per (robot, method, condition): runs, and medians over them of the measures."""
     measures = ("final_rotation", "max_rotation", "final_displacement", "max_displacement", "tracking_error",
-                "final_joint_error", "promised_rotation", "plan_rotation", "duration")
+                "final_joint_error", "promised_rotation", "promised_max_rotation", "plan_rotation", "duration")
     table = []
     rows = [r for r in rows if _executed(r)]
     keys = sorted({(r["robot"], r["method"], r["condition"]) for r in rows},
@@ -183,7 +196,7 @@ def cells(rows: list[dict]) -> list[dict]:
         runs = [r for r in every if not r["diverged"]]
         ratios = [r["final_rotation"] / r["promised_rotation"] for r in runs if r["promised_rotation"] > 0]
         table.append({"robot": robot, "method": method, "condition": condition, "runs": len(runs),
-                      "diverged": len(every) - len(runs),
+                      "diverged": len(every) - len(runs), "tumbled": sum(tumbled(r) for r in runs),
                       **{f"median_{m}": float(np.median([r[m] for r in runs])) if runs else math.nan
                          for m in measures},
                       "median_ratio_to_promised": float(np.median(ratios)) if ratios else math.nan})
@@ -208,6 +221,7 @@ def findings(table: list[dict], robots: Sequence[str] = ()) -> dict:
             suffix = "_scheduled" if scheduled else ""
             reach |= {f"bandwidth_for_1e-3{suffix}": lowest,
                       f"diverged_at_1e-3{suffix}": first["diverged"] if first else 0,
+                      f"tumbled_at_1e-3{suffix}": first["tumbled"] if first else 0,
                       f"runs_at_1e-3{suffix}": first["runs"] + first["diverged"] if first else 0}
         trackers = [cell[key] for key in cell if key[0] == "zpm-rrt" and key[1].startswith("tracker-noise-delay")]
         tracker = min(trackers, key=lambda c: c["median_final_rotation"], default=None)
@@ -284,14 +298,16 @@ def markdown(table: list[dict], answer: dict, meta: dict) -> str:
                                                                                             condition.name)), None)
                 if c is None:
                     continue
-                diverged = f" ({c['diverged']} diverged)" if c["diverged"] else ""
-                lines.append(f"| {condition.name} | {method} | {c['runs']}{diverged} | "
+                lost = ", ".join(f"{c[k]} {k}" for k in ("diverged", "tumbled") if c[k])
+                lines.append(f"| {condition.name} | {method} | {c['runs']}{f' ({lost})' if lost else ''} | "
                              f"{c['median_final_rotation']:.2g} | {c['median_max_rotation']:.2g} | "
                              f"{c['median_final_displacement']:.2g} | {c['median_tracking_error']:.2g} | "
                              f"{c['median_final_joint_error']:.2g} | {c['median_ratio_to_promised']:.3g} |")
         lines += ["", "Medians over the plans of each cell: rotation in rad, displacement in reach units, joint "
                   "errors in rad (largest along the run, and at its end); 'promised' is the rotation zpm "
-                  "integrates along the timed trajectory itself.", ""]
+                  "integrates along the timed trajectory itself. Runs: those that did not diverge (MuJoCo's state "
+                  f"turned NaN); of them, 'tumbled' turned the base more than {TUMBLE_MARGIN:g} rad beyond the "
+                  "largest turn of the timed plan itself, and count in the medians.", ""]
     return "\n".join(lines)
 
 
@@ -299,9 +315,12 @@ def _reach(found: dict, suffix: str) -> str:
     bandwidth = found[f"bandwidth_for_1e-3{suffix}"]
     if math.isnan(bandwidth):
         return "none of the bandwidths swept"
-    diverged = found[f"diverged_at_1e-3{suffix}"]
-    return f"{bandwidth:g} Hz" + (f" (the median of the runs that did not diverge: {diverged} of "
-                                  f"{found[f'runs_at_1e-3{suffix}']} diverged there)" if diverged else "")
+    diverged, tumbled_there = found[f"diverged_at_1e-3{suffix}"], found[f"tumbled_at_1e-3{suffix}"]
+    runs = found[f"runs_at_1e-3{suffix}"]
+    lost = [f"{diverged} of {runs} diverged there"] if diverged else []
+    lost += [f"{tumbled_there} of {runs} tumbled there"] if tumbled_there else []
+    median = "the median of the runs that did not diverge: " if diverged else ""
+    return f"{bandwidth:g} Hz" + (f" ({median}{'; '.join(lost)})" if lost else "")
 
 
 def figure(rows: list[dict], stem: Path) -> list[Path]:

@@ -305,6 +305,11 @@ class FreeFloatingRobot(ZeroPerturbationQueries):
         return np.concatenate([end[:3, 3] / self.length_scale, rotation_vector(end[:3, :3])])
 
 
+def turned_angles(poses: np.ndarray) -> np.ndarray:
+    """The angle (rad, in [0, pi]) of the rotation of each homogeneous pose in ``poses`` (shape (k, 4, 4))."""
+    return np.array([np.linalg.norm(rotation_vector(g[:3, :3])) for g in poses])
+
+
 def rotation_vector(rotation: np.ndarray) -> np.ndarray:
     """The axis times the angle (rad, in [0, pi]) of a rotation matrix, accurate at every angle."""
     w = 0.5 * np.array([rotation[2, 1] - rotation[1, 2], rotation[0, 2] - rotation[2, 0],
