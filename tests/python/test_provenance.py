@@ -48,3 +48,21 @@ def test_rows_made_names_each_revision_once_with_its_machine():
     assert rows_made(rows) == ("at aaa on X (2 cores; P at 13 links 700 ns); "
                                "at bbb on Y (8 cores; P at 13 links 300 ns)")
     assert rows_made([]) == "no rows"
+
+
+def test_a_study_records_the_code_it_started_with(tmp_path, monkeypatch):
+    # A long study whose sources are edited while it runs must keep the revision it ran, not the edited one.
+    from zpm.experiments import _study
+
+    tree = {"revision": "abc1234"}
+    monkeypatch.setattr(_study, "provenance", lambda command: {"git_revision": tree["revision"], "command": command})
+
+    def task(number):
+        tree["revision"] = "abc1234+changes"  # an edit while the study runs
+        return [{"task": number}]
+
+    written = {}
+    _study.run_study(tmp_path, "study", task, [1, 2], workers=1, command="zpm x",
+                     report=lambda out, rows, head: written.update(head, rows=rows))
+    assert written["git_revision"] == "abc1234" and written["experiment"] == "study"
+    assert written["rows"] == [{"task": 1}, {"task": 2}] and written["wall_seconds"] >= 0

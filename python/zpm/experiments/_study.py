@@ -13,10 +13,13 @@ from ..tools._provenance import provenance
 
 def run_study(out: Path, experiment: str, function: Callable[[tuple], list[dict]], tasks: Sequence[tuple],
               workers: int, command: str, report: Callable[[Path, list[dict], dict], object]) -> list[dict]:
-    """The rows of every task (:func:`run_tasks`), written by ``report(out, rows, metadata)``."""
+    """The rows of every task (:func:`run_tasks`), written by ``report(out, rows, metadata)``: what ran, with
+    which code (when the study started), where and how long."""
     started = time.time()
+    # What ran is the code at the start: sources edited during a long run must not relabel its results.
+    head = {"experiment": experiment, **provenance(command)}
     rows = run_tasks(function, tasks, workers)
-    report(Path(out), rows, study_metadata(experiment, command, started))
+    report(Path(out), rows, {**head, "wall_seconds": round(time.time() - started, 1)})
     return rows
 
 
@@ -26,11 +29,6 @@ def run_tasks(function: Callable[[tuple], list[dict]], tasks: Sequence[tuple], w
         with ProcessPoolExecutor(workers) as pool:
             return [row for rows in pool.map(function, tasks) for row in rows]
     return [row for task in tasks for row in function(task)]
-
-
-def study_metadata(experiment: str, command: str, started: float) -> dict:
-    """The head of a study's JSON: what ran, with which code, when, where and how long."""
-    return {"experiment": experiment, **provenance(command), "wall_seconds": round(time.time() - started, 1)}
 
 
 def load_rows(path: Path) -> list[dict]:

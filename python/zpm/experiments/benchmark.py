@@ -420,6 +420,7 @@ def markdown(results: dict) -> str:
 
 def run(out: Path, binary: str | None, seeds: int, time_limit: float, min_time: float, repetitions: int,
         command: str, connection_pairs: int = 1000, sweep_plans: int = 400) -> dict:
+    head = provenance(command)  # the code at the start, should sources change while it runs
     kernels, planning, connections = run_zpm_bench(find_binary(binary), seeds, time_limit, min_time, repetitions,
                                                    connection_pairs, panda_urdf())
     # As many timed batches of each Python call as Google Benchmark repetitions (at least 3).
@@ -427,7 +428,7 @@ def run(out: Path, binary: str | None, seeds: int, time_limit: float, min_time: 
     throughput = sweep_throughput(sweep_plans) if sweep_plans else None
     robot = robot_timings(max(3, repetitions))
     results = {
-        **provenance(command),
+        **head,
         "settings": {"planning_seeds": seeds, "planning_time_limit": time_limit, "min_time": min_time,
                      "repetitions": repetitions, "connection_pairs": connection_pairs, "sweep_plans": sweep_plans},
         "kernels": kernels,
