@@ -268,8 +268,11 @@ def test_the_bandwidth_reaching_1e_3_is_the_lowest_and_says_how_many_runs_diverg
              cell("pd-40hz", 2.0, diverged=2)]
     found = execution_study.findings(table)["arm"]
     assert (found["bandwidth_for_1e-3"], found["diverged_at_1e-3"], found["runs_at_1e-3"]) == (30.0, 1, 10)
-    assert found["tumbled_at_1e-3"] == 2
+    assert found["tumbled_at_1e-3"] == 2 and found["unstable_from"] == 30.0
     assert math.isnan(execution_study.findings(table[:1])["arm"]["bandwidth_for_1e-3"])
+    assert math.isnan(execution_study.findings(table[:1])["arm"]["unstable_from"])
+    # Servos softer than the default that lose the path are not unstable ones.
+    assert execution_study.findings([cell("pd-2hz", 0.4, tumbled=3), *table])["arm"]["unstable_from"] == 30.0
     # Scheduled gains are a sweep of their own: their 20 Hz cell does not count for the fixed gains.
     table.append(cell("pd-scheduled-20hz", 5e-4))
     found = execution_study.findings(table)["arm"]

@@ -23,6 +23,7 @@ from typing import Sequence
 
 import numpy as np
 
+from ..simulation import DEFAULT_BANDWIDTH
 from ..tools._provenance import describe
 from .._io import write_text
 from . import _study
@@ -59,7 +60,7 @@ class Condition:
 
     name: str
     controller: str = "pd"  # "pd", "pd+ff" (computed torque) or "tracker" (on pd+ff servos)
-    bandwidth: float = 10.0
+    bandwidth: float = DEFAULT_BANDWIDTH
     slowdown: float = 1.0
     noise: float = 0.0
     delay: int = 0
@@ -205,12 +206,13 @@ def cells(rows: list[dict]) -> list[dict]:
 
 def findings(table: list[dict], robots: Sequence[str] = ()) -> dict:
     """The numbers the issue asks for, per robot: exact against RRT at the default, the bandwidth at which
-    the exact plans' median final rotation falls to 1e-3 rad, and the tracker under noise and delay; for
-    every robot of the table or of ``robots`` (NaN where nothing ran)."""
+    the exact plans' median final rotation falls to 1e-3 rad (and the lowest, from the default up, at which any
+    of them diverged or tumbled), and the tracker under noise and delay; for every robot of the table or of ``robots`` (NaN where
+    nothing ran)."""
     answer = {}
     for robot in sorted({c["robot"] for c in table} | set(robots)):
         cell = {(c["method"], c["condition"]): c for c in table if c["robot"] == robot}
-        default = "pd-10hz"
+        default = f"pd-{DEFAULT_BANDWIDTH:g}hz"
         exact, rrt = cell.get(("zpm-rrt", default)), cell.get(("rrt", default))
         reach: dict[str, float] = {}
         for scheduled in (False, True):
@@ -218,8 +220,11 @@ def findings(table: list[dict], robots: Sequence[str] = ()) -> dict:
                             if ("zpm-rrt", c.name) in cell), key=lambda point: point[0])
             reached = [(b, c) for b, c in sweep if c["median_final_rotation"] <= 1e-3]
             lowest, first = reached[0] if reached else (math.nan, None)
+            # Servos softer than the default lose the path by lagging; stiffer ones, by instability.
+            unstable = [b for b, c in sweep if b >= DEFAULT_BANDWIDTH and c["diverged"] + c["tumbled"] > 0]
             suffix = "_scheduled" if scheduled else ""
             reach |= {f"bandwidth_for_1e-3{suffix}": lowest,
+                      f"unstable_from{suffix}": unstable[0] if unstable else math.nan,
                       f"diverged_at_1e-3{suffix}": first["diverged"] if first else 0,
                       f"tumbled_at_1e-3{suffix}": first["tumbled"] if first else 0,
                       f"runs_at_1e-3{suffix}": first["runs"] + first["diverged"] if first else 0}
