@@ -160,7 +160,8 @@ def run_task(robot: str, method: str, seed: int, conditions: Sequence[Condition]
 def tumbled(row: dict) -> bool:
     """Whether an executed run turned the base more than :data:`TUMBLE_MARGIN` beyond the largest turn of
     the timed plan itself: the servos lost the path, where a run of a plan that swings the base (RRT's) may
-    well turn far beyond where it ends."""
+    well turn far beyond where it ends. Angles are at most pi: a plan turning by more than pi - 1 rad itself
+    cannot count."""
     return bool(row["max_rotation"] > row["promised_max_rotation"] + TUMBLE_MARGIN)
 
 
@@ -206,9 +207,9 @@ def cells(rows: list[dict]) -> list[dict]:
 
 def findings(table: list[dict], robots: Sequence[str] = ()) -> dict:
     """The numbers the issue asks for, per robot: exact against RRT at the default, the bandwidth at which
-    the exact plans' median final rotation falls to 1e-3 rad (and the lowest, from the default up, at which any
-    of them diverged or tumbled), and the tracker under noise and delay; for every robot of the table or of ``robots`` (NaN where
-    nothing ran)."""
+    the exact plans' median final rotation falls to 1e-3 rad (and the lowest, from the default up, at which
+    any of them diverged or tumbled), and the tracker under noise and delay; for every robot of the table or
+    of ``robots`` (NaN where nothing ran)."""
     answer = {}
     for robot in sorted({c["robot"] for c in table} | set(robots)):
         cell = {(c["method"], c["condition"]): c for c in table if c["robot"] == robot}
