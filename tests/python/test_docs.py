@@ -58,5 +58,7 @@ def test_readme_states_the_execution_findings_of_the_committed_results():
     # "with gains fixed at the start shape stiffer servos turn unstable first": no fixed-gain bandwidth swept
     # brings either arm to 1e-3 rad; scheduled gains do, from the bandwidths stated.
     assert math.isnan(arm7["bandwidth_for_1e-3"]) and math.isnan(arm10["bandwidth_for_1e-3"])
+    assert arm7["unstable_from"] == arm10["unstable_from"]  # "on either arm"
+    assert f"runs tumble or diverge from {arm7['unstable_from']:g} Hz on" in readme
     assert (f"below 1e-3 rad from {arm7['bandwidth_for_1e-3_scheduled']:g} Hz (7 joints) and "
             f"{arm10['bandwidth_for_1e-3_scheduled']:g} Hz (10 joints)") in readme
