@@ -39,7 +39,7 @@ import numpy as np
 from ..collision import CollisionWorld
 from ..integration import integrate_base
 from ..metrics import SIMULATION_STEP, Execution, body_length, execute, to_world
-from ..spatial.robots import FreeFloatingRobot, rotation_vector
+from ..spatial.robots import FreeFloatingRobot, turned_angles
 
 SHAPE_TOLERANCE = 1e-3
 """Largest final joint error (rad) with which a path counts as reaching the goal shape."""
@@ -111,7 +111,7 @@ def _measure_spatial(scenario, path: np.ndarray, row: dict) -> dict:
     robot = scenario.model
     poses = integrate_base(robot, path, max_step=SIMULATION_STEP)  # the planar rows' step
     displacement = np.linalg.norm(poses[:, :3, 3] - poses[0, :3, 3], axis=1) / robot.length_scale
-    rotation = np.array([np.linalg.norm(rotation_vector(poses[0, :3, :3].T @ pose[:3, :3])) for pose in poses])
+    rotation = turned_angles(poses[0, :3, :3].T @ poses[:, :3, :3])
     row.update(
         arc_length=float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum()),
         final_displacement=float(displacement[-1]), final_rotation=float(rotation[-1]),

@@ -306,7 +306,8 @@ class FreeFloatingRobot(ZeroPerturbationQueries):
 
 
 def turned_angles(poses: np.ndarray) -> np.ndarray:
-    """The angle (rad, in [0, pi]) of the rotation of each homogeneous pose in ``poses`` (shape (k, 4, 4))."""
+    """The angle (rad, in [0, pi]) of each rotation in ``poses``: homogeneous poses (shape (k, 4, 4)) or
+    rotation matrices (shape (k, 3, 3))."""
     return np.array([np.linalg.norm(rotation_vector(g[:3, :3])) for g in poses])
 
 
