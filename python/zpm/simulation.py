@@ -38,6 +38,10 @@ DEFAULT_BANDWIDTH = 10.0
 """Default servo bandwidth (Hz): a stock arm's joint position loop; Franka's example joint-impedance gains on
 the Panda of :func:`zpm.scenarios.satellite_arm` give 5.6 to 14 Hz at its goal shape."""
 
+REST_WINDOW = 0.1
+"""Seconds every joint must stay below :func:`simulate`'s ``rest`` speed: longer than a turning point of
+any mode slower than a few hertz, whose rates all pass zero at once."""
+
 
 def _mujoco():
     try:
@@ -456,8 +460,9 @@ def _base_error(plant: _Plant, pose: np.ndarray) -> np.ndarray:
 
 
 def simulate(scene_or_robot, trajectory: Trajectory, controller: PDServo | Tracker | None = None, *,
-             noise: float = 0.0, delay: int = 0, settle: float = 0.5, torque_limits=None, seed: int = 0,
-             substeps: int = PHYSICS_SUBSTEPS, fluid: Fluid | None = None) -> Execution:
+             noise: float = 0.0, delay: int = 0, settle: float = 0.5, rest: float | None = None,
+             torque_limits=None, seed: int = 0, substeps: int = PHYSICS_SUBSTEPS,
+             fluid: Fluid | None = None) -> Execution:
     """Execute ``trajectory`` on the robot in MuJoCo, from rest at its first row, base at the identity.
 
     The controller runs once per sample of the trajectory (its rate), holding
@@ -479,7 +484,13 @@ def simulate(scene_or_robot, trajectory: Trajectory, controller: PDServo | Track
     delay : int
         Control periods by which every measurement reaches the controller late.
     settle : float
-        Seconds simulated after the trajectory.
+        Seconds simulated after the trajectory (with ``rest``, at most).
+    rest : float, optional
+        Joint speed (rad/s): once every joint of MuJoCo's state has stayed
+        below it for :data:`REST_WINDOW` seconds, the arm is at rest and the
+        hold ends. The base's final pose is then where the arm stopped, not
+        a sample of its ringing: servos whose gains leave slow coupled modes
+        may still move seconds after the trajectory.
     torque_limits : float or array_like, shape (n,), optional
         N m; default the URDF's effort limits (none for robots without them).
     seed : int
@@ -498,7 +509,8 @@ def simulate(scene_or_robot, trajectory: Trajectory, controller: PDServo | Track
     ------
     ValueError
         Naming the argument: a trajectory for another robot (other joint
-        count or names), noise or settle negative, delay not a whole number >= 0.
+        count or names), noise or settle negative, rest not positive, delay
+        not a whole number >= 0.
     ImportError
         Without MuJoCo.
     SimulationDiverged
@@ -521,6 +533,7 @@ def simulate(scene_or_robot, trajectory: Trajectory, controller: PDServo | Track
     settle = as_real(settle, "settle")
     if noise < 0 or settle < 0:
         raise ValueError(f"noise and settle must be >= 0, got {noise} and {settle}")
+    rest = 0.0 if rest is None else as_positive(rest, "rest", 1e3)  # no speed is below 0: the whole hold
     delay = as_int(delay, "delay", minimum=0, maximum=10_000)
     substeps = as_int(substeps, "substeps", minimum=1, maximum=1000)
     rng = np.random.default_rng(as_int(seed, "seed", minimum=0))
@@ -541,17 +554,17 @@ def simulate(scene_or_robot, trajectory: Trajectory, controller: PDServo | Track
         raise ValueError("fluid: only a ViscousChain swims; this robot floats in vacuum")
     plant = _Plant(robot, substeps, rate, fluid)
     if plant.drag is None:
-        return _run(plant, robot, trajectory, controller, noise, delay, settle, limit, rng, substeps, rate)
+        return _run(plant, robot, trajectory, controller, noise, delay, settle, rest, limit, rng, substeps, rate)
     with _PASSIVE_CALLBACK:  # MuJoCo has one passive-force callback per process: one swimmer at a time
         previous = plant.mujoco.get_mjcb_passive()
         plant.mujoco.set_mjcb_passive(plant.drag)
         try:
-            return _run(plant, robot, trajectory, controller, noise, delay, settle, limit, rng, substeps, rate)
+            return _run(plant, robot, trajectory, controller, noise, delay, settle, rest, limit, rng, substeps, rate)
         finally:
             plant.mujoco.set_mjcb_passive(previous)
 
 
-def _run(plant, robot, trajectory, controller, noise, delay, settle, limit, rng, substeps, rate) -> Execution:
+def _run(plant, robot, trajectory, controller, noise, delay, settle, rest, limit, rng, substeps, rate) -> Execution:
     n = robot.n_joints
     mujoco, model, data = plant.mujoco, plant.model, plant.data
     data.qpos[plant.qpos] = trajectory.q[0]
@@ -573,9 +586,14 @@ def _run(plant, robot, trajectory, controller, noise, delay, settle, limit, rng,
     previous_noise = np.zeros(n)
     history: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = []
     reference = trajectory.q[0].copy()
+    still = 0  # consecutive periods at rest
     for i in range(k):
         q_true, qd_true = data.qpos[plant.qpos].copy(), data.qvel[plant.dof].copy()
         q_out[i], qd_out[i], poses[i] = q_true, qd_true, plant.base_pose()
+        still = still + 1 if i >= len(trajectory.t) - 1 and np.abs(qd_true).max() < rest else 0
+        if still > REST_WINDOW * rate:
+            k = i + 1
+            break
         sample = rng.normal(0.0, noise, n) if noise > 0 else np.zeros(n)
         history.append((q_true + sample, qd_true + (sample - previous_noise) * rate, data.qpos.copy(),
                         data.qvel.copy()))
@@ -614,4 +632,4 @@ def _run(plant, robot, trajectory, controller, noise, delay, settle, limit, rng,
             raise SimulationDiverged(f"the simulation diverged at t = {t[i]:.4g} s: the controller is unstable "
                                      "at this bandwidth, gain or delay")
     length = robot.length_scale if isinstance(robot, FreeFloatingRobot) else body_length(robot)
-    return Execution(t, q_out, qd_out, plan_q, torque_out, poses, float(length))
+    return Execution(t[:k], q_out[:k], qd_out[:k], plan_q[:k], torque_out[:k], poses[:k], float(length))

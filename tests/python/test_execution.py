@@ -202,6 +202,30 @@ def test_scheduled_gains_keep_servos_stable_where_the_arm_folds():
         zpm.PDServo(scheduled=1)
 
 
+def test_a_hold_until_rest_ends_where_the_base_stops():
+    # Fixed-gain servos on a light rod arm leave slow coupled modes: half a second after the trajectory the
+    # arm still rings and turns the base. Held until at rest, the run ends where the base then stays.
+    n = 7
+    arm = zpm.scenarios.free_floating_arm(n, seed=0)
+    bend = np.r_[0.0, np.linspace(1.2, -0.6, n - 1)]
+    trajectory = time_parametrize(np.linspace(np.zeros(n), bend, 10), np.full(n, 2.0), np.full(n, 10.0))
+    rest = 1e-3
+    full = zpm.simulate(arm, trajectory, zpm.PDServo(), settle=4.0)
+    rested = zpm.simulate(arm, trajectory, zpm.PDServo(), settle=4.0, rest=rest)
+    end, half_second, stop = len(trajectory.t) - 1, len(trajectory.t) - 1 + 500, len(rested.t)
+    assert np.abs(full.qd[half_second]).max() > 10 * rest
+    assert half_second < stop < len(full.t)
+    np.testing.assert_array_equal(rested.base_pose, full.base_pose[:stop])  # the same run, cut short
+    window = int(zpm.simulation.REST_WINDOW * trajectory.rate)
+    assert np.abs(rested.qd[-window:]).max() < rest and rested.t[-1] > trajectory.t[end]
+    turned_while_ringing = abs(rested.final_rotation - full.rotation[half_second])
+    turned_after_rest = np.abs(full.rotation[stop:] - rested.final_rotation).max()
+    assert turned_after_rest < 0.1 * turned_while_ringing
+    for bad in (0.0, -1.0, math.nan):
+        with pytest.raises(ValueError, match="rest"):
+            zpm.simulate(arm, trajectory, rest=bad)
+
+
 def test_simulate_refuses_a_trajectory_for_another_robot():
     chain = zpm.FreeFloatingChain(5)
     trajectory = time_parametrize(np.array([np.zeros(3), np.ones(3)]), 1.0, 1.0)
@@ -287,7 +311,7 @@ def test_a_run_tumbles_when_its_base_turns_far_beyond_the_plans_own_largest_turn
         return {"robot": "arm", "method": method, "seed": seed, "solved": True, "condition": "pd-30hz",
                 "diverged": diverged, "max_rotation": largest, "promised_max_rotation": promised_largest,
                 **{m: 0.1 for m in ("final_rotation", "final_displacement", "max_displacement", "tracking_error",
-                                    "final_joint_error", "promised_rotation", "plan_rotation", "duration")}}
+                                    "final_joint_error", "hold", "promised_rotation", "plan_rotation", "duration")}}
 
     rows = [run("rrt", 0, 1.9, 1.2),  # swings as far as its plan does: not tumbled
             run("rrt", 1, 2.5, 1.2),

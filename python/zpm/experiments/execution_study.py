@@ -23,7 +23,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ..simulation import DEFAULT_BANDWIDTH
+from ..simulation import DEFAULT_BANDWIDTH, REST_WINDOW
 from ..tools._provenance import describe
 from .._io import write_text
 from . import _study
@@ -32,8 +32,14 @@ from .paper import METHODS
 from .results import write_csv
 
 MEASURES = ("final_rotation", "max_rotation", "final_displacement", "max_displacement", "tracking_error",
-            "final_joint_error", "simulation_seconds")
+            "final_joint_error", "hold", "simulation_seconds")
 """What each run measures (NaN where the simulation diverged)."""
+
+HOLD = 5.0
+REST_SPEED = 1e-5
+"""Each run holds the goal until the arm is at rest (every joint below ``REST_SPEED`` rad/s for
+:data:`~zpm.simulation.REST_WINDOW`), ``HOLD`` seconds at most: its final pose is where the base stopped.
+Fixed-gain servos on the rod arms still ring half a second after the trajectory."""
 
 TUMBLE_MARGIN = 1.0
 """How far (rad) beyond the plan's own largest turn a run's base must turn to count as tumbled."""
@@ -145,7 +151,7 @@ def run_task(robot: str, method: str, seed: int, conditions: Sequence[Condition]
                "promised_max_rotation": float(promised.max())}
         try:
             run = simulate(scenario, timed, _controller(condition), noise=condition.noise, delay=condition.delay,
-                           seed=seed)
+                           settle=HOLD, rest=REST_SPEED, seed=seed)
         except SimulationDiverged:
             rows.append({**row, "diverged": True, **{m: math.nan for m in MEASURES}})
             continue
@@ -153,6 +159,7 @@ def run_task(robot: str, method: str, seed: int, conditions: Sequence[Condition]
                      "final_displacement": run.final_displacement, "max_displacement": float(run.displacement.max()),
                      "tracking_error": run.tracking_error,
                      "final_joint_error": float(np.linalg.norm(run.q[-1] - run.reference[-1])),
+                     "hold": float(run.t[-1] - timed.t[-1]),
                      "simulation_seconds": time.perf_counter() - start})
     return rows
 
@@ -186,7 +193,7 @@ def run_study(out: Path, robots: Sequence[str] = ROBOTS, methods: Sequence[str] 
 def cells(rows: list[dict]) -> list[dict]:
     """Per (robot, method, condition): runs, and medians over them of the measures."""
     measures = ("final_rotation", "max_rotation", "final_displacement", "max_displacement", "tracking_error",
-                "final_joint_error", "promised_rotation", "promised_max_rotation", "plan_rotation", "duration")
+                "final_joint_error", "hold", "promised_rotation", "promised_max_rotation", "plan_rotation", "duration")
     table = []
     rows = [r for r in rows if _executed(r)]
     keys = sorted({(r["robot"], r["method"], r["condition"]) for r in rows},
@@ -276,7 +283,8 @@ def markdown(table: list[dict], answer: dict, meta: dict) -> str:
              "",
              "Each plan (one attempt) is timed by `zpm.time_parametrize` (TOPP-RA, time-optimal, tolerance "
              "1e-5 rad) and executed in MuJoCo by `zpm.simulate` (1 kHz control, four RK4 steps per period, "
-             "0.5 s held at the goal), under one condition at a time: PD servos of 0.2 to 50 Hz bandwidth "
+             f"the goal held until every joint stays below {REST_SPEED:g} rad/s for {REST_WINDOW:g} s, {HOLD:g} s "
+             "at most), under one condition at a time: PD servos of 0.2 to 50 Hz bandwidth "
              "(`pd-<f>hz`; the default is 10 Hz; gains fixed at the start shape, or scheduled on the inertia at the "
              "measured shape, `pd-scheduled-<f>hz`, 10 to 50 Hz), the time-optimal timing 2x and 5x slower (`pd-slow<s>`), "
              "1e-4 rad joint-sensor noise (`noise`) and a one-period delay (`delay`), computed-torque servos "
@@ -297,7 +305,8 @@ def markdown(table: list[dict], answer: dict, meta: dict) -> str:
                   f"tracker at its best gain ({found['tracker_condition']}) {found['tracker_noise_delay']:.2g} "
                   "rad.", "",
                   "| condition | method | runs | final rotation | largest rotation | final displacement | "
-                  "tracking error | final joint error | final / promised |", "|---|---|---:|---:|---:|---:|---:|---:|---:|"]
+                  "tracking error | final joint error | held | final / promised |",
+                  "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
         for condition in CONDITIONS:
             for method in METHODS:
                 c = next((c for c in table if (c["robot"], c["method"], c["condition"]) == (robot, method,
@@ -308,9 +317,11 @@ def markdown(table: list[dict], answer: dict, meta: dict) -> str:
                 lines.append(f"| {condition.name} | {method} | {c['runs']}{f' ({lost})' if lost else ''} | "
                              f"{c['median_final_rotation']:.2g} | {c['median_max_rotation']:.2g} | "
                              f"{c['median_final_displacement']:.2g} | {c['median_tracking_error']:.2g} | "
-                             f"{c['median_final_joint_error']:.2g} | {c['median_ratio_to_promised']:.3g} |")
+                             f"{c['median_final_joint_error']:.2g} | {c['median_hold']:.2g} | "
+                             f"{c['median_ratio_to_promised']:.3g} |")
         lines += ["", "Medians over the plans of each cell: rotation in rad, displacement in reach units, joint "
-                  "errors in rad (largest along the run, and at its end); 'promised' is the rotation zpm "
+                  "errors in rad (largest along the run, and at its end); 'held': seconds the goal was held until the arm came "
+                  f"to rest ({HOLD:g}: not at rest by then); 'promised' is the rotation zpm "
                   "integrates along the timed trajectory itself. Runs: those that did not diverge (MuJoCo's state "
                   f"turned NaN); of them, 'tumbled' turned the base more than {TUMBLE_MARGIN:g} rad beyond the "
                   "largest turn of the timed plan itself, and count in the medians.", ""]
