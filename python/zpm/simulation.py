@@ -591,9 +591,6 @@ def _run(plant, robot, trajectory, controller, noise, delay, settle, rest, limit
         q_true, qd_true = data.qpos[plant.qpos].copy(), data.qvel[plant.dof].copy()
         q_out[i], qd_out[i], poses[i] = q_true, qd_true, plant.base_pose()
         still = still + 1 if i >= len(trajectory.t) - 1 and np.abs(qd_true).max() < rest else 0
-        if still > REST_WINDOW * rate:
-            k = i + 1
-            break
         sample = rng.normal(0.0, noise, n) if noise > 0 else np.zeros(n)
         history.append((q_true + sample, qd_true + (sample - previous_noise) * rate, data.qpos.copy(),
                         data.qvel.copy()))
@@ -631,5 +628,8 @@ def _run(plant, robot, trajectory, controller, noise, delay, settle, rest, limit
         if any(data.warning[w].number for w in unstable):
             raise SimulationDiverged(f"the simulation diverged at t = {t[i]:.4g} s: the controller is unstable "
                                      "at this bandwidth, gain or delay")
+        if still > REST_WINDOW * rate:  # at rest: this row, with its period's torque, is the last
+            k = i + 1
+            break
     length = robot.length_scale if isinstance(robot, FreeFloatingRobot) else body_length(robot)
     return Execution(t[:k], q_out[:k], qd_out[:k], plan_q[:k], torque_out[:k], poses[:k], float(length))

@@ -215,7 +215,8 @@ def test_a_hold_until_rest_ends_where_the_base_stops():
     end, half_second, stop = len(trajectory.t) - 1, len(trajectory.t) - 1 + 500, len(rested.t)
     assert np.abs(full.qd[half_second]).max() > 10 * rest
     assert half_second < stop < len(full.t)
-    np.testing.assert_array_equal(rested.base_pose, full.base_pose[:stop])  # the same run, cut short
+    np.testing.assert_array_equal(rested.base_pose, full.base_pose[:stop])  # the same run, cut short,
+    np.testing.assert_array_equal(rested.torque, full.torque[:stop])  # its last row's period included
     window = int(zpm.simulation.REST_WINDOW * trajectory.rate)
     assert np.abs(rested.qd[-window:]).max() < rest and rested.t[-1] > trajectory.t[end]
     turned_while_ringing = abs(rested.final_rotation - full.rotation[half_second])
