@@ -192,8 +192,8 @@ def run_study(out: Path, robots: Sequence[str] = ROBOTS, methods: Sequence[str] 
 
 def cells(rows: list[dict]) -> list[dict]:
     """Per (robot, method, condition): runs, and medians over them of the measures."""
-    measures = ("final_rotation", "max_rotation", "final_displacement", "max_displacement", "tracking_error",
-                "final_joint_error", "hold", "promised_rotation", "promised_max_rotation", "plan_rotation", "duration")
+    measures = (*(m for m in MEASURES if m != "simulation_seconds"), "promised_rotation", "promised_max_rotation",
+                "plan_rotation", "duration")
     table = []
     rows = [r for r in rows if _executed(r)]
     keys = sorted({(r["robot"], r["method"], r["condition"]) for r in rows},
@@ -320,8 +320,8 @@ def markdown(table: list[dict], answer: dict, meta: dict) -> str:
                              f"{c['median_final_joint_error']:.2g} | {c['median_hold']:.2g} | "
                              f"{c['median_ratio_to_promised']:.3g} |")
         lines += ["", "Medians over the plans of each cell: rotation in rad, displacement in reach units, joint "
-                  "errors in rad (largest along the run, and at its end); 'held': seconds the goal was held until the arm came "
-                  f"to rest ({HOLD:g}: not at rest by then); 'promised' is the rotation zpm "
+                  "errors in rad (largest along the run, and at its end); 'held': seconds the goal was held "
+                  f"until the arm came to rest ({HOLD:g}: not at rest by then); 'promised' is the rotation zpm "
                   "integrates along the timed trajectory itself. Runs: those that did not diverge (MuJoCo's state "
                   f"turned NaN); of them, 'tumbled' turned the base more than {TUMBLE_MARGIN:g} rad beyond the "
                   "largest turn of the timed plan itself, and count in the medians.", ""]
