@@ -6,9 +6,11 @@
 #include <ompl/geometric/SimpleSetup.h>
 
 #include <limits>
+#include <vector>
 #include <string>
 
 #include "zpm/manifold/base_integration.hpp"
+#include "zpm/planar/collision_world.hpp"
 #include "zpm/planar/perturbation_model.hpp"
 #include "zpm/planar/scenario.hpp"
 #include "zpm/planning/ompl_space.hpp"
@@ -116,6 +118,56 @@ TEST(ZPMRRTstar, PublishesEachCheaperPathOnTheManifold) {
   EXPECT_NEAR(std::stod(reported), path.length(), 1e-5 * path.length());
 }
 
+// Shortcuts between any two states of a path, not only its vertices: each kept
+// one is shorter, and the path stays valid and on the ZPM by the base's
+// integration, a different computation from the connector's shooting.
+TEST(ZpmSmoothing, ShortcutsBetweenDenseStatesShortenAPathOnTheManifold) {
+  StarProblem problem;
+  ASSERT_EQ(problem.solveUntil(1), ob::PlannerStatus::EXACT_SOLUTION);
+  const og::PathGeometric& solution = problem.setup.getSolutionPath();
+  const int n = problem.scene.model->chain().n_joints();
+  zpm::ZpmPath path;  // two vertices, every other state on the arc between them
+  path.vertices = {zpm::as_vector(solution.getState(0), n),
+                   zpm::as_vector(solution.getState(solution.getStateCount() - 1), n)};
+  path.arcs.emplace_back();
+  for (std::size_t k = 1; k + 1 < solution.getStateCount(); ++k)
+    path.arcs[0].push_back(zpm::as_vector(solution.getState(k), n));
+  const Eigen::VectorXd start = path.vertices.front(), goal = path.vertices.back();
+
+  zpm::CollisionWorld::Scratch query(*problem.scene.world);
+  const zpm::MotionCheck valid = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return problem.scene.world->is_motion_valid(a, b, query);
+  };
+  zpm::ConnectorSettings settings;
+  settings.steps = 16;  // the planner's connector
+  zpm::ZpmConnector connector(problem.scene.model, settings);
+  ompl::RNG rng(3);
+  int kept = 0;
+  double length = path.arc_length();
+  for (int attempt = 0; attempt < 40; ++attempt) {
+    const bool shortened = zpm::shortcut_zpm_path(path, connector, valid, rng, [] { return false; });
+    kept += shortened;
+    const double now = path.arc_length();
+    if (shortened) EXPECT_LT(now, length);
+    else EXPECT_EQ(now, length);
+    length = now;
+    ASSERT_EQ(path.arcs.size() + 1, path.vertices.size());
+  }
+  ASSERT_GT(kept, 0);  // else this run tests nothing
+  EXPECT_GT(path.vertices.size(), 2u);  // kept shortcuts' ends became vertices
+  EXPECT_EQ(path.vertices.front(), start);
+  EXPECT_EQ(path.vertices.back(), goal);
+  const std::vector<Eigen::VectorXd> states = path.dense();
+  zpm::RowMatrix rows(states.size(), n);
+  for (std::size_t k = 0; k < states.size(); ++k) {
+    rows.row(k) = states[k];
+    if (k > 0) EXPECT_TRUE(valid(states[k - 1], states[k])) << "segment " << k;
+  }
+  const zpm::RowMatrix poses = zpm::as_rows(zpm::integrate_base(*problem.scene.model, rows, zpm::Pose2::Zero(), 1e-3));
+  EXPECT_LT(poses.cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_FALSE(zpm::shortcut_zpm_path(path, connector, valid, rng, [] { return true; }));  // stopped: untouched
+}
+
 TEST(ZPMRRTstar, RewiringKeepsEveryCostTheArcFromItsRoot) {
   StarProblem problem;
   ASSERT_EQ(problem.solveUntil(3000), ob::PlannerStatus::EXACT_SOLUTION);
@@ -123,6 +175,14 @@ TEST(ZPMRRTstar, RewiringKeepsEveryCostTheArcFromItsRoot) {
   const auto [worst, linked] = problem.planner->costConsistency();
   EXPECT_LT(worst, 1e-9);
   EXPECT_TRUE(linked);
+  // Joins and shortcuts published over the run: the last path still ends on a start, on the ZPM.
+  const og::PathGeometric& path = problem.setup.getSolutionPath();
+  const int n = problem.scene.model->chain().n_joints();
+  EXPECT_EQ(problem.planner->getZpmStateCount(), path.getStateCount());
+  zpm::RowMatrix rows(path.getStateCount(), n);
+  for (std::size_t k = 0; k < path.getStateCount(); ++k) rows.row(k) = zpm::as_vector(path.getState(k), n);
+  const zpm::RowMatrix poses = zpm::as_rows(zpm::integrate_base(*problem.scene.model, rows, zpm::Pose2::Zero(), 1e-3));
+  EXPECT_LT(poses.cwiseAbs().maxCoeff(), 1e-6);
   problem.setup.clear();
   EXPECT_EQ(problem.planner->getRewireCount(), 0u);
   EXPECT_EQ(problem.planner->getBestCost(), std::numeric_limits<double>::infinity());

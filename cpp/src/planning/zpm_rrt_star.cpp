@@ -57,6 +57,7 @@ void ZPMRRTstar::clear() {
   joins_.clear();
   rewires_ = 0;
   best_cost_ = published_cost_ = std::numeric_limits<double>::infinity();
+  published_path_ = {};
   cost_history_.clear();
 }
 
@@ -164,6 +165,7 @@ bool ZPMRRTstar::vertexAdded(Motion* vertex, bool in_main_tree, const ob::Planne
     chooseParent(vertex, near, ptc);
     rewire(vertex, near, ptc);
     publishIfBetter();
+    shortenPublished();
   }
   if (!ptc) joinTrees(vertex, in_main_tree, ptc);
   return opt_->isSatisfied(ob::Cost(published_cost_));
@@ -191,11 +193,23 @@ void ZPMRRTstar::publishIfBetter() {
   connection_path_ = best->path;
   ZpmPath path = solutionPath();
   smooth_zpm_path(path, *connector_, motion_valid_, rng_, smoothing_passes_, stop_);
-  const double arc = path.arc_length();
-  if (arc >= published_cost_ - 1e-9) return;
-  published_cost_ = arc;
+  if (path.arc_length() >= published_cost_ - 1e-9) return;
+  published_path_ = std::move(path);
+  publish();
+}
+
+void ZPMRRTstar::shortenPublished() {
+  if (!published_path_.vertices.empty() &&
+      shortcut_zpm_path(published_path_, *connector_, motion_valid_, rng_, stop_))
+    publish();
+}
+
+void ZPMRRTstar::publish() {
+  published_cost_ = published_path_.arc_length();
   pdef_->clearSolutionPaths();
-  publishPath(path, goals_[goal_reached_]);
+  // Its own end, the goal state it reached: goal_reached_ follows the last solutionPath(), which need not
+  // be the one published.
+  publishPath(published_path_, published_path_.vertices.back());
   cost_history_.emplace_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count(),
                              published_cost_);
 }

@@ -1,6 +1,7 @@
 #include "zpm/planning/zpm_smoothing.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <utility>
 #include <vector>
 
@@ -95,6 +96,53 @@ double ZpmPath::arc_length() const {
   double length = 0.0;
   for (std::size_t k = 0; k + 1 < vertices.size(); ++k) length += polyline_length(vertices[k], arcs[k], vertices[k + 1]);
   return length;
+}
+
+bool shortcut_zpm_path(ZpmPath& path, ZpmConnector& connector, const MotionCheck& motion_valid, ompl::RNG& rng,
+                       const std::function<bool()>& stop) {
+  const std::vector<Eigen::VectorXd> states = path.dense();
+  std::vector<bool> is_vertex(states.size(), false);
+  for (std::size_t k = 0, at = 0; k < path.vertices.size(); ++k) {
+    is_vertex[at] = true;
+    if (k < path.arcs.size()) at += 1 + path.arcs[k].size();
+  }
+  const int last = static_cast<int>(states.size()) - 1;
+  if (last < 2 || stop()) return false;
+  int i = 0, j = 0;
+  while (std::abs(i - j) < 2) {
+    i = rng.uniformInt(0, last);
+    j = rng.uniformInt(0, last);
+  }
+  if (i > j) std::swap(i, j);
+  double stretch = 0.0;
+  for (int k = i; k < j; ++k) stretch += (states[k + 1] - states[k]).norm();
+  const ZpmConnection connection = connector.connect(states[i], states[j], motion_valid, stop, stretch);
+  if (!connection.connected()) return false;
+  std::vector<Eigen::VectorXd> curve = interior_states(connection.path);  // the ends are states i and j themselves
+  // Below a nanoradian the order of summation decides, not the path.
+  if (polyline_length(states[i], curve, states[j]) >= stretch - 1e-9) return false;
+
+  ZpmPath out;
+  std::vector<Eigen::VectorXd> arc;
+  const auto add_vertex = [&](const Eigen::VectorXd& state) {
+    if (!out.vertices.empty()) out.arcs.push_back(std::move(arc));
+    arc.clear();
+    out.vertices.push_back(state);
+  };
+  for (int k = 0; k <= last; ++k) {
+    if (k == i) {
+      add_vertex(states[i]);
+      arc = std::move(curve);
+      add_vertex(states[j]);
+      k = j;
+    } else if (is_vertex[k]) {
+      add_vertex(states[k]);
+    } else {
+      arc.push_back(states[k]);
+    }
+  }
+  path = std::move(out);
+  return true;
 }
 
 int smooth_zpm_path(ZpmPath& path, ZpmConnector& connector, const MotionCheck& motion_valid,

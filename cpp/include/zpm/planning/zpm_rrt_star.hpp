@@ -31,8 +31,12 @@ namespace zpm {
    first join the trees grow as ZPM-RRT's, which find one sooner. Every join
    of the trees is kept; whenever the cheapest path through one falls, it is
    smoothed (smoothing_passes) and published if shorter than the last, until
-   the termination condition or the objective's cost threshold. It minimises
-   OMPL's path length (the arc of the dense path).
+   the termination condition or the objective's cost threshold; with each
+   vertex added after the first join, one shortcut between two states of the
+   published path drawn at random (shortcut_zpm_path) is tried, and the path
+   republished if it is kept, as OMPL's AnytimePathShortening interleaves
+   shortcutting with planning. It minimises OMPL's path length (the arc of
+   the dense path).
 
    @par External documentation
    S. Karaman, E. Frazzoli, Sampling-based optimal motion planning for
@@ -92,8 +96,12 @@ class ZPMRRTstar : public ZPMRRT {
   void rewire(Motion* vertex, const std::vector<Motion*>& near, const ompl::base::PlannerTerminationCondition& ptc);
   /// child's edge becomes connection's curve from parent, its subtree's costs shift by the change.
   void reparent(Motion* child, Motion* parent, const RowMatrix& connection, double cost);
-  /// Publishes the cheapest join's path if it beats the best so far.
+  /// Publishes the cheapest join's path, smoothed, if it beats the best so far.
   void publishIfBetter();
+  /// Tries one shortcut between two states of the published path (shortcut_zpm_path), published if kept.
+  void shortenPublished();
+  /// Publishes published_path_ and records its cost.
+  void publish();
   /// The RRT* radius for a tree of `vertices`, capped by connect_radius.
   double radius(std::size_t vertices) const;
 
@@ -103,6 +111,7 @@ class ZPMRRTstar : public ZPMRRT {
   std::size_t rewires_{0};
   double best_cost_;       ///< of the cheapest join, through the trees
   double published_cost_;  ///< of the path published, smoothed
+  ZpmPath published_path_;
   std::function<bool()> stop_;  ///< the termination condition of the solve under way
   double ball_dimension_{0.0};
   double radius_constant_{0.0};

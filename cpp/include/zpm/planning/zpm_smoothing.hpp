@@ -46,4 +46,12 @@ double polyline_length(const Eigen::VectorXd& from, const std::vector<Eigen::Vec
 int smooth_zpm_path(ZpmPath& path, ZpmConnector& connector, const MotionCheck& motion_valid,
                     ompl::RNG& rng, int passes, const std::function<bool()>& stop);
 
+/// One shortcut between two states of the dense path drawn at random, as OMPL's
+/// PathSimplifier::shortcutPath draws its ends anywhere along the path, not
+/// only at vertices: kept, its ends becoming vertices, when the exact
+/// connection is valid and shorter than the stretch it replaces. Returns
+/// whether it was kept; an anytime planner calls it while time remains.
+bool shortcut_zpm_path(ZpmPath& path, ZpmConnector& connector, const MotionCheck& motion_valid, ompl::RNG& rng,
+                       const std::function<bool()>& stop);
+
 }  // namespace zpm
