@@ -6,8 +6,8 @@
 #include <ompl/geometric/SimpleSetup.h>
 
 #include <limits>
-#include <vector>
 #include <string>
+#include <vector>
 
 #include "zpm/manifold/base_integration.hpp"
 #include "zpm/planar/collision_world.hpp"
@@ -50,6 +50,20 @@ class InspectedRRTstar : public zpm::ZPMRRTstar {
     return {worst, linked};
   }
 };
+
+// The largest base motion (any pose component) along states taken in order, by the base's integration:
+// a different computation from the connector's shooting.
+double largest_base_motion(const zpm::PerturbationModel& model, const std::vector<Eigen::VectorXd>& states) {
+  zpm::RowMatrix rows(states.size(), model.chain().n_joints());
+  for (std::size_t k = 0; k < states.size(); ++k) rows.row(k) = states[k];
+  return zpm::as_rows(zpm::integrate_base(model, rows, zpm::Pose2::Zero(), 1e-3)).cwiseAbs().maxCoeff();
+}
+
+std::vector<Eigen::VectorXd> states_of(const og::PathGeometric& path, int n) {
+  std::vector<Eigen::VectorXd> states;
+  for (std::size_t k = 0; k < path.getStateCount(); ++k) states.push_back(zpm::as_vector(path.getState(k), n));
+  return states;
+}
 
 // Emplacement-1, seed 8 (as test_zpm_rrt.cpp), planned until the trees hold
 // `vertices` after a first solution: the same run whatever the machine's speed.
@@ -100,10 +114,7 @@ TEST(ZPMRRTstar, PublishesEachCheaperPathOnTheManifold) {
   EXPECT_EQ(problem.planner->getZpmStateCount(), path.getStateCount());
 
   // Every state on the ZPM: the base, integrated along the whole path, stays put.
-  zpm::RowMatrix rows(path.getStateCount(), n);
-  for (std::size_t k = 0; k < path.getStateCount(); ++k) rows.row(k) = zpm::as_vector(path.getState(k), n);
-  const zpm::RowMatrix poses = zpm::as_rows(zpm::integrate_base(*problem.scene.model, rows, zpm::Pose2::Zero(), 1e-3));
-  EXPECT_LT(poses.cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT(largest_base_motion(*problem.scene.model, states_of(path, n)), 1e-6);
 
   // The best cost is the published path's length as OMPL measures it, and only falls.
   const auto& history = problem.planner->getCostHistory();
@@ -119,8 +130,7 @@ TEST(ZPMRRTstar, PublishesEachCheaperPathOnTheManifold) {
 }
 
 // Shortcuts between any two states of a path, not only its vertices: each kept
-// one is shorter, and the path stays valid and on the ZPM by the base's
-// integration, a different computation from the connector's shooting.
+// one is shorter, and the path stays valid and on the ZPM.
 TEST(ZpmSmoothing, ShortcutsBetweenDenseStatesShortenAPathOnTheManifold) {
   StarProblem problem;
   ASSERT_EQ(problem.solveUntil(1), ob::PlannerStatus::EXACT_SOLUTION);
@@ -158,13 +168,8 @@ TEST(ZpmSmoothing, ShortcutsBetweenDenseStatesShortenAPathOnTheManifold) {
   EXPECT_EQ(path.vertices.front(), start);
   EXPECT_EQ(path.vertices.back(), goal);
   const std::vector<Eigen::VectorXd> states = path.dense();
-  zpm::RowMatrix rows(states.size(), n);
-  for (std::size_t k = 0; k < states.size(); ++k) {
-    rows.row(k) = states[k];
-    if (k > 0) EXPECT_TRUE(valid(states[k - 1], states[k])) << "segment " << k;
-  }
-  const zpm::RowMatrix poses = zpm::as_rows(zpm::integrate_base(*problem.scene.model, rows, zpm::Pose2::Zero(), 1e-3));
-  EXPECT_LT(poses.cwiseAbs().maxCoeff(), 1e-6);
+  for (std::size_t k = 1; k < states.size(); ++k) EXPECT_TRUE(valid(states[k - 1], states[k])) << "segment " << k;
+  EXPECT_LT(largest_base_motion(*problem.scene.model, states), 1e-6);
   EXPECT_FALSE(zpm::shortcut_zpm_path(path, connector, valid, rng, [] { return true; }));  // stopped: untouched
 }
 
@@ -179,10 +184,7 @@ TEST(ZPMRRTstar, RewiringKeepsEveryCostTheArcFromItsRoot) {
   const og::PathGeometric& path = problem.setup.getSolutionPath();
   const int n = problem.scene.model->chain().n_joints();
   EXPECT_EQ(problem.planner->getZpmStateCount(), path.getStateCount());
-  zpm::RowMatrix rows(path.getStateCount(), n);
-  for (std::size_t k = 0; k < path.getStateCount(); ++k) rows.row(k) = zpm::as_vector(path.getState(k), n);
-  const zpm::RowMatrix poses = zpm::as_rows(zpm::integrate_base(*problem.scene.model, rows, zpm::Pose2::Zero(), 1e-3));
-  EXPECT_LT(poses.cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT(largest_base_motion(*problem.scene.model, states_of(path, n)), 1e-6);
   problem.setup.clear();
   EXPECT_EQ(problem.planner->getRewireCount(), 0u);
   EXPECT_EQ(problem.planner->getBestCost(), std::numeric_limits<double>::infinity());
