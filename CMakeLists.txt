@@ -83,6 +83,7 @@ add_library(zpm_core STATIC
   cpp/src/planning/ompl_space.cpp
   cpp/src/planning/parameters.cpp
   cpp/src/planning/planning.cpp
+  cpp/src/planning/zpm_path_optimization.cpp
   cpp/src/planning/zpm_rrt.cpp
   cpp/src/planning/zpm_rrt_star.cpp
   cpp/src/planning/zpm_smoothing.cpp

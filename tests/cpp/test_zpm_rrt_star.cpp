@@ -6,6 +6,7 @@
 #include <ompl/geometric/SimpleSetup.h>
 
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "zpm/planar/perturbation_model.hpp"
 #include "zpm/planar/scenario.hpp"
 #include "zpm/planning/ompl_space.hpp"
+#include "zpm/planning/zpm_path_optimization.hpp"
 #include "zpm/planning/zpm_rrt_star.hpp"
 #include "zpm/planning/zpm_smoothing.hpp"
 
@@ -72,11 +74,29 @@ struct StarProblem {
   og::SimpleSetup setup{zpm::make_space_information(scene.world, 8)};
   std::shared_ptr<InspectedRRTstar> planner =
       std::make_shared<InspectedRRTstar>(setup.getSpaceInformation(), scene.model);
+  zpm::CollisionWorld::Scratch query{*scene.world};
+  // The scene's motion check, for the path functions the planner calls.
+  const zpm::MotionCheck valid = [this](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return scene.world->is_motion_valid(a, b, query);
+  };
 
   StarProblem() {
     planner->setLocalSeed(8);
     setup.setPlanner(planner);
     zpm::define_problem(*setup.getProblemDefinition(), scene.goal, scene.starts);
+  }
+
+  // The published path as two vertices, every other state on the arc between them.
+  zpm::ZpmPath firstPath() const {
+    const og::PathGeometric& solution = setup.getSolutionPath();
+    const int n = scene.model->chain().n_joints();
+    zpm::ZpmPath path;
+    path.vertices = {zpm::as_vector(solution.getState(0), n),
+                     zpm::as_vector(solution.getState(solution.getStateCount() - 1), n)};
+    path.arcs.emplace_back();
+    for (std::size_t k = 1; k + 1 < solution.getStateCount(); ++k)
+      path.arcs[0].push_back(zpm::as_vector(solution.getState(k), n));
+    return path;
   }
 
   ob::PlannerStatus solveUntil(int vertices) {
@@ -94,7 +114,8 @@ struct StarProblem {
 TEST(ZPMRRTstar, DeclaresItsParametersAndNoneOfTheHopModes) {
   StarProblem problem;
   for (const char* name : {"dt", "vertex_spacing", "goal_bias", "max_extension", "connect_radius", "connect_gap",
-                           "bridge_radius", "smoothing_passes", "rewire_factor", "rewire_attempts"})
+                           "bridge_radius", "smoothing_passes", "rewire_factor", "rewire_attempts",
+                           "optimization_iterations"})
     EXPECT_TRUE(problem.planner->params().hasParam(name)) << name;
   for (const char* name : {"connection", "alpha"})
     EXPECT_FALSE(problem.planner->params().hasParam(name)) << name;
@@ -134,20 +155,10 @@ TEST(ZPMRRTstar, PublishesEachCheaperPathOnTheManifold) {
 TEST(ZpmSmoothing, ShortcutsBetweenDenseStatesShortenAPathOnTheManifold) {
   StarProblem problem;
   ASSERT_EQ(problem.solveUntil(1), ob::PlannerStatus::EXACT_SOLUTION);
-  const og::PathGeometric& solution = problem.setup.getSolutionPath();
-  const int n = problem.scene.model->chain().n_joints();
-  zpm::ZpmPath path;  // two vertices, every other state on the arc between them
-  path.vertices = {zpm::as_vector(solution.getState(0), n),
-                   zpm::as_vector(solution.getState(solution.getStateCount() - 1), n)};
-  path.arcs.emplace_back();
-  for (std::size_t k = 1; k + 1 < solution.getStateCount(); ++k)
-    path.arcs[0].push_back(zpm::as_vector(solution.getState(k), n));
+  zpm::ZpmPath path = problem.firstPath();
   const Eigen::VectorXd start = path.vertices.front(), goal = path.vertices.back();
 
-  zpm::CollisionWorld::Scratch query(*problem.scene.world);
-  const zpm::MotionCheck valid = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-    return problem.scene.world->is_motion_valid(a, b, query);
-  };
+  const zpm::MotionCheck& valid = problem.valid;
   zpm::ConnectorSettings settings;
   settings.steps = 16;  // the planner's connector
   zpm::ZpmConnector connector(problem.scene.model, settings);
@@ -171,6 +182,51 @@ TEST(ZpmSmoothing, ShortcutsBetweenDenseStatesShortenAPathOnTheManifold) {
   for (std::size_t k = 1; k < states.size(); ++k) EXPECT_TRUE(valid(states[k - 1], states[k])) << "segment " << k;
   EXPECT_LT(largest_base_motion(*problem.scene.model, states), 1e-6);
   EXPECT_FALSE(zpm::shortcut_zpm_path(path, connector, valid, rng, [] { return true; }));  // stopped: untouched
+}
+
+// Optimising a planned path as a whole: shorter, the same ends, every segment
+// valid, and on the ZPM by the base's integration (the optimiser's midpoint
+// rule holds the base to first order only; the rebuild holds it exactly).
+TEST(ZpmPathOptimization, ShortensAPlannedPathKeepingItValidAndOnTheManifold) {
+  StarProblem problem;
+  ASSERT_EQ(problem.solveUntil(1), ob::PlannerStatus::EXACT_SOLUTION);
+  zpm::ZpmPath path = problem.firstPath();
+  const Eigen::VectorXd start = path.vertices.front(), goal = path.vertices.back();
+  const zpm::MotionCheck& valid = problem.valid;
+  zpm::ConnectorSettings connector_settings;
+  connector_settings.guesses = 4;
+  zpm::ZpmConnector connector(problem.scene.model, connector_settings);
+  const zpm::ClearanceFunction clearance = [&](const Eigen::VectorXd& shape) {
+    return problem.scene.world->clearance(shape, problem.query);
+  };
+  zpm::PathOptimizationSettings settings;
+  settings.iterations = 40;
+
+  // Stopped at once: untouched.
+  zpm::ZpmPath untouched = path;
+  EXPECT_FALSE(zpm::optimize_zpm_path(untouched, problem.scene.model, connector, valid, clearance,
+                                      settings, [] { return true; }).replaced);
+  EXPECT_EQ(untouched.dense(), path.dense());
+
+  const double before = path.arc_length();
+  const zpm::PathOptimization outcome = zpm::optimize_zpm_path(path, problem.scene.model, connector, valid,
+                                                               clearance, settings, [] { return false; });
+  ASSERT_TRUE(outcome.replaced) << "arc " << before << ", optimised " << outcome.optimised_arc;
+  EXPECT_GT(outcome.iterations, 0);
+  EXPECT_LT(outcome.optimised_arc, before);
+  EXPECT_LT(path.arc_length(), before - 1e-9);
+  EXPECT_DOUBLE_EQ(outcome.arc, path.arc_length());
+  EXPECT_EQ(path.vertices.front(), start);
+  EXPECT_EQ(path.vertices.back(), goal);
+  ASSERT_EQ(path.arcs.size() + 1, path.vertices.size());
+  const std::vector<Eigen::VectorXd> states = path.dense();
+  for (std::size_t k = 1; k < states.size(); ++k) EXPECT_TRUE(valid(states[k - 1], states[k])) << "segment " << k;
+  EXPECT_LT(largest_base_motion(*problem.scene.model, states), 1e-6);
+
+  settings.rebuild_stride = 0;
+  EXPECT_THROW(zpm::optimize_zpm_path(path, problem.scene.model, connector, valid, clearance, settings,
+                                      [] { return false; }),
+               std::invalid_argument);
 }
 
 TEST(ZPMRRTstar, RewiringKeepsEveryCostTheArcFromItsRoot) {

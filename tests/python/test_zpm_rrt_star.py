@@ -53,6 +53,8 @@ def test_other_planners_have_no_cost_history(scene1):
     ({"rewire_factor": 0.0}, "rewire_factor"),
     ({"rewire_attempts": -1}, "rewire_attempts"),
     ({"rewire_attempts": 2.5}, "rewire_attempts"),
+    ({"optimization_iterations": -1}, "optimization_iterations"),
+    ({"optimization_iterations": 10001}, "optimization_iterations"),
 ])
 def test_bad_parameters_are_named(scene1, params, name):
     with pytest.raises(ValueError, match=name):

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "zpm/planning/ompl_space.hpp"
+#include "zpm/planning/zpm_path_optimization.hpp"
 #include "zpm/planning/zpm_smoothing.hpp"
 
 namespace zpm {
@@ -27,6 +28,8 @@ ZPMRRTstar::ZPMRRTstar(const ob::SpaceInformationPtr& si, std::shared_ptr<const 
                        kRewireFactorRange.suggestion());
   declareParam<int>("rewire_attempts", this, &ZPMRRTstar::setRewireAttempts, &ZPMRRTstar::getRewireAttempts,
                     kRewireAttemptsRange.suggestion());
+  declareParam<int>("optimization_iterations", this, &ZPMRRTstar::setOptimizationIterations,
+                    &ZPMRRTstar::getOptimizationIterations, kOptimizationIterationsRange.suggestion());
   addPlannerProgressProperty("best cost REAL", [this] { return std::to_string(published_cost_); });
   addPlannerProgressProperty("joins INTEGER", [this] { return std::to_string(joins_.size()); });
   addPlannerProgressProperty("rewirings INTEGER", [this] { return std::to_string(rewires_); });
@@ -47,6 +50,8 @@ const std::map<std::string, std::string>& ZPMRRTstar::parameterDescriptions() {
     all["rewire_factor"] = "scales the RRT* radius above its asymptotic bound (as OMPL's RRTstar)";
     all["rewire_attempts"] = "exact connections a new vertex tries for a cheaper parent, and again to rewire "
                              "its neighbours";
+    all["optimization_iterations"] = "SQP iterations that optimise each cheaper path as a whole before it is "
+                                     "published, made exact again after (0: none)";
     return all;
   }();
   return descriptions;
@@ -193,6 +198,21 @@ void ZPMRRTstar::publishIfBetter() {
   connection_path_ = best->path;
   ZpmPath path = solutionPath();
   smooth_zpm_path(path, *connector_, motion_valid_, rng_, smoothing_passes_, stop_);
+  if (path.arc_length() >= published_cost_ - 1e-9) return;
+  // Published before it is optimised: an optimisation takes a fraction of a second.
+  published_path_ = path;
+  publish();
+  if (optimization_iterations_ == 0 || opt_->isSatisfied(ob::Cost(published_cost_))) return;
+  PathOptimizationSettings settings;
+  settings.iterations = optimization_iterations_;
+  ob::State* state = si_->allocState();
+  const auto& checker = *si_->getStateValidityChecker();
+  const ClearanceFunction clearance = [&](const Eigen::VectorXd& shape) {
+    as_vector(state, model_->n_joints()) = shape;
+    return checker.clearance(state);
+  };
+  optimize_zpm_path(path, model_, *connector_, motion_valid_, clearance, settings, stop_);
+  si_->freeState(state);
   if (path.arc_length() >= published_cost_ - 1e-9) return;
   published_path_ = std::move(path);
   publish();

@@ -30,8 +30,10 @@ namespace zpm {
    where even the chord, a lower bound on any curve, cannot pay. Until the
    first join the trees grow as ZPM-RRT's, which find one sooner. Every join
    of the trees is kept; whenever the cheapest path through one falls, it is
-   smoothed (smoothing_passes) and published if shorter than the last, until
-   the termination condition or the objective's cost threshold; with each
+   smoothed (smoothing_passes) and published if shorter than the last, then
+   optimised as a whole (optimize_zpm_path, optimization_iterations) and
+   published again if that shortened it, until the termination condition or
+   the objective's cost threshold; with each
    vertex added after the first join, one shortcut between two states of the
    published path drawn at random (shortcut_zpm_path) is tried, and the path
    republished if it is kept, as OMPL's AnytimePathShortening interleaves
@@ -57,6 +59,12 @@ class ZPMRRTstar : public ZPMRRT {
     rewire_attempts_ = static_cast<int>(checked(kRewireAttemptsRange, "rewire_attempts", attempts));
   }
   int getRewireAttempts() const { return rewire_attempts_; }
+  /** SQP iterations that optimise each cheaper path as a whole before it is published (0: none). */
+  void setOptimizationIterations(int iterations) {
+    optimization_iterations_ =
+        static_cast<int>(checked(kOptimizationIterationsRange, "optimization_iterations", iterations));
+  }
+  int getOptimizationIterations() const { return optimization_iterations_; }
 
   /** Arc (rad) of the best path published so far; infinite before the first. */
   double getBestCost() const { return published_cost_; }
@@ -72,6 +80,7 @@ class ZPMRRTstar : public ZPMRRT {
 
   static constexpr ParameterRange kRewireFactorRange{0.1, 0.1, 10.0};
   static constexpr ParameterRange kRewireAttemptsRange{0, 1, 20};
+  static constexpr ParameterRange kOptimizationIterationsRange{0, 10, 10000};
 
  protected:
   bool vertexAdded(Motion* vertex, bool in_main_tree, const ompl::base::PlannerTerminationCondition& ptc) override;
@@ -96,7 +105,8 @@ class ZPMRRTstar : public ZPMRRT {
   void rewire(Motion* vertex, const std::vector<Motion*>& near, const ompl::base::PlannerTerminationCondition& ptc);
   /// child's edge becomes connection's curve from parent, its subtree's costs shift by the change.
   void reparent(Motion* child, Motion* parent, const RowMatrix& connection, double cost);
-  /// Publishes the cheapest join's path, smoothed, if it beats the best so far.
+  /// Publishes the cheapest join's path, smoothed, if it beats the best so far; then optimised
+  /// (optimize_zpm_path), again if that shortened it.
   void publishIfBetter();
   /// Tries one shortcut between two states of the published path (shortcut_zpm_path), published if kept.
   void shortenPublished();
@@ -107,6 +117,7 @@ class ZPMRRTstar : public ZPMRRT {
 
   double rewire_factor_{1.1};
   int rewire_attempts_{2};
+  int optimization_iterations_{40};
   std::vector<Join> joins_;
   std::size_t rewires_{0};
   double best_cost_;       ///< of the cheapest join, through the trees
