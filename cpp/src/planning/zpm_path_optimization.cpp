@@ -206,12 +206,6 @@ class Optimiser {
   bool analysed_ = false;
 };
 
-double arc_of(const States& x) {
-  double arc = 0.0;
-  for (std::size_t k = 0; k + 1 < x.size(); ++k) arc += (x[k + 1] - x[k]).norm();
-  return arc;
-}
-
 }  // namespace
 
 PathOptimization optimize_zpm_path(ZpmPath& path, std::shared_ptr<const PerturbationMap> model,
@@ -225,7 +219,7 @@ PathOptimization optimize_zpm_path(ZpmPath& path, std::shared_ptr<const Perturba
   if (x.size() < 3) return outcome;
   Optimiser optimiser(*model, motion_valid, clearance, settings);
   outcome.iterations = optimiser.run(x, stop);
-  outcome.optimised_arc = arc_of(x);
+  outcome.optimised_arc = polyline_length(x, 0, x.size() - 1);
   if (outcome.iterations == 0 || (stop && stop())) return outcome;
 
   // Exact again: steering towards every rebuild_stride-th state, then one connection to the end.
@@ -244,8 +238,9 @@ PathOptimization optimize_zpm_path(ZpmPath& path, std::shared_ptr<const Perturba
     if (result.stop == SteeringStop::kInvalid || result.stop == SteeringStop::kInterrupted) return outcome;
   }
   const double so_far = polyline_length(x.front(), steered, current);
+  // A longer curve is refused before its refinement; the rebuilt path is measured below.
   const ZpmConnection connection = connector.connect(current, x.back(), motion_valid, stop, outcome.arc - so_far);
-  if (!connection.connected() || so_far + connection.arc_length >= outcome.arc - 1e-9) return outcome;
+  if (!connection.connected()) return outcome;
 
   ZpmPath rebuilt;
   rebuilt.vertices = {x.front()};

@@ -18,6 +18,12 @@ double polyline_length(const Eigen::VectorXd& from, const std::vector<Eigen::Vec
   return length + (to - *previous).norm();
 }
 
+double polyline_length(const std::vector<Eigen::VectorXd>& states, std::size_t first, std::size_t last) {
+  double length = 0.0;
+  for (std::size_t k = first; k < last; ++k) length += (states[k + 1] - states[k]).norm();
+  return length;
+}
+
 namespace {
 
 class Smoother {
@@ -114,8 +120,7 @@ bool shortcut_zpm_path(ZpmPath& path, ZpmConnector& connector, const MotionCheck
     j = rng.uniformInt(0, last);
   }
   if (i > j) std::swap(i, j);
-  double stretch = 0.0;
-  for (int k = i; k < j; ++k) stretch += (states[k + 1] - states[k]).norm();
+  const double stretch = polyline_length(states, i, j);
   const ZpmConnection connection = connector.connect(states[i], states[j], motion_valid, stop, stretch);
   if (!connection.connected()) return false;
   std::vector<Eigen::VectorXd> curve = interior_states(connection.path);  // the ends are states i and j themselves

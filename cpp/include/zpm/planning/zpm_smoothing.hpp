@@ -38,6 +38,8 @@ struct ZpmPath {
 /// Joint-space length (rad) of the polyline from, arc..., to.
 double polyline_length(const Eigen::VectorXd& from, const std::vector<Eigen::VectorXd>& arc,
                        const Eigen::VectorXd& to);
+/// Joint-space length (rad) of the polyline through states[first], ..., states[last].
+double polyline_length(const std::vector<Eigen::VectorXd>& states, std::size_t first, std::size_t last);
 
 /// passes rounds of recursive shortcutting; returns how many shortcuts were kept.
 /// Once stop() returns true no further shortcut is tried (and one under way is
