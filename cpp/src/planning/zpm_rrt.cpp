@@ -123,6 +123,7 @@ void ZPMRRT::clear() {
   if (goal_trees_) goal_trees_->clear();
   last_goal_motion_ = nullptr;
   joined_main_ = joined_goal_ = nullptr;
+  fresh_.clear();
   zpm_state_count_ = 0;
   smoothing_reduction_ = 0.0;
   connection_path_.resize(0, 0);
@@ -149,16 +150,16 @@ bool ZPMRRT::motionValid(const Eigen::VectorXd& from, const Eigen::VectorXd& to)
   return si_->checkMotion(scratch_from_, scratch_to_);
 }
 
-ZPMRRT::Motion* ZPMRRT::nearestFresh(const Motion* sample, std::size_t goal,
-                                     const ob::PlannerTerminationCondition& ptc) {
-  std::vector<Motion*> near;
-  for (std::size_t k = 8; !ptc; k *= 2) {
-    nn_->nearestK(const_cast<Motion*>(sample), k, near);
-    for (Motion* motion : near)
-      if (!motion->exhausted[goal]) return motion;
-    if (near.size() < k) return nullptr;  // every vertex tried
-  }
+ZPMRRT::Motion* ZPMRRT::nearestFresh(std::size_t goal) {
+  auto& queue = fresh_[goal];
+  for (; !queue.empty(); queue.pop())
+    if (!queue.top().motion->exhausted[goal]) return queue.top().motion;
   return nullptr;
+}
+
+void ZPMRRT::queueFresh(Motion* motion) {
+  const Eigen::VectorXd shape = as_vector(motion->state, model_->n_joints());
+  for (std::size_t i = 0; i < fresh_.size(); ++i) fresh_[i].push({(shape - goals_[i]).norm(), motion});
 }
 
 ZPMRRT::Motion* ZPMRRT::addVertex(Tree& tree, Motion* parent, std::vector<Eigen::VectorXd>& arc,
@@ -173,6 +174,7 @@ ZPMRRT::Motion* ZPMRRT::addVertex(Tree& tree, Motion* parent, std::vector<Eigen:
   motion->arc = std::move(arc);
   arc.clear();
   tree.add(motion);
+  if (motion->root_goal < 0) queueFresh(motion);
   return motion;
 }
 
@@ -423,6 +425,11 @@ void ZPMRRT::prepareSearch() {
   joined_main_ = joined_goal_ = hop_vertex_ = nullptr;
   goal_reached_ = -1;
   join_attempts_ = 0;
+  // From the whole main tree: it may hold vertices of earlier solves, and the goal states may have changed.
+  fresh_.assign(goals_.size(), {});
+  std::vector<Motion*> vertices;
+  nn_->list(vertices);
+  for (Motion* vertex : vertices) queueFresh(vertex);
   if (!map_scratch_) map_scratch_ = model_->make_scratch();
   if (!distance_estimate_) distance_estimate_ = std::make_unique<ZpmDistanceEstimate>(*model_);
   chord_rows_.resize(model_->n_selected(), n);
@@ -454,7 +461,7 @@ bool ZPMRRT::growUntilJoined(const ob::GoalStates& goal, const std::vector<Motio
     } else {
       sampler_->sampleUniform(sample_motion.state);
     }
-    Motion* parent = towards < 0 ? nn_->nearest(&sample_motion) : nearestFresh(&sample_motion, towards, ptc);
+    Motion* parent = towards < 0 ? nn_->nearest(&sample_motion) : nearestFresh(towards);
     if (parent == nullptr) continue;
     if (towards >= 0) parent->exhausted[towards] = true;
     const Eigen::VectorXd sample = as_vector(sample_motion.state, n);

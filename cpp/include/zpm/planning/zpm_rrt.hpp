@@ -12,6 +12,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <queue>
 #include <string>
 #include <vector>
 
@@ -198,10 +199,10 @@ class ZPMRRT : public ompl::base::Planner {
   /// in_main_tree, else of a goal-state tree) to the nearest vertices of the
   /// other trees; on success hands the pair and the connection to joined().
   bool joinTrees(Motion* motion, bool in_main_tree, const ompl::base::PlannerTerminationCondition& ptc);
-  /// The nearest vertex to goal state `goal` (held in sample) not yet exhausted
-  /// for it; null if none is, or if ptc fires first (the search widens by
-  /// doubling k, and a wide one over a large tree takes milliseconds).
-  Motion* nearestFresh(const Motion* sample, std::size_t goal, const ompl::base::PlannerTerminationCondition& ptc);
+  /// The main-tree vertex nearest to goal state `goal` not yet exhausted for it; null if none is.
+  Motion* nearestFresh(std::size_t goal);
+  /// Queues a main-tree vertex in fresh_, by its distance to every goal state.
+  void queueFresh(Motion* motion);
   /// Hop mode: the goal state within alpha of shape whose valid hop moves the base least, or -1.
   int hopWithLeastDisplacement(const Eigen::VectorXd& shape) const;
   bool motionValid(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const;
@@ -234,6 +235,16 @@ class ZPMRRT : public ompl::base::Planner {
   Motion* joined_goal_{nullptr};
   Motion* hop_vertex_{nullptr};  ///< hop mode: the vertex that hops to goals_[goal_reached_]
   std::vector<Eigen::VectorXd> goals_;  ///< the goal states of this solve
+  struct Queued {
+    double distance;
+    Motion* motion;
+    bool operator<(const Queued& other) const { return distance > other.distance; }  // nearest on top
+  };
+  /// fresh_[i]: the main tree's vertices by distance to goal state i, each
+  /// dropped once it surfaces exhausted. Goal-biased extensions exhaust the
+  /// nearest vertices one by one, so a k-nearest query that skips them grows
+  /// with their count and took half of a hard plan's time (tuning notes).
+  std::vector<std::priority_queue<Queued>> fresh_;
   int goal_reached_{-1};         ///< the goal state the solution reaches
   double smoothing_reduction_{0.0};
   double vertex_spacing_{0.5};
