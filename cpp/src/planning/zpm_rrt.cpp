@@ -233,6 +233,10 @@ constexpr std::size_t kConnectionsPerVertex = 2;
 // Bridges are for trees that do not meet; amid obstacles, where trees meet,
 // they mostly collide, so they wait until joins are this rare.
 constexpr std::size_t kBridgeExtensionsPerJoin = 200;
+
+// A bridge's chord lies mostly across the ZPM, and one shorter than this
+// (rad) does not start the planner's connector solve (tuning notes).
+constexpr double kShortestBridge = 0.1;
 }  // namespace
 
 bool ZPMRRT::joinTrees(Motion* motion, bool in_main_tree, const ob::PlannerTerminationCondition& ptc) {
@@ -299,6 +303,7 @@ ZPMRRT::Motion* ZPMRRT::bridgeTowards(Motion* from, const Eigen::VectorXd& targe
   const double gap = chordGap(here, target);
   // The part of the chord a join could cross: a gap of at most connect_gap.
   const double fraction = gap > connect_gap_ ? connect_gap_ / gap : 1.0;
+  if (fraction * (target - here).norm() < kShortestBridge) return nullptr;
   as_vector(scratch_to_, n) = here + fraction * (target - here);
   if (!si_->isValid(scratch_to_)) return nullptr;
   ZpmConnection connection =

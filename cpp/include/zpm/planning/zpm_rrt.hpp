@@ -193,7 +193,7 @@ class ZPMRRT : public ompl::base::Planner {
                      SteeringStop* stop = nullptr);
   /// Exact mode: the vertex a goal-state tree gains by an exact connection
   /// from `from` towards target (see bridge_radius), or nullptr if the
-  /// connection fails or its end is invalid.
+  /// connection fails, its end is invalid, or its chord is too short to try.
   Motion* bridgeTowards(Motion* from, const Eigen::VectorXd& target, const ompl::base::PlannerTerminationCondition& ptc);
   /// Exact mode: tries exact connections from motion (of the main tree if
   /// in_main_tree, else of a goal-state tree) to the nearest vertices of the
