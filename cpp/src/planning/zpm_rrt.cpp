@@ -158,7 +158,7 @@ ZPMRRT::Motion* ZPMRRT::nearestFresh(std::size_t goal) {
 }
 
 void ZPMRRT::queueFresh(Motion* motion) {
-  const Eigen::VectorXd shape = as_vector(motion->state, model_->n_joints());
+  const auto shape = as_vector(motion->state, model_->n_joints());
   for (std::size_t i = 0; i < fresh_.size(); ++i) fresh_[i].push({(shape - goals_[i]).norm(), motion});
 }
 
