@@ -430,7 +430,7 @@ void ZPMRRT::prepareSearch() {
   joined_main_ = joined_goal_ = hop_vertex_ = nullptr;
   goal_reached_ = -1;
   join_attempts_ = 0;
-  // From the whole main tree: it may hold vertices of earlier solves, and the goal states may have changed.
+  // From the whole main tree: it may hold vertices of earlier solves.
   fresh_.assign(goals_.size(), {});
   std::vector<Motion*> vertices;
   nn_->list(vertices);

@@ -241,9 +241,8 @@ class ZPMRRT : public ompl::base::Planner {
     bool operator<(const Queued& other) const { return distance > other.distance; }  // nearest on top
   };
   /// fresh_[i]: the main tree's vertices by distance to goal state i, each
-  /// dropped once it surfaces exhausted. Goal-biased extensions exhaust the
-  /// nearest vertices one by one, so a k-nearest query that skips them grows
-  /// with their count and took half of a hard plan's time (tuning notes).
+  /// dropped once it surfaces exhausted, so that skipping the exhausted ones
+  /// costs nothing per query however many there are (tuning notes).
   std::vector<std::priority_queue<Queued>> fresh_;
   int goal_reached_{-1};         ///< the goal state the solution reaches
   double smoothing_reduction_{0.0};
