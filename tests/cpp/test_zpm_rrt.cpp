@@ -1,5 +1,5 @@
 // ZPM-RRT as an OMPL planner: parameters, a solved emplacement, the path's
-// properties, planner data, and clear().
+// properties, planner data, clear(), and a second solve for other goal states.
 #include <gtest/gtest.h>
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/goals/GoalStates.h>
@@ -13,6 +13,7 @@
 #include "zpm/planning/ompl_space.hpp"
 #include "zpm/planning/planning.hpp"
 #include "zpm/planning/zpm_rrt.hpp"
+#include "zpm/planning/zpm_rrt_star.hpp"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -195,4 +196,57 @@ TEST(ZPMRRT, RefusesAGoalThatIsNotAStateSet) {
   Problem problem;
   problem.setup.setGoalState(ob::ScopedState<>(problem.setup.getStateSpace()));
   EXPECT_EQ(problem.setup.solve(1.0), ob::PlannerStatus::INVALID_GOAL);
+}
+
+namespace {
+
+// Solves for three start shapes, then, without clear(), for twelve others:
+// the second path must end on one of those, on the ZPM. The goal states are
+// indexed in the trees, so a planner that kept them would end the second
+// path on a first one (or index past them). Rows chosen for quick plans.
+void expectReplansForNewGoalStates(const std::shared_ptr<zpm::ZPMRRT>& planner, Problem& problem) {
+  problem.setup.setPlanner(planner);
+  planner->setLocalSeed(8);
+  const int n = problem.scene.model->chain().n_joints();
+  const zpm::RowMatrix first = problem.scene.starts.middleRows(21, 3), others = problem.scene.starts.middleRows(9, 12);
+
+  const ob::ProblemDefinitionPtr pdef = problem.setup.getProblemDefinition();
+  const auto solve = [&] {
+    pdef->clearSolutionPaths();
+    // A bound, not a speed test (the sanitized build is slow).
+    return problem.setup.solve(ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(300.0),
+                                                                 ob::exactSolnPlannerTerminationCondition(pdef)));
+  };
+  const auto ends_on = [&](const og::PathGeometric& path, const zpm::RowMatrix& shapes) {
+    bool found = false;
+    for (Eigen::Index r = 0; r < shapes.rows(); ++r)
+      found |= zpm::as_vector(path.getState(path.getStateCount() - 1), n) == shapes.row(r).transpose();
+    return found;
+  };
+  zpm::define_problem(*pdef, problem.scene.goal, first);
+  ASSERT_EQ(solve(), ob::PlannerStatus::EXACT_SOLUTION);
+  ASSERT_TRUE(ends_on(problem.setup.getSolutionPath(), first));
+
+  zpm::define_problem(*pdef, problem.scene.goal, others);
+  ASSERT_EQ(solve(), ob::PlannerStatus::EXACT_SOLUTION);
+  const og::PathGeometric& path = problem.setup.getSolutionPath();
+  EXPECT_TRUE(ends_on(path, others));
+  EXPECT_TRUE(path.check());
+  zpm::RowMatrix rows(path.getStateCount(), n);
+  for (std::size_t k = 0; k < path.getStateCount(); ++k) rows.row(k) = zpm::as_vector(path.getState(k), n);
+  const zpm::RowMatrix poses = zpm::as_rows(zpm::integrate_base(*problem.scene.model, rows, zpm::Pose2::Zero(), 1e-3));
+  EXPECT_LT(poses.cwiseAbs().maxCoeff(), 1e-6);
+}
+
+}  // namespace
+
+TEST(ZPMRRT, ReplansWhenTheGoalStatesChangeBetweenSolves) {
+  Problem problem;
+  expectReplansForNewGoalStates(problem.planner, problem);
+}
+
+TEST(ZPMRRTstar, ReplansWhenTheGoalStatesChangeBetweenSolves) {
+  Problem problem;
+  expectReplansForNewGoalStates(
+      std::make_shared<zpm::ZPMRRTstar>(problem.setup.getSpaceInformation(), problem.scene.model), problem);
 }

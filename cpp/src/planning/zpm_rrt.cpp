@@ -337,8 +337,13 @@ ob::PlannerStatus ZPMRRT::startSearch(const ob::GoalStates*& goal, std::vector<M
     return ob::PlannerStatus::INVALID_GOAL;
   }
   const int n = model_->n_joints();
-  goals_.clear();
-  for (std::size_t i = 0; i < goal->getStateCount(); ++i) goals_.emplace_back(as_vector(goal->getState(i), n));
+  std::vector<Eigen::VectorXd> goals;
+  for (std::size_t i = 0; i < goal->getStateCount(); ++i) goals.emplace_back(as_vector(goal->getState(i), n));
+  const bool changed = goals.size() != goals_.size() ||
+                       !std::equal(goals.begin(), goals.end(), goals_.begin(),
+                                   [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return a == b; });
+  goals_ = std::move(goals);
+  if (changed) goalStatesChanged();
   if (const ob::PlannerStatus refused = addRoots(*goal, new_roots); refused != ob::PlannerStatus::UNKNOWN)
     return refused;
   prepareSearch();
@@ -361,6 +366,16 @@ ob::PlannerStatus ZPMRRT::solve(const ob::PlannerTerminationCondition& ptc) {
   smoothing_reduction_ = unsmoothed - path.arc_length();
   publishPath(path, goals_[goal_reached_]);
   return ob::PlannerStatus::EXACT_SOLUTION;
+}
+
+void ZPMRRT::goalStatesChanged() {
+  if (goal_trees_) {
+    freeTree(*goal_trees_, si_);
+    goal_trees_->clear();
+  }
+  std::vector<Motion*> vertices;
+  if (nn_) nn_->list(vertices);
+  for (Motion* vertex : vertices) vertex->exhausted.assign(goals_.size(), false);
 }
 
 bool ZPMRRT::isolatedInExactMode(const ob::State* state, const char* role) const {

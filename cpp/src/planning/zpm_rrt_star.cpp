@@ -59,11 +59,20 @@ const std::map<std::string, std::string>& ZPMRRTstar::parameterDescriptions() {
 
 void ZPMRRTstar::clear() {
   ZPMRRT::clear();
-  joins_.clear();
+  forgetJoins();
   rewires_ = 0;
+  cost_history_.clear();
+}
+
+void ZPMRRTstar::goalStatesChanged() {
+  ZPMRRT::goalStatesChanged();
+  forgetJoins();
+}
+
+void ZPMRRTstar::forgetJoins() {
+  joins_.clear();
   best_cost_ = published_cost_ = std::numeric_limits<double>::infinity();
   published_path_ = {};
-  cost_history_.clear();
 }
 
 double ZPMRRTstar::radius(std::size_t vertices) const {

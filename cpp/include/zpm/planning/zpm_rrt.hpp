@@ -152,6 +152,10 @@ class ZPMRRT : public ompl::base::Planner {
   ompl::base::PlannerStatus startSearch(const ompl::base::GoalStates*& goal, std::vector<Motion*>& new_roots);
   /// The main tree's new roots and (exact mode) the goal-state trees.
   ompl::base::PlannerStatus addRoots(const ompl::base::GoalStates& goal, std::vector<Motion*>& new_roots);
+  /// The goal states differ from the last solve's (goals_ holds the new ones):
+  /// the goal-state trees and the main tree's exhausted marks, which refer to
+  /// the old ones by index, start again; the main tree is kept.
+  virtual void goalStatesChanged();
   /// Whether state is an isolated point of the ZPM in exact mode (then skipped, and logged as a `role` state).
   bool isolatedInExactMode(const ompl::base::State* state, const char* role) const;
   /// The sampler, steering and connector for this solve, and the join state reset.

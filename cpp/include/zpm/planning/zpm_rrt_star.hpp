@@ -84,6 +84,8 @@ class ZPMRRTstar : public ZPMRRT {
 
  protected:
   bool vertexAdded(Motion* vertex, bool in_main_tree, const ompl::base::PlannerTerminationCondition& ptc) override;
+  /// Also forgets the joins and the best path: they end on the old goal states.
+  void goalStatesChanged() override;
   bool worthJoining(const Motion* main, const Motion* goal_side, double estimate) const override;
   void joined(Motion* main, Motion* goal_side, ZpmConnection&& connection) override;
 
@@ -97,6 +99,8 @@ class ZPMRRTstar : public ZPMRRT {
     double cost() const { return main->cost + arc_length + goal_side->cost; }
   };
 
+  /// No join, no best path.
+  void forgetJoins();
   /// The vertices of vertex's tree within the RRT* radius whose chords stay within connect_gap.
   std::vector<Motion*> neighbourhood(Motion* vertex, bool in_main_tree);
   /// Tries the neighbours cheapest first by cost plus estimate; keeps the first cheaper parent connected.
