@@ -143,6 +143,7 @@ if(ZPM_BUILD_TESTS)
     tests/cpp/test_base_integration.cpp
     tests/cpp/test_brackets.cpp
     tests/cpp/test_collision_world.cpp
+    tests/cpp/test_kd_tree.cpp
     tests/cpp/test_zpm_rrt.cpp
     tests/cpp/test_zpm_rrt_star.cpp
     tests/cpp/test_zpm_connector.cpp

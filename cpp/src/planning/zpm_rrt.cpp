@@ -1,6 +1,7 @@
 #include "zpm/planning/zpm_rrt.hpp"
 
 #include <ompl/base/goals/GoalStates.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/tools/config/SelfConfig.h>
 
@@ -10,6 +11,7 @@
 #include <stdexcept>
 
 #include "zpm/manifold/zpm_singularity.hpp"
+#include "zpm/planning/kd_tree.hpp"
 #include "zpm/planning/ompl_space.hpp"
 #include "zpm/planning/zpm_smoothing.hpp"
 
@@ -88,7 +90,15 @@ void ZPMRRT::setup() {
   Planner::setup();
   if (static_cast<int>(si_->getStateDimension()) != model_->n_joints())
     throw ompl::Exception(getName(), "the state space dimension differs from the model's joint count");
+  // In joint angles (a real vector space) a k-d tree finds the same nearest vertices as OMPL's default GNAT,
+  // whose queries took half of a long plan's time (tuning notes).
+  const bool euclidean = dynamic_cast<const ob::RealVectorStateSpace*>(si_->getStateSpace().get()) != nullptr;
   for (std::shared_ptr<Tree>* tree : {&nn_, &goal_trees_}) {
+    if (!*tree && euclidean)
+      *tree = std::make_shared<NearestNeighborsKdTree<Motion*>>(
+          model_->n_joints(), [](Motion* const& m) -> const double* {
+            return m->state->as<ob::RealVectorStateSpace::StateType>()->values;
+          });
     if (!*tree) tree->reset(ompl::tools::SelfConfig::getDefaultNearestNeighbors<Motion*>(this));
     (*tree)->setDistanceFunction([this](const Motion* a, const Motion* b) { return distanceFunction(a, b); });
   }
