@@ -96,8 +96,8 @@ void ZPMRRT::setup() {
   for (std::shared_ptr<Tree>* tree : {&nn_, &goal_trees_}) {
     if (!*tree && euclidean)
       *tree = std::make_shared<NearestNeighborsKdTree<Motion*>>(
-          model_->n_joints(), [](Motion* const& m) -> const double* {
-            return m->state->as<ob::RealVectorStateSpace::StateType>()->values;
+          model_->n_joints(), [n = model_->n_joints()](Motion* const& m) -> const double* {
+            return as_vector(m->state, n).data();
           });
     if (!*tree) tree->reset(ompl::tools::SelfConfig::getDefaultNearestNeighbors<Motion*>(this));
     (*tree)->setDistanceFunction([this](const Motion* a, const Motion* b) { return distanceFunction(a, b); });
@@ -349,9 +349,7 @@ ob::PlannerStatus ZPMRRT::startSearch(const ob::GoalStates*& goal, std::vector<M
   const int n = model_->n_joints();
   std::vector<Eigen::VectorXd> goals;
   for (std::size_t i = 0; i < goal->getStateCount(); ++i) goals.emplace_back(as_vector(goal->getState(i), n));
-  const bool changed = goals.size() != goals_.size() ||
-                       !std::equal(goals.begin(), goals.end(), goals_.begin(),
-                                   [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return a == b; });
+  const bool changed = goals != goals_;
   goals_ = std::move(goals);
   if (changed) goalStatesChanged();
   if (const ob::PlannerStatus refused = addRoots(*goal, new_roots); refused != ob::PlannerStatus::UNKNOWN)

@@ -51,10 +51,7 @@ class NearestNeighborsKdTree : public ompl::NearestNeighbors<T> {
   }
 
   void add(const T& data) override {
-    const double* x = coordinates_(data);
-    buffer_.items.push_back(data);
-    buffer_.points.insert(buffer_.points.end(), x, x + dimension_);
-    buffer_.removed.push_back(false);
+    push(buffer_, data, coordinates_(data));
     ++size_;
     if (buffer_.items.size() >= kBuffer) mergeBuffer();
   }
@@ -150,6 +147,12 @@ class NearestNeighborsKdTree : public ompl::NearestNeighbors<T> {
   };
   static bool nearer(const std::pair<double, T>& a, const std::pair<double, T>& b) { return a.first < b.first; }
 
+  void push(Level& level, const T& element, const double* x) const {
+    level.items.push_back(element);
+    level.points.insert(level.points.end(), x, x + dimension_);
+    level.removed.push_back(false);
+  }
+
   bool removeFrom(Level& level, const T& data) {
     for (std::size_t i = 0; i < level.items.size(); ++i)
       if (!level.removed[i] && level.items[i] == data) {
@@ -203,11 +206,7 @@ class NearestNeighborsKdTree : public ompl::NearestNeighbors<T> {
     Level merged;
     const auto take = [&](Level& level) {
       for (std::size_t k = 0; k < level.items.size(); ++k)
-        if (!level.removed[k]) {
-          merged.items.push_back(level.items[k]);
-          merged.points.insert(merged.points.end(), level.points.begin() + k * dimension_,
-                               level.points.begin() + (k + 1) * dimension_);
-        }
+        if (!level.removed[k]) push(merged, level.items[k], &level.points[k * dimension_]);
       level = Level{};
     };
     take(buffer_);
@@ -228,12 +227,7 @@ class NearestNeighborsKdTree : public ompl::NearestNeighbors<T> {
     buildNode(elements, order, 0, count, level);
     level.items.reserve(count);
     level.points.reserve(count * dimension_);
-    for (std::size_t k : order) {
-      level.items.push_back(elements.items[k]);
-      level.points.insert(level.points.end(), elements.points.begin() + k * dimension_,
-                          elements.points.begin() + (k + 1) * dimension_);
-    }
-    level.removed.assign(count, false);
+    for (std::size_t k : order) push(level, elements.items[k], &elements.points[k * dimension_]);
     return level;
   }
 
