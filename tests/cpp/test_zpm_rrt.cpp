@@ -3,11 +3,17 @@
 #include <gtest/gtest.h>
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/goals/GoalStates.h>
+#include <ompl/datastructures/NearestNeighborsLinear.h>
 #include <ompl/geometric/SimpleSetup.h>
+
+#include <cmath>
 
 #include "helpers.hpp"
 #include "zpm/manifold/zpm_singularity.hpp"
 #include "zpm/manifold/base_integration.hpp"
+#include "zpm/manifold/brackets.hpp"
+#include "zpm/manifold/zpm_steering.hpp"
+#include "zpm/planar/collision_world.hpp"
 #include "zpm/planar/perturbation_model.hpp"
 #include "zpm/planar/scenario.hpp"
 #include "zpm/planning/ompl_space.hpp"
@@ -174,11 +180,106 @@ TEST(ZPMRRT, SolvesEmplacementOnTheManifold) {
 // bridges: without them no plan in 30 s (26,000 vertices, Release build on
 // this machine), with them one in 0.7 s (1,716 vertices), and its bridges
 // are on the ZPM like every other edge.
-TEST(ZPMRRT, BridgesTreesThatMeetOnlyAcrossGaps) {
+namespace {
+
+// Exposes the choice of the vertex a goal-state tree grows from.
+class ExtensionChoice : public zpm::ZPMRRT {
+ public:
+  using ZPMRRT::ZPMRRT;
+
+  // Index, in shapes, of the vertex cheapestToReach picks to grow towards target.
+  std::size_t pick(const std::vector<Eigen::VectorXd>& shapes, const Eigen::VectorXd& target) {
+    if (!distance_estimate_) distance_estimate_ = std::make_unique<zpm::ZpmDistanceEstimate>(*model_);
+    const int n = model_->n_joints();
+    ompl::NearestNeighborsLinear<Motion*> tree;
+    tree.setDistanceFunction([n](const Motion* a, const Motion* b) {
+      return (zpm::as_vector(a->state, n) - zpm::as_vector(b->state, n)).norm();
+    });
+    std::vector<Motion*> vertices;
+    for (const Eigen::VectorXd& shape : shapes) {
+      vertices.push_back(new Motion(si_));
+      zpm::as_vector(vertices.back()->state, n) = shape;
+      tree.add(vertices.back());
+    }
+    Motion goal(si_);
+    zpm::as_vector(goal.state, n) = target;
+    const Motion* chosen = cheapestToReach(tree, &goal);
+    si_->freeState(goal.state);
+    std::size_t index = shapes.size();
+    for (std::size_t i = 0; i < vertices.size(); ++i) {
+      if (vertices[i] == chosen) index = i;
+      si_->freeState(vertices[i]->state);
+      delete vertices[i];
+    }
+    return index;
+  }
+};
+
+// Where steering from `from` towards target stops: how far from target.
+double steered_short_of(const std::shared_ptr<const zpm::PerturbationMap>& model, Eigen::VectorXd from,
+                        const Eigen::VectorXd& target) {
+  zpm::ZpmSteering steering(model, zpm::SteeringSettings{});
+  steering.extend(
+      from, target, 1e-9, [](const Eigen::VectorXd&, const Eigen::VectorXd&) { return true; },
+      [](const Eigen::VectorXd&) { return true; });
+  return (target - from).norm();
+}
+
+}  // namespace
+
+// A goal-state tree grows from the vertex the estimate prices cheapest, not
+// from the nearest by chord: here the nearest lies straight across the ZPM
+// from the target, where steering cannot close the gap, and one four times
+// as far by chord lies along it. Steering from each checks the choice.
+TEST(ZPMRRT, GoalTreesGrowFromTheVertexTheEstimatePricesCheapest) {
+  Problem problem;
+  const auto planner = std::make_shared<ExtensionChoice>(problem.setup.getSpaceInformation(), problem.scene.model);
+  const Eigen::VectorXd target = problem.scene.goal;
+  const Eigen::MatrixXd rows = zpm::testing::selected_rows(*problem.scene.model, target);
+  zpm::ZpmDistanceEstimate estimate(*problem.scene.model);
+  estimate.at(target);
+  const Eigen::VectorXd across = target + 0.05 * rows.row(0).transpose().normalized();
+  const Eigen::VectorXd along = target + 0.2 * estimate.basis().col(0);
+  EXPECT_EQ(planner->pick({across, along}, target), 1u);
+  EXPECT_GT(steered_short_of(problem.scene.model, across, target), 0.04);
+  EXPECT_LT(steered_short_of(problem.scene.model, along, target), 0.01);
+}
+
+// With a one-dimensional ZPM the first brackets reach no direction across it,
+// and the estimate of every vertex off the target's ZPM line is infinite: the
+// tree grows from the nearest by chord, unless a vertex lies along the line.
+TEST(ZPMRRT, GoalTreesGrowFromTheNearestWhereTheBracketsReachNothing) {
+  const zpm::Chain chain(5, 2, 0.2);
+  const auto model = std::make_shared<zpm::MetricModel>(zpm::viscous_model(chain, 2.0, zpm::kAllComponents));
+  zpm::RowMatrix limits(4, 2);
+  limits.col(0).setConstant(-3.0);
+  limits.col(1).setConstant(3.0);
+  const auto world = std::make_shared<zpm::CollisionWorld>(chain, zpm::RowMatrix(0, 3), 0.01, limits,
+                                                           zpm::Pose2::Zero());
+  ExtensionChoice planner(zpm::make_space_information(world, 0), model);
+  const Eigen::VectorXd target = (Eigen::VectorXd(4) << 0.3, -0.4, 0.5, 0.2).finished();
+  const Eigen::MatrixXd rows = zpm::testing::selected_rows(*model, target);
+  zpm::ZpmDistanceEstimate estimate(*model);
+  estimate.at(target);
+  ASSERT_EQ(estimate.basis().cols(), 1);
+  const Eigen::VectorXd near = target + 0.05 * rows.row(0).transpose().normalized();
+  const Eigen::VectorXd far = target + 0.1 * rows.row(1).transpose().normalized();
+  const Eigen::VectorXd on_line = target + 0.3 * estimate.basis().col(0);
+  EXPECT_FALSE(std::isfinite(estimate.of(near - target).total()));
+  EXPECT_FALSE(std::isfinite(estimate.of(far - target).total()));
+  EXPECT_EQ(planner.pick({far, near}, target), 1u);
+  EXPECT_EQ(planner.pick({far, near, on_line}, target), 2u);
+}
+
+// From this U-shape the trees long meet only across gaps: without bridges the
+// release build joined them after 8.8 s (33 000 vertices), with them after
+// 1.2 s, so the 3 s plan without them fails unless the machine is about 3x
+// faster than this one (and a sanitized build is slower).
+TEST(ZPMRRT, BridgesJoinTreesThatMeetOnlyAcrossGaps) {
   const zpm::Scenario scene = zpm::load_emplacement(ZPM_DATA_DIR "/emplacement.json", 0);
   zpm::PlanRequest request = zpm::testing::scene_request(scene);
-  request.starts = scene.starts.row(1);
-  request.seed = 11;
+  request.starts = scene.starts.row(0);
+  request.seed = 0;
   request.params = {{"connection", "exact"}, {"bridge_radius", "0"}};
   request.time_limit = 3.0;
   EXPECT_FALSE(zpm::plan_once(request).solved);

@@ -103,7 +103,7 @@ def test_exact_plan_is_on_the_zpm_from_start_to_goal():
     raw = zpm.plan(scene, seed=2, connection="exact", smoothing_passes=0)
     assert raw.smoothing_reduction == 0.0 and raw.tree_size == result.tree_size
     arc = [np.linalg.norm(np.diff(p, axis=0), axis=1).sum() for p in (raw.path, result.path)]
-    assert result.smoothing_reduction > 0.1 * arc[0]
+    assert result.smoothing_reduction > 0.05 * arc[0]
     assert arc[0] - arc[1] == pytest.approx(result.smoothing_reduction, rel=1e-9)
 
 

@@ -244,6 +244,11 @@ constexpr std::size_t kConnectionsPerVertex = 2;
 // they mostly collide, so they wait until joins are this rare.
 constexpr std::size_t kBridgeExtensionsPerJoin = 200;
 
+// A goal-state tree grows from whichever of the vertices this many nearest
+// by chord the estimate prices cheapest: the chord's nearest often lies
+// across the ZPM from the target, where steering stalls (tuning notes).
+constexpr std::size_t kExtensionCandidates = 32;
+
 // A bridge's chord lies mostly across the ZPM, and one shorter than this
 // (rad) does not start the planner's connector solve (tuning notes).
 constexpr double kShortestBridge = 0.1;
@@ -507,7 +512,7 @@ bool ZPMRRT::growGoalTreesTowards(const ob::State* target_state, std::size_t ext
   // RRT-Connect's second half: the goal-state trees grow towards the main tree's newest vertex.
   Motion target_motion(si_);
   si_->copyState(target_motion.state, target_state);
-  Motion* from = goal_trees_->nearest(&target_motion);
+  Motion* from = cheapestToReach(*goal_trees_, &target_motion);
   const Eigen::VectorXd target = as_vector(target_motion.state, model_->n_joints());
   si_->freeState(target_motion.state);
   bool solved = false;
@@ -522,6 +527,22 @@ bool ZPMRRT::growGoalTreesTowards(const ob::State* target_state, std::size_t ext
   Motion* bridged = bridgeTowards(end, target, ptc);
   if (bridged != nullptr && !join(bridged) && !ptc) extendTree(*goal_trees_, bridged, target, -1, join, ptc);
   return solved;
+}
+
+ZPMRRT::Motion* ZPMRRT::cheapestToReach(Tree& tree, Motion* target) {
+  std::vector<Motion*> near;
+  tree.nearestK(target, kExtensionCandidates, near);
+  if (near.empty()) return nullptr;
+  const int n = model_->n_joints();
+  const auto to = as_vector(target->state, n);
+  distance_estimate_->at(to);
+  // The nearest by chord where the first brackets reach none (every estimate infinite).
+  Motion* cheapest = near.front();
+  double least = std::numeric_limits<double>::infinity();
+  for (Motion* m : near)
+    if (const double estimate = distance_estimate_->of(as_vector(m->state, n) - to).total(); estimate < least)
+      least = estimate, cheapest = m;
+  return cheapest;
 }
 
 ZpmPath ZPMRRT::solutionPath() {

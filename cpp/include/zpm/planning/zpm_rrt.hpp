@@ -199,6 +199,9 @@ class ZPMRRT : public ompl::base::Planner {
   /// from `from` towards target (see bridge_radius), or nullptr if the
   /// connection fails, its end is invalid, or its chord is too short to try.
   Motion* bridgeTowards(Motion* from, const Eigen::VectorXd& target, const ompl::base::PlannerTerminationCondition& ptc);
+  /// Exact mode: of the vertices of tree nearest target by chord, the one
+  /// the sub-Riemannian estimate prices cheapest to reach it; null if tree is empty.
+  Motion* cheapestToReach(Tree& tree, Motion* target);
   /// Exact mode: tries exact connections from motion (of the main tree if
   /// in_main_tree, else of a goal-state tree) to the nearest vertices of the
   /// other trees; on success hands the pair and the connection to joined().
