@@ -176,10 +176,6 @@ TEST(ZPMRRT, SolvesEmplacementOnTheManifold) {
   EXPECT_EQ(empty.numVertices(), 0u);
 }
 
-// From U-shape 1 of the obstacle-free layout (seed 11) exact mode needs its
-// bridges: without them no plan in 30 s (26,000 vertices, Release build on
-// this machine), with them one in 0.7 s (1,716 vertices), and its bridges
-// are on the ZPM like every other edge.
 namespace {
 
 // Exposes the choice of the vertex a goal-state tree grows from.
@@ -271,10 +267,11 @@ TEST(ZPMRRT, GoalTreesGrowFromTheNearestWhereTheBracketsReachNothing) {
   EXPECT_EQ(planner.pick({far, near, on_line}, target), 2u);
 }
 
-// From this U-shape the trees long meet only across gaps: without bridges the
-// release build joined them after 8.8 s (33 000 vertices), with them after
-// 1.2 s, so the 3 s plan without them fails unless the machine is about 3x
-// faster than this one (and a sanitized build is slower).
+// From U-shape 0 of the obstacle-free layout (seed 0) the trees long meet
+// only across gaps: without bridges the release build joined them after
+// 8.8 s (33 000 vertices), with them after 1.2 s, so the 3 s plan without
+// them fails unless the machine is about 3x faster than this one (a
+// sanitized build is slower); its bridges are on the ZPM like every other edge.
 TEST(ZPMRRT, BridgesJoinTreesThatMeetOnlyAcrossGaps) {
   const zpm::Scenario scene = zpm::load_emplacement(ZPM_DATA_DIR "/emplacement.json", 0);
   zpm::PlanRequest request = zpm::testing::scene_request(scene);
