@@ -80,3 +80,34 @@ TEST(ZpmDistanceEstimate, AtANewShapeTakesItsBracketsAndAtTheSameShapeKeepsThem)
   estimate.at(a);
   EXPECT_EQ(estimate.of(gap).total(), fresh_a.of(gap).total());
 }
+
+TEST(ZpmDistanceEstimate, LowerBoundStaysBelowTheEstimateAndIsTheEstimateForHorizontalGaps) {
+  const auto model = viscous_model(Chain(13, 6, 1.0 / 13), 10.0, kAllComponents);
+  const int n = model.n_joints();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> shape(-1.2, 1.2), direction(-1.0, 1.0), radius(0.01, 0.4);
+  ZpmDistanceEstimate estimate(model);
+  double least_vertical_share = 1.0;  // of the bound in the estimate, for gaps across the ZPM
+  for (int vertex = 0; vertex < 4; ++vertex) {
+    Eigen::VectorXd a(n);
+    for (int j = 0; j < n; ++j) a(j) = shape(rng);
+    estimate.at(a);
+    const Eigen::MatrixXd& basis = estimate.basis();
+    for (int k = 0; k < 30; ++k) {
+      Eigen::VectorXd d(n);
+      for (int j = 0; j < n; ++j) d(j) = direction(rng);
+      const Eigen::VectorXd gap = radius(rng) * d.normalized();
+      const Eigen::VectorXd horizontal = basis * (basis.transpose() * gap), vertical = gap - horizontal;
+      for (const Eigen::VectorXd& g : {gap, vertical}) {
+        const double bound = estimate.lower_bound(g), total = estimate.of(g).total();
+        EXPECT_LE(bound, total * (1.0 + 1e-12)) << "vertex " << vertex << ", gap " << k;
+        EXPECT_GE(bound, estimate.of(g).horizontal * (1.0 - 1e-12));
+      }
+      least_vertical_share =
+          std::min(least_vertical_share, estimate.lower_bound(vertical) / estimate.of(vertical).total());
+      EXPECT_NEAR(estimate.lower_bound(horizontal), estimate.of(horizontal).total(), 1e-12);
+    }
+  }
+  // Across the ZPM the bound is no mere zero: it prices part of every loop.
+  EXPECT_GT(least_vertical_share, 0.0);
+}

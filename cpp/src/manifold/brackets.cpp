@@ -1,7 +1,9 @@
 #include "zpm/manifold/brackets.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -98,7 +100,15 @@ void ZpmDistanceEstimate::at(const Eigen::Ref<const Eigen::VectorXd>& q) {
   Brackets at = brackets_at(*map_, q, rank_tolerance_, *scratch_);
   basis_ = std::move(at.geometry.basis);
   brackets_ = std::move(at.geometry.vertical);
-  if (brackets_.cols() > 0) vertical_.compute(brackets_);  // a ZPM of one dimension has no brackets
+  largest_bracket_ = 0.0;
+  if (brackets_.cols() > 0) {  // a ZPM of one dimension has no brackets
+    vertical_.compute(brackets_);
+    // F F^T is n x n where F has up to k (k - 1) / 2 columns.
+    largest_bracket_ = std::sqrt(std::max(
+        0.0, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(brackets_ * brackets_.transpose(), Eigen::EigenvaluesOnly)
+                 .eigenvalues()
+                 .maxCoeff()));
+  }
   shape_ = q;
 }
 
@@ -130,6 +140,17 @@ ZpmDistance ZpmDistanceEstimate::of(const Eigen::Ref<const Eigen::VectorXd>& gap
                  ? std::sqrt(2.0 * M_PI * Eigen::JacobiSVD<Eigen::MatrixXd>(areas).singularValues().sum())
                  : std::numeric_limits<double>::infinity();
   return out;
+}
+
+double ZpmDistanceEstimate::lower_bound(const Eigen::Ref<const Eigen::VectorXd>& gap) const {
+  const Eigen::VectorXd along = basis_.transpose() * gap;
+  const double vertical = (gap - basis_ * along).norm();
+  if (vertical <= kNegligibleGap || largest_bracket_ <= 0.0) return along.norm();
+  // A skew matrix's singular values come in pairs, so ||A||_* >= sqrt(2) ||A||_F
+  // = 2 |area|; and |area| >= |F area| / sigma_max(F), F area within
+  // kReachedTolerance of the vertical part where that part is reached.
+  const double least_area = 2.0 * (1.0 - kReachedTolerance) * vertical / largest_bracket_;
+  return along.norm() + std::sqrt(2.0 * M_PI * least_area);
 }
 
 }  // namespace zpm

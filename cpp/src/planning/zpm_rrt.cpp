@@ -530,18 +530,20 @@ bool ZPMRRT::growGoalTreesTowards(const ob::State* target_state, std::size_t ext
 }
 
 ZPMRRT::Motion* ZPMRRT::cheapestToReach(Tree& tree, Motion* target) {
-  std::vector<Motion*> near;
-  tree.nearestK(target, kExtensionCandidates, near);
-  if (near.empty()) return nullptr;
+  tree.nearestK(target, kExtensionCandidates, candidates_);
+  if (candidates_.empty()) return nullptr;
   const int n = model_->n_joints();
   const auto to = as_vector(target->state, n);
   distance_estimate_->at(to);
   // The nearest by chord where the first brackets reach none (every estimate infinite).
-  Motion* cheapest = near.front();
+  Motion* cheapest = candidates_.front();
   double least = std::numeric_limits<double>::infinity();
-  for (Motion* m : near)
-    if (const double estimate = distance_estimate_->of(as_vector(m->state, n) - to).total(); estimate < least)
+  for (Motion* m : candidates_) {
+    candidate_gap_ = as_vector(m->state, n) - to;
+    if (distance_estimate_->lower_bound(candidate_gap_) >= least) continue;
+    if (const double estimate = distance_estimate_->of(candidate_gap_).total(); estimate < least)
       least = estimate, cheapest = m;
+  }
   return cheapest;
 }
 

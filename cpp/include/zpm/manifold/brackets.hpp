@@ -61,6 +61,11 @@ class ZpmDistanceEstimate {
   void at(const Eigen::Ref<const Eigen::VectorXd>& q);
   /// The estimate for the displacement gap = b - a with a, b near the shape of at().
   ZpmDistance of(const Eigen::Ref<const Eigen::VectorXd>& gap) const;
+  /// A bound below of(gap).total() at a fraction of its cost (no solve, no
+  /// SVD): the horizontal part plus the loop of the least nuclear norm any
+  /// skew A with F A = vertical can have, 2 |vertical| / sigma_max(F). What a
+  /// search for the cheapest of many gaps skips by.
+  double lower_bound(const Eigen::Ref<const Eigen::VectorXd>& gap) const;
   /// The area matrix of the loop that estimate prices (k x k, skew, on the
   /// basis): sum_{i<j} areas_ij F_ij is the vertical part of gap. False, and
   /// areas untouched, when that part is negligible or the first brackets do
@@ -79,6 +84,7 @@ class ZpmDistanceEstimate {
   Eigen::VectorXd shape_;     ///< of the last at()
   Eigen::MatrixXd basis_;     ///< N at the shape
   Eigen::MatrixXd brackets_;  ///< F at the shape
+  double largest_bracket_ = 0.0;  ///< sigma_max(F)
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> vertical_;  ///< of F
 };
 

@@ -236,6 +236,9 @@ class ZPMRRT : public ompl::base::Planner {
   Eigen::VectorXd chord_mid_;
   /// Exact mode: ranks the pairs joinTrees tries, by the sub-Riemannian estimate from the new vertex's brackets.
   std::unique_ptr<ZpmDistanceEstimate> distance_estimate_;
+  /// cheapestToReach's scratch: the goal-state trees' vertices it prices, and one's gap to the target.
+  std::vector<Motion*> candidates_;
+  Eigen::VectorXd candidate_gap_;
   /// Exact mode: the connection found, from joined_main_ (main tree) to joined_goal_ (a goal-state tree).
   RowMatrix connection_path_;
   Motion* joined_main_{nullptr};
