@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <random>
 
@@ -81,6 +82,23 @@ TEST_P(ZeroPerturbationStepTest, IsTheFixedPointOfTheMeanRowsProjection) {
     EXPECT_LT((d - plain_fixed_point(*model, c, u, length)).norm(), 1e-10 * d.norm()) << "trial " << trial;
   }
   EXPECT_GE(solved, 36);
+}
+
+TEST(ZeroPerturbationStep, SolvesToTheResidualTestLastSetAndRefusesAnotherThanPositive) {
+  const auto model = swimmer();
+  ZeroPerturbationStep step(model, 30, 1e-6, kDefaultRankTolerance);
+  const Eigen::VectorXd c = Eigen::VectorXd::LinSpaced(model->n_joints(), -1.0, 1.2);
+  const Eigen::VectorXd u = 0.3 * Eigen::VectorXd::LinSpaced(model->n_joints(), 1.0, -0.4).normalized();
+  Eigen::VectorXd d(model->n_joints());
+  for (const double tolerance : {1e-6, 1e-12}) {
+    step.set_residual_tolerance(tolerance);
+    EXPECT_EQ(step.residual_tolerance(), tolerance);
+    ASSERT_TRUE(step.solve(c, u, 0.0, d));
+    EXPECT_LE((mean_rows(*model, c, d) * d).norm(), tolerance * d.norm());
+  }
+  for (const double bad : {0.0, -1e-12, std::nan(""), std::numeric_limits<double>::infinity()})
+    EXPECT_THROW(step.set_residual_tolerance(bad), std::invalid_argument) << bad;
+  EXPECT_EQ(step.residual_tolerance(), 1e-12);
 }
 
 INSTANTIATE_TEST_SUITE_P(SteeringAndShooting, ZeroPerturbationStepTest, ::testing::Values(0.1, 0.0));

@@ -26,7 +26,7 @@ ZeroPerturbationStep::ZeroPerturbationStep(std::shared_ptr<const PerturbationMap
       scratch_(model_->make_scratch()),
       projector_(model_->n_joints(), rank_tolerance) {
   if (max_iterations < 0) throw std::invalid_argument("max_iterations must be >= 0");
-  if (!(residual_tolerance > 0.0)) throw std::invalid_argument("residual_tolerance must be positive");
+  set_residual_tolerance(residual_tolerance);
   const int n = model_->n_joints();
   rows_.resize(model_->n_selected(), n);
   rows_second_.resize(model_->n_selected(), n);
@@ -39,6 +39,12 @@ ZeroPerturbationStep::ZeroPerturbationStep(std::shared_ptr<const PerturbationMap
   previous_residual_.resize(n);
   residual_changes_.resize(n, kAndersonMemory);
   image_changes_.resize(n, kAndersonMemory);
+}
+
+void ZeroPerturbationStep::set_residual_tolerance(double residual_tolerance) {
+  if (!(residual_tolerance > 0.0) || !std::isfinite(residual_tolerance))
+    throw std::invalid_argument("residual_tolerance must be positive and finite");
+  residual_tolerance_ = residual_tolerance;
 }
 
 bool ZeroPerturbationStep::project(const Eigen::Ref<const Eigen::VectorXd>& shape,

@@ -26,6 +26,12 @@ constexpr double kSlowProgress = 0.9;
 // initial guess (or the planner's next pair).
 constexpr int kStallWindow = 6;
 constexpr double kStallRatio = 0.9, kStallError = 3e-2;
+// While the endpoint error is e, the steps are solved to a residual of
+// kResidualPerError * e (at most kLoosestResidual, at least the settings'
+// step_residual): what they then leave in the endpoint is far below e, and
+// the fixed-point iterations that a tight residual costs are saved until e
+// is small. A curve accepted as connected is shot again at step_residual.
+constexpr double kResidualPerError = 1e-5, kLoosestResidual = 1e-5;
 const double kPi = std::acos(-1.0);
 }  // namespace
 
@@ -146,6 +152,7 @@ bool ZpmConnector::shoot(const Eigen::VectorXd& a, const Eigen::VectorXd& c, boo
 double ZpmConnector::solve(const Eigen::VectorXd& a, const Eigen::VectorXd& b, int& iterations, bool& step_failed,
                            const std::function<bool()>& stop, const MotionCheck* motion_valid, bool* collided) {
   const int last = steps_;
+  zero_step_.set_residual_tolerance(settings_.step_residual);
   if (!shoot(a, coefficients_, true)) {
     step_failed = true;
     return std::numeric_limits<double>::infinity();
@@ -158,7 +165,27 @@ double ZpmConnector::solve(const Eigen::VectorXd& a, const Eigen::VectorXd& b, i
   double error = residual_.norm();
   double mu = -1.0;
   bool checked_error = settings_.check_error <= 0.0;
-  for (int it = 0; it < settings_.max_iterations && error > settings_.tolerance; ++it) {
+  double loosest = std::max(kLoosestResidual, settings_.step_residual);
+  const auto residual_for = [&](double e) { return std::clamp(kResidualPerError * e, settings_.step_residual, loosest); };
+  bool tight = true;  // states_ shot at step_residual
+  // The current curve shot again at step_residual; false if a step failed.
+  const auto shoot_tight = [&] {
+    zero_step_.set_residual_tolerance(settings_.step_residual);
+    tight = true;
+    if (!shoot(a, coefficients_, false, true)) {
+      error = std::numeric_limits<double>::infinity();
+      return false;
+    }
+    std::swap(states_, shot_states_);
+    std::swap(rows_, shot_rows_);
+    residual_ = b - states_.col(last);
+    error = residual_.norm();
+    return true;
+  };
+  const auto converged_tight = [&] {
+    return error <= settings_.tolerance && (tight || (shoot_tight() && error <= settings_.tolerance));
+  };
+  for (int it = 0; it < settings_.max_iterations && !converged_tight(); ++it) {
     if (stop && stop()) break;
     errors_(it) = error;
     if (it >= 2 * kStallWindow && error > kStallError && error > kStallRatio * errors_(it - kStallWindow)) break;
@@ -181,6 +208,7 @@ double ZpmConnector::solve(const Eigen::VectorXd& a, const Eigen::VectorXd& b, i
     multiplier_ = ldlt_.solve(residual_);
     step_coefficients_.noalias() = jacobian_.transpose() * multiplier_;
     trial_ = coefficients_ + step_coefficients_;
+    zero_step_.set_residual_tolerance(residual_for(error));
     const bool shot = shoot(a, trial_, false, true);
     const double trial_error = shot ? (b - shot_states_.col(last)).norm() : std::numeric_limits<double>::infinity();
     if (trial_error < error) {
@@ -194,6 +222,7 @@ double ZpmConnector::solve(const Eigen::VectorXd& a, const Eigen::VectorXd& b, i
       std::swap(states_, shot_states_);
       std::swap(rows_, shot_rows_);
       coefficients_.swap(trial_);
+      tight = zero_step_.residual_tolerance() <= settings_.step_residual;
       residual_ = b - states_.col(last);
       const bool slow = trial_error > kSlowProgress * error;
       error = trial_error;
@@ -202,7 +231,12 @@ double ZpmConnector::solve(const Eigen::VectorXd& a, const Eigen::VectorXd& b, i
       if (!slow) continue;
     } else if (exact_jacobian) {
       mu *= kDampingUp;
-      if (mu > kMaxDamping * scale) break;  // stalled: no step along the gradient helps
+      if (mu <= kMaxDamping * scale) continue;
+      if (loosest <= settings_.step_residual) break;  // stalled: no step along the gradient helps
+      // Or the loose steps' rounding hides the little progress left: go on with tight ones.
+      loosest = settings_.step_residual;
+      mu = kInitialDamping * scale;
+      if (!shoot_tight()) break;
       continue;
     }
     // The updated Jacobian failed or slowed down: recompute it at the current curve.
@@ -210,6 +244,8 @@ double ZpmConnector::solve(const Eigen::VectorXd& a, const Eigen::VectorXd& b, i
     std::swap(jacobian_, shot_jacobian_);
     exact_jacobian = true;
   }
+  converged_tight();
+  zero_step_.set_residual_tolerance(settings_.step_residual);  // for shoot() called on its own
   return error;
 }
 

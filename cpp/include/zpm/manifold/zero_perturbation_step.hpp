@@ -55,6 +55,11 @@ class ZeroPerturbationStep {
   /// The mean rows (r x n) of the last step solve() accepted.
   const Eigen::MatrixXd& last_mean_rows() const { return rows_; }
 
+  /// The residual test of the steps solved from now on (positive and finite,
+  /// else std::invalid_argument naming residual_tolerance).
+  void set_residual_tolerance(double residual_tolerance);
+  double residual_tolerance() const { return residual_tolerance_; }
+
  private:
   /// Anderson mixing over this many past iterates: longer memories gain
   /// almost nothing more (docs/performance/tuning.md).

@@ -21,7 +21,11 @@
 /// finite-difference Jacobian. It differs from
 /// the exact derivative of the discrete map by O(step^2) relative, which
 /// turns the last iterations' quadratic convergence linear with a small rate;
-/// the end itself is always evaluated exactly.
+/// the end itself is always evaluated exactly. While the endpoint error e is
+/// large, the trial curves' steps are solved to a residual of 1e-3 e (at
+/// most 1e-5) rather than step_residual, which leaves far less than e in the
+/// end and saves fixed-point iterations; a curve that reaches tolerance is
+/// shot again at step_residual and must still be within it.
 ///
 /// Drift: each step drifts O(|d|^5), so the drift per radian of arc falls as
 /// max |d|^4 (about 1e-9 body lengths per rad at 0.05 rad on the 13-link
@@ -80,7 +84,7 @@ struct ConnectorSettings {
   double tolerance = 1e-10;           ///< rad; endpoint error at which a solve has converged
   double max_arc = 20.0;              ///< rad; longer curves are refused (they swing the arms wide)
   int step_iterations = 30;           ///< fixed-point iterations allowed per step
-  double step_residual = 1e-12;       ///< |S_mean d| / |d| at which a step is accepted
+  double step_residual = 1e-12;       ///< |S_mean d| / |d| at which a step of a returned curve is accepted
   double rank_tolerance = kDefaultRankTolerance;
   int check_iteration = 8;            ///< the coarse curve is checked for validity at this iteration (0: never)
   double check_error = 3e-2;          ///< rad; and when its endpoint error first falls below this (0: never)
