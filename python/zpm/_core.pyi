@@ -548,7 +548,7 @@ class ConnectorSettings:
     @property
     def step_residual(self) -> float:
         """
-        Relative residual ``|S_mean d| / |d|`` at which a step is accepted.
+        Relative residual ``|S_mean d| / |d|`` at which a step of a returned curve is accepted (trial curves far from b are solved more loosely).
         """
     @step_residual.setter
     def step_residual(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:

@@ -163,7 +163,8 @@ void bind_planning(py::module_& m) {
   setting("step_iterations", &ConnectorSettings::step_iterations, ConnectorSettings::kStepIterations,
           "Fixed-point iterations allowed per zero-perturbation step.");
   setting("step_residual", &ConnectorSettings::step_residual, ConnectorSettings::kStepResidual,
-          "Relative residual ``|S_mean d| / |d|`` at which a step is accepted.");
+          "Relative residual ``|S_mean d| / |d|`` at which a step of a returned curve is accepted "
+          "(trial curves far from b are solved more loosely).");
   setting("rank_tolerance", &ConnectorSettings::rank_tolerance, ConnectorSettings::kRankTolerance,
           "Relative singular-value tolerance of P's rank.");
   setting("check_iteration", &ConnectorSettings::check_iteration, ConnectorSettings::kCheckIteration,

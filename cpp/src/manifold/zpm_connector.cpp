@@ -166,7 +166,9 @@ double ZpmConnector::solve(const Eigen::VectorXd& a, const Eigen::VectorXd& b, i
   double mu = -1.0;
   bool checked_error = settings_.check_error <= 0.0;
   double loosest = std::max(kLoosestResidual, settings_.step_residual);
-  const auto residual_for = [&](double e) { return std::clamp(kResidualPerError * e, settings_.step_residual, loosest); };
+  const auto residual_for = [&](double e) {
+    return std::clamp(kResidualPerError * e, settings_.step_residual, loosest);
+  };
   bool tight = true;  // states_ shot at step_residual
   // The current curve shot again at step_residual; false if a step failed.
   const auto shoot_tight = [&] {

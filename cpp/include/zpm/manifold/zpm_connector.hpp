@@ -22,7 +22,7 @@
 /// the exact derivative of the discrete map by O(step^2) relative, which
 /// turns the last iterations' quadratic convergence linear with a small rate;
 /// the end itself is always evaluated exactly. While the endpoint error e is
-/// large, the trial curves' steps are solved to a residual of 1e-3 e (at
+/// large, the trial curves' steps are solved to a residual of 1e-5 e (at
 /// most 1e-5) rather than step_residual, which leaves far less than e in the
 /// end and saves fixed-point iterations; a curve that reaches tolerance is
 /// shot again at step_residual and must still be within it.
