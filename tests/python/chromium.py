@@ -8,7 +8,9 @@ from __future__ import annotations
 import base64
 import io
 import json
+import os
 import shutil
+import signal
 import subprocess
 import tempfile
 import time
@@ -31,7 +33,7 @@ class Chromium:
             [binary, "--headless", "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
              "--hide-scrollbars", "--no-first-run", f"--window-size={width},{height}", "--remote-debugging-port=0",
              f"--user-data-dir={self._profile.name}", "about:blank"],
-            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
         active = Path(self._profile.name) / "DevToolsActivePort"
         deadline = time.monotonic() + 60.0
         while not (active.exists() and len(active.read_text().split()) >= 2):
@@ -72,9 +74,27 @@ class Chromium:
 
     def close(self) -> None:
         self._socket.close()
-        self._process.terminate()
+        # The browser's helpers (renderer, GPU, crash handler) outlive it for a
+        # moment and still write into the profile: end its whole process group,
+        # and remove the profile once they have let go of it.
+        self._signal_group(signal.SIGTERM)
         self._process.wait(timeout=30)
-        self._profile.cleanup()
+        deadline = time.monotonic() + 10.0
+        while True:
+            try:
+                self._profile.cleanup()
+                return
+            except OSError:
+                if time.monotonic() > deadline:
+                    raise
+                self._signal_group(signal.SIGKILL)
+                time.sleep(0.1)
+
+    def _signal_group(self, number: int) -> None:
+        try:
+            os.killpg(self._process.pid, number)
+        except ProcessLookupError:  # every process of the group has exited
+            pass
 
     def __enter__(self) -> "Chromium":
         return self
