@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 
 #include "zpm/planar/perturbation_model.hpp"
 #include "zpm/planar/scenario.hpp"
@@ -21,6 +22,15 @@ inline Eigen::MatrixXd selected_rows(const PerturbationModel& model, const Eigen
   Eigen::MatrixXd rows(model.n_selected(), model.chain().n_joints());
   model.select_rows(evaluate(model, theta), rows);
   return rows;
+}
+
+// The mean of the selected rows at the two Gauss points of the step d from
+// current: the rows a zero-perturbation step d must be in the null space of.
+inline Eigen::MatrixXd mean_rows(const PerturbationModel& model, const Eigen::VectorXd& current,
+                                 const Eigen::VectorXd& d) {
+  const double offset = std::sqrt(3.0) / 6.0;
+  return 0.5 * (selected_rows(model, current + (0.5 - offset) * d) +
+                selected_rows(model, current + (0.5 + offset) * d));
 }
 
 // A planning request for scene: its model, world, goal and starts.

@@ -20,15 +20,8 @@
 namespace zpm {
 namespace {
 
-const double kGaussOffset = std::sqrt(3.0) / 6.0;
-
 std::shared_ptr<MetricModel> swimmer() {
   return std::make_shared<MetricModel>(viscous_model(Chain(13, 6, 1.0 / 13), 10.0, kAllComponents));
-}
-
-Eigen::MatrixXd mean_rows(const PerturbationModel& model, const Eigen::VectorXd& c, const Eigen::VectorXd& d) {
-  return 0.5 * (testing::selected_rows(model, c + (0.5 - kGaussOffset) * d) +
-                testing::selected_rows(model, c + (0.5 + kGaussOffset) * d));
 }
 
 Eigen::VectorXd svd_projection(const Eigen::MatrixXd& rows, const Eigen::VectorXd& u) {
@@ -43,7 +36,7 @@ Eigen::VectorXd plain_fixed_point(const PerturbationModel& model, const Eigen::V
   const auto scaled = [&](Eigen::VectorXd v) { return length > 0.0 ? Eigen::VectorXd(length / v.norm() * v) : v; };
   Eigen::VectorXd d = scaled(svd_projection(testing::selected_rows(model, c), u));
   for (int it = 0; it < 200; ++it) {
-    const Eigen::VectorXd next = scaled(svd_projection(mean_rows(model, c, d), u));
+    const Eigen::VectorXd next = scaled(svd_projection(testing::mean_rows(model, c, d), u));
     const double change = (next - d).norm();
     d = next;
     if (change < 1e-15) break;
@@ -70,7 +63,7 @@ TEST_P(ZeroPerturbationStepTest, IsTheFixedPointOfTheMeanRowsProjection) {
     u *= 0.3 / u.norm();
     if (!step.solve(c, u, length, d)) continue;
     ++solved;
-    const Eigen::MatrixXd rows = mean_rows(*model, c, d);
+    const Eigen::MatrixXd rows = testing::mean_rows(*model, c, d);
     EXPECT_LE((rows * d).norm(), settings.step_residual * d.norm()) << "trial " << trial;
     const Eigen::VectorXd projection = svd_projection(rows, u);
     if (length > 0.0) {
@@ -94,7 +87,7 @@ TEST(ZeroPerturbationStep, SolvesToTheResidualTestLastSetAndRefusesAnotherThanPo
     step.set_residual_tolerance(tolerance);
     EXPECT_EQ(step.residual_tolerance(), tolerance);
     ASSERT_TRUE(step.solve(c, u, 0.0, d));
-    EXPECT_LE((mean_rows(*model, c, d) * d).norm(), tolerance * d.norm());
+    EXPECT_LE((testing::mean_rows(*model, c, d) * d).norm(), tolerance * d.norm());
   }
   for (const double bad : {0.0, -1e-12, std::nan(""), std::numeric_limits<double>::infinity()})
     EXPECT_THROW(step.set_residual_tolerance(bad), std::invalid_argument) << bad;

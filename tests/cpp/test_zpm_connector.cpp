@@ -51,17 +51,13 @@ double largest_displacement(const zpm::PerturbationModel& model, const zpm::RowM
   return largest;
 }
 
-// Largest |S_mean d| / |d| over the steps d of a path, S_mean the mean of the
-// selected rows at the two Gauss points of the step: what a zero-perturbation
+// Largest |S_mean d| / |d| over the steps d of a path: what a zero-perturbation
 // step must leave below its residual tolerance (the connector's 1e-12).
 double largest_step_residual(const zpm::PerturbationModel& model, const zpm::RowMatrix& path) {
-  const double offset = std::sqrt(3.0) / 6.0;
   double largest = 0.0;
   for (Eigen::Index k = 0; k + 1 < path.rows(); ++k) {
     const Eigen::VectorXd from = path.row(k).transpose(), d = (path.row(k + 1) - path.row(k)).transpose();
-    const Eigen::MatrixXd mean = 0.5 * (zpm::testing::selected_rows(model, from + (0.5 - offset) * d) +
-                                        zpm::testing::selected_rows(model, from + (0.5 + offset) * d));
-    largest = std::max(largest, (mean * d).norm() / d.norm());
+    largest = std::max(largest, (zpm::testing::mean_rows(model, from, d) * d).norm() / d.norm());
   }
   return largest;
 }
