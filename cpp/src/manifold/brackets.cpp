@@ -26,6 +26,10 @@ constexpr double kReachedTolerance = 1e-6;
 // resolves (it lands within 1e-10 rad): no loop is needed for it.
 constexpr double kNegligibleGap = 1e-10;
 
+// The length of the shortest closed loop whose area matrix has this nuclear
+// norm: L^2 = 2 pi ||A||_*.
+double loop_length(double nuclear_norm) { return std::sqrt(2.0 * M_PI * nuclear_norm); }
+
 struct Brackets {
   BracketCurvature geometry;
   Eigen::MatrixXd s_pinv;  // S+, n x r
@@ -112,8 +116,15 @@ void ZpmDistanceEstimate::at(const Eigen::Ref<const Eigen::VectorXd>& q) {
   shape_ = q;
 }
 
+Eigen::VectorXd ZpmDistanceEstimate::across(const Eigen::Ref<const Eigen::VectorXd>& gap,
+                                            Eigen::VectorXd& along) const {
+  along.noalias() = basis_.transpose() * gap;
+  return gap - basis_ * along;
+}
+
 bool ZpmDistanceEstimate::loop_areas(const Eigen::Ref<const Eigen::VectorXd>& gap, Eigen::MatrixXd& areas) const {
-  const Eigen::VectorXd vertical = gap - basis_ * (basis_.transpose() * gap);
+  Eigen::VectorXd along;
+  const Eigen::VectorXd vertical = across(gap, along);
   return vertical.norm() > kNegligibleGap && areas_for(vertical, areas);
 }
 
@@ -130,27 +141,26 @@ bool ZpmDistanceEstimate::areas_for(const Eigen::VectorXd& vertical, Eigen::Matr
 
 ZpmDistance ZpmDistanceEstimate::of(const Eigen::Ref<const Eigen::VectorXd>& gap) const {
   ZpmDistance out;
-  const Eigen::VectorXd along = basis_.transpose() * gap;
-  const Eigen::VectorXd vertical = gap - basis_ * along;
+  Eigen::VectorXd along;
+  const Eigen::VectorXd vertical = across(gap, along);
   out.horizontal = along.norm();
   out.vertical = vertical.norm();
   if (out.vertical <= kNegligibleGap) return out;
   Eigen::MatrixXd areas;
-  out.loop = areas_for(vertical, areas)
-                 ? std::sqrt(2.0 * M_PI * Eigen::JacobiSVD<Eigen::MatrixXd>(areas).singularValues().sum())
-                 : std::numeric_limits<double>::infinity();
+  out.loop = areas_for(vertical, areas) ? loop_length(Eigen::JacobiSVD<Eigen::MatrixXd>(areas).singularValues().sum())
+                                        : std::numeric_limits<double>::infinity();
   return out;
 }
 
 double ZpmDistanceEstimate::lower_bound(const Eigen::Ref<const Eigen::VectorXd>& gap) const {
-  const Eigen::VectorXd along = basis_.transpose() * gap;
-  const double vertical = (gap - basis_ * along).norm();
+  Eigen::VectorXd along;
+  const double vertical = across(gap, along).norm();
   if (vertical <= kNegligibleGap || largest_bracket_ <= 0.0) return along.norm();
   // A skew matrix's singular values come in pairs, so ||A||_* >= sqrt(2) ||A||_F
   // = 2 |area|; and |area| >= |F area| / sigma_max(F), F area within
   // kReachedTolerance of the vertical part where that part is reached.
   const double least_area = 2.0 * (1.0 - kReachedTolerance) * vertical / largest_bracket_;
-  return along.norm() + std::sqrt(2.0 * M_PI * least_area);
+  return along.norm() + loop_length(least_area);
 }
 
 }  // namespace zpm

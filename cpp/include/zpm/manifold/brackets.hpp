@@ -75,6 +75,8 @@ class ZpmDistanceEstimate {
   const Eigen::MatrixXd& basis() const { return basis_; }
 
  private:
+  /// The part of gap across the ZPM at the shape; along, its coordinates on the basis.
+  Eigen::VectorXd across(const Eigen::Ref<const Eigen::VectorXd>& gap, Eigen::VectorXd& along) const;
   /// loop_areas for the vertical part itself, not negligible.
   bool areas_for(const Eigen::VectorXd& vertical, Eigen::MatrixXd& areas) const;
 
