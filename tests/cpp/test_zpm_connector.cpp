@@ -116,6 +116,29 @@ TEST(ZpmConnector, ConnectsRandomPairsOnTheManifold) {
   EXPECT_GE(connected, 18);  // >= 90%
 }
 
+// The coarse solve stops at 1e-6 rad, as a refined solve follows; a curve
+// whose steps are short enough already is solved on to the tolerance asked
+// for, whether that is below the coarse one or above it.
+TEST(ZpmConnector, SolvesCurvesThatNeedNoRefinementToTheTolerance) {
+  const auto model = swimmer(13);
+  for (const double tolerance : {1e-10, 1e-7, 1e-4}) {
+    zpm::ConnectorSettings settings;
+    settings.max_step = 1.0;  // every curve of these pairs (arcs of 2-6 rad in 32 steps) is fine enough
+    settings.tolerance = tolerance;
+    zpm::ZpmConnector connector(model, settings, 3);
+    int connected = 0;
+    for (const auto& [a, b] : random_pairs(model->chain().n_joints(), 10, 0.3, 11)) {
+      const zpm::ZpmConnection connection = connector.connect(a, b, {});
+      if (!connection.connected()) continue;
+      ++connected;
+      EXPECT_EQ(connection.path.rows(), settings.steps + 1) << "refined, so this tests nothing";
+      EXPECT_LE(connection.endpoint_error, tolerance);
+      EXPECT_LE((connection.path.bottomRows(1).transpose() - b).norm(), tolerance);
+    }
+    EXPECT_GE(connected, 9) << tolerance;
+  }
+}
+
 TEST(ZpmConnector, ConnectedCurvesAreValidUnderDenseSampling) {
   const zpm::Scenario scene = zpm::load_emplacement(ZPM_DATA_DIR "/emplacement.json", 1);
   zpm::CollisionWorld::Scratch query(*scene.world);

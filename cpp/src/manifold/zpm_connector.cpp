@@ -32,6 +32,10 @@ constexpr double kStallRatio = 0.9, kStallError = 3e-2;
 // the fixed-point iterations that a tight residual costs are saved until e
 // is small. A curve accepted as connected is shot again at step_residual.
 constexpr double kResidualPerError = 1e-5, kLoosestResidual = 1e-5;
+// The coarse curve is solved to this endpoint error (rad) only: refining it
+// moves its end by 1e-5 to 1e-1 rad (median 1e-3 on emplacement's
+// shortcuts), so the fine solve starts there whatever the coarse one reached.
+constexpr double kCoarseTolerance = 1e-6;
 const double kPi = std::acos(-1.0);
 }  // namespace
 
@@ -84,6 +88,7 @@ ZpmConnector::ZpmConnector(std::shared_ptr<const PerturbationMap> model, const C
   use_steps(s.steps);
   jacobian_.resize(n_, unknowns);
   shot_jacobian_.resize(n_, unknowns);
+  damping_ = kInitialDamping;
   projector_.resize(n_, n_);
   derivative_.resize(n_, n_);
   lhs_.resize(n_, n_);
@@ -149,18 +154,19 @@ bool ZpmConnector::shoot(const Eigen::VectorXd& a, const Eigen::VectorXd& c, boo
   return shot_states_.allFinite();
 }
 
-double ZpmConnector::solve(const Eigen::VectorXd& a, const Eigen::VectorXd& b, int& iterations, bool& step_failed,
-                           const std::function<bool()>& stop, const MotionCheck* motion_valid, bool* collided) {
+double ZpmConnector::solve(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double tolerance, bool reuse_jacobian,
+                           int& iterations, bool& step_failed, const std::function<bool()>& stop,
+                           const MotionCheck* motion_valid, bool* collided) {
   const int last = steps_;
   zero_step_.set_residual_tolerance(settings_.step_residual);
-  if (!shoot(a, coefficients_, true)) {
+  if (!shoot(a, coefficients_, !reuse_jacobian)) {
     step_failed = true;
     return std::numeric_limits<double>::infinity();
   }
   std::swap(states_, shot_states_);
   std::swap(rows_, shot_rows_);
-  std::swap(jacobian_, shot_jacobian_);
-  bool exact_jacobian = true;
+  if (!reuse_jacobian) std::swap(jacobian_, shot_jacobian_);
+  bool exact_jacobian = !reuse_jacobian;
   residual_ = b - states_.col(last);
   double error = residual_.norm();
   double mu = -1.0;
@@ -185,7 +191,7 @@ double ZpmConnector::solve(const Eigen::VectorXd& a, const Eigen::VectorXd& b, i
     return true;
   };
   const auto converged_tight = [&] {
-    return error <= settings_.tolerance && (tight || (shoot_tight() && error <= settings_.tolerance));
+    return error <= tolerance && (tight || (shoot_tight() && error <= tolerance));
   };
   for (int it = 0; it < settings_.max_iterations && !converged_tight(); ++it) {
     if (stop && stop()) break;
@@ -204,7 +210,8 @@ double ZpmConnector::solve(const Eigen::VectorXd& a, const Eigen::VectorXd& b, i
     // Minimum-norm step of the damped linearisation: dc = J^T (J J^T + mu I)^-1 r.
     normal_.noalias() = jacobian_ * jacobian_.transpose();
     const double scale = normal_.diagonal().mean();
-    if (mu < 0.0) mu = kInitialDamping * scale;
+    if (mu < 0.0) mu = (reuse_jacobian ? damping_ : kInitialDamping) * scale;
+    damping_ = mu / scale;
     normal_.diagonal().array() += mu;
     ldlt_.compute(normal_);
     multiplier_ = ldlt_.solve(residual_);
@@ -303,20 +310,23 @@ ZpmConnection ZpmConnector::connect(const Eigen::VectorXd& a, const Eigen::Vecto
       for (Eigen::Index i = n_; i < coefficients_.size(); ++i) coefficients_(i) = rng_.gaussian(0.0, settings_.spread);
     bool step_failed = false;
     double error = 0.0;
-    const auto acceptable = [&] {
-      return !step_failed && error <= settings_.tolerance && arc_length() <= longest_arc && valid(motion_valid);
-    };
+    bool converged = false;
+    const auto acceptable = [&] { return converged && arc_length() <= longest_arc && valid(motion_valid); };
     use_steps(settings_.steps);
     bool collided = false;
-    error = solve(a, b, out.iterations, step_failed, stop, &motion_valid, &collided);
     // The coarse curve decides first: a refined curve lies within O(step^2)
     // of it, so one that collides or swings too wide is dropped before the
     // costlier fine solve.
+    const double coarse_tolerance = std::max(kCoarseTolerance, settings_.tolerance);
+    error = solve(a, b, coarse_tolerance, false, out.iterations, step_failed, stop, &motion_valid, &collided);
+    converged = !step_failed && error <= coarse_tolerance;
     bool keep = acceptable();
-    const double longest = step_failed ? 0.0 : longest_step();
-    if (keep && longest > settings_.max_step) {
-      use_steps(static_cast<int>(std::ceil(steps_ * longest / settings_.max_step)));
-      error = solve(a, b, out.iterations, step_failed, stop);
+    const double longest = keep ? longest_step() : 0.0;
+    if (keep && (longest > settings_.max_step || error > settings_.tolerance)) {
+      if (longest > settings_.max_step) use_steps(static_cast<int>(std::ceil(steps_ * longest / settings_.max_step)));
+      // The coarse curve's Jacobian is the fine one's to O(step^2): computing it again would cost three shots.
+      error = solve(a, b, settings_.tolerance, true, out.iterations, step_failed, stop);
+      converged = !step_failed && error <= settings_.tolerance;
       keep = acceptable();
     }
     ++out.guesses;
@@ -334,7 +344,7 @@ ZpmConnection ZpmConnector::connect(const Eigen::VectorXd& a, const Eigen::Vecto
     }
     if (collided)
       invalid = true;
-    else if (error <= settings_.tolerance)
+    else if (converged)
       (arc > longest_arc ? too_long : invalid) = true;
     if (stop && stop()) {
       interrupted = true;

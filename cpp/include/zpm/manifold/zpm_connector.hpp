@@ -31,7 +31,11 @@
 /// max |d|^4 (about 1e-9 body lengths per rad at 0.05 rad on the 13-link
 /// swimmer). A curve that converges with a step longer than max_step is
 /// solved again, from its coefficients, with proportionally more steps: the
-/// control is continuous in s, so the finer solve starts next to its answer.
+/// control is continuous in s, so the finer solve starts next to its answer,
+/// and it starts from the coarse solve's Jacobian and damping, which differ
+/// from its own by O(step^2). The coarse solve itself stops at an endpoint
+/// error of 1e-6 rad (or tolerance, if larger): refining moves the end far
+/// more than that, and a curve already fine enough is solved on from there.
 ///
 /// A converged curve is kept only if every segment passes motion_valid
 /// (collisions and joint limits) and its arc is at most max_arc. A curve that
@@ -154,12 +158,16 @@ class ZpmConnector {
   const Eigen::MatrixXd& shot_jacobian() const { return shot_jacobian_; }  // n x (modes n)
 
  private:
-  /// Levenberg-Marquardt from coefficients_; leaves the best curve in states_
-  /// and returns its endpoint error. With motion_valid, abandons a curve that
-  /// fails it at a check (see check_iteration), setting collided.
-  double solve(const Eigen::VectorXd& a, const Eigen::VectorXd& b, int& iterations, bool& step_failed,
-               const std::function<bool()>& stop, const MotionCheck* motion_valid = nullptr,
-               bool* collided = nullptr);
+  /// Levenberg-Marquardt from coefficients_ until the endpoint error is at
+  /// most tolerance; leaves the best curve in states_ and returns its
+  /// endpoint error. With reuse_jacobian, starts from jacobian_ and the
+  /// damping as the last solve left them (at other steps) instead of
+  /// computing the Jacobian at the first curve and damping afresh. With
+  /// motion_valid, abandons a curve that fails it at a check (see
+  /// check_iteration), setting collided.
+  double solve(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double tolerance, bool reuse_jacobian,
+               int& iterations, bool& step_failed, const std::function<bool()>& stop,
+               const MotionCheck* motion_valid = nullptr, bool* collided = nullptr);
   /// Adds to coefficients_ the modes 1 and 2 of the loop the brackets at the
   /// midpoint of a and b price for the vertical part of b - a, if any.
   void add_bracket_loop(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
@@ -182,6 +190,7 @@ class ZpmConnector {
   Eigen::MatrixXd states_, shot_states_;      ///< n x (steps + 1), column k the state after k steps
   Eigen::MatrixXd rows_, shot_rows_;          ///< r x (steps n), block k the mean rows of step k
   Eigen::MatrixXd jacobian_, shot_jacobian_;  ///< n x (modes n)
+  double damping_;                            ///< the damping mu of the last iteration, relative to the mean diagonal of J J^T
   Eigen::MatrixXd projector_, derivative_, lhs_;  ///< n x n
   Eigen::MatrixXd rate_, solved_;                 ///< n x (modes n)
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
