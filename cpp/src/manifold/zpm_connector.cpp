@@ -33,8 +33,8 @@ constexpr double kStallRatio = 0.9, kStallError = 3e-2;
 // is small. A curve accepted as connected is shot again at step_residual.
 constexpr double kResidualPerError = 1e-5, kLoosestResidual = 1e-5;
 // The coarse curve is solved to this endpoint error (rad) only: refining it
-// moves its end by 1e-5 to 1e-1 rad (median 1e-3 on emplacement's
-// shortcuts), so the fine solve starts there whatever the coarse one reached.
+// moves its end by far more, so the fine solve starts there whatever the
+// coarse one reached (the measurement is in the tuning notes).
 constexpr double kCoarseTolerance = 1e-6;
 const double kPi = std::acos(-1.0);
 }  // namespace
