@@ -29,8 +29,10 @@ from ._validation import as_array, as_positive, as_positive_per_joint
 DEFAULT_TOLERANCE = 1e-5
 """How far (rad) the timed spline may stray from the planned polyline by default."""
 
-MAX_REFINEMENTS = 24
+MAX_REFINEMENTS = 64
 """Rounds of knot insertion :func:`time_parametrize` makes at most to meet its tolerance."""
+
+_NARROW_REFINEMENTS = 24  # rounds that halve only the straying intervals and their neighbours, before widening
 
 GRID_STEP = 0.05
 """Largest arc length (rad) between TOPP-RA's grid points: the timing switches between its bounds only there."""
@@ -153,16 +155,21 @@ def _spline_through(path: np.ndarray, tolerance: float):
     from scipy.interpolate import CubicSpline
 
     rows = path
-    for _ in range(MAX_REFINEMENTS + 1):
+    for refinement in range(MAX_REFINEMENTS + 1):
         knots = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(rows, axis=0), axis=1))])
         far = _stray(CubicSpline(knots, rows, bc_type="natural"), knots, rows) > tolerance
         if not far.any():
             return knots, rows
         # Their neighbours too: halving one interval alone moves the spline's ringing next door, one a pass.
-        far[1:] |= far[:-1].copy()
-        far[:-1] |= far[1:].copy()
-        midpoints = 0.5 * (rows[:-1] + rows[1:])[far]
-        rows = np.insert(rows, np.flatnonzero(far) + 1, midpoints, axis=0)
+        # Along a run of slightly curved rows that wave can outlast the narrow rounds; later rounds halve
+        # one more interval on either side each time, so that it cannot.
+        reach = 1 + max(0, refinement - _NARROW_REFINEMENTS)
+        marked = far.copy()
+        for offset in range(1, reach + 1):
+            marked[offset:] |= far[:-offset]
+            marked[:-offset] |= far[offset:]
+        midpoints = 0.5 * (rows[:-1] + rows[1:])[marked]
+        rows = np.insert(rows, np.flatnonzero(marked) + 1, midpoints, axis=0)
     raise ValueError(f"tolerance {tolerance:g} rad not met after {MAX_REFINEMENTS} refinements; the path has "
                      "corners too sharp for it (raise tolerance)")
 

@@ -64,6 +64,15 @@ def test_spline_refinement_converges_where_the_stray_used_to_march():
     assert polyline_distance(timed.q, path).max() <= 1.05e-5
 
 
+def test_spline_refinement_widens_where_the_stray_outlasts_the_narrow_rounds():
+    # A stretch of a 10-joint exact plan whose timing failed in the execution study: along its run of
+    # slightly curved rows the stray outlasted 64 rounds of halving the straying intervals and their neighbours.
+    data = json.loads((Path(__file__).parent / "data" / "ringing_spline_path.json").read_text())
+    path = np.array(data["path"])
+    timed = time_parametrize(path, 2.0, 10.0, tolerance=1e-5)
+    assert polyline_distance(timed.q, path).max() <= 1.05e-5
+
+
 def test_a_straight_path_takes_the_trapezoidal_time():
     # One joint moving 2 rad at 1 rad/s and 2 rad/s^2: accelerate 0.5 s, cruise 1.5 s, brake 0.5 s.
     path = np.array([[0.0, 0.0], [2.0, 0.2]])
