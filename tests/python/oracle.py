@@ -137,10 +137,10 @@ def complex_step_derivative(function, theta, h=1e-30):
 
 
 def point_segment_distance(point, a, b):
-    """Euclidean distance from a point to the segment ab."""
+    """Euclidean distance from a point to the segment ab; arrays of them broadcast over the leading axes."""
     ab, ap = b - a, point - a
-    t = np.clip(ap @ ab / (ab @ ab), 0.0, 1.0)
-    return float(np.linalg.norm(ap - t * ab))
+    t = np.clip((ap * ab).sum(-1) / (ab * ab).sum(-1), 0.0, 1.0)
+    return np.linalg.norm(ap - t[..., None] * ab, axis=-1)
 
 
 def segment_segment_distance(a, b, c, d):

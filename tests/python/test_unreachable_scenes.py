@@ -36,12 +36,6 @@ def arm_ends(q, side, l):
     return np.concatenate([root, root + np.cumsum(steps, axis=-2)], axis=-2)
 
 
-def point_segment_distances(a, b, point):
-    ab, ap = b - a, point - a
-    t = np.clip((ap * ab).sum(-1) / (ab * ab).sum(-1), 0.0, 1.0)
-    return np.linalg.norm(ap - t[..., None] * ab, axis=-1)
-
-
 def arm_joints(model, side):
     """Indices of the arm's joints from the base outwards."""
     base = model.base_link
@@ -71,26 +65,25 @@ def certainly_blocked(scene, side, cells):
         ends = arm_ends(q, side, l)
         for k in range(3):
             for centre, radius in zip(centres, radii):
-                depth = radius + scene.link_radius - point_segment_distances(ends[..., k, :], ends[..., k + 1, :], centre)
+                depth = radius + scene.link_radius - oracle.point_segment_distance(centre, ends[..., k, :],
+                                                                                   ends[..., k + 1, :])
                 blocked[i] |= depth > reach[k]
     return blocked, axes, half
 
 
-def components(scene, side, cells=CELLS):
-    """Labels of the grid's components and a function giving the labels of the cells holding a shape."""
+def component_labels(scene, side, cells=CELLS):
+    """A function giving the labels of the grid's components whose cells hold a shape."""
     blocked, axes, half = certainly_blocked(scene, side, cells)
     labels, _ = ndimage.label(~blocked, structure=np.ones((3, 3, 3)))  # paths may cross cells at a corner
     joints = arm_joints(scene.model, side)
 
     def labels_at(theta):
-        q = np.asarray(theta)[joints]
-        ranges = []
-        for value, axis, h in zip(q, axes, half):
-            near = np.flatnonzero(np.abs(axis - value) <= h * (1 + 1e-9))  # a shape on a face lies in both cells
-            ranges.append(near)
+        # A shape on a face between cells lies in both.
+        ranges = [np.flatnonzero(np.abs(axis - value) <= h * (1 + 1e-9))
+                  for value, axis, h in zip(np.asarray(theta)[joints], axes, half)]
         return {int(labels[c]) for c in itertools.product(*ranges)}
 
-    return blocked, labels_at
+    return labels_at
 
 
 def test_arm_ends_follow_the_chain_convention(rng):
@@ -110,13 +103,13 @@ def test_cells_marked_blocked_hold_no_valid_shape(rng, side):
     joints = arm_joints(scene.model, side)
     cells = np.argwhere(blocked)
     assert len(cells) > 50
-    valid_shape = scene.goal.copy()
+    shape = scene.goal.copy()
     for cell in cells[rng.choice(len(cells), min(len(cells), 200), replace=False)]:
         corner = np.array([axis[c] for axis, c in zip(axes, cell)]) + rng.choice([-1.0, 1.0], 3) * half
         inside = np.array([axis[c] for axis, c in zip(axes, cell)]) + rng.uniform(-1, 1, 3) * half
         for q in (corner, inside):
-            valid_shape[joints] = q
-            assert not scene.world.is_valid(valid_shape)
+            shape[joints] = q
+            assert not scene.world.is_valid(shape)
 
 
 def test_random_scene_7_6_20_is_solvable_from_one_start_at_most():
@@ -128,7 +121,7 @@ def test_random_scene_7_6_20_is_solvable_from_one_start_at_most():
     """
     scene = scenarios.random_scene(7, 6, 20)
     assert len(scene.starts) == 6
-    _, labels_at = components(scene, "left")
+    labels_at = component_labels(scene, "left")
     goal = labels_at(scene.goal)
     assert len(goal) == 1
     for start in scene.starts[:4]:
