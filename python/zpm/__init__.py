@@ -6,6 +6,7 @@ from .brackets import BracketCurvature, bracket_curvature, zpm_distance
 from .collision import CollisionWorld, JointLimits, SpatialCollisionWorld
 from .exact_connection import ZpmConnection, connect_on_zpm
 from .integration import DEFAULT_MAX_STEP, integrate_base
+from .robot import Connection, Robot
 from . import scenarios, shapes
 from .planar.models import COMPONENTS, ChainModel, CustomChain, FreeFloatingChain, ViscousChain
 from .planning import (PLANNERS, PlannerParameter, PlanResult, SteeredPath, check_parameters, plan, planner_parameters,
@@ -52,6 +53,7 @@ __all__ = [
     "ChainModel",
     "check_parameters",
     "CollisionWorld",
+    "Connection",
     "connect_on_zpm",
     "CustomChain",
     "DEFAULT_MAX_STEP",
@@ -72,6 +74,7 @@ __all__ = [
     "PlannerParameter",
     "PlanResult",
     "plan",
+    "Robot",
     "planner_parameters",
     "Scenario",
     "scenarios",

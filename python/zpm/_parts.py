@@ -1,8 +1,7 @@
 """The compiled parts behind the planning API's arguments: a robot's perturbation map and a scene.
 
-Planning, steering and exact connections take any robot zpm models, planar
-chains (:class:`~zpm.planar.models.ChainModel`) or 3D trees
-(:class:`~zpm.spatial.robots.FreeFloatingRobot`), and any scene
+Planning, steering and exact connections take any robot zpm models
+(:class:`~zpm.robot.Robot`: planar chains and 3D trees) and any scene
 (:class:`~zpm.collision.CollisionWorld`, :class:`~zpm.collision.JointLimits`,
 :class:`~zpm.collision.SpatialCollisionWorld`);
 the core sees them through one interface each.
@@ -11,19 +10,16 @@ the core sees them through one interface each.
 from __future__ import annotations
 
 from .collision import CollisionWorld, JointLimits, SpatialCollisionWorld
-from .planar.models import ChainModel
-from .spatial.robots import FreeFloatingRobot
-from .zero_perturbation import ZeroPerturbationQueries
+from .robot import as_robot
 
-Robot = ChainModel | FreeFloatingRobot
+__all__ = ["Scene", "perturbation_core", "scene_core"]
+
 Scene = CollisionWorld | JointLimits | SpatialCollisionWorld
 
 
 def perturbation_core(model, name: str = "model"):
     """The compiled PerturbationMap of ``model``; TypeError naming ``name`` for anything else."""
-    if isinstance(model, ZeroPerturbationQueries):
-        return model._perturbation_core()
-    raise TypeError(f"{name} must be a zpm chain model or a zpm.FreeFloatingRobot, got {type(model).__name__}")
+    return as_robot(model, name)._perturbation_core()
 
 
 def scene_core(world, n_joints: int, name: str = "world"):

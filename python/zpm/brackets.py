@@ -15,9 +15,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._parts import Robot, perturbation_core
+from ._parts import perturbation_core
+from .robot import Robot
 from ._validation import as_rank_tolerance
-from .zero_perturbation import DEFAULT_RANK_TOLERANCE
+from .robot import DEFAULT_RANK_TOLERANCE
 
 
 @dataclass(frozen=True)

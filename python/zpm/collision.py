@@ -2,16 +2,14 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from . import _core
 from ._validation import as_array, as_real
 from .planar.models import MAX_LENGTH, ChainModel
-
-if TYPE_CHECKING:
-    from .spatial.robots import FreeFloatingRobot
+from .spatial.robots import FreeFloatingRobot
 
 
 def _joint_limits(joint_limits, n_joints: int | None = None) -> np.ndarray:
@@ -198,8 +196,6 @@ class SpatialCollisionWorld(Scene):
     _robot: FreeFloatingRobot
 
     def __init__(self, robot, obstacles=(), joint_limits=None, base_pose=None):
-        from .spatial.robots import FreeFloatingRobot
-
         if not isinstance(robot, FreeFloatingRobot):
             raise TypeError(f"robot must be a zpm.FreeFloatingRobot, got {type(robot).__name__}")
         if joint_limits is None:

@@ -8,7 +8,8 @@ import numpy as np
 
 from . import _core
 from ._validation import as_array, as_bool, as_int
-from ._parts import Robot, Scene, perturbation_core, scene_core
+from ._parts import Scene, perturbation_core, scene_core
+from .robot import Robot
 
 
 @dataclass(frozen=True)

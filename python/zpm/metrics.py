@@ -7,11 +7,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._validation import as_array
-from .integration import integrate_base
 from .planar.models import ChainModel
-
-SIMULATION_STEP = 1e-3
-"""Substep bound (rad) used to simulate plans; fourth-order, so far below plotting accuracy."""
+from .robot import MEASURING_STEP
 
 
 @dataclass(frozen=True)
@@ -48,15 +45,10 @@ class Execution:
         return float(self.displacement[-1]), float(self.rotation[-1])
 
 
-def body_length(model: ChainModel) -> float:
-    """Length of the whole chain."""
-    return model.n_links * model.link_length
-
-
 def execute(model: ChainModel, path, zpm_entry: int = 0, base_pose=(0.0, 0.0, 0.0)) -> Execution:
     """Simulate the base along ``path`` (see :func:`zpm.integrate_base`) and measure its displacement."""
     path = as_array(path, "path", (None, model.n_joints))
-    base = integrate_base(model, path, base_pose=base_pose, max_step=SIMULATION_STEP)
+    base = model.integrate_base(path, base_pose=base_pose, max_step=MEASURING_STEP)
     lengths = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
     fraction = lengths / lengths[-1] if lengths[-1] > 0 else np.zeros_like(lengths)
     moved = base - base[0]
@@ -64,7 +56,7 @@ def execute(model: ChainModel, path, zpm_entry: int = 0, base_pose=(0.0, 0.0, 0.
         path=path,
         base=base,
         fraction=fraction,
-        displacement=np.hypot(moved[:, 0], moved[:, 1]) / body_length(model),
+        displacement=np.hypot(moved[:, 0], moved[:, 1]) / model.length_scale,
         rotation=np.abs(moved[:, 2]),
         zpm_entry=int(zpm_entry),
     )

@@ -10,10 +10,8 @@ import numpy as np
 
 from . import _core
 from ._validation import as_array, as_int, as_positive, as_real
-from ._parts import Robot, Scene, perturbation_core, scene_core
-from .integration import integrate_base
-from .metrics import body_length
-from .spatial.robots import FreeFloatingRobot
+from ._parts import Scene, perturbation_core, scene_core
+from .robot import Robot
 
 PLANNERS: tuple[str, ...] = tuple(_core.PLANNERS)
 """Planner names accepted by :func:`plan`."""
@@ -115,7 +113,7 @@ class PlanResult:
     base_displacement : numpy.ndarray, shape (3,) or (6,)
         ``(dx, dy, dpsi)``: the pose of the base at the goal relative to its
         pose at the start, in the start base frame, unregulated, integrated
-        along the whole path (1e-3 rad substeps, fourth order); dx and dy in
+        along the whole path (:data:`zpm.robot.MEASURING_STEP` substeps, fourth order); dx and dy in
         body lengths. For a 3D robot ``(dx, dy, dz)`` in reach units and the
         rotation vector (rad). NaN if not solved.
     smoothing_reduction : float
@@ -245,11 +243,11 @@ def plan(
         path = np.asarray(outcome.path)
         return PlanResult(solved=True, path=path, start_index=int(usable[outcome.start_index]),
                           zpm_entry=outcome.zpm_entry, exact=outcome.exact,
-                          base_displacement=base_displacement(model, path),
+                          base_displacement=model.base_displacement(path),
                           smoothing_reduction=outcome.smoothing_reduction,
                           message=f"solved on attempt {attempt + 1}", **common)
     return PlanResult(solved=False, path=np.zeros((0, n)), start_index=-1, zpm_entry=0, exact=False,
-                      base_displacement=np.full(6 if isinstance(model, FreeFloatingRobot) else 3, np.nan),
+                      base_displacement=np.full(len(model.base_components), np.nan),
                       smoothing_reduction=0.0,
                       message=f"refused: {outcome.status}" if outcome.refused else
                       f"no start shape reached in {attempt + 1} attempt(s) of {time_limit:g} s ({outcome.status})",
@@ -310,24 +308,6 @@ def steer_along_zpm(
     steered = _core.steer(model_core, None if world is None else scene_core(world, n),  # type: ignore[arg-type]
                           start, target, settings, as_positive(tolerance, "tolerance"))
     return SteeredPath(np.asarray(steered.states), steered.stop)
-
-
-DISPLACEMENT_STEP = 1e-3
-"""Substep bound (rad) of the integration behind :attr:`PlanResult.base_displacement`."""
-
-
-def base_displacement(model: Robot, path) -> np.ndarray:
-    """The base's motion from ``path[0]`` to ``path[-1]``, in the start base frame.
-
-    Planar chains: ``(dx, dy, dpsi)``, dx and dy in body lengths. 3D robots:
-    :meth:`FreeFloatingRobot.base_displacement`, ``(dx, dy, dz)`` in reach
-    units and the rotation vector (rad). The whole path is integrated
-    (nothing is regulated), with substeps of at most :data:`DISPLACEMENT_STEP` rad.
-    """
-    if isinstance(model, FreeFloatingRobot):
-        return model.base_displacement(path, max_step=DISPLACEMENT_STEP)
-    end = integrate_base(model, path, max_step=DISPLACEMENT_STEP)[-1]
-    return np.array([end[0] / body_length(model), end[1] / body_length(model), end[2]])
 
 
 def _scenario_parts(scenario):

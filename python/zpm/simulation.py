@@ -19,12 +19,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from typing import TYPE_CHECKING, cast
+
 from ._validation import as_bool, as_int, as_positive, as_positive_per_joint, as_real
-from .integration import planar_pose_matrix
-from .metrics import body_length
-from .planar.models import COMPONENTS, FreeFloatingChain, ViscousChain
-from .spatial.robots import SPATIAL_COMPONENTS, FreeFloatingRobot, rotation_vector, turned_angles
+from .poses import planar_pose_matrix, rotation_vector, turned_angles
+from .robot import Connection, Robot, is_robot
 from .trajectory import Trajectory
+
+if TYPE_CHECKING:
+    from .planar.models import ViscousChain
 
 _PASSIVE_CALLBACK = threading.RLock()
 """Held while a swimmer's drag is MuJoCo's (process-wide) passive-force callback, and while a model compiles:
@@ -51,11 +54,16 @@ def _mujoco():
     return mujoco
 
 
-def _robot(scene_or_robot):
+def _robot(scene_or_robot, name: str = "scene_or_robot") -> Robot:
+    """The robot of a scenario (or the robot itself) if MuJoCo can run its physics; ValueError naming ``name``."""
     robot = getattr(scene_or_robot, "model", scene_or_robot)
-    if not isinstance(robot, (FreeFloatingRobot, FreeFloatingChain, ViscousChain)):
-        raise ValueError("scene_or_robot must be a FreeFloatingRobot, a FreeFloatingChain, a ViscousChain or a "
-                         f"scenario of one, got {type(robot).__name__}")
+    if not is_robot(robot) or robot.connection is Connection.CUSTOM:
+        raise ValueError(f"{name} must be a FreeFloatingRobot, a FreeFloatingChain, a ViscousChain or a scenario of "
+                         f"one, got {type(robot).__name__}")
+    if robot.spatial and robot.connection is Connection.VISCOUS:
+        # MuJoCo would move it by momentum alone, a few percent off its drag physics: refused, never run wrong.
+        raise ValueError(f"{name}: a 3D swimmer (viscous connection) cannot be simulated; zpm applies drag in "
+                         "MuJoCo to planar ViscousChains only")
     return robot
 
 
@@ -94,6 +102,12 @@ class Fluid:
     def relaxation_time(self, chain: ViscousChain) -> float:
         """``m / (c k l)``: the fastest a link's velocity relaxes, across the body (s)."""
         return self.link_mass / (self.drag_coefficient * chain.drag_ratio * chain.link_length)
+
+
+def _fluid(fluid) -> Fluid:
+    if not isinstance(fluid, Fluid):
+        raise ValueError("fluid: a ViscousChain needs a zpm.Fluid (its links' mass and the drag on them)")
+    return fluid
 
 
 class _ResistiveDrag:
@@ -187,6 +201,12 @@ def mujoco_model(robot, *, time_step: float = 2.5e-4, fluid: Fluid | None = None
     Joints are unlimited and undamped; ``qpos[-n:]`` are the robot's joint
     angles in zpm's order and sign.
 
+    Raises
+    ------
+    ValueError
+        Naming ``robot`` for a 3D swimmer (its drag is not modelled in
+        MuJoCo) or a CustomChain; naming ``fluid`` for a ViscousChain without one.
+
     Returns
     -------
     mujoco.MjModel
@@ -198,7 +218,8 @@ def mujoco_model(robot, *, time_step: float = 2.5e-4, fluid: Fluid | None = None
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_RK4
     spec.option.timestep = time_step
     spec.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
-    if isinstance(robot, FreeFloatingRobot):
+    robot = _robot(robot, "robot")
+    if robot.spatial:
         tree = robot.tree
         bodies = [spec.worldbody.add_body(name=robot.body_names[0])]
         bodies[0].add_freejoint(name="base")
@@ -213,16 +234,11 @@ def mujoco_model(robot, *, time_step: float = 2.5e-4, fluid: Fluid | None = None
             _inertial(body, tree.masses[i], tree.coms[i], tree.inertias[i])
         for k, shape in enumerate(robot.collision_shapes):
             _add_geometry(spec, bodies[shape.body], shape, f"shape_{k}")
-    elif isinstance(robot, FreeFloatingChain):
+    elif robot.connection is Connection.ZERO_MOMENTUM:
         _planar_chain(spec, robot, robot.link_mass, robot.base_mass, robot.base_inertia)
-    elif isinstance(robot, ViscousChain):
-        if not isinstance(fluid, Fluid):
-            raise ValueError("fluid: a ViscousChain needs a zpm.Fluid (its links' mass and the drag on them)")
-        mass = fluid.link_mass
-        _planar_chain(spec, robot, mass, mass, mass * robot.link_length**2 / 12.0)
     else:
-        raise ValueError("robot must be a FreeFloatingRobot, a FreeFloatingChain or a ViscousChain, got "
-                         f"{type(robot).__name__}")
+        mass = _fluid(fluid).link_mass
+        _planar_chain(spec, robot, mass, mass, mass * robot.link_length**2 / 12.0)
     with _PASSIVE_CALLBACK:
         return spec.compile()
 
@@ -268,11 +284,11 @@ class _Plant:
         self.mujoco = mujoco
         self.robot = robot
         self.model = mujoco_model(robot, time_step=1.0 / (rate * substeps), fluid=fluid)
-        self.drag = _ResistiveDrag(self.model, robot, fluid) if fluid is not None and isinstance(robot, ViscousChain) else None
+        self.drag = None if fluid is None else _ResistiveDrag(self.model, robot, fluid)
         self.data = mujoco.MjData(self.model)
-        self.spatial = isinstance(robot, FreeFloatingRobot)
+        self.spatial = robot.spatial
         self.n_base = 6 if self.spatial else 3
-        names = robot.joint_names if self.spatial else tuple(f"joint_{j}" for j in range(robot.n_joints))
+        names = robot.joint_names
         self.qpos = np.array([self.model.joint(name).qposadr[0] for name in names])
         self.dof = np.array([self.model.joint(name).dofadr[0] for name in names])
         self.base_dof = np.arange(self.n_base)
@@ -447,11 +463,6 @@ class Execution:
         return float(np.linalg.norm(self.q - self.reference, axis=1).max())
 
 
-def _held_rows(robot) -> np.ndarray:
-    names = SPATIAL_COMPONENTS if isinstance(robot, FreeFloatingRobot) else COMPONENTS
-    return np.array([i for i, name in enumerate(names) if name in robot.components], dtype=int)
-
-
 def _base_error(plant: _Plant, pose: np.ndarray) -> np.ndarray:
     """The base's pose error in the order of P's rows: position in the base frame, then rotation vector."""
     if plant.spatial:
@@ -508,9 +519,10 @@ def simulate(scene_or_robot, trajectory: Trajectory, controller: PDServo | Track
     Raises
     ------
     ValueError
-        Naming the argument: a trajectory for another robot (other joint
-        count or names), noise or settle negative, rest not positive, delay
-        not a whole number >= 0.
+        Naming the argument: a robot whose physics MuJoCo does not run here
+        (a 3D swimmer, a CustomChain), a trajectory for another robot (other
+        joint count or names), noise or settle negative, rest not positive,
+        delay not a whole number >= 0.
     ImportError
         Without MuJoCo.
     SimulationDiverged
@@ -521,7 +533,7 @@ def simulate(scene_or_robot, trajectory: Trajectory, controller: PDServo | Track
         raise ValueError(f"trajectory must be a zpm.Trajectory, got {type(trajectory).__name__}")
     n = robot.n_joints
     default_names = tuple(f"joint_{j}" for j in range(n))
-    names = robot.joint_names if isinstance(robot, FreeFloatingRobot) else default_names
+    names = robot.joint_names
     if trajectory.n_joints != n or trajectory.joint_names not in (names, default_names):
         raise ValueError(f"trajectory is for another robot: joints {trajectory.joint_names}, the robot's {names}")
     if len(trajectory.t) < 2:
@@ -544,12 +556,11 @@ def simulate(scene_or_robot, trajectory: Trajectory, controller: PDServo | Track
         limit = as_positive_per_joint(torque_limits, "torque_limits", n)
 
     rate = trajectory.rate
-    if isinstance(robot, ViscousChain):
-        if not isinstance(fluid, Fluid):
-            raise ValueError("fluid: a ViscousChain needs a zpm.Fluid (its links' mass and the drag on them)")
-        if fluid.relaxation_time(robot) * rate < 1.0 - 1e-6:
+    if robot.connection is Connection.VISCOUS:
+        fluid, swimmer = _fluid(fluid), cast("ViscousChain", robot)  # a planar one: _robot refuses 3D swimmers
+        if fluid.relaxation_time(swimmer) * rate < 1.0 - 1e-6:
             raise ValueError(f"trajectory: its rate ({rate:g} Hz) is below the fluid's relaxation rate; time it at "
-                             f"rate >= {1.0 / fluid.relaxation_time(robot):.4g}")
+                             f"rate >= {1.0 / fluid.relaxation_time(swimmer):.4g}")
     elif fluid is not None:
         raise ValueError("fluid: only a ViscousChain swims; this robot floats in vacuum")
     plant = _Plant(robot, substeps, rate, fluid)
@@ -572,7 +583,7 @@ def _run(plant, robot, trajectory, controller, noise, delay, settle, rest, limit
     servo = controller.servo if isinstance(controller, Tracker) else controller
     kp, kd = servo.gains(plant, data)  # at the start shape, unless scheduled
     belief = mujoco.MjData(model)  # the controller's model state, set from the measurements
-    rows = _held_rows(robot)
+    rows = robot.held_rows
 
     extra = int(round(settle * rate))
     k = len(trajectory.t) + extra
@@ -631,5 +642,4 @@ def _run(plant, robot, trajectory, controller, noise, delay, settle, rest, limit
         if still > REST_WINDOW * rate:  # at rest: this row, with its period's torque, is the last
             k = i + 1
             break
-    length = robot.length_scale if isinstance(robot, FreeFloatingRobot) else body_length(robot)
-    return Execution(t[:k], q_out[:k], qd_out[:k], plan_q[:k], torque_out[:k], poses[:k], float(length))
+    return Execution(t[:k], q_out[:k], qd_out[:k], plan_q[:k], torque_out[:k], poses[:k], float(robot.length_scale))

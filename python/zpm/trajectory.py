@@ -25,6 +25,7 @@ import numpy as np
 
 from ._io import write_json, write_text
 from ._validation import as_array, as_positive, as_positive_per_joint
+from .robot import is_robot
 
 DEFAULT_TOLERANCE = 1e-5
 """How far (rad) the timed spline may stray from the planned polyline by default."""
@@ -216,8 +217,6 @@ def time_parametrize(path, velocity_limits, acceleration_limits, *, rate: float 
         that are not positive and finite or not one per joint, a robot without
         URDF velocity limits, joint names of the wrong count.
     """
-    from .spatial.robots import FreeFloatingRobot
-
     rows = getattr(path, "path", path)
     if getattr(path, "solved", True) is False:
         raise ValueError("path is a PlanResult that was not solved")
@@ -225,14 +224,15 @@ def time_parametrize(path, velocity_limits, acceleration_limits, *, rate: float 
     if len(rows) == 0:
         raise ValueError("path must have at least one row")
     n = rows.shape[1]
-    if isinstance(velocity_limits, FreeFloatingRobot):
+    if is_robot(velocity_limits):
         robot = velocity_limits
-        if robot.urdf_velocity_limits is None or not np.all(np.isfinite(robot.urdf_velocity_limits)):
+        urdf_limits = getattr(robot, "urdf_velocity_limits", None)
+        if urdf_limits is None or not np.all(np.isfinite(urdf_limits)):
             raise ValueError("velocity_limits: the robot has no URDF velocity limit for every joint; pass them")
         if robot.n_joints != n:
             raise ValueError(f"velocity_limits: the robot has {robot.n_joints} joints, path has {n} columns")
         joint_names = robot.joint_names if joint_names is None else joint_names
-        velocity_limits = robot.urdf_velocity_limits
+        velocity_limits = urdf_limits
     velocity = as_positive_per_joint(velocity_limits, "velocity_limits", n)
     acceleration = as_positive_per_joint(acceleration_limits, "acceleration_limits", n)
     rate = as_positive(rate, "rate", 1e6)

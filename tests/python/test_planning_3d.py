@@ -87,7 +87,7 @@ def test_rotation_vector_at_every_angle():
         axis /= np.linalg.norm(axis)
         k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
         rotation = np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * k @ k  # Rodrigues
-        vector = zpm.spatial.robots.rotation_vector(rotation)
+        vector = zpm.poses.rotation_vector(rotation)
         assert abs(np.linalg.norm(vector) - angle) < 1e-9
         if angle > 0:
             assert abs(abs(vector @ axis) - angle) < 1e-9

@@ -71,7 +71,7 @@ def connection_problems(draw):
 def _drift(model, path) -> float:
     if isinstance(model, FreeFloatingRobot):
         poses = zpm.integrate_base(model, path, max_step=1e-3)
-        return max(np.linalg.norm(zpm.spatial.robots.rotation_vector(g[:3, :3])) for g in poses)
+        return max(np.linalg.norm(zpm.poses.rotation_vector(g[:3, :3])) for g in poses)
     poses = zpm.integrate_base(model, path, max_step=1e-3)
     return float(np.abs(poses).max())
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import zpm
-from zpm.planning import base_displacement
+
 from zpm.scenarios import emplacement, obstacle_free, small
 
 BENCH = pathlib.Path(__file__).resolve().parents[2] / "bench"
@@ -35,7 +35,7 @@ def test_time_limit_is_honoured(planner, limit):
     integration = 0.0
     if result.solved:
         begin = time.monotonic()
-        base_displacement(scene.model, result.path)
+        scene.model.base_displacement(result.path)
         integration = time.monotonic() - begin
     assert elapsed <= 1.05 * limit + 0.02 + 1.5 * integration, (elapsed, integration)
 

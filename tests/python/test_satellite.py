@@ -32,7 +32,7 @@ def test_satellite_arm_plans_without_collision_and_exact_plans_leave_the_base_st
         for a, b in zip(result.path[:-1], result.path[1:]):
             assert all(scene.world.is_valid(a + f * (b - a)) for f in np.linspace(0.0, 1.0, 9)), method
         poses = zpm.integrate_base(scene.model, result.path[result.zpm_entry:], max_step=1e-3)
-        turned = [np.linalg.norm(zpm.spatial.robots.rotation_vector(p[:3, :3] @ poses[0][:3, :3].T)) for p in poses]
+        turned = [np.linalg.norm(zpm.poses.rotation_vector(p[:3, :3] @ poses[0][:3, :3].T)) for p in poses]
         if method == "rrt":
             assert max(turned) > 1e-3
         else:  # the part on the ZPM keeps the attitude

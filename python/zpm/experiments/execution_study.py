@@ -23,6 +23,7 @@ from typing import Sequence
 
 import numpy as np
 
+from ..robot import MEASURING_STEP
 from ..simulation import DEFAULT_BANDWIDTH, REST_WINDOW
 from ..tools._provenance import describe
 from .._io import write_text
@@ -118,10 +119,9 @@ def run_task(robot: str, method: str, seed: int, conditions: Sequence[Condition]
              time_limit: float = TIME_LIMIT) -> list[dict]:
     """Plan once, time the plan, execute it under every condition: one row per condition (one row with
     ``solved`` False if the plan failed)."""
-    from ..integration import integrate_base
     from ..planning import plan
     from ..simulation import SimulationDiverged, simulate
-    from ..spatial.robots import turned_angles
+    from ..poses import turned_angles
     from ..trajectory import time_parametrize
 
     scenario, velocity, acceleration = scene(robot, seed)
@@ -136,7 +136,7 @@ def run_task(robot: str, method: str, seed: int, conditions: Sequence[Condition]
     except ValueError as error:  # a plan that cannot be timed is a finding, not the end of the study
         return [{**base, "timing_error": str(error)}]
     plan_rotation = float(np.linalg.norm(result.base_displacement[3:]))
-    promised = turned_angles(integrate_base(robot_model, trajectory.q, max_step=1e-3))
+    promised = turned_angles(robot_model.integrate_base(trajectory.q, max_step=MEASURING_STEP))
     rows = []
     for condition in conditions:
         # Limits divided by s and s^2 time the same path s times slower, uniformly.

@@ -37,9 +37,9 @@ from typing import Any
 import numpy as np
 
 from ..collision import CollisionWorld
-from ..integration import integrate_base
-from ..metrics import SIMULATION_STEP, Execution, body_length, execute, to_world
-from ..spatial.robots import FreeFloatingRobot, turned_angles
+from ..metrics import Execution, execute, to_world
+from ..poses import turned_angles
+from ..robot import MEASURING_STEP
 
 SHAPE_TOLERANCE = 1e-3
 """Largest final joint error (rad) with which a path counts as reaching the goal shape."""
@@ -57,7 +57,7 @@ def shape_error(path: np.ndarray, goal: np.ndarray) -> float:
 def hand_error(model, shape: np.ndarray, base_pose, targets) -> float:
     """Largest world-frame distance (body lengths) between a hand and its target, base at ``base_pose``."""
     hands = to_world(base_pose, model.hand_positions(shape))
-    return float(np.linalg.norm(hands - np.asarray(targets), axis=1).max() / body_length(model))
+    return float(np.linalg.norm(hands - np.asarray(targets), axis=1).max() / model.length_scale)
 
 
 def collision_free(world: CollisionWorld, path: np.ndarray) -> bool:
@@ -86,7 +86,7 @@ def measure(scenario, path, planning_time: float | None, claimed: bool = True, z
     path = np.asarray(path, dtype=float)
     if not claimed or path.size == 0:
         return row, None
-    if isinstance(scenario.model, FreeFloatingRobot):
+    if scenario.model.spatial:
         return _measure_spatial(scenario, path, row), None
     start = scenario.base_pose
     execution = execute(scenario.model, path, zpm_entry, base_pose=start)
@@ -109,7 +109,7 @@ def measure(scenario, path, planning_time: float | None, claimed: bool = True, z
 
 def _measure_spatial(scenario, path: np.ndarray, row: dict) -> dict:
     robot = scenario.model
-    poses = integrate_base(robot, path, max_step=SIMULATION_STEP)  # the planar rows' step
+    poses = robot.integrate_base(path, max_step=MEASURING_STEP)
     displacement = np.linalg.norm(poses[:, :3, 3] - poses[0, :3, 3], axis=1) / robot.length_scale
     rotation = turned_angles(poses[0, :3, :3].T @ poses[:, :3, :3])
     row.update(

@@ -25,6 +25,7 @@ from typing import Sequence
 
 import numpy as np
 
+from ..robot import MEASURING_STEP
 from ..tools._provenance import describe
 from .._io import write_text
 from . import _study
@@ -56,7 +57,6 @@ def scene(name: str):
 def run_task(name: str, method: str, seed: int, reynolds: Sequence[float] = REYNOLDS,
              time_limit: float = TIME_LIMIT) -> list[dict]:
     """Plan once; execute at every Reynolds number (exact plans also with the tracker): a row per run."""
-    from ..integration import integrate_base
     from ..planning import plan
     from ..simulation import Fluid, PDServo, SimulationDiverged, Tracker, simulate
     from ..trajectory import time_parametrize
@@ -77,7 +77,7 @@ def run_task(name: str, method: str, seed: int, reynolds: Sequence[float] = REYN
         rate = max(1000.0, 1.0 / relaxation)
         substeps = 1 if rate * relaxation >= 2.0 else 2  # RK4 steps of at most half the relaxation time
         trajectory = time_parametrize(result.path, JOINT_RATE, JOINT_ACCELERATION, rate=rate)
-        planned = integrate_base(chain, trajectory.q, max_step=1e-3)[-1]
+        planned = chain.integrate_base(trajectory.q, max_step=MEASURING_STEP)[-1]
         for label, controller in controllers.items():
             row = {**base, "reynolds": number, "link_mass": fluid.link_mass, "controller": label,
                    "rate": rate, "duration": trajectory.duration,
@@ -88,7 +88,7 @@ def run_task(name: str, method: str, seed: int, reynolds: Sequence[float] = REYN
             except SimulationDiverged:
                 rows.append({**row, "diverged": True})
                 continue
-            kinematic = integrate_base(chain, run.q, max_step=1e-3)[-1]
+            kinematic = chain.integrate_base(run.q, max_step=MEASURING_STEP)[-1]
             rows.append({**row, "diverged": False,
                          "final_displacement": run.final_displacement, "max_displacement": float(run.displacement.max()),
                          "final_rotation": run.final_rotation, "max_rotation": float(run.rotation.max()),

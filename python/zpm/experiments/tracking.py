@@ -33,8 +33,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validation import as_array, as_positive, as_real
-from ..integration import integrate_base
-from ..metrics import body_length, to_world
+from ..robot import MEASURING_STEP
+from ..metrics import to_world
 from ..planar.models import ChainModel, ViscousChain
 
 CONTROLLERS = ("kinematic", "dynamics-aware")
@@ -98,7 +98,7 @@ def paper_task(model: ChainModel | None = None, samples_per_shape: int = 300, sp
     model = ViscousChain() if model is None else model
     start = np.full(model.n_joints, as_real(curl, "curl"))
     hand = model.hand_positions(start)[1]
-    scale = body_length(model)
+    scale = model.length_scale
     size = 0.025 * scale
     offsets = np.array([[0.02, -0.12], [-0.04, -0.12], [-0.10, -0.12]]) * scale
     shapes = [_outline(kind, hand + o, size, samples_per_shape) for kind, o in zip(("square", "triangle", "circle"), offsets)]
@@ -209,9 +209,9 @@ def track(
             rows.append(theta.copy())
         sample_rows.append(len(rows) - 1)
     path = np.array(rows)
-    base = integrate_base(model, path, max_step=1e-3)
+    base = model.integrate_base(path, max_step=MEASURING_STEP)
     hands = np.array([to_world(g, model.hand_positions(t)[task.hand][None, :])[0] for g, t in zip(base, path)])
-    scale = body_length(model)
+    scale = model.length_scale
     return TrackingRun(
         controller=controller,
         time=np.linspace(0.0, task.duration, k),

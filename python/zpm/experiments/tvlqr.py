@@ -45,7 +45,6 @@ import numpy as np
 
 from .._validation import as_array, as_int, as_positive, as_real
 from ..collision import CollisionWorld
-from ..metrics import body_length
 from ..planar.models import ChainModel
 
 BASE_WEIGHTS = (0.0, 1.0, 10.0, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7)
@@ -165,7 +164,7 @@ class Tvlqr:
         base_weight = as_real(base_weight, "base_weight")
         if not 0 <= base_weight < np.inf:
             raise ValueError(f"base_weight must be finite and >= 0, got {base_weight}")
-        scale = body_length(model)
+        scale = model.length_scale
         base = base_weight * np.array([1 / scale**2, 1 / scale**2, 1.0])
         self.q = np.diag(np.concatenate([base, np.zeros(n)]))
         self.q_final = np.diag(np.concatenate([base, np.full(n, as_positive(shape_weight, "shape_weight"))]))

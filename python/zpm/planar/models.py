@@ -20,7 +20,8 @@ import numpy as np
 from .. import _core
 from .._core import Chain, PerturbationModel
 from .._validation import as_array, as_int, as_positive
-from ..zero_perturbation import DEFAULT_RANK_TOLERANCE, ZeroPerturbationQueries
+from ..poses import planar_pose_matrix
+from ..robot import Connection, Robot
 
 COMPONENTS = ("x", "y", "psi")
 MAX_LINKS = 100_000
@@ -49,7 +50,7 @@ def _chain(n_links, base_link, link_length) -> _core.Chain:
     return _core.Chain(n_links, base_link, link_length)
 
 
-class ChainModel(ZeroPerturbationQueries):
+class ChainModel(Robot):
     """A planar chain with a perturbation map; the common API of every model.
 
     Not constructed directly: use :class:`ViscousChain`,
@@ -61,6 +62,7 @@ class ChainModel(ZeroPerturbationQueries):
     __slots__ = ("_core", "_chain")
     _core: PerturbationModel
     _chain: Chain
+    base_components = COMPONENTS
 
     def __init__(self, core: PerturbationModel):
         object.__setattr__(self, "_core", core)
@@ -96,10 +98,19 @@ class ChainModel(ZeroPerturbationQueries):
         return self._chain.link_length
 
     @property
-    def components(self) -> tuple[str, ...]:
-        """The base components that count as perturbation, from ``("x", "y", "psi")``."""
-        mask = self._core.components
-        return tuple(c for i, c in enumerate(COMPONENTS) if mask & (1 << i))
+    def joint_names(self) -> tuple[str, ...]:
+        """``joint_0`` .. ``joint_<n-1>``: joint j joins link j and link j + 1."""
+        return tuple(f"joint_{j}" for j in range(self.n_joints))
+
+    @property
+    def length_scale(self) -> float:
+        """The body length, ``n_links * link_length``."""
+        return self.n_links * self.link_length
+
+    @property
+    def base_body(self) -> int:
+        """The base link."""
+        return self.base_link
 
     def perturbation_map(self, theta) -> np.ndarray:
         """The perturbation map P(theta): joint rates to base body velocity.
@@ -147,6 +158,10 @@ class ChainModel(ZeroPerturbationQueries):
     def link_poses(self, theta) -> np.ndarray:
         """Link centres and orientations ``(x, y, angle)`` in the base frame, shape (n_links, 3)."""
         return self._chain.link_poses(theta)
+
+    def body_poses(self, q) -> np.ndarray:
+        """The links' poses (:meth:`link_poses`) as homogeneous matrices in the z = 0 plane, (n_links, 4, 4)."""
+        return planar_pose_matrix(self.link_poses(q))
 
     def hand_positions(self, theta) -> np.ndarray:
         """Free ends of link 0 (row 0, left hand) and of the last link (row 1), base frame, (2, 2)."""
@@ -201,6 +216,11 @@ class ViscousChain(ChainModel):
         return model
 
     @property
+    def connection(self) -> Connection:
+        """Drag balance: :attr:`Connection.VISCOUS`."""
+        return Connection.VISCOUS
+
+    @property
     def drag_ratio(self) -> float:
         """Across-body to along-body drag ratio ``k``."""
         return self._parameter("drag_ratio")
@@ -235,6 +255,11 @@ class FreeFloatingChain(ChainModel):
             base_mass * l * l / 12.0 if base_inertia is None else as_positive(base_inertia, "base_inertia", MAX_PARAMETER)
         )
         super().__init__(_core.mechanical_model(chain, link_mass, base_mass, base_inertia, mask))
+
+    @property
+    def connection(self) -> Connection:
+        """Zero total momentum: :attr:`Connection.ZERO_MOMENTUM`."""
+        return Connection.ZERO_MOMENTUM
 
     @property
     def link_mass(self) -> float:
@@ -283,6 +308,11 @@ class CustomChain(ChainModel):
 
         super().__init__(_core.callback_model(chain, checked, mask))
         object.__setattr__(self, "_user_map", perturbation_map)
+
+    @property
+    def connection(self) -> Connection:
+        """The user's map: :attr:`Connection.CUSTOM`."""
+        return Connection.CUSTOM
 
     @property
     def user_map(self) -> Callable[[np.ndarray], np.ndarray]:

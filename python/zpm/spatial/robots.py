@@ -19,9 +19,8 @@ import numpy as np
 from .. import _core
 from .._core import SpatialModel, SpatialTree
 from .._validation import as_array, as_int, as_positive
-from ..integration import integrate_base
 from ..planar.models import _component_mask
-from ..zero_perturbation import ZeroPerturbationQueries
+from ..robot import Connection, Robot
 
 SPATIAL_COMPONENTS = ("vx", "vy", "vz", "wx", "wy", "wz")
 """Names of the rows of P for 3D robots: the base's body twist (v, omega)."""
@@ -46,7 +45,7 @@ def example_robot_urdf(relative: str) -> Path:
     return path
 
 
-class FreeFloatingRobot(ZeroPerturbationQueries):
+class FreeFloatingRobot(Robot):
     """A tree of rigid bodies joined by revolute joints on a floating base.
 
     Built from arrays or URDF, the base floats freely with zero total
@@ -82,9 +81,12 @@ class FreeFloatingRobot(ZeroPerturbationQueries):
         an inertia that is not symmetric positive semi-definite, or no mass.
     """
 
-    __slots__ = ("_core", "_map", "_joint_names", "_body_names", "_collision", "_urdf_limits", "_urdf_rates")
+    __slots__ = ("_core", "_map", "_connection", "_joint_names", "_body_names", "_collision", "_urdf_limits",
+                 "_urdf_rates")
     _core: SpatialTree
     _map: SpatialModel
+    _connection: Connection
+    base_components = SPATIAL_COMPONENTS
     _joint_names: tuple[str, ...]
     _body_names: tuple[str, ...]
     _collision: tuple
@@ -105,9 +107,11 @@ class FreeFloatingRobot(ZeroPerturbationQueries):
                    body_names or [f"body_{i}" for i in range(n + 1)],
                    _core.spatial_zero_momentum(tree, _component_mask(components, SPATIAL_COMPONENTS)))
 
-    def _init(self, tree, joint_names, body_names, model, collision=(), joint_limits=None, rate_limits=None):
+    def _init(self, tree, joint_names, body_names, model, collision=(), joint_limits=None, rate_limits=None,
+              connection: Connection = Connection.ZERO_MOMENTUM):
         if len(joint_names) != tree.n_joints or len(body_names) != tree.n_bodies:
             raise ValueError(f"joint_names and body_names must have {tree.n_joints} and {tree.n_bodies} entries")
+        object.__setattr__(self, "_connection", connection)
         object.__setattr__(self, "_collision", tuple(collision))
         object.__setattr__(self, "_urdf_limits", joint_limits)
         object.__setattr__(self, "_urdf_rates", rate_limits)
@@ -180,7 +184,16 @@ class FreeFloatingRobot(ZeroPerturbationQueries):
             Its rotational inertia about its centre of mass, base axes.
         shapes : sequence of zpm.shapes
             Its collision shapes, placed in the base frame (see :mod:`zpm.shapes`).
+
+        Raises
+        ------
+        ValueError
+            Naming ``mass``, ``com`` or ``inertia`` for bad values; naming the
+            robot for a swimmer, whose drag a rigid body would change.
         """
+        if self._connection is not Connection.ZERO_MOMENTUM:
+            raise ValueError("with_base_body: the robot is a swimmer (viscous connection); a body fixed to its base "
+                             "would change its drag, which zpm does not model")
         tree = _core.with_base_body(self._core, as_positive(mass, "mass"), as_array(com, "com", (3,)),
                                     as_array(inertia, "inertia", (3, 3)))
         placed = []
@@ -237,9 +250,14 @@ class FreeFloatingRobot(ZeroPerturbationQueries):
         return self._joint_names
 
     @property
-    def components(self) -> tuple[str, ...]:
-        """The base motions that count as perturbation, from :data:`SPATIAL_COMPONENTS`."""
-        return tuple(name for i, name in enumerate(SPATIAL_COMPONENTS) if self._map.components & (1 << i))
+    def connection(self) -> Connection:
+        """Zero total momentum (a free-floating robot), or drag balance for :func:`viscous_rod_chain`'s swimmers."""
+        return self._connection
+
+    @property
+    def base_body(self) -> int:
+        """Body 0."""
+        return 0
 
     @property
     def length_scale(self) -> float:
@@ -295,36 +313,6 @@ class FreeFloatingRobot(ZeroPerturbationQueries):
         """Homogeneous poses of the bodies in the base frame, shape (n_bodies, 4, 4)."""
         return self._core.body_poses(q)
 
-    def base_displacement(self, path, max_step: float = 1e-3) -> np.ndarray:
-        """The base's motion from ``path[0]`` to ``path[-1]`` in its start frame, shape (6,).
-
-        ``(dx, dy, dz)`` in :attr:`length_scale` units, then the rotation
-        vector (rad); the whole path is integrated (see :func:`zpm.integrate_base`).
-        """
-        end = integrate_base(self, path, max_step=max_step)[-1]
-        return np.concatenate([end[:3, 3] / self.length_scale, rotation_vector(end[:3, :3])])
-
-
-def turned_angles(poses: np.ndarray) -> np.ndarray:
-    """The angle (rad, in [0, pi]) of each rotation in ``poses``: homogeneous poses (shape (k, 4, 4)) or
-    rotation matrices (shape (k, 3, 3))."""
-    return np.array([np.linalg.norm(rotation_vector(g[:3, :3])) for g in poses])
-
-
-def rotation_vector(rotation: np.ndarray) -> np.ndarray:
-    """The axis times the angle (rad, in [0, pi]) of a rotation matrix, accurate at every angle."""
-    w = 0.5 * np.array([rotation[2, 1] - rotation[1, 2], rotation[0, 2] - rotation[2, 0],
-                        rotation[1, 0] - rotation[0, 1]])
-    sine, cosine = np.linalg.norm(w), 0.5 * (np.trace(rotation) - 1.0)
-    angle = np.arctan2(sine, cosine)
-    if cosine > 0.0 or sine > 1e-3:  # the axis w / sine keeps its digits
-        return w * (angle / sine) if sine > 0.0 else w
-    # Near pi, w vanishes: the axis is the column of (R + I) / 2 = a a^T with the largest diagonal.
-    symmetric = 0.5 * (rotation + np.eye(3))
-    k = int(np.argmax(np.diag(symmetric)))
-    axis = symmetric[:, k] / np.sqrt(symmetric[k, k])
-    return axis * (angle if axis @ w >= 0.0 else -angle)
-
 
 def _rod_geometry(n_joints, link_length, link_radius, components) -> tuple[int, float, float, int]:
     """Checked (n, length, radius, component mask) of a rod chain."""
@@ -347,10 +335,10 @@ def _rod_tree(n: int, length: float, masses: np.ndarray, radius: float, planar: 
     return _core.SpatialTree(np.arange(n, dtype=float), placements, axes, masses, coms, inertias)
 
 
-def _rod_robot(tree, model) -> FreeFloatingRobot:
+def _rod_robot(tree, model, connection: Connection) -> FreeFloatingRobot:
     robot = FreeFloatingRobot.__new__(FreeFloatingRobot)
     robot._init(tree, [f"joint_{j}" for j in range(tree.n_joints)],
-                ["base"] + [f"link_{j}" for j in range(tree.n_joints)], model)
+                ["base"] + [f"link_{j}" for j in range(tree.n_joints)], model, connection=connection)
     return robot
 
 
@@ -385,7 +373,7 @@ def rod_chain(n_joints: int, link_length: float = 1.0, link_mass: float = 1.0, b
     mass = as_positive(link_mass, "link_mass")
     base = mass if base_mass is None else as_positive(base_mass, "base_mass")
     tree = _rod_tree(n, length, np.r_[base, np.full(n, mass)], radius, bool(planar))
-    return _rod_robot(tree, _core.spatial_zero_momentum(tree, mask))
+    return _rod_robot(tree, _core.spatial_zero_momentum(tree, mask), Connection.ZERO_MOMENTUM)
 
 
 def viscous_rod_chain(n_joints: int, link_length: float = 1.0, drag_ratio: float = 2.0,
@@ -419,4 +407,4 @@ def viscous_rod_chain(n_joints: int, link_length: float = 1.0, drag_ratio: float
     n, length, radius, mask = _rod_geometry(n_joints, link_length, link_radius, components)
     ratio = as_positive(drag_ratio, "drag_ratio")
     tree = _rod_tree(n, length, np.ones(n + 1), radius, bool(planar))
-    return _rod_robot(tree, _core.spatial_viscous_rods(tree, [length] * (n + 1), ratio, radius, mask))
+    return _rod_robot(tree, _core.spatial_viscous_rods(tree, [length] * (n + 1), ratio, radius, mask), Connection.VISCOUS)

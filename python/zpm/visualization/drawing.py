@@ -9,7 +9,7 @@ import numpy as np
 
 from .. import scenarios
 from ..experiments.paper import CURVE_SAMPLES, METHODS
-from ..integration import integrate_base
+from ..robot import MEASURING_STEP
 from ..metrics import Execution, execute, to_world
 from ..experiments.results import load, load_paths, path_key
 from ..experiments.summary import pareto_rows, planning_rows, write_summary
@@ -46,7 +46,7 @@ def draw(out: Path) -> list[Path]:
         runs = {}
         for row in (t for t in data["trials"] if t["variant"] == 0):
             path = np.array(row["path"])
-            base = integrate_base(task.model, path, max_step=1e-3)
+            base = task.model.integrate_base(path, max_step=MEASURING_STEP)
             hand = np.array([to_world(g, task.model.hand_positions(t)[task.hand][None, :])[0] for g, t in zip(base, path)])
             runs[row["method"]] = SimpleNamespace(path=path, base=base, hand=hand, time=np.array(row["time"]),
                                                   error=np.array(row["error"]), base_drift=np.array(row["drift"]),

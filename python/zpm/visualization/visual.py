@@ -13,16 +13,18 @@ as simulated in an execution (:func:`zpm.simulate`).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
 from .._validation import as_array, as_int
 from ..collision import CollisionWorld, SpatialCollisionWorld
-from ..integration import integrate_base, planar_pose_matrix
-from ..metrics import body_length
-from ..planar.models import ChainModel
-from ..spatial.robots import FreeFloatingRobot
+from ..poses import planar_pose_matrix
+from ..robot import Robot, is_robot
+
+if TYPE_CHECKING:
+    from ..planar.models import ChainModel
+    from ..spatial.robots import FreeFloatingRobot
 
 ROBOT_COLOUR = (70, 130, 180)
 BASE_COLOUR = (90, 90, 90)
@@ -83,14 +85,14 @@ class Motion:
 class SceneGeometry:
     """What a scene draws: its robot's parts on bodies, the world's parts, and how to pose the bodies."""
 
-    robot: FreeFloatingRobot | ChainModel
+    robot: Robot
     parts: tuple[Part, ...]
     base_pose: np.ndarray
     rest: np.ndarray
 
     @property
     def spatial(self) -> bool:
-        return isinstance(self.robot, FreeFloatingRobot)
+        return self.robot.spatial
 
     @property
     def n_joints(self) -> int:
@@ -99,16 +101,11 @@ class SceneGeometry:
     @property
     def length_scale(self) -> float:
         """The robot's size: reach for a 3D robot, body length for a planar chain."""
-        robot = self.robot
-        return robot.length_scale if isinstance(robot, FreeFloatingRobot) else body_length(robot)
+        return self.robot.length_scale
 
     def body_poses(self, q: np.ndarray, base_poses: np.ndarray) -> np.ndarray:
         """World poses of every body, (k, n_bodies, 4, 4), for shapes ``q`` (k, n) and world base poses (k, 4, 4)."""
-        robot = self.robot
-        if isinstance(robot, FreeFloatingRobot):
-            local = np.stack([robot.body_poses(row) for row in q])
-            return base_poses[:, None] @ local
-        local = planar_pose_matrix(np.stack([robot.link_poses(row) for row in q]))
+        local = np.stack([self.robot.body_poses(row) for row in q])
         return base_poses[:, None] @ local
 
     def path_motion(self, path) -> Motion:
@@ -142,7 +139,7 @@ class SceneGeometry:
 
     @property
     def _base_body(self) -> int:
-        return self.robot.base_link if isinstance(self.robot, ChainModel) else 0
+        return self.robot.base_body
 
     def _world_base(self) -> np.ndarray:
         if self.spatial:
@@ -150,7 +147,7 @@ class SceneGeometry:
         return planar_pose_matrix(self.base_pose)
 
     def _integrated_base(self, rows: np.ndarray) -> np.ndarray:
-        poses = integrate_base(self.robot, rows, self.base_pose)
+        poses = self.robot.integrate_base(rows, self.base_pose)
         return poses if self.spatial else planar_pose_matrix(poses)
 
 
@@ -171,19 +168,20 @@ def scene_geometry(scene) -> SceneGeometry:
     world: Any = getattr(scene, "world", None)
     if isinstance(scene, (CollisionWorld, SpatialCollisionWorld)):
         world, model = scene, getattr(scene, "robot", None) or getattr(scene, "model")
-    elif isinstance(scene, (FreeFloatingRobot, ChainModel)):
+    elif is_robot(scene):
         model = scene
-    if isinstance(model, FreeFloatingRobot):
-        parts = _robot_parts(model)
+    if is_robot(model) and model.spatial:
+        parts = _robot_parts(cast("FreeFloatingRobot", model))
         base_pose = np.eye(4)
         if isinstance(world, SpatialCollisionWorld):
             base_pose = np.asarray(world.base_pose)
             parts += [_shape_part(f"obstacle_{k}", shape, OBSTACLE_COLOUR, -1)
                       for k, shape in enumerate(world.obstacles)]
         return SceneGeometry(model, tuple(parts), base_pose, _rest(scene, model))
-    if isinstance(model, ChainModel):
+    if is_robot(model):
+        model = cast("ChainModel", model)
         planar = isinstance(world, CollisionWorld)
-        radius = world.link_radius if planar else 0.02 * body_length(model)
+        radius = world.link_radius if planar else 0.02 * model.length_scale
         height = 2.0 * radius
         parts = [Part(f"link_{i}", _stadium(model.link_length, radius, height),
                       _stadium_faces(), BASE_COLOUR if i == model.base_link else ROBOT_COLOUR, i)
