@@ -109,7 +109,7 @@ if(ZPM_BUILD_PYTHON)
   install(TARGETS _core LIBRARY DESTINATION zpm)
 endif()
 
-set(ZPM_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/python/zpm/data)
+set(ZPM_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/python/zpm/planar/data)
 
 # zpm_bench: built with the tests, and shipped in the wheel (zpm bench runs it)
 # wherever Google Benchmark is installed.

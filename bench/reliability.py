@@ -25,7 +25,7 @@ import numpy as np
 
 import zpm
 from zpm.scenarios import emplacement, small
-from zpm.tools._provenance import provenance
+from zpm.experiments.provenance import provenance
 
 
 def resident_kib() -> int:

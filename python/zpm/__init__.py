@@ -2,18 +2,22 @@
 
 from importlib.metadata import PackageNotFoundError, version
 
-from .brackets import BracketCurvature, bracket_curvature, zpm_distance
-from .collision import CollisionWorld, JointLimits, SpatialCollisionWorld
-from .exact_connection import ZpmConnection, connect_on_zpm
-from .integration import DEFAULT_MAX_STEP, integrate_base
-from .robot import Connection, Robot
-from . import scenarios, shapes
+from . import scenarios
+from .execution import (Execution, Fluid, PDServo, SimulationDiverged, Tracker, Trajectory, mujoco_model, simulate,
+                        time_parametrize)
+from .manifold.brackets import BracketCurvature, bracket_curvature, zpm_distance
+from .manifold.connection import ZpmConnection, connect_on_zpm
+from .manifold.integration import DEFAULT_MAX_STEP, integrate_base
+from .manifold.robot import Connection, Robot
+from .manifold.scene import JointLimits
+from .manifold.steering import SteeredPath, steer_along_zpm
+from .planar.collision import CollisionWorld
 from .planar.models import COMPONENTS, ChainModel, CustomChain, FreeFloatingChain, ViscousChain
-from .planning import (PLANNERS, PlannerParameter, PlanResult, SteeredPath, check_parameters, plan, planner_parameters,
-                       steer_along_zpm)
-from .spatial.robots import SPATIAL_COMPONENTS, FreeFloatingRobot
+from .planning import PLANNERS, PlannerParameter, PlanResult, check_parameters, plan, planner_parameters
 from .scenarios import Scenario
-from .trajectory import Trajectory, time_parametrize
+from .spatial import shapes
+from .spatial.collision import SpatialCollisionWorld
+from .spatial.robots import SPATIAL_COMPONENTS, FreeFloatingRobot
 
 
 def __getattr__(name: str):
@@ -24,11 +28,6 @@ def __getattr__(name: str):
         except ImportError as missing:
             raise ImportError(f"zpm.sweep needs {missing.name} (pip install 'zpm[experiments]')") from None
         return sweep
-    # zpm.simulate and its controllers are imported on first use: they need MuJoCo (the [sim] extra).
-    if name in ("simulate", "mujoco_model", "PDServo", "Tracker", "Execution", "SimulationDiverged", "Fluid"):
-        from . import simulation
-
-        return getattr(simulation, name)
     # zpm.view and zpm.render are imported on first use: they need viser (the [viewer] extra) and matplotlib.
     if name in ("view", "Viewer"):
         from .visualization import viewer

@@ -17,7 +17,7 @@ import pytest
 
 import zpm
 from zpm.spatial.robots import example_robot_urdf
-from zpm.trajectory import Trajectory, time_parametrize
+from zpm.execution.timing import Trajectory, time_parametrize
 
 import mujoco  # a test dependency: make test installs it, and a missing one fails the run
 
@@ -226,7 +226,7 @@ def test_a_hold_until_rest_ends_where_the_base_stops():
     assert half_second < stop < len(full.t)
     np.testing.assert_array_equal(rested.base_pose, full.base_pose[:stop])  # the same run, cut short,
     np.testing.assert_array_equal(rested.torque, full.torque[:stop])  # its last row's period included
-    window = int(zpm.simulation.REST_WINDOW * trajectory.rate)
+    window = int(zpm.execution.REST_WINDOW * trajectory.rate)
     assert np.abs(rested.qd[-window:]).max() < rest and rested.t[-1] > trajectory.t[end]
     turned_while_ringing = abs(rested.final_rotation - full.rotation[half_second])
     turned_after_rest = np.abs(full.rotation[stop:] - rested.final_rotation).max()
@@ -278,12 +278,12 @@ def test_execution_study_writes_its_report(tmp_path):
 
 def test_a_plan_that_cannot_be_timed_is_reported_not_fatal(tmp_path, monkeypatch):
     from zpm.experiments import execution_study
-    from zpm import trajectory
+    from zpm.execution import timing
 
     def refuse(*args, **kwargs):
         raise ValueError("tolerance 1e-05 rad not met after 24 refinements")
 
-    monkeypatch.setattr(trajectory, "time_parametrize", refuse)
+    monkeypatch.setattr(timing, "time_parametrize", refuse)
     rows = execution_study.run_study(tmp_path, robots=["satellite-arm"], methods=["rrt"], seeds=1,
                                      conditions=[execution_study.Condition("pd-10hz")], workers=1, command="test")
     assert len(rows) == 1 and rows[0]["solved"] and "24 refinements" in rows[0]["timing_error"]

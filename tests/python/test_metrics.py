@@ -3,7 +3,7 @@
 import numpy as np
 
 import zpm
-from zpm.metrics import execute
+from zpm.planar.metrics import execute
 from zpm.experiments.protocol import hand_error
 
 from oracle import viscous_p, world_frame_poses

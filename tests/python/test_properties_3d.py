@@ -14,7 +14,7 @@ from hypothesis import assume, event, given
 from hypothesis import strategies as st
 
 import zpm
-from zpm import shapes
+from zpm.spatial import shapes
 from zpm.spatial.robots import FreeFloatingRobot, rod_chain
 
 from pinocchio_oracle import CentroidalMap

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import zpm
-from zpm.tools._provenance import describe, provenance, rows_made, sweep_machine
+from zpm.experiments.provenance import describe, provenance, rows_made, sweep_machine
 
 
 def test_provenance_names_code_command_date_and_machine():

@@ -5,7 +5,7 @@ import subprocess
 
 import pytest
 
-from zpm.tools._revision import git_revision
+from zpm.experiments.revision import git_revision
 
 pytestmark = pytest.mark.skipif(shutil.which("git") is None, reason="git is not installed")
 

@@ -15,7 +15,7 @@ import mujoco  # a test dependency: make test installs it, and a missing one fai
 
 
 def test_drag_is_the_sum_of_each_links_resistive_force(rng):
-    from zpm.simulation import _ResistiveDrag
+    from zpm.execution.fluid import ResistiveDrag
 
     chain = zpm.ViscousChain(7, base_link=2, drag_ratio=4.0)
     fluid = zpm.Fluid(0.01, drag_coefficient=2.5)
@@ -25,7 +25,7 @@ def test_drag_is_the_sum_of_each_links_resistive_force(rng):
     data.qvel[:] = rng.uniform(-1, 1, model.nv)
     mujoco.mj_forward(model, data)
     data.qfrc_passive[:] = 0.0
-    _ResistiveDrag(model, chain, fluid)(model, data)
+    ResistiveDrag(model, chain, fluid)(model, data)
     expected = np.zeros(model.nv)
     l, k, c = chain.link_length, chain.drag_ratio, fluid.drag_coefficient
     for i in range(chain.n_links):

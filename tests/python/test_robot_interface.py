@@ -14,9 +14,9 @@ import pytest
 
 import zpm
 from zpm.spatial.robots import example_robot_urdf, rod_chain, viscous_rod_chain
-from zpm.trajectory import time_parametrize
+from zpm.execution.timing import time_parametrize
 
-PACKAGE = pathlib.Path(zpm.__file__).parent
+PACKAGE = pathlib.Path(__file__).resolve().parents[2] / "python" / "zpm"
 
 
 def _custom_map(theta: np.ndarray) -> np.ndarray:

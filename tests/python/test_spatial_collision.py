@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import zpm
-from zpm import shapes
+from zpm.spatial import shapes
 from zpm.spatial.robots import FreeFloatingRobot, example_robot_urdf
 
 import pinocchio as pin  # the oracle: make test installs it, and a missing one fails the run

@@ -8,7 +8,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Callable, Sequence
 
-from ..tools._provenance import provenance
+from .provenance import provenance
 
 
 def run_study(out: Path, experiment: str, function: Callable[[tuple], list[dict]], tasks: Sequence[tuple],

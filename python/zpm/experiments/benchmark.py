@@ -21,9 +21,9 @@ from pathlib import Path
 import numpy as np
 
 from . import numpy_reference
-from ..tools._provenance import describe, provenance
+from .provenance import describe, provenance
 from ..planar.models import ViscousChain
-from ..scenarios import DATA
+from ..planar.scenarios import DATA
 
 LINK_COUNTS = (5, 13, 25, 51, 101)
 

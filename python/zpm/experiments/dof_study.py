@@ -22,7 +22,7 @@ from typing import Sequence
 import numpy as np
 
 from .._io import write_text
-from ..tools._provenance import rows_made
+from .provenance import rows_made
 from .paper import METHODS
 from .results import write_csv
 from .scaling import cell_statistics

@@ -6,7 +6,7 @@ this manifold with conventional hardware?"), measured in MuJoCo. Per robot
 with 7 and 10 joints), method (ZPM-RRT exact and hop, RRT) and seed, the plan is
 timed by :func:`zpm.time_parametrize` and executed by :func:`zpm.simulate`
 under each condition of :data:`CONDITIONS`: one factor at a time around the
-default (PD servos at :data:`~zpm.simulation.DEFAULT_BANDWIDTH`, the
+default (PD servos at :data:`~zpm.execution.DEFAULT_BANDWIDTH`, the
 time-optimal timing, exact sensors, no delay). ``zpm execute`` runs it and
 writes ``execution.csv`` (every run), ``execution_cells.csv`` (medians per
 robot, method and condition), ``execution.md`` and ``execution.png``.
@@ -23,9 +23,9 @@ from typing import Sequence
 
 import numpy as np
 
-from ..robot import MEASURING_STEP
-from ..simulation import DEFAULT_BANDWIDTH, REST_WINDOW
-from ..tools._provenance import describe
+from ..manifold.robot import MEASURING_STEP
+from ..execution import DEFAULT_BANDWIDTH, REST_WINDOW
+from .provenance import describe
 from .._io import write_text
 from . import _study
 from ._study import load_rows
@@ -39,7 +39,7 @@ MEASURES = ("final_rotation", "max_rotation", "final_displacement", "max_displac
 HOLD = 5.0
 REST_SPEED = 1e-5
 """Each run holds the goal until the arm is at rest (every joint below ``REST_SPEED`` rad/s for
-:data:`~zpm.simulation.REST_WINDOW`), ``HOLD`` seconds at most: its final pose is where the base stopped.
+:data:`~zpm.execution.REST_WINDOW`), ``HOLD`` seconds at most: its final pose is where the base stopped.
 Fixed-gain servos on the rod arms still ring half a second after the trajectory."""
 
 TUMBLE_MARGIN = 1.0
@@ -108,7 +108,7 @@ def scene(robot: str, seed: int):
 
 
 def _controller(condition: Condition):
-    from ..simulation import PDServo, Tracker
+    from ..execution import PDServo, Tracker
 
     servo = PDServo(bandwidth=condition.bandwidth, feedforward=condition.controller != "pd",
                     scheduled=condition.scheduled)
@@ -120,9 +120,9 @@ def run_task(robot: str, method: str, seed: int, conditions: Sequence[Condition]
     """Plan once, time the plan, execute it under every condition: one row per condition (one row with
     ``solved`` False if the plan failed)."""
     from ..planning import plan
-    from ..simulation import SimulationDiverged, simulate
+    from ..execution import SimulationDiverged, simulate
     from ..poses import turned_angles
-    from ..trajectory import time_parametrize
+    from ..execution.timing import time_parametrize
 
     scenario, velocity, acceleration = scene(robot, seed)
     result = plan(scenario, seed=seed, time_limit=time_limit, attempts=1, **METHODS[method])

@@ -2,7 +2,7 @@
 
 Each ``run_*`` function runs an experiment, measures every method by the one
 protocol of :mod:`zpm.experiments.protocol`, writes the results into ``out`` (see
-:mod:`zpm.experiments.results`) and returns them; :func:`zpm.visualization.drawing.draw` makes the
+:mod:`zpm.experiments.results`) and returns them; :func:`zpm.experiments.drawing.draw` makes the
 figures from those files alone and :mod:`zpm.experiments.summary` the tables.
 """
 
@@ -18,7 +18,7 @@ import numpy as np
 from tqdm import tqdm
 
 from .. import scenarios
-from ..metrics import resample
+from ..planar.metrics import resample
 from ..planning import plan
 from .protocol import SHAPE_TOLERANCE, measure
 from .results import begin, metadata, path_key, write

@@ -36,10 +36,10 @@ from typing import Any
 
 import numpy as np
 
-from ..collision import CollisionWorld
-from ..metrics import Execution, execute, to_world
+from ..planar.collision import CollisionWorld
+from ..planar.metrics import Execution, execute, to_world
 from ..poses import turned_angles
-from ..robot import MEASURING_STEP
+from ..manifold.robot import MEASURING_STEP
 
 SHAPE_TOLERANCE = 1e-3
 """Largest final joint error (rad) with which a path counts as reaching the goal shape."""

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from .._io import write_bytes, write_json, write_text
-from ..tools._provenance import provenance
+from .provenance import provenance
 
 
 def metadata(experiment: str, **parameters) -> dict:

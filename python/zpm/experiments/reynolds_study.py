@@ -25,8 +25,8 @@ from typing import Sequence
 
 import numpy as np
 
-from ..robot import MEASURING_STEP
-from ..tools._provenance import describe
+from ..manifold.robot import MEASURING_STEP
+from .provenance import describe
 from .._io import write_text
 from . import _study
 from ._study import load_rows
@@ -58,8 +58,8 @@ def run_task(name: str, method: str, seed: int, reynolds: Sequence[float] = REYN
              time_limit: float = TIME_LIMIT) -> list[dict]:
     """Plan once; execute at every Reynolds number (exact plans also with the tracker): a row per run."""
     from ..planning import plan
-    from ..simulation import Fluid, PDServo, SimulationDiverged, Tracker, simulate
-    from ..trajectory import time_parametrize
+    from ..execution import Fluid, PDServo, SimulationDiverged, Tracker, simulate
+    from ..execution.timing import time_parametrize
 
     scenario = scene(name)
     chain = scenario.model

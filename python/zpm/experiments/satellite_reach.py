@@ -26,7 +26,7 @@ from .._io import write_text
 from .._validation import as_int, as_positive, as_real
 from ..planning import plan
 from ..spatial.scenarios import SATELLITE_GOAL
-from ..tools._provenance import describe
+from .provenance import describe
 from . import _study
 from .protocol import measure
 from .results import write_csv

@@ -17,7 +17,7 @@ from typing import Sequence
 import numpy as np
 
 from .._io import write_text
-from ..tools._provenance import sweep_machine
+from .provenance import sweep_machine
 from .paper import METHODS
 from .results import write_csv
 from .sweeps import SweepReport, grid, sweep

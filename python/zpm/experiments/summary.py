@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from .._io import write_text
-from ..tools._provenance import describe
+from .provenance import describe
 from .protocol import COLUMNS, SHAPE_TOLERANCE
 from .results import load
 

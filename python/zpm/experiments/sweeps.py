@@ -45,11 +45,11 @@ from tqdm import tqdm
 
 from .. import __version__, scenarios
 from .._io import write_bytes
-from ..tools._provenance import machine
-from ..tools._revision import git_revision
+from .provenance import machine
+from .revision import git_revision
 from .._validation import as_int, as_positive
 from .paper import METHODS
-from ..planning import MAX_TIME_LIMIT, _parameter_text, check_parameters, plan, planner_parameters
+from ..planning import MAX_TIME_LIMIT, parameter_text, check_parameters, plan, planner_parameters
 from .protocol import measure
 
 SCENE_OPTIONS = ("link_radius", "joint_limit", "obstacle_radius", "clearance", "max_tries")
@@ -252,7 +252,7 @@ def grid(
                     raise ValueError(f"parameters[{name!r}]: {error}") from None
         names = sorted(swept)
         for values, n, k, seed in product(product(*(swept[name] for name in names)), links, obstacles, seeds):
-            params = tuple((name, _parameter_text(name, value)) for name, value in zip(names, values))
+            params = tuple((name, parameter_text(name, value)) for name, value in zip(names, values))
             tasks.append(SweepTask(method, n, k, seed, model, time_limit, attempts, params,
                                    tuple(sorted(options.items()))))
     unused = [name for name in parameters if not any(name in names for names in declared.values())]

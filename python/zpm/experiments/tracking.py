@@ -33,8 +33,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validation import as_array, as_positive, as_real
-from ..robot import MEASURING_STEP
-from ..metrics import to_world
+from ..manifold.robot import MEASURING_STEP
+from ..planar.metrics import to_world
 from ..planar.models import ChainModel, ViscousChain
 
 CONTROLLERS = ("kinematic", "dynamics-aware")

@@ -44,7 +44,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validation import as_array, as_int, as_positive, as_real
-from ..collision import CollisionWorld
+from ..planar.collision import CollisionWorld
 from ..planar.models import ChainModel
 
 BASE_WEIGHTS = (0.0, 1.0, 10.0, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7)

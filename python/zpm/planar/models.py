@@ -21,7 +21,7 @@ from .. import _core
 from .._core import Chain, PerturbationModel
 from .._validation import as_array, as_int, as_positive
 from ..poses import planar_pose_matrix
-from ..robot import Connection, Robot
+from ..manifold.robot import Connection, Robot
 
 COMPONENTS = ("x", "y", "psi")
 MAX_LINKS = 100_000

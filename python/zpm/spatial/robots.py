@@ -20,7 +20,7 @@ from .. import _core
 from .._core import SpatialModel, SpatialTree
 from .._validation import as_array, as_int, as_positive
 from ..planar.models import _component_mask
-from ..robot import Connection, Robot
+from ..manifold.robot import Connection, Robot
 
 SPATIAL_COMPONENTS = ("vx", "vy", "vz", "wx", "wy", "wz")
 """Names of the rows of P for 3D robots: the base's body twist (v, omega)."""
@@ -183,7 +183,7 @@ class FreeFloatingRobot(Robot):
         inertia : array_like, shape (3, 3)
             Its rotational inertia about its centre of mass, base axes.
         shapes : sequence of zpm.shapes
-            Its collision shapes, placed in the base frame (see :mod:`zpm.shapes`).
+            Its collision shapes, placed in the base frame (see :mod:`zpm.spatial.shapes`).
 
         Raises
         ------

@@ -12,9 +12,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import shapes
+from . import shapes
 from .._validation import as_array, as_int, as_positive
-from ..collision import JointLimits, Scene, SpatialCollisionWorld
+from ..manifold.scene import JointLimits, Scene
+from .collision import SpatialCollisionWorld
 from .robots import FreeFloatingRobot, example_robot_urdf, rod_chain, viscous_rod_chain
 
 JOINT_LIMIT = 2.5

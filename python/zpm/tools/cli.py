@@ -24,10 +24,10 @@ from .. import __version__, scenarios
 
 from ..experiments import (benchmark, dof_study, execution_study, paper, reynolds_study, satellite_reach, scaling,
                            sweeps, tvlqr)
-from ..visualization.drawing import draw
+from ..experiments.drawing import draw
 from ..experiments.protocol import SHAPE_TOLERANCE
 from ..experiments.summary import one_line
-from ._provenance import provenance
+from ..experiments.provenance import provenance
 
 
 def invoked(args) -> str:
@@ -292,7 +292,7 @@ def shown_motion(args):
     """The scene and the path ``zpm view`` and ``zpm render`` show, read from ``--path`` or planned by ``--plan``,
     and what a planned path is (method, rows, base motion; None for a path read or no path)."""
     from ..planning import plan
-    from ..trajectory import Trajectory
+    from ..execution.timing import Trajectory
 
     try:
         scene = scenarios.by_name(args.scene, seed=args.seed)

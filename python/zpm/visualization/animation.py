@@ -14,7 +14,7 @@ from PIL import Image  # noqa: E402
 
 from .._validation import as_int  # noqa: E402
 from .figures import COLOURS, LABELS, chain_points, draw_scene  # noqa: E402
-from ..metrics import Execution  # noqa: E402
+from ..planar.metrics import Execution  # noqa: E402
 
 
 def animate_plans(scenario, executions: Mapping[str, Execution], path: Path, frames: int = 60, fps: int = 12) -> Path:

@@ -12,8 +12,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 
-from ..collision import CollisionWorld  # noqa: E402
-from ..metrics import Execution, to_world  # noqa: E402
+from ..planar.collision import CollisionWorld  # noqa: E402
+from ..planar.metrics import Execution, to_world  # noqa: E402
 from ..planar.models import ChainModel  # noqa: E402
 
 COLOURS = {"zpm-rrt": "tab:blue", "zpm-rrt-hop": "tab:green", "rrt": "tab:red", "tvlqr": "tab:orange"}

@@ -18,9 +18,10 @@ from typing import TYPE_CHECKING, Any, cast
 import numpy as np
 
 from .._validation import as_array, as_int
-from ..collision import CollisionWorld, SpatialCollisionWorld
+from ..planar.collision import CollisionWorld
+from ..spatial.collision import SpatialCollisionWorld
 from ..poses import planar_pose_matrix
-from ..robot import Robot, is_robot
+from ..manifold.robot import Robot, is_robot
 
 if TYPE_CHECKING:
     from ..planar.models import ChainModel
@@ -215,8 +216,8 @@ def motion(geometry: SceneGeometry, path=None, execution=None) -> Motion:
         For both or a path of another robot's joint count.
     """
     from ..planning import PlanResult
-    from ..simulation import Execution
-    from ..trajectory import Trajectory
+    from ..execution import Execution
+    from ..execution.timing import Trajectory
 
     if path is not None and execution is not None:
         raise ValueError("path and execution: give one of them, not both")

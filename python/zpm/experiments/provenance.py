@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import __version__
-from ._revision import git_revision
+from .revision import git_revision
 
 P_TIMING_LINKS = 13
 """Link count of the viscous chain whose P is timed: the paper's swimmer, which the benchmarks time too."""

@@ -12,7 +12,7 @@ __all__ = ["DEFAULT_MAX_STEP", "integrate_base"]
 def integrate_base(model, path, base_pose=None, max_step: float | None = None) -> np.ndarray:
     """World poses of the base along a piecewise-linear joint path, planar or 3D: ``model.integrate_base``.
 
-    See :meth:`zpm.robot.Robot.integrate_base` for the parameters and the
+    See :meth:`zpm.Robot.integrate_base` for the parameters and the
     integrator (fourth-order Magnus steps of at most ``max_step`` rad).
     ``model`` is any robot zpm models; anything else raises TypeError.
     """

@@ -17,7 +17,7 @@ import numpy as np
 
 from ._parts import perturbation_core
 from .robot import Robot
-from ._validation import as_rank_tolerance
+from .._validation import as_rank_tolerance
 from .robot import DEFAULT_RANK_TOLERANCE
 
 

@@ -1,20 +1,14 @@
-"""The compiled parts behind the planning API's arguments: a robot's perturbation map and a scene.
+"""The compiled parts behind the API's arguments: a robot's perturbation map and a scene's validity.
 
-Planning, steering and exact connections take any robot zpm models
-(:class:`~zpm.robot.Robot`: planar chains and 3D trees) and any scene
-(:class:`~zpm.collision.CollisionWorld`, :class:`~zpm.collision.JointLimits`,
-:class:`~zpm.collision.SpatialCollisionWorld`);
-the core sees them through one interface each.
+Steering, exact connections and planning take any robot zpm models
+(:class:`~zpm.Robot`) and any scene (:class:`~zpm.manifold.scene.Scene`: a
+collision world or joint limits); the core sees them through one interface each.
 """
 
 from __future__ import annotations
 
-from .collision import CollisionWorld, JointLimits, SpatialCollisionWorld
 from .robot import as_robot
-
-__all__ = ["Scene", "perturbation_core", "scene_core"]
-
-Scene = CollisionWorld | JointLimits | SpatialCollisionWorld
+from .scene import Scene
 
 
 def perturbation_core(model, name: str = "model"):
@@ -24,7 +18,7 @@ def perturbation_core(model, name: str = "model"):
 
 def scene_core(world, n_joints: int, name: str = "world"):
     """The compiled scene of ``world`` for a robot of ``n_joints``; TypeError naming ``name`` otherwise."""
-    if not isinstance(world, (CollisionWorld, JointLimits, SpatialCollisionWorld)):
+    if not isinstance(world, Scene):
         raise TypeError(f"{name} must be a zpm.CollisionWorld, zpm.JointLimits or zpm.SpatialCollisionWorld, "
                         f"got {type(world).__name__}")
     if world.n_joints != n_joints:

@@ -8,12 +8,12 @@ from types import SimpleNamespace
 import numpy as np
 
 from .. import scenarios
-from ..experiments.paper import CURVE_SAMPLES, METHODS
-from ..robot import MEASURING_STEP
-from ..metrics import Execution, execute, to_world
-from ..experiments.results import load, load_paths, path_key
-from ..experiments.summary import pareto_rows, planning_rows, write_summary
-from ..experiments.tracking import paper_task
+from .paper import CURVE_SAMPLES, METHODS
+from ..manifold.robot import MEASURING_STEP
+from ..planar.metrics import Execution, execute, to_world
+from .results import load, load_paths, path_key
+from .summary import pareto_rows, planning_rows, write_summary
+from .tracking import paper_task
 
 
 def _curves(trials: list[dict], method: str) -> np.ndarray:
@@ -36,8 +36,8 @@ def _first_seed(scene, data: dict, paths: dict, methods, group=None) -> dict[str
 
 def draw(out: Path) -> list[Path]:
     """Every figure and animation from the results files in ``out`` (those present), and ``summary.md``."""
-    from .animation import animate_plans, animate_tracking
-    from .figures import displacement_figure, pareto_figure, snapshot_figure, tracking_figure
+    from ..visualization.animation import animate_plans, animate_tracking
+    from ..visualization.figures import displacement_figure, pareto_figure, snapshot_figure, tracking_figure
 
     written: list[Path] = []
     data = load(out, "tracking")

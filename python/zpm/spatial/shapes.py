@@ -13,8 +13,8 @@ import os
 
 import numpy as np
 
-from . import _core
-from ._validation import as_array, as_positive
+from .. import _core
+from .._validation import as_array, as_positive
 
 
 def _pose(pose) -> np.ndarray:

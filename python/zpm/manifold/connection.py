@@ -6,9 +6,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _core
-from ._validation import as_array, as_bool, as_int
-from ._parts import Scene, perturbation_core, scene_core
+from .. import _core
+from .._validation import as_array, as_bool, as_int
+from ._parts import perturbation_core, scene_core
+from .scene import Scene
 from .robot import Robot
 
 

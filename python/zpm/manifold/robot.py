@@ -13,9 +13,9 @@ from typing import TypeGuard
 
 import numpy as np
 
-from . import _core
-from ._validation import as_array, as_positive, as_rank_tolerance
-from .poses import rotation_vector
+from .. import _core
+from .._validation import as_array, as_positive, as_rank_tolerance
+from ..poses import rotation_vector
 
 DEFAULT_RANK_TOLERANCE: float = _core.DEFAULT_RANK_TOLERANCE
 """Singular values of P's selected rows at or below this times the largest count as zero (the core's)."""

@@ -6,9 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._validation import as_array
-from .planar.models import ChainModel
-from .robot import MEASURING_STEP
+from .._validation import as_array
+from .models import ChainModel
+from ..manifold.robot import MEASURING_STEP
 
 
 @dataclass(frozen=True)

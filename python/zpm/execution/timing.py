@@ -23,9 +23,9 @@ from typing import Sequence
 
 import numpy as np
 
-from ._io import write_json, write_text
-from ._validation import as_array, as_positive, as_positive_per_joint
-from .robot import is_robot
+from .._io import write_json, write_text
+from .._validation import as_array, as_positive, as_positive_per_joint
+from ..manifold.robot import is_robot
 
 DEFAULT_TOLERANCE = 1e-5
 """How far (rad) the timed spline may stray from the planned polyline by default."""

@@ -1,0 +1,141 @@
+"""Planning on a scenario: ZPM-RRT, the anytime ZPM-RRT*, and OMPL's RRT baseline (:func:`zpm.plan`)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .. import _core
+from .._validation import as_array, as_int, as_positive
+from ..manifold._parts import perturbation_core, scene_core
+from .parameters import MAX_TIME_LIMIT, PLANNERS, parameter_text, planner_parameters
+from .results import PlanResult
+
+
+def attempt_seed(seed: int, attempt: int) -> int:
+    """The seed of attempt ``attempt`` (0-based) of a plan with ``seed``: distinct per pair."""
+    return (seed * 104729 + attempt) % 2**32
+
+
+def plan(
+    scenario,
+    planner: str = "zpm-rrt",
+    seed: int = 0,
+    time_limit: float = 10.0,
+    attempts: int = 5,
+    **params,
+) -> PlanResult:
+    """Plan a motion from one of ``scenario.starts`` to ``scenario.goal``.
+
+    The tree grows from the goal shape (where precision matters) towards the
+    start shapes; the returned path is reversed for execution. Replanning
+    follows the paper: an attempt of ``time_limit`` seconds, and further
+    attempts, up to ``attempts`` in all, while none succeeds.
+
+    Parameters
+    ----------
+    scenario
+        An object with ``model`` (a planar ChainModel or a 3D
+        FreeFloatingRobot), ``goal`` (n,), ``starts`` (m, n), and ``world``
+        (CollisionWorld or JointLimits), such as
+        :func:`zpm.scenarios.emplacement`.
+    planner : {"zpm-rrt", "zpm-rrt*", "rrt"}
+        ZPM-RRT; ZPM-RRT*, its anytime, asymptotically optimal sibling
+        (exact connections only), which plans for the whole ``time_limit``
+        and returns the shortest path found; or OMPL's geometric RRT on the
+        same space, validity checker and start set (no dynamics knowledge).
+    seed : int
+        Seeds every random choice; the same seed gives the same path.
+    time_limit : float
+        Seconds per attempt of the search. A solved plan's path is then
+        integrated for :attr:`PlanResult.base_displacement`, outside the limit.
+    attempts : int
+        Attempts in all, at least 1.
+    **params
+        Planner parameters by the names the planner declares (OMPL's, in
+        OMPL's roles: the planner's start state is ``scenario.goal`` and its
+        goal states are ``scenario.starts``, so ``goal_bias`` is the
+        probability of sampling a start shape). Each is checked against its
+        declared range by the compiled core. Defaults and ranges (from
+        :func:`planner_parameters`):
+
+{parameters}
+
+    Returns
+    -------
+    PlanResult
+        ``solved`` is False, with a message, if no start was reached in time.
+    """
+    if planner not in PLANNERS:
+        raise ValueError(f"planner must be one of {PLANNERS}, got {planner!r}")
+    model, model_core, world, world_core = _scenario_parts(scenario)
+    seed = as_int(seed, "seed", minimum=0, maximum=2**32 - 1)
+    time_limit = as_positive(time_limit, "time_limit", MAX_TIME_LIMIT)
+    attempts = as_int(attempts, "attempts", minimum=1, maximum=10_000)
+    values = {name: parameter_text(name, value) for name, value in params.items()}
+
+    n = model.n_joints
+    goal = as_array(scenario.goal, "scenario.goal", (n,))
+    if not world.is_valid(goal):
+        raise ValueError("scenario.goal is in collision or outside the joint limits")
+    starts = as_array(scenario.starts, "scenario.starts", (None, n))
+    usable = np.flatnonzero([world.is_valid(s) for s in starts])
+    if usable.size == 0:
+        raise ValueError(f"scenario.starts has no collision-free shape inside the joint limits (of {len(starts)})")
+
+    total_time = 0.0
+    for attempt in range(attempts):
+        outcome = _core.plan_once(
+            model_core,
+            world_core,
+            goal,
+            np.ascontiguousarray(starts[usable]),
+            planner,
+            values,
+            attempt_seed(seed, attempt),
+            time_limit,
+        )
+        total_time += outcome.planning_time
+        if outcome.solved or outcome.refused:  # a refusal (e.g. only isolated start shapes) repeats
+            break
+    common: dict[str, Any] = dict(planning_time=total_time, attempts=attempt + 1, tree_size=outcome.tree_size,
+                  params=dict(outcome.params), planner=planner, seed=seed,
+                  cost_history=np.array(outcome.cost_history, dtype=float).reshape(-1, 2))
+    if outcome.solved:
+        path = np.asarray(outcome.path)
+        return PlanResult(solved=True, path=path, start_index=int(usable[outcome.start_index]),
+                          zpm_entry=outcome.zpm_entry, exact=outcome.exact,
+                          base_displacement=model.base_displacement(path),
+                          smoothing_reduction=outcome.smoothing_reduction,
+                          message=f"solved on attempt {attempt + 1}", **common)
+    return PlanResult(solved=False, path=np.zeros((0, n)), start_index=-1, zpm_entry=0, exact=False,
+                      base_displacement=np.full(len(model.base_components), np.nan),
+                      smoothing_reduction=0.0,
+                      message=f"refused: {outcome.status}" if outcome.refused else
+                      f"no start shape reached in {attempt + 1} attempt(s) of {time_limit:g} s ({outcome.status})",
+                      **common)
+
+
+def _scenario_parts(scenario):
+    for name in ("model", "goal", "starts", "world"):
+        if not hasattr(scenario, name):
+            raise TypeError(f"scenario must have a {name!r} attribute (see zpm.scenarios)")
+    model, world = scenario.model, scenario.world
+    return (model, perturbation_core(model, "scenario.model"), world,
+            scene_core(world, model.n_joints, "scenario.world"))
+
+
+def _parameter_table() -> str:
+    """Every planner's declared parameters, for plan's docstring: name, default, range and meaning, from the core."""
+    lines = []
+    for planner in PLANNERS:
+        lines.append(f"        {planner}:")
+        lines.append("")
+        for p in planner_parameters(planner).values():
+            lines.append(f"        - ``{p.name}`` = {p.default} (range {p.range}): {p.description}")
+        lines.append("")
+    return "\n".join(lines).rstrip()
+
+
+plan.__doc__ = (plan.__doc__ or "").replace("{parameters}", _parameter_table())
