@@ -66,22 +66,28 @@ add_library(zpm_core STATIC
   cpp/src/math/substeps.cpp
   cpp/src/planar/chain.cpp
   cpp/src/planar/collision_world.cpp
+  cpp/src/planar/hand_task.cpp
   cpp/src/planar/perturbation_model.cpp
   cpp/src/planar/scenario.cpp
   cpp/src/spatial/collision_shape.cpp
   cpp/src/spatial/spatial_collision_world.cpp
   cpp/src/spatial/spatial_model.cpp
+  cpp/src/spatial/frame_task.cpp
   cpp/src/spatial/spatial_tree.cpp
   cpp/src/spatial/urdf_robot.cpp
   cpp/src/manifold/brackets.cpp
   cpp/src/manifold/perturbation_map.cpp
   cpp/src/manifold/shape_validity.cpp
+  cpp/src/manifold/task_goal.cpp
+  cpp/src/manifold/task_landing.cpp
+  cpp/src/manifold/task_map.cpp
   cpp/src/manifold/zero_perturbation_step.cpp
   cpp/src/manifold/zpm_connector.cpp
   cpp/src/manifold/zpm_singularity.cpp
   cpp/src/manifold/zpm_steering.cpp
   cpp/src/planning/ompl_space.cpp
   cpp/src/planning/parameters.cpp
+  cpp/src/planning/task_goal_region.cpp
   cpp/src/planning/planning.cpp
   cpp/src/planning/zpm_path_optimization.cpp
   cpp/src/planning/zpm_rrt.cpp
@@ -102,7 +108,8 @@ if(ZPM_BUILD_PYTHON)
   pybind11_add_module(_core cpp/bindings/module.cpp
                       cpp/bindings/planar/bind_models.cpp cpp/bindings/planar/bind_collision.cpp
                       cpp/bindings/planar/bind_scenarios.cpp cpp/bindings/spatial/bind_spatial.cpp
-                      cpp/bindings/spatial/bind_spatial_collision.cpp cpp/bindings/planning/bind_planning.cpp)
+                      cpp/bindings/spatial/bind_spatial_collision.cpp cpp/bindings/planning/bind_planning.cpp
+                      cpp/bindings/manifold/bind_tasks.cpp)
   target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/bindings)
   target_link_libraries(_core PRIVATE zpm_core)
   zpm_thin_code(_core)
@@ -150,6 +157,7 @@ if(ZPM_BUILD_TESTS)
     tests/cpp/test_zero_perturbation_step.cpp
     tests/cpp/test_zpm_singularity.cpp
     tests/cpp/test_argument_checks.cpp
+    tests/cpp/test_task_map.cpp
   )
   target_link_libraries(zpm_tests PRIVATE zpm_core GTest::gtest_main)
   zpm_thin_code(zpm_tests)
@@ -170,12 +178,13 @@ if(ZPM_BUILD_TESTS)
   target_compile_definitions(zpm_allocation_tests PRIVATE ZPM_DATA_DIR="${ZPM_DATA_DIR}")
   gtest_discover_tests(zpm_allocation_tests)
 
-  foreach(example plan_emplacement benchmark_emplacement)
+  foreach(example plan_emplacement plan_hand_goal benchmark_emplacement)
     add_executable(${example} cpp/examples/${example}.cpp)
     target_link_libraries(${example} PRIVATE zpm_core)
     target_compile_definitions(${example} PRIVATE ZPM_DATA_DIR="${ZPM_DATA_DIR}")
   endforeach()
   add_test(NAME example.plan_emplacement COMMAND plan_emplacement ${ZPM_DATA_DIR}/emplacement.json 3 20)
+  add_test(NAME example.plan_hand_goal COMMAND plan_hand_goal ${ZPM_DATA_DIR}/emplacement.json 3 20)
   add_test(NAME example.benchmark_emplacement
            COMMAND benchmark_emplacement ${ZPM_DATA_DIR}/emplacement.json 1 2 5 ${CMAKE_CURRENT_BINARY_DIR}/benchmark.log)
 

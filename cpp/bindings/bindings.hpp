@@ -12,5 +12,6 @@ void bind_scenarios(pybind11::module_& m);   // the Scenario type and the paper'
 void bind_collision_shapes(pybind11::module_& m);  // 3D collision shapes (before the trees that carry them)
 void bind_spatial(pybind11::module_& m);     // 3D floating-base trees and URDF input
 void bind_spatial_collision(pybind11::module_& m);  // 3D collision worlds
+void bind_tasks(pybind11::module_& m);       // tasks (goal regions), landing on them, goal shapes
 
 }  // namespace zpm::bindings

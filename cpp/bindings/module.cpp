@@ -9,12 +9,13 @@
 PYBIND11_MODULE(_core, m) {
   m.doc() = "zpm compiled core (use the zpm package, not this module)";
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);  // OMPL's per-solve INFO lines would flood experiments
+  // Types before the signatures that name them, so that docstrings and stubs name Python types.
   zpm::bindings::bind_models(m);
   zpm::bindings::bind_collision(m);
-  zpm::bindings::bind_planning(m);
-  zpm::bindings::bind_scenarios(m);
-  // Types before the signatures that name them, so that docstrings and stubs name Python types.
   zpm::bindings::bind_collision_shapes(m);
   zpm::bindings::bind_spatial(m);
   zpm::bindings::bind_spatial_collision(m);
+  zpm::bindings::bind_tasks(m);
+  zpm::bindings::bind_planning(m);
+  zpm::bindings::bind_scenarios(m);
 }

@@ -13,7 +13,8 @@ from .manifold.scene import JointLimits
 from .manifold.steering import SteeredPath, steer_along_zpm
 from .planar.collision import CollisionWorld
 from .planar.models import COMPONENTS, ChainModel, CustomChain, FreeFloatingChain, ViscousChain
-from .planning import PLANNERS, PlannerParameter, PlanResult, check_parameters, plan, planner_parameters
+from .planning import (PLANNERS, GoalError, HandGoal, PlannerParameter, PlanResult, TaskRank, check_parameters, plan,
+                       planner_parameters, task_rank)
 from .scenarios import Scenario
 from .spatial import shapes
 from .spatial.collision import SpatialCollisionWorld
@@ -60,6 +61,8 @@ __all__ = [
     "FreeFloatingChain",
     "Fluid",
     "FreeFloatingRobot",
+    "GoalError",
+    "HandGoal",
     "view",
     "Viewer",
     "ViscousChain",
@@ -82,6 +85,8 @@ __all__ = [
     "SimulationDiverged",
     "SPATIAL_COMPONENTS",
     "SteeredPath",
+    "task_rank",
+    "TaskRank",
     "steer_along_zpm",
     "sweep",
     "time_parametrize",

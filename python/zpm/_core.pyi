@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BracketCurvature', 'Chain', 'CollisionShape', 'CollisionWorld', 'ConnectorSettings', 'DEFAULT_RANK_TOLERANCE', 'JointLimits', 'PLANNERS', 'PerturbationMap', 'PerturbationModel', 'PlanResult', 'PlannerParameter', 'Scenario', 'ShapeValidity', 'SpatialCollisionWorld', 'SpatialModel', 'SpatialTree', 'SteeredPath', 'SteeringSettings', 'UrdfRobot', 'ZpmConnection', 'ZpmDistance', 'callback_model', 'check_planner_parameters', 'connect', 'integrate_base', 'load_emplacement', 'load_stl', 'load_urdf', 'mechanical_model', 'plan_once', 'planner_parameters', 'spatial_viscous_rods', 'spatial_zero_momentum', 'steer', 'u_shapes', 'viscous_model', 'with_base_body']
+__all__: list[str] = ['BracketCurvature', 'Chain', 'CollisionShape', 'CollisionWorld', 'ConnectorSettings', 'DEFAULT_RANK_TOLERANCE', 'FrameTask', 'HandTask', 'JointLimits', 'PLANNERS', 'PerturbationMap', 'PerturbationModel', 'PlanResult', 'PlannerParameter', 'Scenario', 'ShapeValidity', 'SpatialCollisionWorld', 'SpatialModel', 'SpatialTree', 'SteeredPath', 'SteeringSettings', 'TaskMap', 'UrdfRobot', 'ZpmConnection', 'ZpmDistance', 'callback_model', 'centre_of_mass', 'check_planner_parameters', 'connect', 'integrate_base', 'land_on_task', 'load_emplacement', 'load_stl', 'load_urdf', 'mechanical_model', 'plan_once', 'planner_parameters', 'solve_task', 'spatial_viscous_rods', 'spatial_zero_momentum', 'steer', 'task_reach', 'u_shapes', 'viscous_model', 'with_base_body']
 class Chain:
     """
     A planar serial chain: n_links links of equal length, the base frame on base_link.
@@ -245,6 +245,224 @@ class JointLimits(ShapeValidity):
         """
         limits (n_joints, 2) rows (lower, upper).
         """
+class CollisionShape:
+    """
+    A sphere, box, cylinder, capsule or triangle mesh, placed in a frame.
+    """
+    def __init__(self, kind: str, body: typing.SupportsInt | typing.SupportsIndex, placement: typing.Any, size: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], vertices: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"] | None = None, triangles: typing.Annotated[numpy.typing.ArrayLike, numpy.int32, "[m, 3]"] | None = None) -> None:
+        """
+        kind: sphere (size[0] the radius), box (lengths), cylinder or capsule (radius, length along z); mesh (vertices (k, 3), triangles (m, 3)). placement (4, 4) in the body's (or the world) frame.
+        """
+    @property
+    def body(self) -> int:
+        """
+        The body carrying it.
+        """
+    @property
+    def kind(self) -> str:
+        """
+        The kind of shape.
+        """
+    @property
+    def placement(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        """
+        (4, 4) pose in its body's frame.
+        """
+    @property
+    def size(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Sizes (see the constructor).
+        """
+    @property
+    def triangles(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, 3]"]:
+        """
+        A mesh's triangles (m, 3); empty for the primitives.
+        """
+    @property
+    def vertices(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+        """
+        A mesh's vertices (k, 3); empty for the primitives.
+        """
+class SpatialTree:
+    """
+    A floating-base tree of rigid bodies and revolute joints.
+    """
+    def __init__(self, parents: typing.Any, placements: typing.Any, axes: typing.Any, masses: typing.Any, coms: typing.Any, inertias: typing.Any) -> None:
+        """
+        parents (n,), placements (n, 4, 4), axes (n, 3); masses (n + 1,), coms (n + 1, 3), inertias (n + 1, 3, 3), body 0 the base.
+        """
+    def body_poses(self, q: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (n_bodies, 4, 4) poses of the bodies in the base frame.
+        """
+    @property
+    def axes(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (n_joints, 3) unit axis of each joint in its frame.
+        """
+    @property
+    def coms(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (n_bodies, 3) centre of mass of each body in its frame.
+        """
+    @property
+    def inertias(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (n_bodies, 3, 3) rotational inertia of each body about its centre of mass, body axes.
+        """
+    @property
+    def masses(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (n_bodies,) mass of each body.
+        """
+    @property
+    def n_bodies(self) -> int:
+        """
+        Bodies, the base included.
+        """
+    @property
+    def n_joints(self) -> int:
+        """
+        Revolute joints.
+        """
+    @property
+    def parents(self) -> numpy.typing.NDArray[numpy.int32]:
+        """
+        (n_joints,) body each joint hangs from.
+        """
+    @property
+    def placements(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (n_joints, 4, 4) pose of each joint's frame in its parent body's frame at q = 0.
+        """
+class SpatialModel(PerturbationMap):
+    """
+    A tree's perturbation map (zero momentum or drag) as a PerturbationMap, for planning.
+    """
+    def perturbation_map(self, q: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        P(q), (6, n), for q of shape (n,); for (k, n), shape (k, 6, n).
+        """
+    @property
+    def length_scale(self) -> float:
+        """
+        The robot's reach: the longest sum of joint offsets to the root.
+        """
+    @property
+    def parameters(self) -> dict[str, float]:
+        """
+        Physical constants, by name.
+        """
+class UrdfRobot:
+    """
+    A SpatialTree read from a URDF file, with its joint and body names.
+    """
+    @property
+    def body_names(self) -> list[str]:
+        """
+        URDF link of each body (0: the root).
+        """
+    @property
+    def collision(self) -> list[CollisionShape]:
+        """
+        Collision shapes of the links, on their bodies.
+        """
+    @property
+    def effort_limits(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n_joints,) N m; inf where the URDF gives none.
+        """
+    @property
+    def joint_limits(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        (lower, upper) per planned joint, (n_joints, 2).
+        """
+    @property
+    def joint_names(self) -> list[str]:
+        """
+        Name of each planned joint, in q's order.
+        """
+    @property
+    def tree(self) -> SpatialTree:
+        """
+        The tree.
+        """
+    @property
+    def velocity_limits(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n_joints,) rad/s; inf where the URDF gives none.
+        """
+class SpatialCollisionWorld(ShapeValidity):
+    """
+    A 3D robot's collision shapes among obstacles, with joint limits; immutable.
+    """
+    def __init__(self, tree: SpatialTree, robot: collections.abc.Sequence[CollisionShape], obstacles: collections.abc.Sequence[CollisionShape], joint_limits: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], base_pose: typing.Any) -> None:
+        """
+        robot: shapes on the tree's bodies; obstacles: shapes in the world frame; joint_limits (n_joints, 2); base_pose (4, 4).
+        """
+    @property
+    def base_pose(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        """
+        World pose of the base, (4, 4).
+        """
+    @property
+    def obstacles(self) -> list[CollisionShape]:
+        """
+        The obstacles, in the world frame.
+        """
+    @property
+    def robot_shapes(self) -> list[CollisionShape]:
+        """
+        The robot's shapes.
+        """
+    @property
+    def self_pairs(self) -> list[tuple[int, int]]:
+        """
+        Pairs of robot shapes checked against each other (indices into robot_shapes).
+        """
+class TaskMap:
+    """
+    A task on the robot's shape: residual rows that vanish on a goal region.
+    """
+    def error(self, residual: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> float:
+        """
+        The largest group norm over its tolerance: at most 1 on the region.
+        """
+    def evaluate(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]]:
+        """
+        (residual, jacobian): the target less the kinematics at q, and the kinematics' Jacobian.
+        """
+    @property
+    def groups(self) -> list[tuple[int, int, float]]:
+        """
+        (first row, rows, tolerance) of each group: a position or an orientation.
+        """
+    @property
+    def n_joints(self) -> int:
+        """
+        Joints.
+        """
+    @property
+    def n_rows(self) -> int:
+        """
+        Residual rows.
+        """
+class HandTask(TaskMap):
+    """
+    Hands of a planar chain at world targets.
+    """
+    def __init__(self, chain: Chain, base_pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], targets: collections.abc.Sequence[tuple[typing.SupportsInt | typing.SupportsIndex, typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], typing.SupportsFloat | typing.SupportsIndex | None, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]]) -> None:
+        """
+        targets: (hand 0 or 1, position (2,), world angle or None, tolerance, angle tolerance) each.
+        """
+class FrameTask(TaskMap):
+    """
+    Frames on a spatial tree at world targets.
+    """
+    def __init__(self, tree: SpatialTree, targets: collections.abc.Sequence[tuple[typing.SupportsInt | typing.SupportsIndex, typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 4]"], typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"] | None, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]], start_com: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] | None) -> None:
+        """
+        targets: (body, frame in the body (4, 4), position (3,), rotation (3, 3) or None, tolerance, angle tolerance) each; start_com: the base-frame centre of mass at the start, for the virtual manipulator, or None for a base held in place.
+        """
 class PlannerParameter:
     """
     A parameter a planner declares.
@@ -282,6 +500,16 @@ class PlanResult:
     def exact(self) -> bool:
         """
         ZPM-RRT's path lies on the ZPM throughout.
+        """
+    @property
+    def goal(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        The shape the path ends on (the goal, or where it landed on the task).
+        """
+    @property
+    def landings(self) -> int:
+        """
+        Landings on the task's region tried (ZPM-RRT, exact mode).
         """
     @property
     def params(self) -> dict[str, str]:
@@ -607,184 +835,13 @@ class Scenario:
         """
         The scene.
         """
-class CollisionShape:
-    """
-    A sphere, box, cylinder, capsule or triangle mesh, placed in a frame.
-    """
-    def __init__(self, kind: str, body: typing.SupportsInt | typing.SupportsIndex, placement: typing.Any, size: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], vertices: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"] | None = None, triangles: typing.Annotated[numpy.typing.ArrayLike, numpy.int32, "[m, 3]"] | None = None) -> None:
-        """
-        kind: sphere (size[0] the radius), box (lengths), cylinder or capsule (radius, length along z); mesh (vertices (k, 3), triangles (m, 3)). placement (4, 4) in the body's (or the world) frame.
-        """
-    @property
-    def body(self) -> int:
-        """
-        The body carrying it.
-        """
-    @property
-    def kind(self) -> str:
-        """
-        The kind of shape.
-        """
-    @property
-    def placement(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
-        """
-        (4, 4) pose in its body's frame.
-        """
-    @property
-    def size(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        """
-        Sizes (see the constructor).
-        """
-    @property
-    def triangles(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, 3]"]:
-        """
-        A mesh's triangles (m, 3); empty for the primitives.
-        """
-    @property
-    def vertices(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
-        """
-        A mesh's vertices (k, 3); empty for the primitives.
-        """
-class SpatialTree:
-    """
-    A floating-base tree of rigid bodies and revolute joints.
-    """
-    def __init__(self, parents: typing.Any, placements: typing.Any, axes: typing.Any, masses: typing.Any, coms: typing.Any, inertias: typing.Any) -> None:
-        """
-        parents (n,), placements (n, 4, 4), axes (n, 3); masses (n + 1,), coms (n + 1, 3), inertias (n + 1, 3, 3), body 0 the base.
-        """
-    def body_poses(self, q: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        (n_bodies, 4, 4) poses of the bodies in the base frame.
-        """
-    @property
-    def axes(self) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        (n_joints, 3) unit axis of each joint in its frame.
-        """
-    @property
-    def coms(self) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        (n_bodies, 3) centre of mass of each body in its frame.
-        """
-    @property
-    def inertias(self) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        (n_bodies, 3, 3) rotational inertia of each body about its centre of mass, body axes.
-        """
-    @property
-    def masses(self) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        (n_bodies,) mass of each body.
-        """
-    @property
-    def n_bodies(self) -> int:
-        """
-        Bodies, the base included.
-        """
-    @property
-    def n_joints(self) -> int:
-        """
-        Revolute joints.
-        """
-    @property
-    def parents(self) -> numpy.typing.NDArray[numpy.int32]:
-        """
-        (n_joints,) body each joint hangs from.
-        """
-    @property
-    def placements(self) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        (n_joints, 4, 4) pose of each joint's frame in its parent body's frame at q = 0.
-        """
-class SpatialModel(PerturbationMap):
-    """
-    A tree's perturbation map (zero momentum or drag) as a PerturbationMap, for planning.
-    """
-    def perturbation_map(self, q: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        P(q), (6, n), for q of shape (n,); for (k, n), shape (k, 6, n).
-        """
-    @property
-    def length_scale(self) -> float:
-        """
-        The robot's reach: the longest sum of joint offsets to the root.
-        """
-    @property
-    def parameters(self) -> dict[str, float]:
-        """
-        Physical constants, by name.
-        """
-class UrdfRobot:
-    """
-    A SpatialTree read from a URDF file, with its joint and body names.
-    """
-    @property
-    def body_names(self) -> list[str]:
-        """
-        URDF link of each body (0: the root).
-        """
-    @property
-    def collision(self) -> list[CollisionShape]:
-        """
-        Collision shapes of the links, on their bodies.
-        """
-    @property
-    def effort_limits(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        """
-        (n_joints,) N m; inf where the URDF gives none.
-        """
-    @property
-    def joint_limits(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
-        """
-        (lower, upper) per planned joint, (n_joints, 2).
-        """
-    @property
-    def joint_names(self) -> list[str]:
-        """
-        Name of each planned joint, in q's order.
-        """
-    @property
-    def tree(self) -> SpatialTree:
-        """
-        The tree.
-        """
-    @property
-    def velocity_limits(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        """
-        (n_joints,) rad/s; inf where the URDF gives none.
-        """
-class SpatialCollisionWorld(ShapeValidity):
-    """
-    A 3D robot's collision shapes among obstacles, with joint limits; immutable.
-    """
-    def __init__(self, tree: SpatialTree, robot: collections.abc.Sequence[CollisionShape], obstacles: collections.abc.Sequence[CollisionShape], joint_limits: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], base_pose: typing.Any) -> None:
-        """
-        robot: shapes on the tree's bodies; obstacles: shapes in the world frame; joint_limits (n_joints, 2); base_pose (4, 4).
-        """
-    @property
-    def base_pose(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
-        """
-        World pose of the base, (4, 4).
-        """
-    @property
-    def obstacles(self) -> list[CollisionShape]:
-        """
-        The obstacles, in the world frame.
-        """
-    @property
-    def robot_shapes(self) -> list[CollisionShape]:
-        """
-        The robot's shapes.
-        """
-    @property
-    def self_pairs(self) -> list[tuple[int, int]]:
-        """
-        Pairs of robot shapes checked against each other (indices into robot_shapes).
-        """
 def callback_model(chain: Chain, function: collections.abc.Callable, components: typing.SupportsInt | typing.SupportsIndex) -> PerturbationModel:
     """
     A map given as a Python callable theta -> (3, n_joints) array, called with the GIL.
+    """
+def centre_of_mass(tree: SpatialTree, q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    """
+    The tree's centre of mass in the base frame.
     """
 def check_planner_parameters(planner: str, params: collections.abc.Mapping[str, str]) -> None:
     """
@@ -804,6 +861,10 @@ def integrate_base(model: SpatialModel, path: typing.Any, base_pose: typing.Any,
     """
     (k, 4, 4) world poses of the base along the joint path (k, n) from base_pose (4, 4); fourth-order Magnus steps of at most max_step rad.
     """
+def land_on_task(model: PerturbationMap, task: TaskMap, world: ShapeValidity, start: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], settings: SteeringSettings) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], str, float]:
+    """
+    (states, stop, error): horizontal steering from start onto the task's region; world may be None.
+    """
 def load_emplacement(path: str, n_obstacles: typing.SupportsInt | typing.SupportsIndex) -> Scenario:
     """
     Layout n_obstacles (0, 1, 2 or 3) of the emplacement data file.
@@ -820,13 +881,17 @@ def mechanical_model(chain: Chain, link_mass: typing.SupportsFloat | typing.Supp
     """
     Zero total momentum of uniform rods, M = diag(m, m, m l^2 / 12); the base link's own mass and inertia.
     """
-def plan_once(model: PerturbationMap, world: ShapeValidity, goal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], starts: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], planner: str, params: collections.abc.Mapping[str, str], seed: typing.SupportsInt | typing.SupportsIndex, time_limit: typing.SupportsFloat | typing.SupportsIndex) -> PlanResult:
+def plan_once(model: PerturbationMap, world: ShapeValidity, goal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], starts: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], planner: str, params: collections.abc.Mapping[str, str], seed: typing.SupportsInt | typing.SupportsIndex, time_limit: typing.SupportsFloat | typing.SupportsIndex, task: TaskMap | None = None) -> PlanResult:
     """
-    One planning attempt from any row of starts to goal; ValueError names a bad argument or parameter.
+    One planning attempt from any row of starts to goal (empty with a task: a shape on its region); ValueError names a bad argument or parameter.
     """
 def planner_parameters(planner: str) -> list[PlannerParameter]:
     """
     The parameters the planner declares, with defaults and ranges.
+    """
+def solve_task(task: TaskMap, world: ShapeValidity, seed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"] | None:
+    """
+    A valid shape on the task's region from seed by damped least squares, or None.
     """
 def spatial_viscous_rods(tree: SpatialTree, lengths: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], drag_ratio: typing.SupportsFloat | typing.SupportsIndex, radius: typing.SupportsFloat | typing.SupportsIndex, components: typing.SupportsInt | typing.SupportsIndex) -> SpatialModel:
     """
@@ -839,6 +904,10 @@ def spatial_zero_momentum(tree: SpatialTree, components: typing.SupportsInt | ty
 def steer(model: PerturbationMap, world: ShapeValidity, start: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], target: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], settings: SteeringSettings, tolerance: typing.SupportsFloat | typing.SupportsIndex) -> SteeredPath:
     """
     Steers start towards target along the ZPM; world may be None; settings are checked.
+    """
+def task_reach(model: PerturbationMap, task: TaskMap, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], rank_tolerance: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    """
+    Singular values (descending) of J N at q: the task's Jacobian on an orthonormal ZPM basis.
     """
 def u_shapes(chain: Chain) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
     """

@@ -5,11 +5,13 @@
 #include <pybind11/stl.h>
 
 #include <chrono>
+#include <optional>
 
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "zpm/manifold/shape_validity.hpp"
 #include "zpm/manifold/zpm_connector.hpp"
+#include "zpm/manifold/task_landing.hpp"
 #include "zpm/manifold/zpm_steering.hpp"
 #include "zpm/planning/planning.hpp"
 
@@ -64,12 +66,14 @@ void bind_planning(py::module_& m) {
       .def_readonly("tree_size", &PlanResult::tree_size, "Vertices in the planner's trees.")
       .def_readonly("params", &PlanResult::params, "Every planner parameter as used.")
       .def_readonly("cost_history", &PlanResult::cost_history,
-                    "ZPM-RRT*: (seconds into planning, arc of the best path) at each improvement.");
+                    "ZPM-RRT*: (seconds into planning, arc of the best path) at each improvement.")
+      .def_readonly("goal", &PlanResult::goal, "The shape the path ends on (the goal, or where it landed on the task).")
+      .def_readonly("landings", &PlanResult::landings, "Landings on the task's region tried (ZPM-RRT, exact mode).");
   m.def(
       "plan_once",
       [](MapPtr model, WorldPtr world, const Eigen::VectorXd& goal, const RowMatrix& starts,
          const std::string& planner, const std::map<std::string, std::string>& params, std::uint32_t seed,
-         double time_limit) {
+         double time_limit, const std::optional<std::shared_ptr<const TaskMap>>& task) {
         // Ctrl-C: the planner polls this; every 20 ms it takes the GIL and lets
         // Python run its signal handlers. A KeyboardInterrupt stops the planner
         // and is re-raised once the GIL is back.
@@ -83,7 +87,8 @@ void bind_planning(py::module_& m) {
           interrupted = PyErr_CheckSignals() != 0;
           return interrupted;
         };
-        PlanRequest request{model, world, goal, starts, planner, params, seed, time_limit, 0.0, interrupt};
+        PlanRequest request{model, world, goal, task.value_or(nullptr), starts, planner, params, seed, time_limit, 0.0,
+                            interrupt};
         PlanResult outcome;
         {
           py::gil_scoped_release release;
@@ -93,8 +98,9 @@ void bind_planning(py::module_& m) {
         return outcome;
       },
       py::arg("model"), py::arg("world"), py::arg("goal"), py::arg("starts"), py::arg("planner"), py::arg("params"),
-      py::arg("seed"), py::arg("time_limit"),
-      "One planning attempt from any row of starts to goal; ValueError names a bad argument or parameter.");
+      py::arg("seed"), py::arg("time_limit"), py::arg("task") = std::nullopt,
+      "One planning attempt from any row of starts to goal (empty with a task: a shape on its region); ValueError "
+      "names a bad argument or parameter.");
 
   py::class_<SteeredPath>(m, "SteeredPath", "One extension of ZPM steering.")
       .def_readonly("states", &SteeredPath::states, "(k, n_joints) from the start shape, one row per step.")
@@ -128,6 +134,28 @@ void bind_planning(py::module_& m) {
       },
       py::arg("model"), py::arg("world").none(true), py::arg("start"), py::arg("target"), py::arg("settings"),
       py::arg("tolerance"), "Steers start towards target along the ZPM; world may be None; settings are checked.");
+
+  m.def(
+      "land_on_task",
+      [](MapPtr model, std::shared_ptr<const TaskMap> task, WorldPtr world, const Eigen::VectorXd& from, const SteeringSettings& settings) {
+        TaskLandingPath landing;
+        {
+          py::gil_scoped_release release;
+          landing = land_on_task(std::move(model), std::move(task), world.get(), from, settings);
+        }
+        return py::make_tuple(landing.states, to_string(landing.result.stop), landing.error);
+      },
+      py::arg("model"), py::arg("task"), py::arg("world").none(true), py::arg("start"), py::arg("settings"),
+      "(states, stop, error): horizontal steering from start onto the task's region; world may be None.");
+  m.def(
+      "task_reach",
+      [](MapPtr model, std::shared_ptr<const TaskMap> task, const Eigen::VectorXd& q, double rank_tolerance) {
+        SteeringSettings settings;
+        settings.rank_tolerance = rank_tolerance;
+        return TaskLanding(std::move(model), std::move(task), settings).reach(q);
+      },
+      py::arg("model"), py::arg("task"), py::arg("q"), py::arg("rank_tolerance"),
+      "Singular values (descending) of J N at q: the task's Jacobian on an orthonormal ZPM basis.");
 
   py::class_<ZpmConnection>(m, "ZpmConnection", "An exact ZPM connection's result.")
       .def_property_readonly(

@@ -53,4 +53,12 @@ bool JointLimits::is_motion_valid(const Eigen::Ref<const Eigen::VectorXd>& a, co
   return false;
 }
 
+MotionCheck motion_check(const ShapeValidity* world) {
+  if (world == nullptr) return [](const Eigen::VectorXd&, const Eigen::VectorXd&) { return true; };
+  std::shared_ptr<ShapeValidity::Scratch> query = world->make_scratch();
+  return [world, query](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return world->is_motion_valid(a, b, *query);
+  };
+}
+
 }  // namespace zpm

@@ -81,20 +81,14 @@ SteeredPath steer(std::shared_ptr<const PerturbationMap> model, const ShapeValid
   if (from.size() != n) throw std::invalid_argument("from must have n_joints entries");
   if (target.size() != n) throw std::invalid_argument("target must have n_joints entries");
   ZpmSteering steering(std::move(model), settings);
-  std::unique_ptr<ShapeValidity::Scratch> query;
-  if (world) query = world->make_scratch();
-  const MotionCheck valid = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-    return world == nullptr || world->is_motion_valid(a, b, *query);
-  };
   std::vector<Eigen::VectorXd> states{from};
   Eigen::VectorXd current = from;
   SteeredPath out;
-  out.result = steering.extend(current, target, target_tolerance, valid, [&](const Eigen::VectorXd& shape) {
+  out.result = steering.extend(current, target, target_tolerance, motion_check(world), [&](const Eigen::VectorXd& shape) {
     states.push_back(shape);
     return true;
   });
-  out.states.resize(static_cast<Eigen::Index>(states.size()), n);
-  for (std::size_t k = 0; k < states.size(); ++k) out.states.row(static_cast<Eigen::Index>(k)) = states[k].transpose();
+  out.states = stack_rows(states);
   return out;
 }
 

@@ -5,14 +5,19 @@
 #include <ompl/base/goals/GoalStates.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/planners/rrt/RRT.h>
+#include <ompl/base/ScopedState.h>
 
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include "zpm/manifold/shape_validity.hpp"
+#include "zpm/manifold/task_goal.hpp"
 #include "zpm/planning/ompl_space.hpp"
 #include "zpm/planning/parameters.hpp"
+#include "zpm/planning/task_goal_region.hpp"
 #include "zpm/planning/zpm_rrt.hpp"
 #include "zpm/planning/zpm_rrt_star.hpp"
 
@@ -67,6 +72,25 @@ RowMatrix densify(const std::vector<Eigen::VectorXd>& states, double resolution,
   RowMatrix out(rows.size(), states.front().size());
   for (std::size_t r = 0; r < rows.size(); ++r) out.row(r) = rows[r].transpose();
   return out;
+}
+
+// A valid shape on the task's region for the tree's root: solved from each start shape, the one nearest
+// its start; failing those, a sample of the region from uniformly sampled shapes (the space's sampler,
+// seeded with the plan).
+std::optional<Eigen::VectorXd> goal_on_task(const PlanRequest& request, const ob::SpaceInformationPtr& si) {
+  std::optional<Eigen::VectorXd> best;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (Eigen::Index k = 0; k < request.starts.rows(); ++k) {
+    const Eigen::VectorXd start = request.starts.row(k).transpose();
+    if (auto found = solve_task(*request.task, *request.world, start); found && (*found - start).norm() < nearest)
+      nearest = (*found - start).norm(), best = std::move(found);
+  }
+  if (best) return best;
+  const TaskGoalRegion region(si, request.task, request.world);
+  ob::ScopedState<> sample(si);
+  region.sampleGoal(sample.get());
+  if (!region.isSatisfied(sample.get()) || !si->isValid(sample.get())) return std::nullopt;
+  return Eigen::VectorXd(as_vector(sample.get(), request.task->n_joints()));
 }
 
 }  // namespace
@@ -133,8 +157,10 @@ PlanResult plan_once(const PlanRequest& request) {
   if (!request.world) throw std::invalid_argument("world must not be null");
   const int n = request.world->n_joints();
   if (request.model->n_joints() != n) throw std::invalid_argument("model and world must have the same number of joints");
-  if (request.goal.size() != n || !request.goal.allFinite())
-    throw std::invalid_argument("goal must have n_joints finite entries");
+  if (request.task && request.task->n_joints() != n)
+    throw std::invalid_argument("task must have the world's joint count");
+  if ((request.goal.size() != n && !(request.task && request.goal.size() == 0)) || !request.goal.allFinite())
+    throw std::invalid_argument("goal must have n_joints finite entries (or none, with a task)");
   if (request.starts.cols() != n || request.starts.rows() == 0 || !request.starts.allFinite())
     throw std::invalid_argument("starts must have at least one row of n_joints finite entries");
   if (!(request.time_limit > 0.0)) throw std::invalid_argument("time_limit must be positive");
@@ -145,8 +171,23 @@ PlanResult plan_once(const PlanRequest& request) {
   const ob::PlannerPtr planner = make_planner(request, si);
   for (const auto& [name, value] : request.params) set_parameter(planner->params(), name, value);
 
+  Eigen::VectorXd goal = request.goal;
+  if (goal.size() == 0) {
+    std::optional<Eigen::VectorXd> found = goal_on_task(request, si);
+    if (!found) {
+      PlanResult outcome;
+      outcome.refused = true;
+      outcome.status = "No valid shape was found on the task's goal region";
+      planner->params().getParams(outcome.params);
+      return outcome;
+    }
+    goal = *found;
+  }
+  if (auto* zpm = dynamic_cast<ZPMRRT*>(planner.get()); zpm && request.task && request.planner == "zpm-rrt")
+    zpm->setTask(request.task);
+
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  define_problem(*pdef, request.goal, request.starts);
+  define_problem(*pdef, goal, request.starts);
   planner->setProblemDefinition(pdef);
   planner->setup();
 
@@ -168,6 +209,7 @@ PlanResult plan_once(const PlanRequest& request) {
   planner->getPlannerData(data);
   outcome.tree_size = data.numVertices();
   if (const auto* star = dynamic_cast<const ZPMRRTstar*>(planner.get())) outcome.cost_history = star->getCostHistory();
+  if (const auto* zpm = dynamic_cast<const ZPMRRT*>(planner.get())) outcome.landings = zpm->getLandingAttempts();
   if (status != ob::PlannerStatus::EXACT_SOLUTION) return outcome;
 
   // OMPL order: goal shape -> ... -> a start shape. Executed in reverse.
@@ -193,6 +235,7 @@ PlanResult plan_once(const PlanRequest& request) {
     if (zpm) ++entry;
   }
   outcome.path = densify(states, resolution, zpm != nullptr, entry);
+  outcome.goal = states.back();
   outcome.zpm_entry = static_cast<int>(entry);
   outcome.exact = zpm != nullptr && entry == 0;
   if (zpm) outcome.smoothing_reduction = zpm->getSmoothingReduction();

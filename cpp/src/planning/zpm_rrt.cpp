@@ -125,6 +125,14 @@ void ZPMRRT::setConnectGap(double gap) {
   if (isSetup()) deriveJoinReach();
 }
 
+void ZPMRRT::setTask(std::shared_ptr<const TaskMap> task) {
+  if (task && task->n_joints() != model_->n_joints())
+    throw ompl::Exception(getName(), "the task has " + std::to_string(task->n_joints()) + " joints, the model " +
+                                         std::to_string(model_->n_joints()));
+  task_ = std::move(task);
+  landing_.reset();
+}
+
 void ZPMRRT::clear() {
   Planner::clear();
   sampler_.reset();
@@ -302,7 +310,26 @@ void ZPMRRT::joined(Motion* main, Motion* goal_side, ZpmConnection&& connection)
 }
 
 bool ZPMRRT::vertexAdded(Motion* vertex, bool in_main_tree, const ob::PlannerTerminationCondition& ptc) {
-  return in_main_tree ? reachesGoal(vertex, ptc) : joinTrees(vertex, false, ptc);
+  if (in_main_tree) return reachesGoal(vertex, ptc);
+  return landsOnTask(vertex, ptc) || joinTrees(vertex, false, ptc);
+}
+
+bool ZPMRRT::landsOnTask(Motion* goal_side, const ob::PlannerTerminationCondition& ptc) {
+  if (!landing_) return false;
+  ++landing_attempts_;
+  Eigen::VectorXd current = as_vector(goal_side->state, model_->n_joints());
+  std::vector<Eigen::VectorXd> arc;
+  const SteeringResult landed = landing_->land(current, motion_valid_, [&](const Eigen::VectorXd& shape) {
+    arc.push_back(shape);
+    return !ptc;
+  });
+  if (landed.stop != SteeringStop::kReached || arc.empty()) return false;
+  if (landed_from_ == nullptr || landed.arc_length < landing_arc_length_) {  // the shortest of the roots' landings
+    landed_from_ = goal_side;
+    landing_arc_ = std::move(arc);
+    landing_arc_length_ = landed.arc_length;
+  }
+  return true;
 }
 
 double ZPMRRT::chordGap(const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b) {
@@ -455,9 +482,11 @@ void ZPMRRT::prepareSearch() {
   connector_ = std::make_unique<ZpmConnector>(model_, connector_settings,
                                               static_cast<std::uint_fast32_t>(rng_.uniformInt(0, 1 << 30)));
   connection_path_.resize(0, 0);
-  joined_main_ = joined_goal_ = hop_vertex_ = nullptr;
+  joined_main_ = joined_goal_ = hop_vertex_ = landed_from_ = nullptr;
   goal_reached_ = -1;
-  join_attempts_ = 0;
+  join_attempts_ = landing_attempts_ = 0;
+  if (task_ && connection_ == "exact" && !landing_)
+    landing_ = std::make_unique<TaskLanding>(model_, task_, steering_settings_);
   // From the whole main tree: it may hold vertices of earlier solves.
   fresh_.assign(goals_.size(), {});
   std::vector<Motion*> vertices;
@@ -479,6 +508,12 @@ bool ZPMRRT::reachesGoal(Motion* vertex, const ob::PlannerTerminationCondition& 
 bool ZPMRRT::growUntilJoined(const ob::GoalStates& goal, const std::vector<Motion*>& new_roots,
                              const ob::PlannerTerminationCondition& ptc) {
   bool solved = false;
+  if (landing_) {  // every goal state lands first: where J N reaches the region, no search is needed
+    std::vector<Motion*> roots;
+    goal_trees_->list(roots);
+    for (Motion* root : roots)
+      if (!ptc && root->parent == nullptr) solved = landsOnTask(root, ptc) || solved;
+  }
   for (Motion* root : new_roots)
     if (!solved && !ptc) solved = vertexAdded(root, true, ptc);
 
@@ -553,6 +588,13 @@ ZpmPath ZPMRRT::solutionPath() {
   const int n = model_->n_joints();
   const bool exact = connection_ == "exact";
   ZpmPath path;
+  if (landed_from_ != nullptr) {  // from the landed shape back along the landing, then up the goal-state tree
+    path.vertices.push_back(landing_arc_.back());
+    path.arcs.emplace_back(landing_arc_.rbegin() + 1, landing_arc_.rend());
+    path.vertices.emplace_back(as_vector(landed_from_->state, n));
+    appendUpGoalTree(path, landed_from_);
+    return path;
+  }
   std::vector<Motion*> chain;
   for (Motion* m = exact ? joined_main_ : hop_vertex_; m != nullptr; m = m->parent) chain.push_back(m);
   std::reverse(chain.begin(), chain.end());
@@ -564,13 +606,18 @@ ZpmPath ZPMRRT::solutionPath() {
   // The connection ends within 1e-10 rad of the joined vertex: end on the vertex itself.
   path.arcs.push_back(interior_states(connection_path_));
   path.vertices.emplace_back(as_vector(joined_goal_->state, n));
-  const Motion* m = joined_goal_;
+  appendUpGoalTree(path, joined_goal_);
+  return path;
+}
+
+void ZPMRRT::appendUpGoalTree(ZpmPath& path, const Motion* from) {
+  const int n = model_->n_joints();
+  const Motion* m = from;
   for (; m->parent != nullptr; m = m->parent) {
     path.arcs.emplace_back(m->arc.rbegin(), m->arc.rend());  // travelled from the vertex to its parent
     path.vertices.emplace_back(as_vector(m->parent->state, n));
   }
   goal_reached_ = m->root_goal;
-  return path;
 }
 
 void ZPMRRT::publishPath(const ZpmPath& zpm_path, const Eigen::VectorXd& goal_shape) {

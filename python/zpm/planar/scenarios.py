@@ -17,6 +17,7 @@ from .. import _core
 from .._core import Scenario as CoreScenario
 from .._validation import as_array, as_int, as_positive
 from .collision import CollisionWorld
+from ..planning.goals import HandGoal
 from .models import ChainModel, FreeFloatingChain, ViscousChain
 
 
@@ -128,6 +129,12 @@ class Scenario:
     def targets(self) -> np.ndarray:
         """World positions the hands must reach (left hand first), shape (2, 2)."""
         return self._core.targets
+
+    @property
+    def hand_goal(self) -> tuple[HandGoal, HandGoal]:
+        """The task as the paper states it: the left hand at ``targets[0]``, the right at ``targets[1]``, as
+        goals for :func:`zpm.plan` (``zpm.plan(scene, goal=scene.hand_goal)``)."""
+        return HandGoal(self.targets[0], body="left"), HandGoal(self.targets[1], body="right")
 
     @property
     def obstacles(self) -> np.ndarray:

@@ -9,7 +9,9 @@ import numpy as np
 from .. import _core
 from .._validation import as_array, as_int, as_positive
 from ..manifold._parts import perturbation_core, scene_core
+from .goals import as_goals, goal_error, task_core
 from .parameters import MAX_TIME_LIMIT, PLANNERS, parameter_text, planner_parameters
+from .reaction_null_space import RNS, land_from_starts, steering_settings
 from .results import PlanResult
 
 
@@ -24,14 +26,24 @@ def plan(
     seed: int = 0,
     time_limit: float = 10.0,
     attempts: int = 5,
+    goal=None,
     **params,
 ) -> PlanResult:
-    """Plan a motion from one of ``scenario.starts`` to ``scenario.goal``.
+    """Plan a motion from one of ``scenario.starts`` to ``scenario.goal``, or to hand goals.
 
     The tree grows from the goal shape (where precision matters) towards the
     start shapes; the returned path is reversed for execution. Replanning
     follows the paper: an attempt of ``time_limit`` seconds, and further
     attempts, up to ``attempts`` in all, while none succeeds.
+
+    With ``goal`` (hand goals) the target is a region of shapes. The tree's
+    root is a valid shape on it (solved by damped least squares from the
+    start shapes, the one nearest its start, else from random shapes), and
+    ZPM-RRT in exact mode also lands on the region from the start shapes'
+    trees by horizontal steering, ``theta' = N (J N)^+ r`` with
+    zero-perturbation steps: where J N has full rank (:func:`task_rank`)
+    no loop is needed. The path then ends where it landed. The other
+    planners plan to the root.
 
     Parameters
     ----------
@@ -40,11 +52,14 @@ def plan(
         FreeFloatingRobot), ``goal`` (n,), ``starts`` (m, n), and ``world``
         (CollisionWorld or JointLimits), such as
         :func:`zpm.scenarios.emplacement`.
-    planner : {"zpm-rrt", "zpm-rrt*", "rrt"}
+    planner : {"zpm-rrt", "zpm-rrt*", "rrt", "rns"}
         ZPM-RRT; ZPM-RRT*, its anytime, asymptotically optimal sibling
         (exact connections only), which plans for the whole ``time_limit``
-        and returns the shortest path found; or OMPL's geometric RRT on the
-        same space, validity checker and start set (no dynamics knowledge).
+        and returns the shortest path found; OMPL's geometric RRT on the
+        same space, validity checker and start set (no dynamics knowledge);
+        or, for hand goals only, reaction null-space steering from each start
+        shape in turn with no planner around it (the field's local baseline;
+        parameters ``dt`` and ``max_extension`` as ZPM-RRT's).
     seed : int
         Seeds every random choice; the same seed gives the same path.
     time_limit : float
@@ -52,6 +67,9 @@ def plan(
         integrated for :attr:`PlanResult.base_displacement`, outside the limit.
     attempts : int
         Attempts in all, at least 1.
+    goal : HandGoal or sequence of HandGoal, optional
+        Hands (bodies) at world positions or poses, instead of
+        ``scenario.goal`` (which may then be None); see :class:`HandGoal`.
     **params
         Planner parameters by the names the planner declares (OMPL's, in
         OMPL's roles: the planner's start state is ``scenario.goal`` and its
@@ -67,40 +85,51 @@ def plan(
     PlanResult
         ``solved`` is False, with a message, if no start was reached in time.
     """
-    if planner not in PLANNERS:
-        raise ValueError(f"planner must be one of {PLANNERS}, got {planner!r}")
-    model, model_core, world, world_core = _scenario_parts(scenario)
+    if planner not in PLANNERS + (RNS,):
+        raise ValueError(f"planner must be one of {PLANNERS + (RNS,)}, got {planner!r}")
+    if planner == RNS and goal is None:
+        raise ValueError("goal: planner 'rns' steers onto hand goals; give goal=zpm.HandGoal(...)")
+    model, model_core, world, world_core = _scenario_parts(scenario, goal is None)
     seed = as_int(seed, "seed", minimum=0, maximum=2**32 - 1)
     time_limit = as_positive(time_limit, "time_limit", MAX_TIME_LIMIT)
     attempts = as_int(attempts, "attempts", minimum=1, maximum=10_000)
-    values = {name: parameter_text(name, value) for name, value in params.items()}
+    settings = steering_settings(params) if planner == RNS else None
+    values = {} if planner == RNS else {name: parameter_text(name, value) for name, value in params.items()}
 
     n = model.n_joints
-    goal = as_array(scenario.goal, "scenario.goal", (n,))
-    if not world.is_valid(goal):
-        raise ValueError("scenario.goal is in collision or outside the joint limits")
     starts = as_array(scenario.starts, "scenario.starts", (None, n))
     usable = np.flatnonzero([world.is_valid(s) for s in starts])
     if usable.size == 0:
         raise ValueError(f"scenario.starts has no collision-free shape inside the joint limits (of {len(starts)})")
+    goals = None if goal is None else as_goals(goal)
+    task = None if goals is None else task_core(model, goals, world, starts[usable])
+    if goals is None:
+        shape = as_array(scenario.goal, "scenario.goal", (n,))
+        if not world.is_valid(shape):
+            raise ValueError("scenario.goal is in collision or outside the joint limits")
+    else:
+        shape = np.zeros(0)
+    if planner == RNS:
+        return _reaction_null_space(model, model_core, world, task, goals, starts, usable, settings, time_limit, seed)
 
     total_time = 0.0
     for attempt in range(attempts):
         outcome = _core.plan_once(
             model_core,
             world_core,
-            goal,
+            shape,
             np.ascontiguousarray(starts[usable]),
             planner,
             values,
             attempt_seed(seed, attempt),
             time_limit,
+            task,
         )
         total_time += outcome.planning_time
         if outcome.solved or outcome.refused:  # a refusal (e.g. only isolated start shapes) repeats
             break
     common: dict[str, Any] = dict(planning_time=total_time, attempts=attempt + 1, tree_size=outcome.tree_size,
-                  params=dict(outcome.params), planner=planner, seed=seed,
+                  params=dict(outcome.params), planner=planner, seed=seed, landings=outcome.landings,
                   cost_history=np.array(outcome.cost_history, dtype=float).reshape(-1, 2))
     if outcome.solved:
         path = np.asarray(outcome.path)
@@ -108,6 +137,7 @@ def plan(
                           zpm_entry=outcome.zpm_entry, exact=outcome.exact,
                           base_displacement=model.base_displacement(path),
                           smoothing_reduction=outcome.smoothing_reduction,
+                          goal_error=None if goals is None else goal_error(model, goals, path, world),
                           message=f"solved on attempt {attempt + 1}", **common)
     return PlanResult(solved=False, path=np.zeros((0, n)), start_index=-1, zpm_entry=0, exact=False,
                       base_displacement=np.full(len(model.base_components), np.nan),
@@ -117,8 +147,23 @@ def plan(
                       **common)
 
 
-def _scenario_parts(scenario):
-    for name in ("model", "goal", "starts", "world"):
+def _reaction_null_space(model, model_core, world, task, goals, starts, usable, settings, time_limit, seed):
+    index, path, seconds, stops = land_from_starts(model_core, world, task, starts, usable, settings, time_limit)
+    common: dict[str, Any] = dict(planning_time=seconds, attempts=1, tree_size=0, planner=RNS, seed=seed,
+                                  params={"dt": repr(settings.dt), "max_extension": repr(settings.max_arc)})
+    if index >= 0:
+        return PlanResult(solved=True, path=path, start_index=index, zpm_entry=0, exact=True,
+                          base_displacement=model.base_displacement(path), smoothing_reduction=0.0,
+                          goal_error=goal_error(model, goals, path, world),
+                          message=f"landed from start {index} after {sum(stops.values())} that did not", **common)
+    how = ", ".join(f"{count} {why}" for why, count in sorted(stops.items())) or "none tried"
+    return PlanResult(solved=False, path=np.zeros((0, model.n_joints)), start_index=-1, zpm_entry=0, exact=False,
+                      base_displacement=np.full(len(model.base_components), np.nan), smoothing_reduction=0.0,
+                      message=f"no start shape landed ({how})", **common)
+
+
+def _scenario_parts(scenario, needs_goal: bool = True):
+    for name in ("model", "goal", "starts", "world") if needs_goal else ("model", "starts", "world"):
         if not hasattr(scenario, name):
             raise TypeError(f"scenario must have a {name!r} attribute (see zpm.scenarios)")
     model, world = scenario.model, scenario.world

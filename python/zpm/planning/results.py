@@ -6,6 +6,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .goals import GoalError
+
 
 @dataclass(frozen=True)
 class PlanResult:
@@ -50,6 +52,12 @@ class PlanResult:
         path then, at each improvement; empty (0, 2) for the other planners.
     planner, seed, message
         The planner's name, the seed given, and a sentence saying what happened.
+    goal_error : GoalError or None
+        For hand goals (:class:`~zpm.HandGoal`): each goal's position and
+        orientation error in the world frame at the path's end, after
+        integrating the base along the whole path; None for a goal shape.
+    landings : int
+        Landings on the hand goals' region ZPM-RRT tried (exact mode).
     """
 
     solved: bool
@@ -67,3 +75,5 @@ class PlanResult:
     planner: str = "zpm-rrt"
     seed: int = 0
     message: str = ""
+    goal_error: GoalError | None = None
+    landings: int = 0

@@ -81,14 +81,15 @@ class FreeFloatingRobot(Robot):
         an inertia that is not symmetric positive semi-definite, or no mass.
     """
 
-    __slots__ = ("_core", "_map", "_connection", "_joint_names", "_body_names", "_collision", "_urdf_limits",
-                 "_urdf_rates")
+    __slots__ = ("_core", "_map", "_connection", "_joint_names", "_body_names", "_frames", "_collision",
+                 "_urdf_limits", "_urdf_rates")
     _core: SpatialTree
     _map: SpatialModel
     _connection: Connection
     base_components = SPATIAL_COMPONENTS
     _joint_names: tuple[str, ...]
     _body_names: tuple[str, ...]
+    _frames: dict[str, tuple[int, np.ndarray]]
     _collision: tuple
     _urdf_limits: np.ndarray | None
     _urdf_rates: np.ndarray | None
@@ -108,9 +109,13 @@ class FreeFloatingRobot(Robot):
                    _core.spatial_zero_momentum(tree, _component_mask(components, SPATIAL_COMPONENTS)))
 
     def _init(self, tree, joint_names, body_names, model, collision=(), joint_limits=None, rate_limits=None,
-              connection: Connection = Connection.ZERO_MOMENTUM):
+              connection: Connection = Connection.ZERO_MOMENTUM, frames=None):
         if len(joint_names) != tree.n_joints or len(body_names) != tree.n_bodies:
             raise ValueError(f"joint_names and body_names must have {tree.n_joints} and {tree.n_bodies} entries")
+        frames = {name: (i, np.eye(4)) for i, name in enumerate(body_names)} if frames is None else dict(frames)
+        for _, placement in frames.values():
+            placement.flags.writeable = False
+        object.__setattr__(self, "_frames", frames)
         object.__setattr__(self, "_connection", connection)
         object.__setattr__(self, "_collision", tuple(collision))
         object.__setattr__(self, "_urdf_limits", joint_limits)
@@ -204,7 +209,7 @@ class FreeFloatingRobot(Robot):
         robot = type(self).__new__(type(self))
         robot._init(tree, self._joint_names, self._body_names,
                     _core.spatial_zero_momentum(tree, self._map.components),
-                    self._collision + tuple(placed), self._urdf_limits, self._urdf_rates)
+                    self._collision + tuple(placed), self._urdf_limits, self._urdf_rates, frames=self._frames)
         return robot
 
     @property
@@ -269,6 +274,12 @@ class FreeFloatingRobot(Robot):
     def body_names(self) -> tuple[str, ...]:
         """Name of each body (0: the base)."""
         return self._body_names
+
+    @property
+    def frames(self) -> dict[str, tuple[int, np.ndarray]]:
+        """Every named frame, by name: the body it is fixed to and its pose there (4 x 4, read-only). Each body's
+        own frame, and the frames of bodies merged into it (MJCF bodies welded to their parents)."""
+        return dict(self._frames)
 
     def perturbation_map(self, q) -> np.ndarray:
         """P(q), shape (6, n): the base's body twist ``(v, omega)`` per unit joint rate.

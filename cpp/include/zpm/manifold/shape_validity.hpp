@@ -105,4 +105,8 @@ class JointLimits final : public ShapeValidity {
   RowMatrix limits_;
 };
 
+/// A MotionCheck against world with a scratch of its own (one thread at a
+/// time), or one that allows every motion when world is null.
+MotionCheck motion_check(const ShapeValidity* world);
+
 }  // namespace zpm

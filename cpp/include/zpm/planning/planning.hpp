@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "zpm/manifold/perturbation_map.hpp"
+#include "zpm/manifold/task_map.hpp"
 #include "zpm/math/types.hpp"
 
 namespace zpm {
@@ -22,7 +23,10 @@ class ShapeValidity;
 struct PlanRequest {
   std::shared_ptr<const PerturbationMap> model;
   std::shared_ptr<const ShapeValidity> world;
-  Eigen::VectorXd goal;                       ///< the shape to reach precisely (the tree's root)
+  Eigen::VectorXd goal;                       ///< the shape to reach precisely (the tree's root); empty with a task
+  /// A goal region instead of (or around) the goal shape: the tree's root is then a shape on it (goal, or one
+  /// solve_task finds from the start shapes, else from random shapes), and ZPM-RRT in exact mode lands on it.
+  std::shared_ptr<const TaskMap> task;
   RowMatrix starts;                           ///< acceptable start shapes, one per row
   std::string planner = "zpm-rrt";            ///< "zpm-rrt", "zpm-rrt*" or "rrt"
   std::map<std::string, std::string> params;  ///< planner parameters by their declared names (planner_parameters)
@@ -37,6 +41,8 @@ struct PlanResult {
   std::string status;       ///< OMPL's status ("Exact solution", "Timeout", ...), or why a solution was refused
   bool refused = false;     ///< the planner refused the problem (no usable goal or start shape): no retry can help
   RowMatrix path;           ///< k x n, from starts.row(start_index) to goal
+  Eigen::VectorXd goal;     ///< the shape the path ends on: the request's goal, or where it landed on the task
+  std::size_t landings = 0; ///< landings on the task's region tried (ZPM-RRT, exact mode)
   int start_index = -1;
   int zpm_entry = 0;        ///< path.row(zpm_entry) onwards lies on the ZPM (0 for RRT, which does not claim it)
   bool exact = false;       ///< ZPM-RRT's path lies on the ZPM from the start shape to the goal (zpm_entry 0)
@@ -68,7 +74,7 @@ void check_planner_parameters(const std::string& planner, const std::map<std::st
 
 /// Throws std::invalid_argument, naming the argument, for a missing model or
 /// world, a model and world of different joint counts, goal or starts of the wrong
-/// size or not finite, an unknown planner, an unknown parameter or one out of
+/// size or not finite (goal may be empty with a task), a task of another joint count, an unknown planner, an unknown parameter or one out of
 /// its declared range, a time_limit that is not positive or a negative resolution.
 /// ZPM-RRT* runs until time_limit (or interrupt), returning the best path found.
 PlanResult plan_once(const PlanRequest& request);

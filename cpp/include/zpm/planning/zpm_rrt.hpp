@@ -18,6 +18,8 @@
 
 #include "zpm/manifold/brackets.hpp"
 #include "zpm/manifold/perturbation_map.hpp"
+#include "zpm/manifold/task_landing.hpp"
+#include "zpm/manifold/task_map.hpp"
 #include "zpm/manifold/zpm_connector.hpp"
 #include "zpm/manifold/zpm_steering.hpp"
 #include "zpm/math/types.hpp"
@@ -95,6 +97,18 @@ class ZPMRRT : public ompl::base::Planner {
     smoothing_passes_ = static_cast<int>(checked(kSmoothingPassesRange, "smoothing_passes", passes));
   }
   int getSmoothingPasses() const { return smoothing_passes_; }
+
+  /** A task whose goal region the search may end on instead of OMPL's start
+      state (exact mode): each vertex of the goal-state trees tries to land on
+      it by horizontal steering (TaskLanding), and a landing solves the problem,
+      the path ending where it landed. OMPL's start state, a shape on the region,
+      stays the main tree's root, which joins by exact connections as before:
+      the way in where J N cannot reach the region. Null (the default): no task.
+      Throws ompl::Exception for a task of another joint count. */
+  void setTask(std::shared_ptr<const TaskMap> task);
+  const std::shared_ptr<const TaskMap>& getTask() const { return task_; }
+  /** Landings tried and landings that reached the region, in the last solve. */
+  std::size_t getLandingAttempts() const { return landing_attempts_; }
 
   /** What each declared parameter means, by name (for tools that list them). */
   static const std::map<std::string, std::string>& parameterDescriptions();
@@ -179,7 +193,12 @@ class ZPMRRT : public ompl::base::Planner {
   bool growGoalTreesTowards(const ompl::base::State* target_state, std::size_t extensions,
                             const ompl::base::PlannerTerminationCondition& ptc);
   /// The solution from OMPL's start state to goals_[goal_reached_] (set here in exact mode).
+  /** Lands from a goal-state tree's vertex on the task's region; true if it
+      reached it, the landing then kept for solutionPath unless a shorter one is. */
+  bool landsOnTask(Motion* goal_side, const ompl::base::PlannerTerminationCondition& ptc);
   ZpmPath solutionPath();
+  /** Continues path from the goal-state tree's vertex `from` up to its root, and sets goal_reached_ to it. */
+  void appendUpGoalTree(ZpmPath& path, const Motion* from);
   /// Adds the dense path, and the hop to goal_shape if it does not end there, to the problem definition.
   void publishPath(const ZpmPath& path, const Eigen::VectorXd& goal_shape);
 
@@ -244,6 +263,14 @@ class ZPMRRT : public ompl::base::Planner {
   Motion* joined_main_{nullptr};
   Motion* joined_goal_{nullptr};
   Motion* hop_vertex_{nullptr};  ///< hop mode: the vertex that hops to goals_[goal_reached_]
+  /// Exact mode with a task: its landing, and the goal-state tree's vertex the last landing that reached the
+  /// region left from (landing_arc_: the states from there, the landed shape last).
+  std::shared_ptr<const TaskMap> task_;
+  std::unique_ptr<TaskLanding> landing_;
+  Motion* landed_from_{nullptr};
+  std::vector<Eigen::VectorXd> landing_arc_;
+  double landing_arc_length_{0.0};
+  std::size_t landing_attempts_{0};
   std::vector<Eigen::VectorXd> goals_;  ///< the goal states of this solve
   struct Queued {
     double distance;

@@ -1,0 +1,323 @@
+"""Goals in the workspace: a hand (a body's frame) at a world position, optionally at a world orientation.
+
+A :class:`HandGoal` names a region of shapes, not one shape. The world frame
+is that of the scene, with the base where a plan on the ZPM holds it: a
+robot that holds every base component keeps its base at the scene's base
+pose; a zero-momentum robot that holds only its attitude keeps its centre
+of mass still, so its base moves by the centre of mass's shift (Vafa and
+Dubowsky's virtual manipulator). :func:`task_rank` tells where the ZPM
+reaches a goal region without loops.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+from .. import _core
+from .._validation import as_array, as_positive, as_rank_tolerance
+from ..manifold.robot import DEFAULT_RANK_TOLERANCE, Connection, Robot, as_robot
+from ..poses import planar_pose_matrix, rotation_vector
+
+HANDS = ("left", "right")
+"""The body names of a planar chain's hands: the free ends of its first and last links."""
+
+ROTATION_TOLERANCE = 1e-9
+"""How far ``R^T R`` may be from the identity (and det R from 1) for ``orientation`` to count as a rotation."""
+
+
+class HandGoal:
+    """A body's frame origin at a world position, optionally with a world orientation.
+
+    Parameters
+    ----------
+    position : array_like, shape (2,) or (3,)
+        World position (a planar chain's length unit, or metres): (2,) for
+        planar chains, (3,) for 3D robots.
+    orientation : array_like, shape (3, 3), optional
+        World orientation of the body's frame, a rotation matrix. For a
+        planar chain a turn about z: the hand link's axis (x along the link,
+        towards the chain's right end) at that angle.
+    body : str, optional
+        For 3D robots a body name (default the last body); for planar chains
+        ``"left"`` or ``"right"`` (default ``"right"``).
+    tolerance : float
+        Largest position error at which the goal counts as reached, in (0, 1).
+    orientation_tolerance : float
+        Largest orientation error (rad) at which it counts as reached, in (0, 1).
+
+    Raises
+    ------
+    ValueError
+        Naming the argument: a position not of 2 or 3 finite entries, an
+        orientation that is not a rotation, a body that is not a string, a
+        tolerance outside (0, 1).
+    """
+
+    __slots__ = ("position", "orientation", "body", "tolerance", "orientation_tolerance")
+    position: np.ndarray
+    orientation: np.ndarray | None
+    body: str | None
+    tolerance: float
+    orientation_tolerance: float
+
+    def __init__(self, position, orientation=None, *, body: str | None = None, tolerance: float = 1e-9,
+                 orientation_tolerance: float = 1e-9):
+        position = as_array(position, "position", (None,))
+        if len(position) not in (2, 3):
+            raise ValueError(f"position must have 2 (planar) or 3 entries, got {len(position)}")
+        if orientation is not None:
+            orientation = as_array(orientation, "orientation", (3, 3))
+            gram = orientation.T @ orientation
+            if (np.abs(gram - np.eye(3)).max() > ROTATION_TOLERANCE
+                    or abs(np.linalg.det(orientation) - 1.0) > ROTATION_TOLERANCE):
+                raise ValueError("orientation must be a rotation matrix (orthonormal, determinant 1)")
+            orientation.flags.writeable = False
+        if body is not None and not isinstance(body, str):
+            raise ValueError(f"body must be a body name (a string), got {type(body).__name__}")
+        position.flags.writeable = False
+        object.__setattr__(self, "position", position)
+        object.__setattr__(self, "orientation", orientation)
+        object.__setattr__(self, "body", body)
+        object.__setattr__(self, "tolerance", _tolerance(tolerance, "tolerance"))
+        object.__setattr__(self, "orientation_tolerance", _tolerance(orientation_tolerance, "orientation_tolerance"))
+
+    def __setattr__(self, name, value):
+        raise AttributeError("HandGoal is immutable")
+
+    def __repr__(self) -> str:
+        pose = "" if self.orientation is None else ", orientation=..."
+        return f"HandGoal({self.position.tolist()}{pose}, body={self.body!r}, tolerance={self.tolerance:g})"
+
+
+def _tolerance(value, name: str) -> float:
+    value = as_positive(value, name)
+    if value >= 1.0:
+        raise ValueError(f"{name} must be below 1, got {value}")
+    return value
+
+
+def as_goals(goal) -> tuple[HandGoal, ...]:
+    """``goal`` (a HandGoal or a sequence of them) as a non-empty tuple; ValueError naming ``goal`` otherwise."""
+    goals = (goal,) if isinstance(goal, HandGoal) else tuple(goal) if isinstance(goal, (list, tuple)) else None
+    if not goals or not all(isinstance(g, HandGoal) for g in goals):
+        raise ValueError(f"goal must be a zpm.HandGoal or a sequence of them, got {type(goal).__name__}")
+    return goals
+
+
+@dataclass(frozen=True)
+class GoalError:
+    """How far a plan's end is from its hand goals in the world frame, after integrating the base along the path.
+
+    Attributes
+    ----------
+    position : numpy.ndarray, shape (k,)
+        Distance of each goal's body from its position (length unit or m).
+    orientation : numpy.ndarray, shape (k,)
+        Angle (rad) between each goal's body frame and its orientation; NaN where none was asked for.
+    reached : bool
+        Whether every error is within its goal's tolerance.
+    """
+
+    position: np.ndarray
+    orientation: np.ndarray
+    reached: bool
+
+
+def _planar_rotation_angle(orientation: np.ndarray) -> float:
+    if np.abs(orientation[2, :2]).max() > ROTATION_TOLERANCE or np.abs(orientation[:2, 2]).max() > ROTATION_TOLERANCE:
+        raise ValueError("orientation: a planar chain's hand turns about z only")
+    return float(np.arctan2(orientation[1, 0], orientation[0, 0]))
+
+
+def _base_held_in_place(model: Robot) -> bool:
+    return set(model.components) == set(model.base_components)
+
+
+def _attitude_held(model: Robot) -> bool:
+    return model.connection is Connection.ZERO_MOMENTUM and {"wx", "wy", "wz"} <= set(model.components)
+
+
+def task_core(model, goals: Sequence[HandGoal], world=None, starts=None):
+    """The compiled task (``zpm._core.TaskMap``) of ``goals`` on ``model``, in ``world``'s frame.
+
+    ``starts`` (m, n) are the plan's start shapes: a zero-momentum robot that
+    holds only its attitude needs their centre of mass, which they must share.
+
+    Raises
+    ------
+    ValueError
+        Naming ``goal`` for a position of the wrong dimension or an unknown
+        body, a target beyond what the links can stretch to, or a robot whose
+        base a plan on the ZPM does not keep in a known place; naming
+        ``scenario.starts`` for start shapes of different centres of mass.
+    """
+    model = as_robot(model)
+    if not (_base_held_in_place(model) or (model.spatial and _attitude_held(model))):
+        raise ValueError(f"goal: a hand goal needs the base held in place (components {model.base_components}) or, "
+                         f"for a zero-momentum 3D robot, its attitude held; this robot holds {model.components}")
+    if not model.spatial:
+        return _planar_task(model, goals, np.zeros(3) if world is None else np.asarray(world.base_pose, float))
+    base = np.eye(4) if getattr(world, "base_pose", None) is None else np.asarray(world.base_pose, float)
+    return _spatial_task(model, goals, base, starts)
+
+
+def _planar_task(model, goals, base_pose: np.ndarray):
+    # From the base link's centre to each hand, stretched straight.
+    reaches = ((model.base_link + 0.5) * model.link_length, (model.n_links - model.base_link - 0.5) * model.link_length)
+    targets = []
+    for k, goal in enumerate(goals):
+        if len(goal.position) != 2:
+            raise ValueError(f"goal[{k}].position must have 2 entries for a planar chain, got {len(goal.position)}")
+        body = "right" if goal.body is None else goal.body
+        if body not in HANDS:
+            raise ValueError(f"goal[{k}].body must be one of {HANDS} for a planar chain, got {body!r}")
+        reach, distance = reaches[HANDS.index(body)], float(np.linalg.norm(goal.position - base_pose[:2]))
+        if distance > reach * (1 + 1e-12):
+            raise ValueError(f"goal[{k}].position is {distance:.4g} from the base, beyond what the {body} hand can "
+                             f"stretch to ({reach:.4g})")
+        angle = None if goal.orientation is None else _planar_rotation_angle(goal.orientation)
+        targets.append((HANDS.index(body), goal.position, angle, goal.tolerance, goal.orientation_tolerance))
+    return _core.HandTask(model._chain, base_pose, targets)
+
+
+def _spatial_task(model, goals, base: np.ndarray, starts):
+    start_com = None
+    if not _base_held_in_place(model):
+        if starts is None or len(starts) == 0:
+            raise ValueError("scenario.starts: a robot whose base translates needs its start shapes for the goal's frame")
+        centres = np.array([model.centre_of_mass(s) for s in np.atleast_2d(starts)])
+        if np.abs(centres - centres[0]).max() > 1e-9 * model.length_scale:
+            raise ValueError("scenario.starts: their centres of mass differ, so the hand goal's world frame would "
+                             "depend on the start; give start shapes that share one")
+        start_com = centres[0]
+    rotation, origin = base[:3, :3], base[:3, 3]
+    targets = []
+    for k, goal in enumerate(goals):
+        if len(goal.position) != 3:
+            raise ValueError(f"goal[{k}].position must have 3 entries for a 3D robot, got {len(goal.position)}")
+        body = model.body_names[-1] if goal.body is None else goal.body
+        if body not in model.frames:
+            raise ValueError(f"goal[{k}].body must be one of the robot's bodies or frames, got {body!r}")
+        index, frame = model.frames[body]
+        target = rotation.T @ (goal.position - origin)  # in the base frame at the start
+        # The joints' offsets down to the body, stretched in a line; a translating base adds its own excursion.
+        reach = (_chain_reach(model.tree, index) + float(np.linalg.norm(frame[:3, 3]))
+                 + (0.0 if start_com is None else model.length_scale))
+        if np.linalg.norm(target) > reach * (1 + 1e-12):
+            raise ValueError(f"goal[{k}].position is {np.linalg.norm(target):.4g} m from the base, beyond what the "
+                             f"robot can stretch to ({reach:.4g} m)")
+        orientation = None if goal.orientation is None else rotation.T @ goal.orientation
+        targets.append((index, frame, target, orientation, goal.tolerance, goal.orientation_tolerance))
+    return _core.FrameTask(model.tree, targets, start_com)
+
+
+def _chain_reach(tree, body: int) -> float:
+    """Sum of the joint offsets from the base down to ``body``'s frame."""
+    reach = 0.0
+    while body > 0:
+        reach += float(np.linalg.norm(tree.placements[body - 1][:3, 3]))
+        body = int(tree.parents[body - 1])
+    return reach
+
+
+def goal_error(model, goals: Sequence[HandGoal], path, world=None) -> GoalError:
+    """The errors of ``path``'s end from ``goals``, the base integrated along the whole path from the scene's pose.
+
+    Independent of the task the planner used: the base is integrated
+    (:meth:`zpm.Robot.integrate_base`, :data:`~zpm.manifold.robot.MEASURING_STEP`)
+    and the bodies placed by the robot's own kinematics.
+    """
+    from ..manifold.robot import MEASURING_STEP
+
+    model = as_robot(model)
+    path = as_array(path, "path", (None, model.n_joints))
+    if model.spatial:
+        start = np.eye(4) if getattr(world, "base_pose", None) is None else np.asarray(world.base_pose, float)
+        base = model.integrate_base(path, start, MEASURING_STEP)[-1]
+    else:
+        start = np.zeros(3) if world is None else np.asarray(world.base_pose, float)
+        base = planar_pose_matrix(model.integrate_base(path, start, MEASURING_STEP)[-1])
+    poses = base @ model.body_poses(path[-1])
+    position, orientation, reached = [], [], True
+    for goal in goals:
+        frame = _goal_frame(model, goal, poses, path[-1], base)
+        dim = len(goal.position)
+        position.append(float(np.linalg.norm(frame[:dim, 3] - goal.position)))
+        turned = (np.nan if goal.orientation is None else
+                  float(np.linalg.norm(rotation_vector(goal.orientation @ frame[:3, :3].T))))
+        orientation.append(turned)
+        reached &= position[-1] <= goal.tolerance and not turned > goal.orientation_tolerance
+    return GoalError(np.array(position), np.array(orientation), bool(reached))
+
+
+def _goal_frame(model, goal: HandGoal, poses: np.ndarray, shape: np.ndarray, base: np.ndarray) -> np.ndarray:
+    """World pose of the goal's frame: a 3D robot's body, or a planar hand at its link's free end."""
+    if model.spatial:
+        body, frame = model.frames[model.body_names[-1] if goal.body is None else goal.body]
+        return poses[body] @ frame
+    hand = HANDS.index("right" if goal.body is None else goal.body)
+    frame = poses[0 if hand == 0 else model.n_links - 1].copy()
+    frame[:2, 3] = (base @ np.r_[model.hand_positions(shape)[hand], 0.0, 1.0])[:2]
+    return frame
+
+
+def task_rank(model, theta, goal, rank_tolerance: float = DEFAULT_RANK_TOLERANCE, world=None, starts=None) -> TaskRank:
+    """How the ZPM reaches a goal region at ``theta``: the rank and singular values of J N.
+
+    J is the goal's task Jacobian (world frame, base held as a plan holds
+    it), N an orthonormal basis of the ZPM at ``theta``. Where J N has full
+    row rank the hands move onto the region by horizontal motion alone, no
+    loop needed (Nenchev's reaction null space): the region is reached
+    locally. Where it does not (more task rows than ZPM directions, or a
+    singular shape), what is missing takes brackets, an exact connection.
+
+    Parameters
+    ----------
+    model : Robot
+    theta : array_like, shape (n_joints,)
+    goal : HandGoal or sequence of HandGoal
+    rank_tolerance : float
+        Singular values at or below this times the largest count as zero, in (0, 1).
+    world, starts : optional
+        The scene (its base pose) and start shapes, as :func:`zpm.plan` has them.
+    """
+    model = as_robot(model)
+    theta = as_array(theta, "theta", (model.n_joints,))
+    tolerance = as_rank_tolerance(rank_tolerance)
+    task = task_core(model, as_goals(goal), world, np.atleast_2d(theta) if starts is None else starts)
+    values = np.asarray(_core.task_reach(model._perturbation_core(), task, theta, tolerance))
+    rank = int(np.sum(values > tolerance * values[0])) if values.size else 0
+    return TaskRank(rank, task.n_rows, values)
+
+
+@dataclass(frozen=True)
+class TaskRank:
+    """What :func:`task_rank` returns.
+
+    Attributes
+    ----------
+    rank : int
+        Numerical rank of J N.
+    rows : int
+        The task's rows: 2 per planar position, 1 per planar angle, 3 per 3D position or orientation.
+    singular_values : numpy.ndarray
+        Of J N, descending.
+    """
+
+    rank: int
+    rows: int
+    singular_values: np.ndarray
+
+    @property
+    def reached_locally(self) -> bool:
+        """Whether J N has full row rank: horizontal steering alone can reach the region from here."""
+        return self.rank == self.rows
+
+    @property
+    def conditioning(self) -> float:
+        """sigma_min / sigma_max over the task's rows (0 where J N lacks rank)."""
+        values = self.singular_values
+        return float(values[self.rows - 1] / values[0]) if self.reached_locally and values.size else 0.0
