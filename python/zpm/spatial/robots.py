@@ -176,6 +176,43 @@ class FreeFloatingRobot(Robot):
                    robot.collision, robot.joint_limits, (robot.velocity_limits, robot.effort_limits))
         return self
 
+    @classmethod
+    def from_mjcf(cls, path: str | os.PathLike, base_body: str | None = None, joints: Sequence[str] | None = None,
+                  components: Sequence[str] = SPATIAL_COMPONENTS, collision: bool = True) -> "FreeFloatingRobot":
+        """Read a robot from an MJCF file through MuJoCo's own compiler (``pip install zpm[sim]``).
+
+        Parameters
+        ----------
+        path : path
+            The MJCF (MuJoCo XML) file; MuJoCo resolves its includes, defaults and meshes.
+        base_body : str, optional
+            The floating base (default: the body with the free joint). Its
+            subtree is the robot; what lies above it is left out.
+        joints : sequence of str, optional
+            The hinge joints to plan (default: every hinge below the base).
+            Bodies that no planned hinge moves are merged into their parents,
+            inertia included, and keep their names as frames
+            (:attr:`frames`) a :class:`~zpm.HandGoal` can name.
+        components : sequence of str
+            As for the constructor.
+        collision : bool
+            Read the geoms that collide (contype or conaffinity set): boxes,
+            spheres, capsules, cylinders and meshes, as collision shapes.
+
+        Raises
+        ------
+        ValueError
+            For a file MuJoCo does not compile, an unknown base body (or no
+            single free joint to default to), a joint name that is not a hinge
+            below the base, a body moved by a slide, ball or several planned
+            joints, or a colliding geom of another type (a plane, an ellipsoid).
+        ImportError
+            Without MuJoCo.
+        """
+        from .mjcf import read_mjcf
+
+        return read_mjcf(path, base_body, joints, components, collision)
+
     def with_base_body(self, mass: float, com, inertia, shapes: Sequence = ()) -> "FreeFloatingRobot":
         """This robot with a rigid body fixed to its base: a satellite's bus under an arm.
 
