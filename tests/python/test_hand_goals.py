@@ -215,3 +215,20 @@ def test_reaction_null_space_steering_lands_in_free_space_and_says_why_it_fails_
         zpm.plan(free, goal=free.hand_goal, planner="rns", goal_bias=0.3)
     with pytest.raises(ValueError, match="dt"):
         zpm.plan(free, goal=free.hand_goal, planner="rns", dt=5.0)
+
+
+def test_a_chain_in_joint_limits_alone_takes_hand_goals_with_its_base_at_the_origin():
+    import types
+
+    model = zpm.ViscousChain(9)
+    world = zpm.JointLimits(np.tile([-2.0, 2.0], (8, 1)))
+    start = np.full(8, 0.2)
+    _, ends, _ = joint_points(np.full(8, 0.35), model.base_link, model.link_length)
+    scene = types.SimpleNamespace(model=model, world=world, starts=start[None], goal=None)
+    result = zpm.plan(scene, goal=zpm.HandGoal(ends[-1], body="right"), seed=0, attempts=1)
+    assert result.solved and result.exact, result.message
+    base = world_frame_poses(lambda q: viscous_p(q, model.base_link, model.link_length, model.drag_ratio),
+                             result.path)[-1]
+    _, reached, _ = joint_points(result.path[-1], model.base_link, model.link_length)
+    c, s = np.cos(base[2]), np.sin(base[2])
+    assert np.linalg.norm(base[:2] + np.array([[c, -s], [s, c]]) @ reached[-1] - ends[-1]) < 1e-8

@@ -18,7 +18,7 @@ import numpy as np
 
 from .. import _core
 from .._validation import as_array, as_positive, as_rank_tolerance
-from ..manifold.robot import DEFAULT_RANK_TOLERANCE, Connection, Robot, as_robot
+from ..manifold.robot import DEFAULT_RANK_TOLERANCE, MEASURING_STEP, Connection, Robot, as_robot
 from ..poses import planar_pose_matrix, rotation_vector
 
 HANDS = ("left", "right")
@@ -158,10 +158,17 @@ def task_core(model, goals: Sequence[HandGoal], world=None, starts=None):
     if not (_base_held_in_place(model) or (model.spatial and _attitude_held(model))):
         raise ValueError(f"goal: a hand goal needs the base held in place (components {model.base_components}) or, "
                          f"for a zero-momentum 3D robot, its attitude held; this robot holds {model.components}")
-    if not model.spatial:
-        return _planar_task(model, goals, np.zeros(3) if world is None else np.asarray(world.base_pose, float))
-    base = np.eye(4) if getattr(world, "base_pose", None) is None else np.asarray(world.base_pose, float)
-    return _spatial_task(model, goals, base, starts)
+    base = scene_base_pose(model, world)
+    return _spatial_task(model, goals, base, starts) if model.spatial else _planar_task(model, goals, base)
+
+
+def scene_base_pose(model: Robot, world) -> np.ndarray:
+    """Where ``world`` holds the base: its base pose, or the origin for a scene without one (joint limits
+    alone): ``(x, y, psi)`` in the plane, a 4 x 4 pose in 3D."""
+    pose = getattr(world, "base_pose", None)
+    if pose is None:
+        return np.eye(4) if model.spatial else np.zeros(3)
+    return np.asarray(pose, dtype=float)
 
 
 def _planar_task(model, goals, base_pose: np.ndarray):
@@ -230,16 +237,11 @@ def goal_error(model, goals: Sequence[HandGoal], path, world=None) -> GoalError:
     (:meth:`zpm.Robot.integrate_base`, :data:`~zpm.manifold.robot.MEASURING_STEP`)
     and the bodies placed by the robot's own kinematics.
     """
-    from ..manifold.robot import MEASURING_STEP
-
     model = as_robot(model)
     path = as_array(path, "path", (None, model.n_joints))
-    if model.spatial:
-        start = np.eye(4) if getattr(world, "base_pose", None) is None else np.asarray(world.base_pose, float)
-        base = model.integrate_base(path, start, MEASURING_STEP)[-1]
-    else:
-        start = np.zeros(3) if world is None else np.asarray(world.base_pose, float)
-        base = planar_pose_matrix(model.integrate_base(path, start, MEASURING_STEP)[-1])
+    base = model.integrate_base(path, scene_base_pose(model, world), MEASURING_STEP)[-1]
+    if not model.spatial:
+        base = planar_pose_matrix(base)
     poses = base @ model.body_poses(path[-1])
     position, orientation, reached = [], [], True
     for goal in goals:
