@@ -13,8 +13,8 @@ from .manifold.scene import JointLimits
 from .manifold.steering import SteeredPath, steer_along_zpm
 from .planar.collision import CollisionWorld
 from .planar.models import COMPONENTS, ChainModel, CustomChain, FreeFloatingChain, ViscousChain
-from .planning import (PLANNERS, GoalError, HandGoal, PlannerParameter, PlanResult, TaskRank, check_parameters, plan,
-                       planner_parameters, task_rank)
+from .planning import (PLANNERS, GoalError, HandGoal, PlannerParameter, PlanResult, TaskRank, check_parameters, goal_error,
+                       plan, planner_parameters, task_rank)
 from .scenarios import Scenario
 from .spatial import shapes
 from .spatial.collision import SpatialCollisionWorld
@@ -61,6 +61,7 @@ __all__ = [
     "FreeFloatingChain",
     "Fluid",
     "FreeFloatingRobot",
+    "goal_error",
     "GoalError",
     "HandGoal",
     "view",

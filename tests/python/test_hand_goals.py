@@ -232,3 +232,26 @@ def test_a_chain_in_joint_limits_alone_takes_hand_goals_with_its_base_at_the_ori
     _, reached, _ = joint_points(result.path[-1], model.base_link, model.link_length)
     c, s = np.cos(base[2]), np.sin(base[2])
     assert np.linalg.norm(base[:2] + np.array([[c, -s], [s, c]]) @ reached[-1] - ends[-1]) < 1e-8
+
+
+def test_an_executed_hand_goal_plan_reports_where_the_hand_ended():
+    # Timed by TOPP-RA and executed by computed-torque servos in MuJoCo: the hand where MuJoCo left the joints
+    # and the base, measured by goal_error with the execution's base motion instead of an integration.
+    scene = one_start(scenarios.free_floating_arm(7))
+    robot, start = scene.model, scene.starts[0]
+    # A goal reachable on the ZPM by construction: where a short horizontal walk from the start takes the hand.
+    walk, _ = zpm.steer_along_zpm(robot, start, start + np.random.default_rng(3).uniform(-0.5, 0.5, 7), max_arc=1.0)
+    end = walk[-1]
+    goal = zpm.HandGoal(robot.body_poses(end)[-1][:3, 3] - robot.centre_of_mass(end) + robot.centre_of_mass(start))
+    result = zpm.plan(scene, goal=goal, seed=0, attempts=1, time_limit=20.0)
+    assert result.solved and result.exact, result.message
+    trajectory = zpm.time_parametrize(result, 1.0, 2.0, rate=1000.0)
+    run = zpm.simulate(scene, trajectory, zpm.PDServo(bandwidth=20.0, feedforward=True), settle=0.5)
+    executed = zpm.goal_error(robot, goal, run.q, scene.world, base_motion=run.base_pose[-1])
+    assert executed.position[0] < 1e-4, executed
+    # The execution's base is MuJoCo's: its motion is not the integration's, which would put the hand elsewhere
+    # if the executed joints had strayed from the path.
+    planned = zpm.goal_error(robot, goal, result.path, scene.world)
+    assert planned.position[0] < 1e-7 and executed.position[0] > planned.position[0]
+    with pytest.raises(ValueError, match="base_motion must have shape"):
+        zpm.goal_error(robot, goal, run.q, scene.world, base_motion=np.eye(3))

@@ -230,18 +230,39 @@ def _chain_reach(tree, body: int) -> float:
     return reach
 
 
-def goal_error(model, goals: Sequence[HandGoal], path, world=None) -> GoalError:
-    """The errors of ``path``'s end from ``goals``, the base integrated along the whole path from the scene's pose.
+def goal_error(model, goals, path, world=None, base_motion=None) -> GoalError:
+    """The errors of ``path``'s end from ``goals`` in the world frame, with the base where the path took it.
 
-    Independent of the task the planner used: the base is integrated
-    (:meth:`zpm.Robot.integrate_base`, :data:`~zpm.manifold.robot.MEASURING_STEP`)
-    and the bodies placed by the robot's own kinematics.
+    Independent of the task the planner used: the base is integrated along
+    the whole path from the scene's pose (:meth:`zpm.Robot.integrate_base`,
+    :data:`~zpm.manifold.robot.MEASURING_STEP`), or, for a path as executed,
+    moved as the execution measured it, and the bodies are placed by the
+    robot's own kinematics.
+
+    Parameters
+    ----------
+    model : Robot
+    goals : HandGoal or sequence of HandGoal
+    path : array_like, shape (k, n_joints)
+        Joint shapes; the last one is measured.
+    world : scene, optional
+        Its base pose is where the base starts (default: the origin).
+    base_motion : array_like, shape (4, 4), optional
+        The base's pose at the end relative to its start, as an execution
+        measured it (:attr:`zpm.Execution.base_pose` ``[-1]``; planar robots in
+        the z = 0 plane); default: integrated along ``path``.
     """
     model = as_robot(model)
+    goals = as_goals(goals)
     path = as_array(path, "path", (None, model.n_joints))
-    base = model.integrate_base(path, scene_base_pose(model, world), MEASURING_STEP)[-1]
-    if not model.spatial:
-        base = planar_pose_matrix(base)
+    start = scene_base_pose(model, world)
+    if base_motion is not None:
+        start = start if model.spatial else planar_pose_matrix(start)
+        base = start @ as_array(base_motion, "base_motion", (4, 4))
+    else:
+        base = model.integrate_base(path, start, MEASURING_STEP)[-1]
+        if not model.spatial:
+            base = planar_pose_matrix(base)
     poses = base @ model.body_poses(path[-1])
     position, orientation, reached = [], [], True
     for goal in goals:
