@@ -3,7 +3,7 @@
 import numpy as np
 
 import zpm
-from zpm.planar.metrics import execute
+from zpm.planar.metrics import base_motion
 from zpm.experiments.protocol import hand_error
 
 from oracle import viscous_p, world_frame_poses
@@ -14,7 +14,7 @@ def test_execution_of_a_straight_path():
     a = np.zeros(12)
     a[[3, 9]] = np.pi / 2
     path = np.array([a, a + 0.3, a + 0.6])
-    e = execute(model, path)
+    e = base_motion(model, path)
     np.testing.assert_allclose(e.fraction, [0, 0.5, 1])
     # Against the oracle: P by quadrature, the world-frame ODE by DOP853 (body length 1).
     reference = world_frame_poses(lambda t: viscous_p(t, model.base_link, model.link_length, 10.0), path)

@@ -10,7 +10,7 @@ import numpy as np
 from .. import scenarios
 from .paper import CURVE_SAMPLES, METHODS
 from ..manifold.robot import MEASURING_STEP
-from ..planar.metrics import Execution, execute, to_world
+from ..planar.metrics import BaseMotion, base_motion, to_world
 from .results import load, load_paths, path_key
 from .summary import pareto_rows, planning_rows, write_summary
 from .tracking import paper_task
@@ -21,7 +21,7 @@ def _curves(trials: list[dict], method: str) -> np.ndarray:
     return np.array([[t["curve_displacement"], t["curve_rotation"]] for t in rows]).reshape(-1, 2, CURVE_SAMPLES)
 
 
-def _first_seed(scene, data: dict, paths: dict, methods, group=None) -> dict[str, Execution]:
+def _first_seed(scene, data: dict, paths: dict, methods, group=None) -> dict[str, BaseMotion]:
     """The first seed's trial of each of ``methods`` (in ``group``) that returned a path, re-simulated."""
     seed = data["parameters"]["seed"]
     found = {}
@@ -30,7 +30,7 @@ def _first_seed(scene, data: dict, paths: dict, methods, group=None) -> dict[str
         if key in paths:
             row = next(t for t in data["trials"]
                        if t["method"] == method and t["seed"] == seed and t.get("obstacles") == group)
-            found[method] = execute(scene.model, paths[key], row.get("zpm_entry", 0), base_pose=scene.base_pose)
+            found[method] = base_motion(scene.model, paths[key], row.get("zpm_entry", 0), base_pose=scene.base_pose)
     return found
 
 

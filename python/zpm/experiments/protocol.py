@@ -37,7 +37,7 @@ from typing import Any
 import numpy as np
 
 from ..planar.collision import CollisionWorld
-from ..planar.metrics import Execution, execute, to_world
+from ..planar.metrics import BaseMotion, base_motion, to_world
 from ..poses import turned_angles
 from ..manifold.robot import MEASURING_STEP
 
@@ -65,7 +65,7 @@ def collision_free(world: CollisionWorld, path: np.ndarray) -> bool:
     return bool(world.is_valid(path[0])) and all(world.is_motion_valid(a, b) for a, b in zip(path[:-1], path[1:]))
 
 
-def valid_with_moving_base(scenario, execution: Execution) -> bool:
+def valid_with_moving_base(scenario, execution: BaseMotion) -> bool:
     """Every row of the path collision-free with the base at its simulated pose."""
     for shape, pose in zip(execution.path, execution.base):
         world = CollisionWorld(scenario.model, scenario.obstacles, scenario.link_radius, scenario.joint_limits,
@@ -75,7 +75,7 @@ def valid_with_moving_base(scenario, execution: Execution) -> bool:
     return True
 
 
-def measure(scenario, path, planning_time: float | None, claimed: bool = True, zpm_entry: int = 0) -> tuple[dict, Execution | None]:
+def measure(scenario, path, planning_time: float | None, claimed: bool = True, zpm_entry: int = 0) -> tuple[dict, BaseMotion | None]:
     """The protocol's measures of ``path`` on ``scenario`` (see the module docstring).
 
     ``claimed`` is whether the method returned the path as a solution; an
@@ -89,7 +89,7 @@ def measure(scenario, path, planning_time: float | None, claimed: bool = True, z
     if scenario.model.spatial:
         return _measure_spatial(scenario, path, row), None
     start = scenario.base_pose
-    execution = execute(scenario.model, path, zpm_entry, base_pose=start)
+    execution = base_motion(scenario.model, path, zpm_entry, base_pose=start)
     moved = execution.base[-1]
     row.update(
         arc_length=float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum()),

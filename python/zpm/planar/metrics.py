@@ -1,4 +1,5 @@
-"""What a plan does to the base when executed: simulation and displacement measures."""
+"""The base's motion along a planar joint path, integrated (no servos, no dynamics), and the paper's
+displacement measures of it."""
 
 from __future__ import annotations
 
@@ -12,8 +13,9 @@ from ..manifold.robot import MEASURING_STEP
 
 
 @dataclass(frozen=True)
-class Execution:
-    """A joint path executed by the floating-base robot.
+class BaseMotion:
+    """The base's motion along a joint path: where the base goes when the joints follow it exactly
+    (:func:`zpm.simulate`'s :class:`~zpm.Execution` is the same path run by servos in MuJoCo).
 
     Attributes
     ----------
@@ -45,14 +47,14 @@ class Execution:
         return float(self.displacement[-1]), float(self.rotation[-1])
 
 
-def execute(model: ChainModel, path, zpm_entry: int = 0, base_pose=(0.0, 0.0, 0.0)) -> Execution:
-    """Simulate the base along ``path`` (see :func:`zpm.integrate_base`) and measure its displacement."""
+def base_motion(model: ChainModel, path, zpm_entry: int = 0, base_pose=(0.0, 0.0, 0.0)) -> BaseMotion:
+    """The base integrated along ``path`` (see :func:`zpm.integrate_base`), and its displacement."""
     path = as_array(path, "path", (None, model.n_joints))
     base = model.integrate_base(path, base_pose=base_pose, max_step=MEASURING_STEP)
     lengths = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
     fraction = lengths / lengths[-1] if lengths[-1] > 0 else np.zeros_like(lengths)
     moved = base - base[0]
-    return Execution(
+    return BaseMotion(
         path=path,
         base=base,
         fraction=fraction,
@@ -70,7 +72,7 @@ def to_world(base_pose, points) -> np.ndarray:
     return np.column_stack([x + c * points[:, 0] - s * points[:, 1], y + s * points[:, 0] + c * points[:, 1]])
 
 
-def resample(execution: Execution, fractions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def resample(execution: BaseMotion, fractions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Delta d and Delta psi at the given path fractions (for averaging over trials)."""
     return (
         np.interp(fractions, execution.fraction, execution.displacement),

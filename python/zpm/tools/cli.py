@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import inspect
 import json
 import os
 import shlex
@@ -28,6 +29,7 @@ from ..experiments.drawing import draw
 from ..experiments.protocol import SHAPE_TOLERANCE
 from ..experiments.summary import one_line
 from ..experiments.provenance import provenance
+from ..planning import plan
 
 
 def invoked(args) -> str:
@@ -291,7 +293,6 @@ def run_dof_study(args) -> int:
 def shown_motion(args):
     """The scene and the path ``zpm view`` and ``zpm render`` show, read from ``--path`` or planned by ``--plan``,
     and what a planned path is (method, rows, base motion; None for a path read or no path)."""
-    from ..planning import plan
     from ..execution.timing import Trajectory
 
     try:
@@ -405,6 +406,10 @@ def study_options(parser, study, name: str, cell: str) -> None:
     parser.add_argument("--report", action="store_true", help=f"only redraw the tables and figure from OUT/{name}.csv")
 
 
+PLAN_DEFAULTS = {name: p.default for name, p in inspect.signature(plan).parameters.items()}
+"""zpm.plan's defaults, which the commands that plan take as theirs."""
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = Parser(prog="zpm", description="Motion planning on zero-perturbation manifolds.")
     parser.add_argument("--version", action="version", version=f"zpm {__version__}")
@@ -418,9 +423,12 @@ def build_parser() -> argparse.ArgumentParser:
                          help="trials in parallel (default: all cores)")
         if trials is not None:
             sub.add_argument("--trials", type=positive_int, default=trials, help=f"seeds per method (default {trials})")
-        if planning:
-            sub.add_argument("--time-limit", type=positive_float, default=10.0, help="seconds per attempt (default 10)")
-            sub.add_argument("--attempts", type=positive_int, default=5, help="attempts per trial (default 5)")
+        if planning:  # zpm.plan's own defaults: the paper's replanning policy
+            limit, attempts = PLAN_DEFAULTS["time_limit"], PLAN_DEFAULTS["attempts"]
+            sub.add_argument("--time-limit", type=positive_float, default=limit,
+                             help=f"seconds per attempt (default {limit:g})")
+            sub.add_argument("--attempts", type=positive_int, default=attempts,
+                             help=f"attempts per trial (default {attempts})")
         sub.set_defaults(run=run)
         return sub
 

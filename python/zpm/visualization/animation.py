@@ -14,10 +14,10 @@ from PIL import Image  # noqa: E402
 
 from .._validation import as_int  # noqa: E402
 from .figures import COLOURS, LABELS, chain_points, draw_scene  # noqa: E402
-from ..planar.metrics import Execution  # noqa: E402
+from ..planar.metrics import BaseMotion  # noqa: E402
 
 
-def animate_plans(scenario, executions: Mapping[str, Execution], path: Path, frames: int = 60, fps: int = 12) -> Path:
+def animate_plans(scenario, executions: Mapping[str, BaseMotion], path: Path, frames: int = 60, fps: int = 12) -> Path:
     """One panel per plan, side by side; the base drifting as simulated, as in the snapshots."""
     names = list(executions)
     fig, axes = plt.subplots(1, len(names), figsize=(4.2 * len(names), 4.0), squeeze=False)

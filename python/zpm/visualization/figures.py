@@ -13,7 +13,7 @@ import numpy as np  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 
 from ..planar.collision import CollisionWorld  # noqa: E402
-from ..planar.metrics import Execution, to_world  # noqa: E402
+from ..planar.metrics import BaseMotion, to_world  # noqa: E402
 from ..planar.models import ChainModel  # noqa: E402
 
 COLOURS = {"zpm-rrt": "tab:blue", "zpm-rrt-hop": "tab:green", "rrt": "tab:red", "tvlqr": "tab:orange"}
@@ -48,7 +48,7 @@ def draw_scene(ax, obstacles, targets):
 
 
 def snapshot_figure(
-    scenario, executions: Mapping[str, Execution], path: Path, title: str = ""
+    scenario, executions: Mapping[str, BaseMotion], path: Path, title: str = ""
 ) -> list[Path]:
     """Figure 2 of the paper: start, middle (ZPM entry for ZPM-RRT) and end of each plan.
 
