@@ -132,19 +132,13 @@ def plan(
                   params=dict(outcome.params), planner=planner, seed=seed, landings=outcome.landings,
                   cost_history=np.array(outcome.cost_history, dtype=float).reshape(-1, 2))
     if outcome.solved:
-        path = np.asarray(outcome.path)
-        return PlanResult(solved=True, path=path, start_index=int(usable[outcome.start_index]),
-                          zpm_entry=outcome.zpm_entry, exact=outcome.exact,
-                          base_displacement=model.base_displacement(path),
-                          smoothing_reduction=outcome.smoothing_reduction,
-                          goal_error=None if goals is None else goal_error(model, goals, path, world),
-                          message=f"solved on attempt {attempt + 1}", **common)
-    return PlanResult(solved=False, path=np.zeros((0, n)), start_index=-1, zpm_entry=0, exact=False,
-                      base_displacement=np.full(len(model.base_components), np.nan),
-                      smoothing_reduction=0.0,
-                      message=f"refused: {outcome.status}" if outcome.refused else
-                      f"no start shape reached in {attempt + 1} attempt(s) of {time_limit:g} s ({outcome.status})",
-                      **common)
+        return _solved(model, goals, world, np.asarray(outcome.path), start_index=int(usable[outcome.start_index]),
+                       zpm_entry=outcome.zpm_entry, exact=outcome.exact,
+                       smoothing_reduction=outcome.smoothing_reduction,
+                       message=f"solved on attempt {attempt + 1}", **common)
+    return _unsolved(model, f"refused: {outcome.status}" if outcome.refused else
+                     f"no start shape reached in {attempt + 1} attempt(s) of {time_limit:g} s ({outcome.status})",
+                     **common)
 
 
 def _reaction_null_space(model, model_core, world, task, goals, starts, usable, settings, time_limit, seed):
@@ -152,14 +146,22 @@ def _reaction_null_space(model, model_core, world, task, goals, starts, usable, 
     common: dict[str, Any] = dict(planning_time=seconds, attempts=1, tree_size=0, planner=RNS, seed=seed,
                                   params={"dt": repr(settings.dt), "max_extension": repr(settings.max_arc)})
     if index >= 0:
-        return PlanResult(solved=True, path=path, start_index=index, zpm_entry=0, exact=True,
-                          base_displacement=model.base_displacement(path), smoothing_reduction=0.0,
-                          goal_error=goal_error(model, goals, path, world),
-                          message=f"landed from start {index} after {sum(stops.values())} that did not", **common)
+        return _solved(model, goals, world, path, start_index=index, zpm_entry=0, exact=True, smoothing_reduction=0.0,
+                       message=f"landed from start {index} after {sum(stops.values())} that did not", **common)
     how = ", ".join(f"{count} {why}" for why, count in sorted(stops.items())) or "none tried"
+    return _unsolved(model, f"no start shape landed ({how})", **common)
+
+
+def _solved(model, goals, world, path: np.ndarray, **fields) -> PlanResult:
+    """A solved plan, with what its whole path does to the base and, for hand goals, where the hands end."""
+    return PlanResult(solved=True, path=path, base_displacement=model.base_displacement(path),
+                      goal_error=None if goals is None else goal_error(model, goals, path, world), **fields)
+
+
+def _unsolved(model, message: str, **fields) -> PlanResult:
     return PlanResult(solved=False, path=np.zeros((0, model.n_joints)), start_index=-1, zpm_entry=0, exact=False,
                       base_displacement=np.full(len(model.base_components), np.nan), smoothing_reduction=0.0,
-                      message=f"no start shape landed ({how})", **common)
+                      message=message, **fields)
 
 
 def _scenario_parts(scenario, needs_goal: bool = True):
