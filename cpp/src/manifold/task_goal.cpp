@@ -31,7 +31,7 @@ std::optional<Eigen::VectorXd> solve_task(const TaskMap& task, const ShapeValidi
       if (world.is_valid(q, *query)) return q;
       return std::nullopt;
     }
-    for (const TaskRows& group : task.groups()) jacobian.middleRows(group.first, group.size) /= group.tolerance;
+    task.scale(jacobian);
     task.scale(residual);
     const double weight = jacobian.squaredNorm() / task.n_rows();
     Eigen::MatrixXd normal = jacobian * jacobian.transpose();

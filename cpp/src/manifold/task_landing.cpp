@@ -65,8 +65,7 @@ bool TaskLanding::gauss_newton(const Eigen::VectorXd& q, Eigen::VectorXd& u) {
   if (basis_.cols() == 0) return false;
   // Each group of rows weighs by its tolerance: a position in metres and an angle in radians count alike
   // once both are in units of what reaching them means.
-  for (const TaskRows& group : task_->groups())
-    jacobian_.middleRows(group.first, group.size) /= group.tolerance;
+  task_->scale(jacobian_);
   task_->scale(residual_);
   reduced_.noalias() = jacobian_ * basis_;
   svd_.compute(reduced_, Eigen::ComputeThinU | Eigen::ComputeThinV);

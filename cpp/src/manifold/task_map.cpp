@@ -26,8 +26,8 @@ double TaskMap::error(const Eigen::Ref<const Eigen::VectorXd>& residual) const {
   return worst;
 }
 
-void TaskMap::scale(Eigen::Ref<Eigen::VectorXd> rows) const {
-  for (const TaskRows& group : groups_) rows.segment(group.first, group.size) /= group.tolerance;
+void TaskMap::scale(Eigen::Ref<Eigen::MatrixXd> rows) const {
+  for (const TaskRows& group : groups_) rows.middleRows(group.first, group.size) /= group.tolerance;
 }
 
 }  // namespace zpm

@@ -162,6 +162,13 @@ def task_core(model, goals: Sequence[HandGoal], world=None, starts=None):
     return _spatial_task(model, goals, base, starts) if model.spatial else _planar_task(model, goals, base)
 
 
+def goal_body(model, goal: HandGoal) -> str:
+    """The body (or frame) ``goal`` names, or its default: a planar chain's right hand, a 3D robot's last body."""
+    if goal.body is not None:
+        return goal.body
+    return model.body_names[-1] if model.spatial else "right"
+
+
 def scene_base_pose(model: Robot, world) -> np.ndarray:
     """Where ``world`` holds the base: its base pose, or the origin for a scene without one (joint limits
     alone): ``(x, y, psi)`` in the plane, a 4 x 4 pose in 3D."""
@@ -178,7 +185,7 @@ def _planar_task(model, goals, base_pose: np.ndarray):
     for k, goal in enumerate(goals):
         if len(goal.position) != 2:
             raise ValueError(f"goal[{k}].position must have 2 entries for a planar chain, got {len(goal.position)}")
-        body = "right" if goal.body is None else goal.body
+        body = goal_body(model, goal)
         if body not in HANDS:
             raise ValueError(f"goal[{k}].body must be one of {HANDS} for a planar chain, got {body!r}")
         reach, distance = reaches[HANDS.index(body)], float(np.linalg.norm(goal.position - base_pose[:2]))
@@ -205,7 +212,7 @@ def _spatial_task(model, goals, base: np.ndarray, starts):
     for k, goal in enumerate(goals):
         if len(goal.position) != 3:
             raise ValueError(f"goal[{k}].position must have 3 entries for a 3D robot, got {len(goal.position)}")
-        body = model.body_names[-1] if goal.body is None else goal.body
+        body = goal_body(model, goal)
         if body not in model.frames:
             raise ValueError(f"goal[{k}].body must be one of the robot's bodies or frames, got {body!r}")
         index, frame = model.frames[body]
@@ -279,9 +286,9 @@ def goal_error(model, goals, path, world=None, base_motion=None) -> GoalError:
 def _goal_frame(model, goal: HandGoal, poses: np.ndarray, shape: np.ndarray, base: np.ndarray) -> np.ndarray:
     """World pose of the goal's frame: a 3D robot's body, or a planar hand at its link's free end."""
     if model.spatial:
-        body, frame = model.frames[model.body_names[-1] if goal.body is None else goal.body]
+        body, frame = model.frames[goal_body(model, goal)]
         return poses[body] @ frame
-    hand = HANDS.index("right" if goal.body is None else goal.body)
+    hand = HANDS.index(goal_body(model, goal))
     frame = poses[0 if hand == 0 else model.n_links - 1].copy()
     frame[:2, 3] = (base @ np.r_[model.hand_positions(shape)[hand], 0.0, 1.0])[:2]
     return frame

@@ -51,8 +51,9 @@ class TaskMap {
 
   /// max over the groups of |residual rows| / tolerance: at most 1 on the goal region.
   double error(const Eigen::Ref<const Eigen::VectorXd>& residual) const;
-  /// residual with every group divided by its tolerance (rows of equal weight for least squares).
-  void scale(Eigen::Ref<Eigen::VectorXd> rows) const;
+  /// Every group of rows divided by its tolerance (rows of equal weight for least squares): a residual, or
+  /// the rows of a Jacobian.
+  void scale(Eigen::Ref<Eigen::MatrixXd> rows) const;
 
  private:
   int n_joints_, n_rows_;
