@@ -76,6 +76,7 @@ add_library(zpm_core STATIC
   cpp/src/spatial/spatial_tree.cpp
   cpp/src/spatial/urdf_robot.cpp
   cpp/src/manifold/brackets.cpp
+  cpp/src/manifold/metric_connection.cpp
   cpp/src/manifold/perturbation_map.cpp
   cpp/src/manifold/shape_validity.cpp
   cpp/src/manifold/task_goal.cpp
@@ -141,6 +142,7 @@ if(ZPM_BUILD_TESTS)
     tests/cpp/test_se2.cpp
     tests/cpp/test_se3.cpp
     tests/cpp/test_spatial_tree.cpp
+    tests/cpp/test_metric_connection.cpp
     tests/cpp/test_spatial_planning.cpp
     tests/cpp/test_spatial_model.cpp
     tests/cpp/test_spatial_collision.cpp

@@ -88,10 +88,41 @@ void BM_PerturbationMapDerivative(benchmark::State& state) {
   const auto model = viscous(static_cast<int>(state.range(0)));
   const Eigen::VectorXd theta = test_shape(model->chain().n_joints());
   const int n = static_cast<int>(theta.size());
-  Eigen::MatrixXd d(3, n * n);
+  const auto scratch = model->make_scratch();
+  Eigen::Matrix3Xd p(3, n), d(3, n * n);
   for (auto _ : state) {
-    perturbation_map_derivative(*model, theta, d);
+    model->perturbation_map_derivative(theta, *scratch, p, d);
     benchmark::DoNotOptimize(d.data());
+  }
+}
+
+// A serial arm of n_links uniform rods on a free base, joint axes turning
+// z, y, x along it: the spatial kernels' counterpart of the planar chains.
+std::shared_ptr<const SpatialTree> rod_arm(int n_links) {
+  const double length = 1.0 / n_links;
+  BodyInertia rod;
+  rod.mass = 1.0 / n_links;
+  rod.com = Eigen::Vector3d(0.5 * length, 0.0, 0.0);
+  rod.inertia = Eigen::Vector3d(1e-4, 1.0, 1.0).asDiagonal() * (rod.mass * length * length / 12.0);
+  std::vector<RevoluteJoint> joints;
+  for (int j = 0; j < n_links - 1; ++j)
+    joints.push_back({j, Pose3{Eigen::Matrix3d::Identity(), Eigen::Vector3d(j == 0 ? 0.5 * length : length, 0, 0)},
+                      Eigen::Vector3d::Unit(2 - j % 3)});
+  return std::make_shared<SpatialTree>(rod, joints, std::vector<BodyInertia>(joints.size(), rod));
+}
+
+template <bool kDerivative>
+void BM_SpatialPerturbationMap(benchmark::State& state) {
+  const SpatialModel model = spatial_zero_momentum(rod_arm(static_cast<int>(state.range(0))));
+  const int n = model.n_joints();
+  const Eigen::VectorXd q = test_shape(n);
+  const auto scratch = model.make_scratch();
+  Eigen::MatrixXd rows(6, n), d(6, n * n);
+  for (auto _ : state) {
+    if (kDerivative) model.selected_rows_derivative(q, *scratch, rows, d);
+    else model.selected_rows(q, *scratch, rows);
+    benchmark::DoNotOptimize(d.data());
+    benchmark::DoNotOptimize(rows.data());
   }
 }
 
@@ -171,6 +202,18 @@ void BM_ArmPerturbationMap(benchmark::State& state, const std::string& path) {
   for (auto _ : state) {
     model.perturbation_map(q, data, p);
     benchmark::DoNotOptimize(p.data());
+  }
+}
+
+void BM_ArmPerturbationMapDerivative(benchmark::State& state, const std::string& path) {
+  const SpatialModel model = spatial_zero_momentum(urdf_tree(path));
+  const int n = model.n_joints();
+  const Eigen::VectorXd q = arm_shape(n);
+  const auto scratch = model.make_scratch();
+  Eigen::Matrix<double, 6, Eigen::Dynamic> p(6, n), d(6, n * n);
+  for (auto _ : state) {
+    model.perturbation_map_derivative(q, *scratch, p, d);
+    benchmark::DoNotOptimize(d.data());
   }
 }
 
@@ -256,6 +299,8 @@ const std::vector<int64_t> kLinkCounts{5, 13, 25, 51, 101};
 BENCHMARK(BM_PerturbationMapViscous)->ArgName("links")->ArgsProduct({kLinkCounts});
 BENCHMARK(BM_PerturbationMapFreeFloating)->ArgName("links")->ArgsProduct({kLinkCounts});
 BENCHMARK(BM_PerturbationMapDerivative)->ArgName("links")->ArgsProduct({kLinkCounts});
+BENCHMARK(BM_SpatialPerturbationMap<false>)->Name("BM_SpatialPerturbationMap")->ArgName("links")->ArgsProduct({kLinkCounts});
+BENCHMARK(BM_SpatialPerturbationMap<true>)->Name("BM_SpatialPerturbationMapDerivative")->ArgName("links")->ArgsProduct({kLinkCounts});
 BENCHMARK(BM_ZpmStep<false>)->Name("BM_ZpmStepProjector")->ArgName("links")->ArgsProduct({kLinkCounts});
 BENCHMARK(BM_ZpmStep<true>)->Name("BM_ZpmStepJacobiSVD")->ArgName("links")->ArgsProduct({kLinkCounts});
 BENCHMARK(BM_SteeringStep)->ArgName("links")->ArgsProduct({kLinkCounts});
@@ -450,6 +495,7 @@ int main(int argc, char** argv) {
   }
   if (!urdf.empty()) {
     benchmark::RegisterBenchmark("BM_ArmPerturbationMap", BM_ArmPerturbationMap, urdf);
+    benchmark::RegisterBenchmark("BM_ArmPerturbationMapDerivative", BM_ArmPerturbationMapDerivative, urdf);
     benchmark::RegisterBenchmark("BM_ArmZpmStep", BM_ArmZpmStep, urdf);
   }
   int rest_argc = static_cast<int>(rest.size());

@@ -343,6 +343,10 @@ class SpatialModel(PerturbationMap):
         """
         P(q), (6, n), for q of shape (n,); for (k, n), shape (k, 6, n).
         """
+    def perturbation_map_derivative(self, q: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        dP/dq as 6 x n^2: block j (columns j n .. j n + n - 1) is dP/dq_j.
+        """
     @property
     def length_scale(self) -> float:
         """

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <random>
 #include <utility>
 #include <vector>
 
@@ -29,6 +30,32 @@ inline std::vector<std::pair<Eigen::Matrix4d, Eigen::Matrix4d>> body_motions(con
     motions.emplace_back(g, hat(xi_b) * g + (ahead.poses[i].matrix() - behind.poses[i].matrix()) / (2 * h));
   }
   return motions;
+}
+
+// A random tree of n joints: each joint on a random earlier body, random
+// placements, unit axes and inertias (branching as often as not).
+inline SpatialTree random_tree(std::mt19937& rng, int n) {
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> unit(0.2, 1.5);
+  auto vector = [&] { return Eigen::Vector3d(normal(rng), normal(rng), normal(rng)); };
+  auto body = [&] {
+    BodyInertia b;
+    b.mass = unit(rng);
+    b.com = 0.2 * vector();
+    const Eigen::Matrix3d a = Eigen::Matrix3d::Random();
+    b.inertia = 0.05 * (a * a.transpose() + 0.1 * Eigen::Matrix3d::Identity());
+    return b;
+  };
+  std::vector<RevoluteJoint> joints;
+  std::vector<BodyInertia> bodies;
+  for (int j = 0; j < n; ++j) {
+    Twist3 xi;
+    xi.head<3>() = 0.3 * vector();
+    xi.tail<3>() = vector();
+    joints.push_back({std::uniform_int_distribution<int>(0, j)(rng), exp(xi), vector().normalized()});
+    bodies.push_back(body());
+  }
+  return SpatialTree(body(), joints, bodies);
 }
 
 inline Eigen::Vector3d vee3(const Eigen::Matrix3d& w) { return Eigen::Vector3d(w(2, 1), w(0, 2), w(1, 0)); }

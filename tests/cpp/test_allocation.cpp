@@ -12,6 +12,7 @@
 #include "zpm/planar/collision_world.hpp"
 #include "zpm/planar/perturbation_model.hpp"
 #include "zpm/planar/scenario.hpp"
+#include "zpm/spatial/spatial_model.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -59,6 +60,29 @@ TEST(Allocation, ZpmStepWithTheProjector) {
     }
   });
   EXPECT_FALSE(projector.used_fallback());
+  EXPECT_EQ(count, 0);
+}
+
+TEST(Allocation, PerturbationMapDerivatives) {
+  const auto& planar = *scene().model;
+  const int n = planar.n_joints();
+  zpm::BodyInertia rod;
+  rod.mass = 1.0;
+  rod.inertia = Eigen::Matrix3d::Identity();
+  std::vector<zpm::RevoluteJoint> joints;
+  for (int j = 0; j < 5; ++j)
+    joints.push_back({j / 2, {Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.3, 0.1 * j, 0.0)}, Eigen::Vector3d::UnitY()});
+  const auto spatial = zpm::spatial_zero_momentum(
+      std::make_shared<const zpm::SpatialTree>(rod, joints, std::vector<zpm::BodyInertia>(5, rod)));
+  const auto planar_scratch = planar.make_scratch(), spatial_scratch = spatial.make_scratch();
+  Eigen::MatrixXd rows(3, n), derivative(3, n * n), spatial_rows(6, 5), spatial_derivative(6, 25);
+  const Eigen::VectorXd theta = scene().goal, q = Eigen::VectorXd::LinSpaced(5, -0.5, 0.8);
+  const long count = allocations_during([&] {
+    for (int k = 0; k < 100; ++k) {
+      planar.selected_rows_derivative(theta, *planar_scratch, rows, derivative);
+      spatial.selected_rows_derivative(q, *spatial_scratch, spatial_rows, spatial_derivative);
+    }
+  });
   EXPECT_EQ(count, 0);
 }
 

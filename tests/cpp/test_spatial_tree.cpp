@@ -12,33 +12,10 @@
 
 using namespace zpm;
 using zpm::testing::body_motions;
+using zpm::testing::random_tree;
 using zpm::testing::vee3;
 
 namespace {
-
-SpatialTree random_tree(std::mt19937& rng, int n) {
-  std::normal_distribution<double> normal;
-  std::uniform_real_distribution<double> unit(0.2, 1.5);
-  auto vector = [&] { return Eigen::Vector3d(normal(rng), normal(rng), normal(rng)); };
-  auto body = [&] {
-    BodyInertia b;
-    b.mass = unit(rng);
-    b.com = 0.2 * vector();
-    const Eigen::Matrix3d a = Eigen::Matrix3d::Random();
-    b.inertia = 0.05 * (a * a.transpose() + 0.1 * Eigen::Matrix3d::Identity());
-    return b;
-  };
-  std::vector<RevoluteJoint> joints;
-  std::vector<BodyInertia> bodies;
-  for (int j = 0; j < n; ++j) {
-    Twist3 xi;
-    xi.head<3>() = 0.3 * vector();
-    xi.tail<3>() = vector();
-    joints.push_back({std::uniform_int_distribution<int>(0, j)(rng), exp(xi), vector().normalized()});
-    bodies.push_back(body());
-  }
-  return SpatialTree(body(), joints, bodies);
-}
 
 // Linear and angular momentum (about the base origin, base axes) of all bodies.
 Twist3 momentum(const SpatialTree& tree, const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot, const Twist3& xi_b) {

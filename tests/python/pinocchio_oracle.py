@@ -27,9 +27,26 @@ class CentroidalMap:
         self.model, self.data = model, model.createData()
 
     def __call__(self, q) -> np.ndarray:
-        configuration = np.concatenate([[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0], q])
-        a_g = pin.computeCentroidalMap(self.model, self.data, configuration)
+        a_g = pin.computeCentroidalMap(self.model, self.data, self._configuration(q))
         return -np.linalg.solve(a_g[:, :6], a_g[:, 6:])
+
+    def derivative(self, q) -> np.ndarray:
+        """dP/dq, (n, 6, n), from Pinocchio's centroidal dynamics derivatives: along v = (P e_m, e_m) the
+        momentum h(q, v) vanishes, so dP/dq_k e_m = -A_b^-1 dh/dq_k (the frame h is taken in drops out)."""
+        configuration, p = self._configuration(q), self(q)
+        a_g = pin.computeCentroidalMap(self.model, self.data, configuration)
+        n = len(q)
+        out = np.empty((n, 6, n))
+        for m in range(n):
+            v = np.concatenate([p[:, m], np.eye(n)[m]])
+            dh_dq = pin.computeCentroidalDynamicsDerivatives(self.model, self.data, configuration, v,
+                                                             np.zeros(n + 6))[0]
+            out[:, :, m] = -np.linalg.solve(a_g[:, :6], dh_dq[:, 6:]).T
+        return out
+
+    @staticmethod
+    def _configuration(q) -> np.ndarray:
+        return np.concatenate([[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0], q])
 
 
 def _hat(w):

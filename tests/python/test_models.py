@@ -79,7 +79,7 @@ def test_derivative_matches_complex_step_of_the_oracle(rng, n_links):
         expected = oracle.complex_step_derivative(
             lambda t: oracle.viscous_p(t, model.base_link, model.link_length, 10.0), theta
         )
-        np.testing.assert_allclose(model.perturbation_map_derivative(theta), expected, atol=1e-9, rtol=0)
+        np.testing.assert_allclose(model.perturbation_map_derivative(theta), expected, atol=1e-11, rtol=0)
 
 
 def test_hand_jacobian_matches_finite_differences(rng):

@@ -1,7 +1,7 @@
 """Property-based tests (hypothesis) over the exact connector, 3D maps and 3D collision worlds.
 
 Random rod trees (branching, random axes, placements, masses and inertias) against Pinocchio's centroidal
-map; the connector on random planar and 3D models, whose curves must join their ends and leave the base
+map and its derivatives; the connector on random planar and 3D models, whose curves must join their ends and leave the base
 still; random spatial collision scenes, whose motion certificates must hold at dense samples. The default
 profile keeps CI short; ``--hypothesis-profile=long`` runs thousands (docs/reliability.md).
 """
@@ -49,6 +49,14 @@ def test_spatial_maps_agree_with_pinocchios_centroidal_map(robot, data):
     q = np.array(data.draw(st.lists(st.floats(-np.pi, np.pi), min_size=robot.n_joints, max_size=robot.n_joints)))
     ours, theirs = robot.perturbation_map(q), CentroidalMap(robot)(q)
     assert np.all(np.isfinite(ours))
+    np.testing.assert_allclose(ours, theirs, rtol=0, atol=1e-9 * max(1.0, np.abs(theirs).max()))
+
+
+@given(rod_trees(max_joints=6), st.data())
+def test_spatial_map_derivatives_agree_with_pinocchios_centroidal_derivatives(robot, data):
+    q = np.array(data.draw(st.lists(st.floats(-np.pi, np.pi), min_size=robot.n_joints, max_size=robot.n_joints)))
+    ours, theirs = robot.perturbation_map_derivative(q), CentroidalMap(robot).derivative(q)
+    assert ours.shape == (robot.n_joints, 6, robot.n_joints)
     np.testing.assert_allclose(ours, theirs, rtol=0, atol=1e-9 * max(1.0, np.abs(theirs).max()))
 
 

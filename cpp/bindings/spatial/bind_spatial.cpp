@@ -170,7 +170,18 @@ void bind_spatial(py::module_& m) {
       .def_property_readonly("length_scale", &SpatialModel::length_scale,
                              "The robot's reach: the longest sum of joint offsets to the root.")
       .def_property_readonly("parameters", &SpatialModel::parameters, "Physical constants, by name.")
-      .def("perturbation_map", &spatial_perturbation_map, py::arg("q"), "P(q), (6, n), for q of shape (n,); for (k, n), shape (k, 6, n).");
+      .def("perturbation_map", &spatial_perturbation_map, py::arg("q"), "P(q), (6, n), for q of shape (n,); for (k, n), shape (k, 6, n).")
+      .def(
+          "perturbation_map_derivative",
+          [](const SpatialModel& model, const py::handle& q_in) {
+            const int n = model.n_joints();
+            const DoubleArray q = as_double_array(q_in, "q");
+            const auto scratch = model.make_scratch();
+            Eigen::Matrix<double, 6, Eigen::Dynamic> p(6, n), d(6, n * n);
+            model.perturbation_map_derivative(vector_arg(q, "q", n), *scratch, p, d);
+            return Eigen::MatrixXd(d);
+          },
+          py::arg("q"), "dP/dq as 6 x n^2: block j (columns j n .. j n + n - 1) is dP/dq_j.");
   m.def("integrate_base", &base_poses, py::arg("model"), py::arg("path"), py::arg("base_pose"), py::arg("max_step"),
         "(k, 4, 4) world poses of the base along the joint path (k, n) from base_pose (4, 4); fourth-order Magnus "
         "steps of at most max_step rad.");

@@ -40,23 +40,6 @@ Eigen::Matrix4d Pose3::matrix() const {
   return m;
 }
 
-Pose3 compose(const Pose3& a, const Pose3& b) {
-  return {a.rotation * b.rotation, a.rotation * b.translation + a.translation};
-}
-
-Pose3 inverse(const Pose3& g) {
-  const Eigen::Matrix3d rt = g.rotation.transpose();
-  return {rt, -(rt * g.translation)};
-}
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& w) {
-  Eigen::Matrix3d m;
-  m << 0.0, -w.z(), w.y(),
-       w.z(), 0.0, -w.x(),
-       -w.y(), w.x(), 0.0;
-  return m;
-}
-
 Eigen::Matrix4d hat(const Twist3& xi) {
   Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
   m.topLeftCorner<3, 3>() = skew(xi.tail<3>());

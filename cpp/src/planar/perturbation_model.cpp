@@ -15,21 +15,15 @@ namespace zpm {
 PerturbationModel::PerturbationModel(const Chain& chain, unsigned components)
     : PerturbationMap(chain.n_joints(), 3, components), chain_(chain) {}
 
-void PerturbationModel::select_rows(const Eigen::Ref<const Eigen::Matrix3Xd>& p,
-                                    Eigen::Ref<Eigen::MatrixXd> rows) const {
-  require_size("p columns", p.cols(), chain_.n_joints());
-  require_shape("rows", rows.rows(), rows.cols(), n_selected(), chain_.n_joints());
-  int r = 0;
-  for (int c = 0; c < 3; ++c)
-    if (components() & (1u << c)) rows.row(r++) = p.row(c);
-}
-
 namespace {
 
 struct ChainScratch final : PerturbationMap::Scratch {
-  explicit ChainScratch(const Chain& chain) : state(chain), p(3, chain.n_joints()) {}
+  explicit ChainScratch(const Chain& chain)
+      : state(chain), sweep(chain.n_joints()), p(3, chain.n_joints()),
+        derivative(3, static_cast<Eigen::Index>(chain.n_joints()) * chain.n_joints()) {}
   ChainData state;
-  Eigen::Matrix3Xd p;
+  MetricSweep<3> sweep;
+  Eigen::Matrix3Xd p, derivative;
 };
 
 }  // namespace
@@ -45,6 +39,30 @@ void PerturbationModel::selected_rows(const Eigen::Ref<const Eigen::VectorXd>& q
   select_rows(chain_scratch.p, rows);
 }
 
+void PerturbationModel::selected_rows_derivative(const Eigen::Ref<const Eigen::VectorXd>& q, Scratch& scratch,
+                                                 Eigen::Ref<Eigen::MatrixXd> rows,
+                                                 Eigen::Ref<Eigen::MatrixXd> derivative) const {
+  check_derivative_query(q, rows, derivative);
+  auto& chain_scratch = static_cast<ChainScratch&>(scratch);
+  perturbation_map_derivative(q, scratch, chain_scratch.p, chain_scratch.derivative);
+  select_rows(chain_scratch.p, rows);
+  select_rows(chain_scratch.derivative, derivative);
+}
+
+void PerturbationModel::perturbation_map_derivative(const Eigen::Ref<const Eigen::VectorXd>& theta, Scratch& scratch,
+                                                    Eigen::Ref<Eigen::Matrix3Xd> p,
+                                                    Eigen::Ref<Eigen::Matrix3Xd> derivative) const {
+  auto& state = static_cast<ChainScratch&>(scratch).state;
+  perturbation_map(theta, state, p);
+  fourth_order_difference(
+      [&](const Eigen::VectorXd& at, Eigen::Ref<Eigen::MatrixXd> out) {
+        Eigen::Matrix3Xd value(3, chain_.n_joints());
+        perturbation_map(at, state, value);
+        out = value;
+      },
+      theta, derivative);
+}
+
 double PerturbationModel::base_displacement(const Eigen::Ref<const RowMatrix>& path) const {
   // 1e-3 rad substeps of the fourth-order integrator: errors near 1e-12.
   const Pose2 moved = integrate_base(*this, path, Pose2::Zero(), 1e-3).back();
@@ -53,13 +71,29 @@ double PerturbationModel::base_displacement(const Eigen::Ref<const RowMatrix>& p
 
 MetricModel::MetricModel(const Chain& chain, std::vector<Eigen::Matrix3d> metrics,
                                    unsigned components, std::map<std::string, double> parameters)
-    : PerturbationModel(chain, components), metrics_(std::move(metrics)), parameters_(std::move(parameters)) {
+    : PerturbationModel(chain, components),
+      metrics_(std::move(metrics)),
+      parameters_(std::move(parameters)),
+      relations_(chain.n_joints(), [&](int k, int j) { return k >= chain.base_link ? j >= k : j <= k; }) {
   if (static_cast<int>(metrics_.size()) != chain.n_links)
     throw std::invalid_argument("metrics must hold one 3x3 matrix per link");
 }
 
 void MetricModel::perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainData& state,
-                                        Eigen::Ref<Eigen::Matrix3Xd> p) const {
+                                   Eigen::Ref<Eigen::Matrix3Xd> p) const {
+  sweep(theta, state, p, nullptr);
+}
+
+void MetricModel::perturbation_map_derivative(const Eigen::Ref<const Eigen::VectorXd>& theta, Scratch& scratch,
+                                              Eigen::Ref<Eigen::Matrix3Xd> p,
+                                              Eigen::Ref<Eigen::Matrix3Xd> derivative) const {
+  auto& chain_scratch = static_cast<ChainScratch&>(scratch);
+  sweep(theta, chain_scratch.state, p, &chain_scratch.sweep);
+  metric_map_derivative<3>(chain_scratch.sweep, relations_, p, derivative);
+}
+
+void MetricModel::sweep(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainData& state,
+                        Eigen::Ref<Eigen::Matrix3Xd> p, MetricSweep<3>* record) const {
   const Chain& c = chain();
   require_size("p columns", p.cols(), c.n_joints());
   forward_kinematics(c, theta, state);
@@ -88,21 +122,32 @@ void MetricModel::perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& thet
   const int b = c.base_link;
   Eigen::Matrix3d total = metrics_[b];  // the base link's A is the identity
   Eigen::Matrix3d distal = Eigen::Matrix3d::Zero();
+  auto couple = [&](int j) {
+    const Twist2 twist = joint_twist(j);
+    p.col(j).noalias() = distal * twist;
+    if (!record) return;
+    record->moved[j] = distal;
+    record->twists.col(j) = twist;
+  };
   for (int i = c.n_links - 1; i > b; --i) {  // joint i-1 moves links i..end
     distal += base_frame_metric(i);
-    p.col(i - 1).noalias() = distal * joint_twist(i - 1);
+    couple(i - 1);
   }
   total += distal;
   distal.setZero();
   for (int i = 0; i < b; ++i) {  // joint i moves links 0..i
     distal += base_frame_metric(i);
-    p.col(i).noalias() = distal * joint_twist(i);
+    couple(i);
   }
   total += distal;
   // total is symmetric positive definite (a sum of metrics); one 3x3 inverse
   // by Cholesky, then a single product, is cheaper than n triangular solves.
-  const Eigen::Matrix3d inverse_total = -Eigen::LLT<Eigen::Matrix3d>(total).solve(Eigen::Matrix3d::Identity());
-  for (Eigen::Index j = 0; j < p.cols(); ++j) p.col(j) = inverse_total * Eigen::Vector3d(p.col(j));
+  const Eigen::Matrix3d inverse_total = Eigen::LLT<Eigen::Matrix3d>(total).solve(Eigen::Matrix3d::Identity());
+  if (record) {
+    record->locked_inverse = inverse_total;
+    record->coupling = p;
+  }
+  for (Eigen::Index j = 0; j < p.cols(); ++j) p.col(j) = -inverse_total * Eigen::Vector3d(p.col(j));
 }
 
 namespace {
@@ -157,23 +202,11 @@ void perturbation_map_derivative(const PerturbationModel& model, const Eigen::Re
                                  Eigen::Ref<Eigen::MatrixXd> derivative) {
   const int n = model.chain().n_joints();
   require_size("theta", theta.size(), n);
-  require_shape("derivative", derivative.rows(), derivative.cols(), 3, n * n);
-  constexpr double h = 1e-3;
-  static constexpr double offsets[4] = {-2.0, -1.0, 1.0, 2.0};
-  static constexpr double weights[4] = {1.0 / 12.0, -8.0 / 12.0, 8.0 / 12.0, -1.0 / 12.0};
-  ChainData state(model.chain());
-  Eigen::VectorXd shifted = theta;
-  Eigen::Matrix3Xd p(3, n);
-  for (int j = 0; j < n; ++j) {
-    auto block = derivative.middleCols(j * n, n);
-    block.setZero();
-    for (int k = 0; k < 4; ++k) {
-      shifted[j] = theta[j] + offsets[k] * h;
-      model.perturbation_map(shifted, state, p);
-      block += (weights[k] / h) * p;
-    }
-    shifted[j] = theta[j];
-  }
+  require_shape("derivative", derivative.rows(), derivative.cols(), 3, static_cast<Eigen::Index>(n) * n);
+  const auto scratch = model.make_scratch();
+  Eigen::Matrix3Xd p(3, n), blocks(3, static_cast<Eigen::Index>(n) * n);
+  model.perturbation_map_derivative(theta, *scratch, p, blocks);
+  derivative = blocks;
 }
 
 }  // namespace zpm

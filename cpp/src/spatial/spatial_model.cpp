@@ -21,9 +21,12 @@ int joint_count(const std::shared_ptr<const SpatialTree>& tree) {
 }
 
 struct TreeScratch final : PerturbationMap::Scratch {
-  explicit TreeScratch(const SpatialTree& tree) : data(tree), p(6, tree.n_joints()) {}
+  explicit TreeScratch(const SpatialTree& tree)
+      : data(tree), sweep(tree.n_joints()), p(6, tree.n_joints()),
+        derivative(6, static_cast<Eigen::Index>(tree.n_joints()) * tree.n_joints()) {}
   SpatialTreeData data;
-  Eigen::Matrix<double, 6, Eigen::Dynamic> p;
+  MetricSweep<6> sweep;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> p, derivative;
 };
 
 void check_positive(const char* name, double value) {
@@ -38,7 +41,9 @@ SpatialModel::SpatialModel(std::shared_ptr<const SpatialTree> tree, std::vector<
       tree_(std::move(tree)),
       metrics_(std::move(metrics)),
       parameters_(std::move(parameters)),
-      length_scale_(0.0) {
+      length_scale_(0.0),
+      inertial_(metrics_ == tree_->spatial_inertias()),
+      relations_(joint_relations(*tree_)) {
   require_size("metrics", static_cast<Eigen::Index>(metrics_.size()), tree_->n_bodies());
   for (const Matrix6& m : metrics_) {
     require_finite("metrics", m);
@@ -57,7 +62,17 @@ SpatialModel::SpatialModel(std::shared_ptr<const SpatialTree> tree, std::vector<
 
 void SpatialModel::perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& q, SpatialTreeData& data,
                                          Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> p) const {
-  metric_model_map(*tree_, metrics_, q, data, p);
+  if (inertial_) zero_momentum_map(*tree_, q, data, p);
+  else metric_model_map(*tree_, metrics_, q, data, p);
+}
+
+void SpatialModel::perturbation_map_derivative(const Eigen::Ref<const Eigen::VectorXd>& q, Scratch& scratch,
+                                               Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> p,
+                                               Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> derivative) const {
+  auto& tree_scratch = static_cast<TreeScratch&>(scratch);
+  if (inertial_) zero_momentum_map(*tree_, q, tree_scratch.data, p, &tree_scratch.sweep);
+  else metric_model_map(*tree_, metrics_, q, tree_scratch.data, p, &tree_scratch.sweep);
+  metric_map_derivative<6>(tree_scratch.sweep, relations_, p, derivative);
 }
 
 std::unique_ptr<PerturbationMap::Scratch> SpatialModel::make_scratch() const {
@@ -69,9 +84,17 @@ void SpatialModel::selected_rows(const Eigen::Ref<const Eigen::VectorXd>& q, Scr
   check_query(q, rows);
   auto& tree_scratch = static_cast<TreeScratch&>(scratch);
   perturbation_map(q, tree_scratch.data, tree_scratch.p);
-  int r = 0;
-  for (int c = 0; c < 6; ++c)
-    if (components() & (1u << c)) rows.row(r++) = tree_scratch.p.row(c);
+  select_rows(tree_scratch.p, rows);
+}
+
+void SpatialModel::selected_rows_derivative(const Eigen::Ref<const Eigen::VectorXd>& q, Scratch& scratch,
+                                            Eigen::Ref<Eigen::MatrixXd> rows,
+                                            Eigen::Ref<Eigen::MatrixXd> derivative) const {
+  check_derivative_query(q, rows, derivative);
+  auto& tree_scratch = static_cast<TreeScratch&>(scratch);
+  perturbation_map_derivative(q, scratch, tree_scratch.p, tree_scratch.derivative);
+  select_rows(tree_scratch.p, rows);
+  select_rows(tree_scratch.derivative, derivative);
 }
 
 double SpatialModel::base_displacement(const Eigen::Ref<const RowMatrix>& path) const {

@@ -107,6 +107,17 @@ class Robot:
         """P(q): joint rates to the base's body velocity; for ``q`` of shape (k, n), k maps in one compiled loop."""
         return self._perturbation_core().perturbation_map(q)
 
+    def perturbation_map_derivative(self, q) -> np.ndarray:
+        """dP/dq, shape (n_joints, rows, n_joints): entry ``[j]`` is dP/dq_j.
+
+        Exact to rounding for the built-in connections (one sweep over the
+        bodies, then O(n^2)); a fourth-order central difference with step
+        1e-3 rad for a map given as a function.
+        """
+        n = self.n_joints
+        blocks = self._perturbation_core().perturbation_map_derivative(q)
+        return np.ascontiguousarray(blocks.reshape(-1, n, n).transpose(1, 0, 2))
+
     def zpm_basis(self, theta, rank_tolerance: float = DEFAULT_RANK_TOLERANCE) -> np.ndarray:
         """Orthonormal basis of the zero-perturbation manifold at ``theta``.
 

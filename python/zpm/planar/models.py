@@ -145,16 +145,6 @@ class ChainModel(Robot):
         """
         return self._core.perturbation_map(theta)
 
-    def perturbation_map_derivative(self, theta) -> np.ndarray:
-        """dP/dtheta, shape (n_joints, 3, n_joints): entry ``[j]`` is dP/dtheta_j.
-
-        A fourth-order central difference with step 1e-3 rad (relative error
-        about 1e-10 for the built-in models).
-        """
-        n = self.n_joints
-        blocks = self._core.perturbation_map_derivative(theta)
-        return np.ascontiguousarray(blocks.reshape(3, n, n).transpose(1, 0, 2))
-
     def link_poses(self, theta) -> np.ndarray:
         """Link centres and orientations ``(x, y, angle)`` in the base frame, shape (n_links, 3)."""
         return self._chain.link_poses(theta)

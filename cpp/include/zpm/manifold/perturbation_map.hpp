@@ -10,6 +10,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 
 #include "zpm/math/types.hpp"
@@ -36,10 +37,21 @@ class PerturbationMap {
 
   virtual std::unique_ptr<Scratch> make_scratch() const = 0;
 
+  /// Copies the selected rows of full (n_rows x m: P, or dP/dq's blocks) into
+  /// rows (n_selected x m), in row order.
+  void select_rows(const Eigen::Ref<const Eigen::MatrixXd>& full, Eigen::Ref<Eigen::MatrixXd> rows) const;
+
   /// Writes the selected rows of P(q) (n_selected x n_joints) into rows, in
   /// row order. scratch must come from this map's make_scratch().
   virtual void selected_rows(const Eigen::Ref<const Eigen::VectorXd>& q, Scratch& scratch,
                              Eigen::Ref<Eigen::MatrixXd> rows) const = 0;
+
+  /// The selected rows of P(q) into rows, and of dP/dq_j into block j
+  /// (columns j n .. j n + n - 1) of derivative (n_selected x n^2). The
+  /// metric models give it exact to rounding in O(n^2); this default, for maps
+  /// given as functions, differences selected_rows (fourth_order_difference).
+  virtual void selected_rows_derivative(const Eigen::Ref<const Eigen::VectorXd>& q, Scratch& scratch,
+                                        Eigen::Ref<Eigen::MatrixXd> rows, Eigen::Ref<Eigen::MatrixXd> derivative) const;
 
   /// How far the base moves along the piecewise-linear joint path (k x n)
   /// from rest at the identity, integrated to well below 1e-6: its final
@@ -50,12 +62,22 @@ class PerturbationMap {
  protected:
   /// Throws std::invalid_argument naming q or rows if not of this map's sizes.
   void check_query(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::MatrixXd>& rows) const;
+  /// check_query, and derivative must be n_selected x n^2.
+  void check_derivative_query(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::MatrixXd>& rows,
+                              const Eigen::Ref<const Eigen::MatrixXd>& derivative) const;
 
  private:
   int n_joints_, n_rows_;
   unsigned components_;
   int n_selected_;
 };
+
+/// d value(q)/dq_j into block j (columns j m .. j m + m - 1) of derivative
+/// for value(q, out) writing an r x m matrix, by fourth-order central
+/// differences of step 1e-3 rad: truncation (~h^4) and rounding (~eps/h) near
+/// 1e-13 relative for maps as smooth as the metric models.
+void fourth_order_difference(const std::function<void(const Eigen::VectorXd&, Eigen::Ref<Eigen::MatrixXd>)>& value,
+                             const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::MatrixXd> derivative);
 
 /// Median seconds per selected_rows() evaluation at q over `batches` batches of
 /// `calls`: how fast this machine evaluates P, recorded beside every result

@@ -24,12 +24,26 @@ struct Pose3 {
   Eigen::Matrix4d matrix() const;
 };
 
+// compose, inverse and skew are inline: the kinematic sweeps call them per body.
+
 /// a * b: first b's frame in a's, then a's in the parent.
-Pose3 compose(const Pose3& a, const Pose3& b);
-Pose3 inverse(const Pose3& g);
+inline Pose3 compose(const Pose3& a, const Pose3& b) {
+  return {a.rotation * b.rotation, a.rotation * b.translation + a.translation};
+}
+
+inline Pose3 inverse(const Pose3& g) {
+  const Eigen::Matrix3d rt = g.rotation.transpose();
+  return {rt, -(rt * g.translation)};
+}
 
 /// The skew matrix of w: skew(w) x = w x x.
-Eigen::Matrix3d skew(const Eigen::Vector3d& w);
+inline Eigen::Matrix3d skew(const Eigen::Vector3d& w) {
+  Eigen::Matrix3d m;
+  m << 0.0, -w.z(), w.y(),
+       w.z(), 0.0, -w.x(),
+       -w.y(), w.x(), 0.0;
+  return m;
+}
 /// hat(xi) = [[skew(omega), v], [0, 0]].
 Eigen::Matrix4d hat(const Twist3& xi);
 

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "zpm/manifold/metric_connection.hpp"
 #include "zpm/manifold/perturbation_map.hpp"
 #include "zpm/math/se2.hpp"
 #include "zpm/planar/chain.hpp"
@@ -41,12 +42,19 @@ class PerturbationModel : public PerturbationMap {
   virtual void perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainData& state,
                                 Eigen::Ref<Eigen::Matrix3Xd> p) const = 0;
 
-  /// Copies the selected rows of p (3 x n) into rows (n_selected x n).
-  void select_rows(const Eigen::Ref<const Eigen::Matrix3Xd>& p, Eigen::Ref<Eigen::MatrixXd> rows) const;
+  /// P(theta) and dP/dtheta (3 x n^2, block j dP/dtheta_j). The metric
+  /// models give it exact to rounding in O(n^2) (metric_connection.hpp); this
+  /// default differences perturbation_map to fourth order. scratch must come
+  /// from make_scratch().
+  virtual void perturbation_map_derivative(const Eigen::Ref<const Eigen::VectorXd>& theta, Scratch& scratch,
+                                           Eigen::Ref<Eigen::Matrix3Xd> p,
+                                           Eigen::Ref<Eigen::Matrix3Xd> derivative) const;
 
   std::unique_ptr<Scratch> make_scratch() const override;
   void selected_rows(const Eigen::Ref<const Eigen::VectorXd>& q, Scratch& scratch,
                      Eigen::Ref<Eigen::MatrixXd> rows) const override;
+  void selected_rows_derivative(const Eigen::Ref<const Eigen::VectorXd>& q, Scratch& scratch,
+                                Eigen::Ref<Eigen::MatrixXd> rows, Eigen::Ref<Eigen::MatrixXd> derivative) const override;
   /// Distance in body lengths (n_links * link_length) plus |psi|.
   double base_displacement(const Eigen::Ref<const RowMatrix>& path) const override;
 
@@ -71,13 +79,20 @@ class MetricModel final : public PerturbationModel {
 
   void perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainData& state,
                         Eigen::Ref<Eigen::Matrix3Xd> p) const override;
+  void perturbation_map_derivative(const Eigen::Ref<const Eigen::VectorXd>& theta, Scratch& scratch,
+                                   Eigen::Ref<Eigen::Matrix3Xd> p, Eigen::Ref<Eigen::Matrix3Xd> derivative) const override;
 
   const std::vector<Eigen::Matrix3d>& metrics() const { return metrics_; }
   const std::map<std::string, double>& parameters() const { return parameters_; }
 
  private:
+  // P, and with a record what its derivative needs.
+  void sweep(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainData& state, Eigen::Ref<Eigen::Matrix3Xd> p,
+             MetricSweep<3>* record) const;
+
   std::vector<Eigen::Matrix3d> metrics_;
   std::map<std::string, double> parameters_;
+  JointRelations relations_;
 };
 
 /// Resistive-force theory for slender links: M = diag(l, k l, k l^3 / 12),
@@ -104,10 +119,8 @@ class CallbackModel final : public PerturbationModel {
   Function function_;
 };
 
-/// dP/dtheta by a fourth-order central difference: block j (columns
-/// j*n..j*n+n-1) of the 3 x n^2 result is dP/dtheta_j. Step h = 1e-3 rad keeps
-/// truncation (~h^4) and rounding (~eps/h) near 1e-13 relative for maps as
-/// smooth as the metric models (tests pin it against complex-step).
+/// dP/dtheta: block j (columns j*n..j*n+n-1) of the 3 x n^2 result is
+/// dP/dtheta_j (the model's perturbation_map_derivative, with scratch of its own).
 void perturbation_map_derivative(const PerturbationModel& model,
                                  const Eigen::Ref<const Eigen::VectorXd>& theta,
                                  Eigen::Ref<Eigen::MatrixXd> derivative);

@@ -50,9 +50,17 @@ class SpatialModel final : public PerturbationMap {
   void perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& q, SpatialTreeData& data,
                         Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> p) const;
 
+  /// P(q) and dP/dq (6 x n^2, block j dP/dq_j), exact to rounding, O(n^2)
+  /// (metric_connection.hpp). scratch must come from make_scratch().
+  void perturbation_map_derivative(const Eigen::Ref<const Eigen::VectorXd>& q, Scratch& scratch,
+                                   Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> p,
+                                   Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> derivative) const;
+
   std::unique_ptr<Scratch> make_scratch() const override;
   void selected_rows(const Eigen::Ref<const Eigen::VectorXd>& q, Scratch& scratch,
                      Eigen::Ref<Eigen::MatrixXd> rows) const override;
+  void selected_rows_derivative(const Eigen::Ref<const Eigen::VectorXd>& q, Scratch& scratch,
+                                Eigen::Ref<Eigen::MatrixXd> rows, Eigen::Ref<Eigen::MatrixXd> derivative) const override;
   /// Translation in length_scale() units plus the rotation angle (rad).
   double base_displacement(const Eigen::Ref<const RowMatrix>& path) const override;
 
@@ -61,6 +69,8 @@ class SpatialModel final : public PerturbationMap {
   std::vector<Matrix6> metrics_;
   std::map<std::string, double> parameters_;
   double length_scale_;
+  bool inertial_;  ///< the metrics are the bodies' inertias: zero_momentum_map's sweep
+  JointRelations relations_;
 };
 
 /// Zero total momentum: the metrics are the bodies' spatial inertias.
