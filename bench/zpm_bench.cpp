@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "zpm/manifold/brackets.hpp"
 #include "zpm/manifold/zero_perturbation_step.hpp"
 #include "zpm/manifold/zpm_connector.hpp"
 #include "zpm/manifold/zpm_steering.hpp"
@@ -294,6 +295,20 @@ void BM_ConnectorShoot(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(connector.shoot(a, c, jacobian));
 }
 
+// ZPM-RRT*'s distance estimate: the brackets at a shape, then the loop length of a gap.
+void BM_DistanceEstimate(benchmark::State& state) {
+  const auto model = viscous(13);
+  const int n = model->chain().n_joints();
+  ZpmDistanceEstimate estimate(*model, SteeringSettings{}.rank_tolerance);
+  Eigen::VectorXd q = test_shape(n);
+  const Eigen::VectorXd gap = 0.1 * (target_shape(n) - q);
+  for (auto _ : state) {
+    q[0] += 1e-9;  // a new shape each time: at() keeps the brackets of the same one
+    estimate.at(q);
+    benchmark::DoNotOptimize(estimate.of(gap).loop);
+  }
+}
+
 const std::vector<int64_t> kLinkCounts{5, 13, 25, 51, 101};
 
 BENCHMARK(BM_PerturbationMapViscous)->ArgName("links")->ArgsProduct({kLinkCounts});
@@ -307,6 +322,7 @@ BENCHMARK(BM_SteeringStep)->ArgName("links")->ArgsProduct({kLinkCounts});
 BENCHMARK(BM_CollisionCheck);
 BENCHMARK(BM_MotionCheck);
 BENCHMARK(BM_ExtendAlongZpm)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DistanceEstimate)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ConnectorShoot)->ArgName("jacobian")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 double percentile(std::vector<double> values, double q) {

@@ -97,4 +97,32 @@ TEST(ZeroPerturbationStep, SolvesToTheResidualTestLastSetAndRefusesAnotherThanPo
 INSTANTIATE_TEST_SUITE_P(SteeringAndShooting, ZeroPerturbationStepTest, ::testing::Values(0.1, 0.0));
 
 }  // namespace
+TEST(ZeroPerturbationStep, ProjectionJacobianMatchesDifferencesOfProjections) {
+  // The exact d(N u)/dq from dP against central differences of projections;
+  // the projector against projecting unit vectors one at a time.
+  const auto model = std::make_shared<MetricModel>(viscous_model(Chain(9, 3, 1.0 / 9), 4.0, kAllComponents));
+  ZeroPerturbationStep step(model, 50, 1e-12, kDefaultRankTolerance);
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int trial = 0; trial < 4; ++trial) {
+    Eigen::VectorXd q(8), u(8), ahead(8), behind(8), e(8), column(8);
+    for (int j = 0; j < 8; ++j) q[j] = unit(rng), u[j] = unit(rng);
+    Eigen::MatrixXd projector(8, 8), derivative(8, 8);
+    step.projection_jacobian(q, u, projector, derivative);
+    const double h = 1e-6;
+    for (int j = 0; j < 8; ++j) {
+      Eigen::VectorXd plus = q, minus = q;
+      plus[j] += h;
+      minus[j] -= h;
+      step.project(plus, u, ahead);
+      step.project(minus, u, behind);
+      EXPECT_LT(((ahead - behind) / (2 * h) - derivative.col(j)).norm(), 1e-7 * (1.0 + derivative.norm()));
+      e.setZero();
+      e[j] = 1.0;
+      step.project(q, e, column);
+      EXPECT_LT((projector.col(j) - column).norm(), 1e-12);
+    }
+  }
+}
+
 }  // namespace zpm

@@ -13,11 +13,8 @@
 namespace zpm {
 
 namespace {
-// Directional-difference step (rad) for dS: a fourth-order difference's
-// truncation O(h^4) and rounding O(eps / h) both near 1e-12 relative.
-constexpr double kDifferenceStep = 1e-3;
 // Singular values of F below this fraction of the largest count as zero: far
-// above the differences' error, far below the brackets' spread on the scenes.
+// above rounding, far below the brackets' spread on the scenes.
 constexpr double kBracketRankTolerance = 1e-6;
 // A gap counts as reached when the least-squares area leaves less than this
 // fraction of it unexplained.
@@ -30,6 +27,18 @@ constexpr double kNegligibleGap = 1e-10;
 // norm: L^2 = 2 pi ||A||_*.
 double loop_length(double nuclear_norm) { return std::sqrt(2.0 * M_PI * nuclear_norm); }
 
+// The sum of a matrix's singular values, as the square roots of its Gram
+// matrix's eigenvalues: a symmetric eigensolve, several times cheaper than
+// an SVD, and exact to ~1e-8 of the largest value (a square root of rounding).
+double nuclear_norm(const Eigen::MatrixXd& a) {
+  const Eigen::MatrixXd gram = a.transpose() * a;
+  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(gram, Eigen::EigenvaluesOnly)
+      .eigenvalues()
+      .cwiseMax(0.0)
+      .cwiseSqrt()
+      .sum();
+}
+
 struct Brackets {
   BracketCurvature geometry;
   Eigen::MatrixXd s_pinv;  // S+, n x r
@@ -38,8 +47,8 @@ struct Brackets {
 Brackets brackets_at(const PerturbationMap& map, const Eigen::VectorXd& q, double rank_tolerance,
                      PerturbationMap::Scratch& scratch) {
   const int n = map.n_joints(), r = map.n_selected();
-  Eigen::MatrixXd s(r, n);
-  map.selected_rows(q, scratch, s);
+  Eigen::MatrixXd s(r, n), ds(r, n * n);
+  map.selected_rows_derivative(q, scratch, s, ds);
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(s, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Eigen::VectorXd& sigma = svd.singularValues();
   Brackets out;
@@ -50,17 +59,9 @@ Brackets brackets_at(const PerturbationMap& map, const Eigen::VectorXd& q, doubl
   g.basis = svd.matrixV().rightCols(n - g.missing);
   const int k = static_cast<int>(g.basis.cols());
   // dS along each basis vector, then the vertical part of each pair's bracket.
-  std::vector<Eigen::MatrixXd> along(k, Eigen::MatrixXd(r, n));
-  Eigen::MatrixXd at(r, n);
-  const double weights[4] = {1.0, -8.0, 8.0, -1.0}, offsets[4] = {-2.0, -1.0, 1.0, 2.0};
-  for (int i = 0; i < k; ++i) {
-    along[i].setZero();
-    for (int t = 0; t < 4; ++t) {
-      map.selected_rows(q + offsets[t] * kDifferenceStep * g.basis.col(i), scratch, at);
-      along[i] += weights[t] * at;
-    }
-    along[i] /= 12.0 * kDifferenceStep;
-  }
+  std::vector<Eigen::MatrixXd> along(k, Eigen::MatrixXd::Zero(r, n));
+  for (int i = 0; i < k; ++i)
+    for (int j = 0; j < n; ++j) along[i] += g.basis(j, i) * ds.middleCols(static_cast<Eigen::Index>(j) * n, n);
   g.vertical.resize(n, k * (k - 1) / 2);
   for (int i = 0, column = 0; i < k; ++i)
     for (int j = i + 1; j < k; ++j, ++column)
@@ -147,8 +148,7 @@ ZpmDistance ZpmDistanceEstimate::of(const Eigen::Ref<const Eigen::VectorXd>& gap
   out.vertical = vertical.norm();
   if (out.vertical <= kNegligibleGap) return out;
   Eigen::MatrixXd areas;
-  out.loop = areas_for(vertical, areas) ? loop_length(Eigen::JacobiSVD<Eigen::MatrixXd>(areas).singularValues().sum())
-                                        : std::numeric_limits<double>::infinity();
+  out.loop = areas_for(vertical, areas) ? loop_length(nuclear_norm(areas)) : std::numeric_limits<double>::infinity();
   return out;
 }
 

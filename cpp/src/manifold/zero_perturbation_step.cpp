@@ -30,6 +30,10 @@ ZeroPerturbationStep::ZeroPerturbationStep(std::shared_ptr<const PerturbationMap
   const int n = model_->n_joints();
   rows_.resize(model_->n_selected(), n);
   rows_second_.resize(model_->n_selected(), n);
+  row_derivative_.resize(model_->n_selected(), n * n);
+  gram_rows_.resize(model_->n_selected(), n);
+  lifted_.resize(n, n);
+  moved_.resize(model_->n_selected(), n);
   probe_.resize(n);
   direction_.resize(n);
   unit_.resize(n);
@@ -54,14 +58,44 @@ bool ZeroPerturbationStep::project(const Eigen::Ref<const Eigen::VectorXd>& shap
   return out.norm() > kPerpendicular * u.norm();
 }
 
-void ZeroPerturbationStep::projector_matrix(const Eigen::Ref<const Eigen::VectorXd>& shape,
-                                            Eigen::Ref<Eigen::MatrixXd> out) {
-  require_shape("out", out.rows(), out.cols(), model_->n_joints(), model_->n_joints());
-  model_->selected_rows(shape, *scratch_, rows_);
-  for (Eigen::Index j = 0; j < out.cols(); ++j) {
+void ZeroPerturbationStep::projection_jacobian(const Eigen::Ref<const Eigen::VectorXd>& shape,
+                                               const Eigen::Ref<const Eigen::VectorXd>& u,
+                                               Eigen::Ref<Eigen::MatrixXd> projector,
+                                               Eigen::Ref<Eigen::MatrixXd> derivative) {
+  const Eigen::Index n = model_->n_joints();
+  require_size("shape", shape.size(), n);
+  require_size("u", u.size(), n);
+  require_shape("projector", projector.rows(), projector.cols(), n, n);
+  require_shape("derivative", derivative.rows(), derivative.cols(), n, n);
+  model_->selected_rows_derivative(shape, *scratch_, rows_, row_derivative_);
+  if (NullSpaceProjector::inverse_gram(rows_, inverse_gram_)) {
+    gram_rows_.noalias() = inverse_gram_ * rows_;
+    projector.noalias() = -rows_.transpose() * gram_rows_;
+    projector.diagonal().array() += 1.0;
+    image_.noalias() = projector * u;
+    const NullSpaceProjector::SmallVector w = gram_rows_ * u;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const auto block = row_derivative_.middleCols(j * n, n);
+      lifted_.col(j).noalias() = block.transpose() * w;
+      moved_.col(j).noalias() = block * image_;
+    }
+    derivative.noalias() = -projector * lifted_;
+    derivative.noalias() -= gram_rows_.transpose() * moved_;
+    return;
+  }
+  // Forward differences near sqrt(machine epsilon): truncation and rounding both near 1e-8 relative.
+  constexpr double kDifferenceStep = 1e-7;
+  for (Eigen::Index j = 0; j < n; ++j) {
     unit_.setZero();
     unit_(j) = 1.0;
-    projector_.project(rows_, unit_, out.col(j));
+    projector_.project(rows_, unit_, projector.col(j));
+  }
+  image_.noalias() = projector * u;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    probe_ = shape;
+    probe_(j) += kDifferenceStep;
+    project(probe_, u, direction_);
+    derivative.col(j) = (direction_ - image_) / kDifferenceStep;
   }
 }
 

@@ -12,9 +12,6 @@
 namespace zpm {
 
 namespace {
-// Forward-difference step (rad) for the directional derivatives of Proj(theta) u:
-// near sqrt(machine epsilon), so truncation and rounding both stay near 1e-8 relative.
-constexpr double kDifferenceStep = 1e-7;
 // Damping: the initial mu relative to the mean diagonal of J J^T, its bounds, and its factors.
 constexpr double kInitialDamping = 1e-3, kMinDamping = 1e-14, kMaxDamping = 1e8;
 constexpr double kDampingDown = 3.0, kDampingUp = 4.0;
@@ -92,10 +89,11 @@ ZpmConnector::ZpmConnector(std::shared_ptr<const PerturbationMap> model, const C
   projector_.resize(n_, n_);
   derivative_.resize(n_, n_);
   lhs_.resize(n_, n_);
-  rate_.resize(n_, unknowns);
+  transfer_.resize(n_, 2 * n_);
+  mapped_.resize(n_, 2 * n_);
   solved_.resize(n_, unknowns);
   normal_.resize(n_, n_);
-  for (Eigen::VectorXd* v : {&control_, &step_, &mid_, &probe_, &base_rate_, &probe_rate_, &residual_, &multiplier_,
+  for (Eigen::VectorXd* v : {&control_, &step_, &mid_, &residual_, &multiplier_,
                              &from_, &to_})
     v->resize(n_);
   coefficients_.resize(unknowns);
@@ -135,20 +133,16 @@ bool ZpmConnector::shoot(const Eigen::VectorXd& a, const Eigen::VectorXd& c, boo
     // to the order that matters here, so (I - D / 2) dd = D dtheta_k + Proj du,
     // D = df / dtheta at the midpoint.
     mid_ = shot_states_.col(k) + 0.5 * step_;
-    zero_step_.projector_matrix(mid_, projector_);
-    base_rate_.noalias() = projector_ * control_;
-    for (int j = 0; j < n_; ++j) {
-      probe_ = mid_;
-      probe_(j) += kDifferenceStep;
-      zero_step_.project(probe_, control_, probe_rate_);
-      derivative_.col(j) = (probe_rate_ - base_rate_) / kDifferenceStep;
-    }
+    zero_step_.projection_jacobian(mid_, control_, projector_, derivative_);
     lhs_ = -0.5 * derivative_;
     lhs_.diagonal().array() += 1.0;
     lu_.compute(lhs_);
-    rate_.noalias() = derivative_ * shot_jacobian_;
-    for (Eigen::Index m = 0; m < modes_.rows(); ++m) rate_.middleCols(m * n_, n_) += modes_(m, k) * projector_;
-    solved_ = lu_.solve(rate_);
+    // (I - D / 2)^-1 applied to D and Proj (2 n columns), not to the modes n columns of D J + Proj du.
+    transfer_.leftCols(n_) = derivative_;
+    transfer_.rightCols(n_) = projector_;
+    mapped_ = lu_.solve(transfer_);
+    solved_.noalias() = mapped_.leftCols(n_) * shot_jacobian_;
+    for (Eigen::Index m = 0; m < modes_.rows(); ++m) solved_.middleCols(m * n_, n_) += modes_(m, k) * mapped_.rightCols(n_);
     shot_jacobian_ += solved_;
   }
   return shot_states_.allFinite();

@@ -27,6 +27,18 @@ NullSpaceProjector::NullSpaceProjector(int n_joints, double rank_tolerance)
     throw std::invalid_argument("rank_tolerance must be in (0, 1)");
 }
 
+bool NullSpaceProjector::inverse_gram(const Eigen::Ref<const Eigen::MatrixXd>& s, Small& inverse) {
+  const Eigen::Index r = s.rows();
+  if (r > kMaxRows) throw std::invalid_argument("s must have at most 6 rows, got " + std::to_string(r));
+  Small gram(r, r);
+  gram.noalias() = s.lazyProduct(s.transpose());
+  const Eigen::LLT<Small> llt(gram);
+  inverse = Small::Identity(r, r);
+  if (r > 0 && llt.info() == Eigen::Success) llt.solveInPlace(inverse);
+  const double condition_bound = gram.norm() * inverse.norm();
+  return r > 0 && llt.info() == Eigen::Success && std::isfinite(condition_bound) && condition_bound <= kMaxGramCondition;
+}
+
 int NullSpaceProjector::project(const Eigen::Ref<const Eigen::MatrixXd>& s,
                                 const Eigen::Ref<const Eigen::VectorXd>& delta, Eigen::Ref<Eigen::VectorXd> out) {
   const Eigen::Index n = basis_.rows();
@@ -35,18 +47,12 @@ int NullSpaceProjector::project(const Eigen::Ref<const Eigen::MatrixXd>& s,
   require_size("delta", delta.size(), n);
   require_size("out", out.size(), n);
   const Eigen::Index r = s.rows();
-  Small gram(r, r);
-  gram.noalias() = s.lazyProduct(s.transpose());
-  const Eigen::LLT<Small> llt(gram);
-  Small inverse_gram = Small::Identity(r, r);
-  if (r > 0 && llt.info() == Eigen::Success) llt.solveInPlace(inverse_gram);
-  const double condition_bound = gram.norm() * inverse_gram.norm();
-  used_fallback_ = !(r > 0 && llt.info() == Eigen::Success && std::isfinite(condition_bound) &&
-                     condition_bound <= kMaxGramCondition);
+  Small inverse;
+  used_fallback_ = !inverse_gram(s, inverse);
   if (!used_fallback_) {
     SmallVector sd(r), w(r);
     sd.noalias() = s * delta;
-    w.noalias() = inverse_gram * sd;
+    w.noalias() = inverse * sd;
     out = delta;
     out.noalias() -= s.transpose() * w;
     return static_cast<int>(r);

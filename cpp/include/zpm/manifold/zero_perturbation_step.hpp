@@ -32,8 +32,14 @@ class ZeroPerturbationStep {
   bool project(const Eigen::Ref<const Eigen::VectorXd>& shape, const Eigen::Ref<const Eigen::VectorXd>& u,
                Eigen::Ref<Eigen::VectorXd> out);
 
-  /// out = the n x n orthogonal projector onto the ZPM at shape.
-  void projector_matrix(const Eigen::Ref<const Eigen::VectorXd>& shape, Eigen::Ref<Eigen::MatrixXd> out);
+  /// At shape: the n x n orthogonal projector N onto the ZPM, and the
+  /// derivative d(N u)/dshape (n x n). Where the selected rows S of P have a
+  /// well-conditioned Gram matrix, exactly from dS (the map's
+  /// selected_rows_derivative): column j is -N dS_j^T w - S^T G^-1 dS_j N u
+  /// with G = S S^T, w = G^-1 S u. Elsewhere (near a singularity of the ZPM)
+  /// N from the SVD and the derivative by forward differences of projections.
+  void projection_jacobian(const Eigen::Ref<const Eigen::VectorXd>& shape, const Eigen::Ref<const Eigen::VectorXd>& u,
+                           Eigen::Ref<Eigen::MatrixXd> projector, Eigen::Ref<Eigen::MatrixXd> derivative);
 
   /// The step d from current with S_mean(current, d) d = 0 along the control u:
   /// d is the projection of u onto the null space of S_mean, rescaled to
@@ -80,6 +86,9 @@ class ZeroPerturbationStep {
   NullSpaceProjector projector_;
   Eigen::MatrixXd rows_, rows_second_;  ///< selected rows of P; rows_second_ at the second Gauss point
   Eigen::VectorXd probe_, direction_, unit_;
+  /// projection_jacobian: dS (r x n^2), G^-1 S (r x n), dS_j^T w by column (n x n), dS_j N u (r x n).
+  Eigen::MatrixXd row_derivative_, gram_rows_, lifted_, moved_;
+  NullSpaceProjector::Small inverse_gram_;
   /// Anderson mixing: the image G(d) and residual G(d) - d of the last
   /// iterate and of the one before, and the ring of their changes (n x memory).
   Eigen::VectorXd image_, residual_, previous_image_, previous_residual_;

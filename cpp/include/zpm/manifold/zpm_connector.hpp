@@ -192,9 +192,10 @@ class ZpmConnector {
   Eigen::MatrixXd jacobian_, shot_jacobian_;  ///< n x (modes n)
   double damping_;                            ///< the damping mu of the last iteration, relative to the mean diagonal of J J^T
   Eigen::MatrixXd projector_, derivative_, lhs_;  ///< n x n
-  Eigen::MatrixXd rate_, solved_;                 ///< n x (modes n)
+  Eigen::MatrixXd transfer_, mapped_;             ///< n x 2 n: [D, Proj] and (I - D / 2)^-1 [D, Proj]
+  Eigen::MatrixXd solved_;                        ///< n x (modes n)
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
-  Eigen::VectorXd coefficients_, trial_, control_, step_, mid_, probe_, base_rate_, probe_rate_, residual_;
+  Eigen::VectorXd coefficients_, trial_, control_, step_, mid_, residual_;
   Eigen::VectorXd from_, to_, step_coefficients_, step_end_;
   Eigen::VectorXd errors_;  ///< endpoint error at the start of each iteration of a solve
   Eigen::MatrixXd normal_;        ///< n x n, J J^T + mu I

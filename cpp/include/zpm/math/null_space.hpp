@@ -38,9 +38,14 @@ class NullSpaceProjector {
   /// Whether the last call took the SVD fallback.
   bool used_fallback() const { return used_fallback_; }
 
- private:
   using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRows, kMaxRows>;
   using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRows, 1>;
+
+  /// inverse = (S S^T)^-1 (r x r, resized) where that Gram matrix passes the
+  /// condition bound above; false where project would fall back to the SVD.
+  static bool inverse_gram(const Eigen::Ref<const Eigen::MatrixXd>& s, Small& inverse);
+
+ private:
   double rank_tolerance_;
   Eigen::MatrixXd basis_;
   bool used_fallback_ = false;
