@@ -126,9 +126,9 @@ def panda_urdf() -> Path | None:
 
 
 def robot_timings(repeat: int = 7) -> dict | None:
-    """Seconds per call of P(q) for example-robot-data's Panda (7 joints) from Python: zpm's
-    ``FreeFloatingRobot.perturbation_map`` and Pinocchio's ``computeCentroidalMap`` (the matrix P is
-    solved from) on the same robot and configuration. None without Pinocchio or example-robot-data."""
+    """Seconds per call for example-robot-data's Panda (7 joints) from Python, on the same robot and
+    configuration: zpm's P and dP/dq against Pinocchio's ``computeCentroidalMap`` (the matrix P is solved
+    from) and ``computeCentroidalDynamicsDerivatives``. None without Pinocchio or example-robot-data."""
     from ..spatial.robots import FreeFloatingRobot
 
     try:
@@ -147,8 +147,13 @@ def robot_timings(repeat: int = 7) -> dict | None:
     q = 0.5 * np.sin(np.arange(robot.n_joints) + 0.3)
     for name, angle in zip(robot.joint_names, q):
         configuration[model.joints[model.getJointId(name)].idx_q] = angle
+    velocity, zero = np.zeros(model.nv), np.zeros(model.nv)
+    velocity[6:] = 1.0
     return {"zpm_perturbation_map_s": median_time(lambda: robot.perturbation_map(q), repeat),
             "pinocchio_centroidal_map_s": median_time(lambda: pin.computeCentroidalMap(model, data, configuration), repeat),
+            "zpm_derivative_s": median_time(lambda: robot.perturbation_map_derivative(q), repeat),
+            "pinocchio_centroidal_derivatives_s": median_time(
+                lambda: pin.computeCentroidalDynamicsDerivatives(model, data, configuration, velocity, zero), repeat),
             "pinocchio_version": pin.__version__}
 
 
@@ -263,25 +268,49 @@ def targets(kernels: list, planning: list, python: dict, api: dict, connections:
                         f"per connection, median arc {connections['arc_median']:.2f} rad",
             "met": rate >= 0.9,
         })
+    p_planar = kernel(kernels, "BM_PerturbationMapViscous/links:13")
+    derivative13 = kernel(kernels, "BM_PerturbationMapDerivative/links:13") / p_planar
+    derivative101 = kernel(kernels, "BM_PerturbationMapDerivative/links:101")
+    p101 = kernel(kernels, "BM_PerturbationMapViscous/links:101")
+    out.append({
+        "target": "dP/dtheta at 13 links <= 5x P, and at 101 links <= 101 x P there (no faster growth than n P)",
+        "measured": f"{derivative13:.1f}x P at 13 links; {derivative101 / p101:.1f}x P at 101 links",
+        "met": derivative13 <= 5.0 and derivative101 <= 101 * p101,
+    })
+    shot = kernel(kernels, "BM_ConnectorShoot/jacobian:1") / kernel(kernels, "BM_ConnectorShoot/jacobian:0")
+    out.append({
+        "target": "a connector shot with its Jacobian <= 1.5x a shot (13 links)",
+        "measured": f"{shot:.2f}x ({kernel(kernels, 'BM_ConnectorShoot/jacobian:1') / 1e3:,.0f} us against "
+                    f"{kernel(kernels, 'BM_ConnectorShoot/jacobian:0') / 1e3:,.0f} us)",
+        "met": shot <= 1.5,
+    })
     if robot is not None:
         ratio = robot["zpm_perturbation_map_s"] / robot["pinocchio_centroidal_map_s"]
         out.append({
-            "target": "P(q) of the 7-joint Panda within 3x Pinocchio's computeCentroidalMap (both from Python)",
+            "target": "P(q) of the 7-joint Panda from Python <= Pinocchio's computeCentroidalMap from Python",
             "measured": f"{robot['zpm_perturbation_map_s'] * 1e6:.2f} us against {robot['pinocchio_centroidal_map_s'] * 1e6:.2f}"
                         f" us (Pinocchio {robot['pinocchio_version']}): {ratio:.2f}x",
-            "met": ratio <= 3.0,
+            "met": ratio <= 1.0,
+        })
+        derivative = robot["zpm_derivative_s"] / robot["pinocchio_centroidal_derivatives_s"]
+        out.append({
+            "target": "dP/dq of the Panda from Python against Pinocchio's computeCentroidalDynamicsDerivatives from "
+                      "Python (reported: Pinocchio's gives dh/dq at one velocity, zpm's the whole 6 x n x n)",
+            "measured": f"{robot['zpm_derivative_s'] * 1e6:.2f} us against "
+                        f"{robot['pinocchio_centroidal_derivatives_s'] * 1e6:.2f} us: {derivative:.2f}x",
+            "met": True,
         })
         if any(row["name"] == "BM_ArmPerturbationMap" for row in kernels):
-            # Pinocchio's time includes its Python call (a few hundred ns), so this ratio flatters zpm;
-            # the like-for-like one above decides the target.
+            # Pinocchio's time includes its Python call (a few hundred ns): the target asks for half of it.
             compiled = kernel(kernels, "BM_ArmPerturbationMap") * 1e-9 / robot["pinocchio_centroidal_map_s"]
             out.append({
-                "target": "P(q) of the Panda compiled (zpm_bench) against computeCentroidalMap from Python "
-                          "(reported; Pinocchio's C++ library is not linked here)",
+                "target": "P(q) of the Panda compiled (zpm_bench) <= half of computeCentroidalMap from Python "
+                          "(Pinocchio's C++ library is not linked here)",
                 "measured": f"{kernel(kernels, 'BM_ArmPerturbationMap') / 1e3:.2f} us against "
-                            f"{robot['pinocchio_centroidal_map_s'] * 1e6:.2f} us: {compiled:.2f}x; one attitude-keeping "
+                            f"{robot['pinocchio_centroidal_map_s'] * 1e6:.2f} us: {compiled:.2f}x; dP/dq "
+                            f"{kernel(kernels, 'BM_ArmPerturbationMapDerivative') / 1e3:.2f} us; one attitude-keeping "
                             f"ZPM step of 0.05 rad {kernel(kernels, 'BM_ArmZpmStep') / 1e3:.1f} us",
-                "met": compiled <= 3.0,
+                "met": compiled <= 0.5,
             })
     if throughput is not None:
         one, two = throughput["1"], throughput["2"]
