@@ -1,6 +1,7 @@
 #include "zpm/math/null_space.hpp"
 #include "zpm/math/checks.hpp"
 
+#include <Eigen/LU>
 #include <cmath>
 #include <stdexcept>
 
@@ -27,16 +28,43 @@ NullSpaceProjector::NullSpaceProjector(int n_joints, double rank_tolerance)
     throw std::invalid_argument("rank_tolerance must be in (0, 1)");
 }
 
+namespace {
+
+// Fixed-size for each row count, and by cofactors up to 4 rows: an LLT solve
+// against the identity takes Eigen's general triangular-solve path, which was
+// a third of a ZPM step. A singular Gram matrix fails the determinant or the bound.
+template <int R>
+bool fixed_inverse_gram(const Eigen::Ref<const Eigen::MatrixXd>& s, NullSpaceProjector::Small& inverse) {
+  using Square = Eigen::Matrix<double, R, R>;
+  const Square gram = s.lazyProduct(s.transpose());
+  Square inverted = Square::Identity();
+  bool definite;
+  if constexpr (R <= 4) {
+    definite = gram.determinant() > 0.0;
+    if (definite) inverted = gram.inverse();
+  } else {
+    const Eigen::LLT<Square> llt(gram);
+    definite = llt.info() == Eigen::Success;
+    if (definite) llt.solveInPlace(inverted);
+  }
+  inverse = inverted;
+  const double condition_bound = gram.norm() * inverted.norm();
+  return definite && std::isfinite(condition_bound) && condition_bound <= NullSpaceProjector::kMaxGramCondition;
+}
+
+}  // namespace
+
 bool NullSpaceProjector::inverse_gram(const Eigen::Ref<const Eigen::MatrixXd>& s, Small& inverse) {
-  const Eigen::Index r = s.rows();
-  if (r > kMaxRows) throw std::invalid_argument("s must have at most 6 rows, got " + std::to_string(r));
-  Small gram(r, r);
-  gram.noalias() = s.lazyProduct(s.transpose());
-  const Eigen::LLT<Small> llt(gram);
-  inverse = Small::Identity(r, r);
-  if (r > 0 && llt.info() == Eigen::Success) llt.solveInPlace(inverse);
-  const double condition_bound = gram.norm() * inverse.norm();
-  return r > 0 && llt.info() == Eigen::Success && std::isfinite(condition_bound) && condition_bound <= kMaxGramCondition;
+  switch (s.rows()) {
+    case 1: return fixed_inverse_gram<1>(s, inverse);
+    case 2: return fixed_inverse_gram<2>(s, inverse);
+    case 3: return fixed_inverse_gram<3>(s, inverse);
+    case 4: return fixed_inverse_gram<4>(s, inverse);
+    case 5: return fixed_inverse_gram<5>(s, inverse);
+    case 6: return fixed_inverse_gram<6>(s, inverse);
+    case 0: inverse.resize(0, 0); return false;
+  }
+  throw std::invalid_argument("s must have at most 6 rows, got " + std::to_string(s.rows()));
 }
 
 int NullSpaceProjector::project(const Eigen::Ref<const Eigen::MatrixXd>& s,

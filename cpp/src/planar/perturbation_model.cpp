@@ -1,7 +1,7 @@
 #include "zpm/planar/perturbation_model.hpp"
 #include "zpm/math/checks.hpp"
 
-#include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <bitset>
 #include <cmath>
 #include <stdexcept>
@@ -92,57 +92,70 @@ void MetricModel::perturbation_map_derivative(const Eigen::Ref<const Eigen::Vect
   metric_map_derivative<3>(chain_scratch.sweep, relations_, p, derivative);
 }
 
+namespace {
+
+// A symmetric 3x3 metric by its six entries: sums of them stay in registers,
+// where Eigen's 3x3 on the stack made each link's sum wait on the last.
+struct Symmetric3 {
+  double xx = 0, xy = 0, yy = 0, xo = 0, yo = 0, oo = 0;
+
+  explicit Symmetric3(const Eigen::Matrix3d& m = Eigen::Matrix3d::Zero())
+      : xx(m(0, 0)), xy(m(0, 1)), yy(m(1, 1)), xo(m(0, 2)), yo(m(1, 2)), oo(m(2, 2)) {}
+  Symmetric3& operator+=(const Symmetric3& o) {
+    xx += o.xx, xy += o.xy, yy += o.yy, xo += o.xo, yo += o.yo, oo += o.oo;
+    return *this;
+  }
+  // This metric times the unit twist of a turn about (qx, qy), (qy, -qx, 1), scaled by sign.
+  Eigen::Vector3d turning(double qx, double qy, double sign) const {
+    return sign * Eigen::Vector3d(xx * qy - xy * qx + xo, xy * qy - yy * qx + yo, xo * qy - yo * qx + oo);
+  }
+  Eigen::Matrix3d matrix() const { return (Eigen::Matrix3d() << xx, xy, xo, xy, yy, yo, xo, yo, oo).finished(); }
+};
+
+// W = A^T M A with A = Ad(g^-1) = [[Q, u], [0, 1]], Q = R^T, for the link at
+// (x, y) with direction (c, s): with M = [[M11, m], [m^T, mz]] the blocks are
+// Q^T M11 Q, Q^T (M11 u + m) and u^T (M11 u + 2 m) + mz, no trigonometry.
+Symmetric3 base_frame_metric(const Symmetric3& m, double c, double s, double x, double y) {
+  const double cc = c * c, ss = s * s, cs = c * s;
+  const double u0 = s * x - c * y, u1 = c * x + s * y;
+  const double mu0 = m.xx * u0 + m.xy * u1 + m.xo, mu1 = m.xy * u0 + m.yy * u1 + m.yo;
+  Symmetric3 w;
+  w.xx = m.xx * cc - 2.0 * m.xy * cs + m.yy * ss;
+  w.xy = (m.xx - m.yy) * cs + m.xy * (cc - ss);
+  w.yy = m.xx * ss + 2.0 * m.xy * cs + m.yy * cc;
+  w.xo = c * mu0 - s * mu1;
+  w.yo = s * mu0 + c * mu1;
+  w.oo = u0 * (mu0 + m.xo) + u1 * (mu1 + m.yo) + m.oo;
+  return w;
+}
+
+}  // namespace
+
 void MetricModel::sweep(const Eigen::Ref<const Eigen::VectorXd>& theta, ChainData& state,
                         Eigen::Ref<Eigen::Matrix3Xd> p, MetricSweep<3>* record) const {
   const Chain& c = chain();
   require_size("p columns", p.cols(), c.n_joints());
   forward_kinematics(c, theta, state);
-  auto base_frame_metric = [&](int i) {
-    // W = A^T M A with A = Ad(g^-1) = [[Q, u], [0, 1]], Q = R^T, built from
-    // the cached (cos, sin); with M = [[M11, m], [m^T, mz]] the blocks are
-    // Q^T M11 Q, Q^T (M11 u + m) and u^T (M11 u + 2 m) + mz: no trigonometry,
-    // a third of the flops of two dense 3x3 products.
-    const double c = state.directions(0, i), s = state.directions(1, i);
-    const double x = state.link_poses(0, i), y = state.link_poses(1, i);
-    const Eigen::Matrix2d q = (Eigen::Matrix2d() << c, s, -s, c).finished();
-    const Eigen::Vector2d u(s * x - c * y, c * x + s * y);
-    const Eigen::Matrix3d& m = metrics_[i];
-    const Eigen::Matrix2d m11 = m.topLeftCorner<2, 2>();
-    const Eigen::Vector2d mu = m11 * u + m.topRightCorner<2, 1>();
-    Eigen::Matrix3d w;
-    w.topLeftCorner<2, 2>().noalias() = q.transpose() * m11 * q;
-    w.topRightCorner<2, 1>().noalias() = q.transpose() * mu;
-    w.bottomLeftCorner<1, 2>() = w.topRightCorner<2, 1>().transpose();
-    w(2, 2) = u.dot(mu) + m.topRightCorner<2, 1>().dot(u) + m(2, 2);
-    return w;
-  };
-  auto joint_twist = [&](int j) {
-    return Twist2(c.joint_sign(j) * rotation_twist(state.joint_points(0, j), state.joint_points(1, j)));
-  };
   const int b = c.base_link;
-  Eigen::Matrix3d total = metrics_[b];  // the base link's A is the identity
-  Eigen::Matrix3d distal = Eigen::Matrix3d::Zero();
-  auto couple = [&](int j) {
-    const Twist2 twist = joint_twist(j);
-    p.col(j).noalias() = distal * twist;
+  Symmetric3 total(metrics_[b]);  // the base link's A is the identity
+  Symmetric3 distal;
+  auto couple = [&](int i, int j) {
+    distal += base_frame_metric(Symmetric3(metrics_[i]), state.directions(0, i), state.directions(1, i),
+                                state.link_poses(0, i), state.link_poses(1, i));
+    const double qx = state.joint_points(0, j), qy = state.joint_points(1, j), sign = c.joint_sign(j);
+    p.col(j) = distal.turning(qx, qy, sign);
     if (!record) return;
-    record->moved[j] = distal;
-    record->twists.col(j) = twist;
+    record->moved[j] = distal.matrix();
+    record->twists.col(j) = sign * rotation_twist(qx, qy);
   };
-  for (int i = c.n_links - 1; i > b; --i) {  // joint i-1 moves links i..end
-    distal += base_frame_metric(i);
-    couple(i - 1);
-  }
+  for (int i = c.n_links - 1; i > b; --i) couple(i, i - 1);  // joint i-1 moves links i..end
   total += distal;
-  distal.setZero();
-  for (int i = 0; i < b; ++i) {  // joint i moves links 0..i
-    distal += base_frame_metric(i);
-    couple(i);
-  }
+  distal = Symmetric3();
+  for (int i = 0; i < b; ++i) couple(i, i);  // joint i moves links 0..i
   total += distal;
-  // total is symmetric positive definite (a sum of metrics); one 3x3 inverse
-  // by Cholesky, then a single product, is cheaper than n triangular solves.
-  const Eigen::Matrix3d inverse_total = Eigen::LLT<Eigen::Matrix3d>(total).solve(Eigen::Matrix3d::Identity());
+  // total is symmetric positive definite (a sum of metrics): one 3x3 inverse
+  // by cofactors, then a product per column.
+  const Eigen::Matrix3d inverse_total = total.matrix().inverse();
   if (record) {
     record->locked_inverse = inverse_total;
     record->coupling = p;
