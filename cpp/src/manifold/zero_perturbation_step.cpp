@@ -79,7 +79,9 @@ void ZeroPerturbationStep::projection_jacobian(const Eigen::Ref<const Eigen::Vec
       lifted_.col(j).noalias() = block.transpose() * w;
       moved_.col(j).noalias() = block * image_;
     }
-    derivative.noalias() = -projector * lifted_;
+    // -N lifted - S^T G^-1 moved = -lifted + S^T G^-1 (S lifted - moved): r n^2, not n^3.
+    moved_.noalias() -= rows_ * lifted_;
+    derivative = -lifted_;
     derivative.noalias() -= gram_rows_.transpose() * moved_;
     return;
   }
