@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BracketCurvature', 'Chain', 'CollisionShape', 'CollisionWorld', 'ConnectorSettings', 'DEFAULT_RANK_TOLERANCE', 'FrameTask', 'HandTask', 'JointLimits', 'PLANNERS', 'PerturbationMap', 'PerturbationModel', 'PlanResult', 'PlannerParameter', 'Scenario', 'ShapeValidity', 'SpatialCollisionWorld', 'SpatialModel', 'SpatialTree', 'SteeredPath', 'SteeringSettings', 'TaskMap', 'UrdfRobot', 'ZpmConnection', 'ZpmDistance', 'callback_model', 'centre_of_mass', 'check_planner_parameters', 'connect', 'integrate_base', 'land_on_task', 'load_emplacement', 'load_stl', 'load_urdf', 'mechanical_model', 'plan_once', 'planner_parameters', 'solve_task', 'spatial_viscous_rods', 'spatial_zero_momentum', 'steer', 'task_reach', 'u_shapes', 'viscous_model', 'with_base_body']
+__all__: list[str] = ['BracketCurvature', 'Chain', 'CollisionShape', 'CollisionWorld', 'ConnectorSettings', 'DEFAULT_RANK_TOLERANCE', 'FrameTask', 'HandTask', 'JointLimits', 'PLANNERS', 'PerturbationMap', 'PerturbationModel', 'PlanResult', 'PlannerParameter', 'RANK_TOLERANCE_RANGE', 'Scenario', 'ShapeValidity', 'SpatialCollisionWorld', 'SpatialModel', 'SpatialTree', 'SteeredPath', 'SteeringSettings', 'TaskMap', 'UrdfRobot', 'ZpmConnection', 'ZpmDistance', 'callback_model', 'centre_of_mass', 'check_planner_parameters', 'connect', 'integrate_base', 'land_on_task', 'load_emplacement', 'load_stl', 'load_urdf', 'mechanical_model', 'plan_once', 'planner_parameters', 'solve_task', 'spatial_viscous_rods', 'spatial_zero_momentum', 'steer', 'task_reach', 'u_shapes', 'viscous_model', 'with_base_body']
 class Chain:
     """
     A planar serial chain: n_links links of equal length, the base frame on base_link.
@@ -681,6 +681,11 @@ class ConnectorSettings:
     Settings of the exact ZPM connector (zpm/manifold/zpm_connector.hpp).
     """
     RANGES: typing.ClassVar[dict] = {'modes': (1.0, 16.0), 'steps': (4.0, 1000.0), 'max_step': (1e-06, 1.0), 'max_iterations': (0.0, 10000.0), 'guesses': (1.0, 1000.0), 'spread': (0.0, 100.0), 'tolerance': (1e-14, 0.001), 'max_arc': (0.001, 10000.0), 'step_iterations': (1.0, 1000.0), 'step_residual': (1e-16, 1e-06), 'rank_tolerance': (1e-16, 0.5), 'check_iteration': (0.0, 10000.0), 'check_error': (0.0, 1.0)}
+    @staticmethod
+    def planner_joins() -> ConnectorSettings:
+        """
+        The profile ZPM-RRT joins its trees with: one guess, 16 steps, the validity check at iteration 4, no brackets' loop.
+        """
     def __init__(self) -> None:
         """
         The defaults.
@@ -927,3 +932,4 @@ def with_base_body(tree: SpatialTree, mass: typing.SupportsFloat | typing.Suppor
     """
 DEFAULT_RANK_TOLERANCE: float = 1e-09
 PLANNERS: list = ['zpm-rrt', 'zpm-rrt*', 'rrt']
+RANK_TOLERANCE_RANGE: tuple = (1e-16, 0.5)

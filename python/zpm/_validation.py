@@ -12,6 +12,8 @@ from typing import Sequence
 
 import numpy as np
 
+from . import _core
+
 
 def as_array(value, name: str, shape: Sequence[int | None]) -> np.ndarray:
     """Return ``value`` as a finite C-contiguous float64 array of ``shape``.
@@ -80,8 +82,10 @@ def as_real(value, name: str) -> float:
 
 
 def as_rank_tolerance(value) -> float:
-    """``value`` as a rank tolerance: a float in (0, 1), singular values below it times the largest counting as zero."""
-    value = as_positive(value, "rank_tolerance")
-    if value >= 1.0:
-        raise ValueError(f"rank_tolerance must be below 1, got {value}")
+    """``value`` as a rank tolerance, singular values below it times the largest counting as zero: a float in
+    the core's one range for it, ``zpm._core.RANK_TOLERANCE_RANGE`` ([1e-16, 0.5])."""
+    value = as_real(value, "rank_tolerance")
+    low, high = _core.RANK_TOLERANCE_RANGE
+    if not low <= value <= high:
+        raise ValueError(f"rank_tolerance must be in [{low:g}, {high:g}], got {value:g}")
     return value

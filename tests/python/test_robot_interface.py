@@ -123,3 +123,24 @@ def test_callers_use_the_interface_not_the_robots_types():
                 if names & ROBOT_TYPES:
                     checks.append(f"{source.relative_to(PACKAGE)}:{node.lineno}")
     assert len(checks) <= 3, checks
+
+
+def test_every_rank_tolerance_takes_the_cores_one_range():
+    low, high = zpm._core.RANK_TOLERANCE_RANGE
+    assert zpm._core.ConnectorSettings.RANGES["rank_tolerance"] == (low, high)
+    assert zpm._core.SteeringSettings.RANGES["rank_tolerance"] == (low, high)
+    for robot in (zpm.ViscousChain(5), zpm.scenarios.free_floating_arm(4).model):
+        theta = np.full(robot.n_joints, 0.3)
+        robot.zpm_basis(theta, rank_tolerance=high)
+        for bad in (0.7, 0.0, low / 10):
+            with pytest.raises(ValueError, match="rank_tolerance"):
+                robot.zpm_basis(theta, rank_tolerance=bad)
+            with pytest.raises(ValueError, match="rank_tolerance"):
+                robot.project_onto_zpm(theta, np.ones(robot.n_joints), rank_tolerance=bad)
+
+
+def test_the_planners_connector_profile_is_named_in_the_core():
+    joins, defaults = zpm._core.ConnectorSettings.planner_joins(), zpm._core.ConnectorSettings()
+    assert (joins.guesses, joins.steps, joins.check_iteration, joins.bracket_guess) == (1, 16, 4, False)
+    assert (joins.modes, joins.tolerance, joins.max_arc) == (defaults.modes, defaults.tolerance, defaults.max_arc)
+    joins.check()

@@ -90,6 +90,7 @@ Eigen::MatrixXd selected_rows_at(const PerturbationMap& map, const py::handle& q
 
 void bind_models(py::module_& m) {
   m.attr("DEFAULT_RANK_TOLERANCE") = kDefaultRankTolerance;
+  m.attr("RANK_TOLERANCE_RANGE") = py::make_tuple(kRankToleranceRange.low, kRankToleranceRange.high);
 
   py::class_<Chain>(m, "Chain", "A planar serial chain: n_links links of equal length, the base frame on base_link.")
       .def(py::init<int, int, double>(), py::arg("n_links"), py::arg("base_link"), py::arg("link_length"),

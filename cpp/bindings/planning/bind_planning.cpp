@@ -123,7 +123,7 @@ void bind_planning(py::module_& m) {
                    "Fixed-point iterations allowed per step.");
   steering_setting("residual_tolerance", &SteeringSettings::residual_tolerance, SteeringSettings::kResidualTolerance,
                    "Relative residual ``|S_mean d| / |d|`` at which a step is accepted.");
-  steering_setting("rank_tolerance", &SteeringSettings::rank_tolerance, SteeringSettings::kRankTolerance,
+  steering_setting("rank_tolerance", &SteeringSettings::rank_tolerance, kRankToleranceRange,
                    "Relative singular-value tolerance of P's rank.");
   m.def(
       "steer",
@@ -170,7 +170,10 @@ void bind_planning(py::module_& m) {
   py::class_<ConnectorSettings> settings(m, "ConnectorSettings",
                                          "Settings of the exact ZPM connector (zpm/manifold/zpm_connector.hpp).");
   settings.def(py::init<>(), "The defaults.")
-      .def("check", &ConnectorSettings::check, "Raises ValueError naming the first setting outside its range.");
+      .def("check", &ConnectorSettings::check, "Raises ValueError naming the first setting outside its range.")
+      .def_static("planner_joins", &ConnectorSettings::planner_joins,
+                  "The profile ZPM-RRT joins its trees with: one guess, 16 steps, the validity check at iteration 4, "
+                  "no brackets' loop.");
   settings.attr("RANGES") = py::dict();
   const auto setting = [&](const char* name, auto member, const ParameterRange& range, const char* meaning) {
     bind_setting(settings, name, member, range, meaning);
@@ -193,7 +196,7 @@ void bind_planning(py::module_& m) {
   setting("step_residual", &ConnectorSettings::step_residual, ConnectorSettings::kStepResidual,
           "Relative residual ``|S_mean d| / |d|`` at which a step of a returned curve is accepted "
           "(trial curves far from b are solved more loosely).");
-  setting("rank_tolerance", &ConnectorSettings::rank_tolerance, ConnectorSettings::kRankTolerance,
+  setting("rank_tolerance", &ConnectorSettings::rank_tolerance, kRankToleranceRange,
           "Relative singular-value tolerance of P's rank.");
   setting("check_iteration", &ConnectorSettings::check_iteration, ConnectorSettings::kCheckIteration,
           "Iteration at which the coarse curve is checked for validity (0: never).");

@@ -65,9 +65,18 @@ void ConnectorSettings::check() const {
   kMaxArc.check("max_arc", max_arc);
   kStepIterations.check("step_iterations", step_iterations);
   kStepResidual.check("step_residual", step_residual);
-  kRankTolerance.check("rank_tolerance", rank_tolerance);
+  kRankToleranceRange.check("rank_tolerance", rank_tolerance);
   kCheckIteration.check("check_iteration", check_iteration);
   kCheckError.check("check_error", check_error);
+}
+
+ConnectorSettings ConnectorSettings::planner_joins() {
+  ConnectorSettings settings;
+  settings.guesses = 1;
+  settings.steps = 16;
+  settings.check_iteration = 4;
+  settings.bracket_guess = false;
+  return settings;
 }
 
 ZpmConnector::ZpmConnector(std::shared_ptr<const PerturbationMap> model, const ConnectorSettings& settings,

@@ -14,7 +14,7 @@ void SteeringSettings::check() const {
   kMaxArcRange.check("max_arc", max_arc);
   kMaxIterations.check("max_iterations", max_iterations);
   kResidualTolerance.check("residual_tolerance", residual_tolerance);
-  kRankTolerance.check("rank_tolerance", rank_tolerance);
+  kRankToleranceRange.check("rank_tolerance", rank_tolerance);
 }
 
 ZpmSteering::ZpmSteering(std::shared_ptr<const PerturbationMap> model, const SteeringSettings& settings)

@@ -8,6 +8,7 @@
 namespace zpm {
 
 int null_space_basis(const Eigen::Ref<const Eigen::MatrixXd>& s, double rank_tolerance, Eigen::MatrixXd& basis) {
+  kRankToleranceRange.check("rank_tolerance", rank_tolerance);
   const Eigen::Index n = s.cols();
   if (s.rows() == 0) {
     basis.setIdentity(n, n);
@@ -24,8 +25,7 @@ int null_space_basis(const Eigen::Ref<const Eigen::MatrixXd>& s, double rank_tol
 
 NullSpaceProjector::NullSpaceProjector(int n_joints, double rank_tolerance)
     : rank_tolerance_(rank_tolerance), basis_(n_joints, n_joints) {
-  if (!(rank_tolerance > 0.0 && rank_tolerance < 1.0))
-    throw std::invalid_argument("rank_tolerance must be in (0, 1)");
+  kRankToleranceRange.check("rank_tolerance", rank_tolerance);
 }
 
 namespace {

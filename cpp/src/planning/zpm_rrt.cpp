@@ -467,19 +467,8 @@ void ZPMRRT::prepareSearch() {
   if (!steering_ || steering_->settings().dt != steering_settings_.dt ||
       steering_->settings().max_arc != steering_settings_.max_arc)
     steering_ = std::make_unique<ZpmSteering>(model_, steering_settings_);
-  // One initial guess per attempt: a failed attempt costs one solve, and the
-  // trees soon offer other vertices, other curves. Seeded from the planner's
-  // generator, so that a seed fixes the connections too.
-  ConnectorSettings connector_settings;
-  connector_settings.guesses = 1;
-  // Most attempts end colliding: a coarser solve (a connected curve is
-  // refined all the same) and an earlier collision check make them cheaper.
-  connector_settings.steps = 16;
-  connector_settings.check_iteration = 4;
-  // The brackets' loop joined more of the bridges' gaps, but its loops then
-  // left the joint limits or collided: no plan was faster (tuning notes).
-  connector_settings.bracket_guess = false;
-  connector_ = std::make_unique<ZpmConnector>(model_, connector_settings,
+  // Seeded from the planner's generator, so that a seed fixes the connections too.
+  connector_ = std::make_unique<ZpmConnector>(model_, ConnectorSettings::planner_joins(),
                                               static_cast<std::uint_fast32_t>(rng_.uniformInt(0, 1 << 30)));
   connection_path_.resize(0, 0);
   joined_main_ = joined_goal_ = hop_vertex_ = landed_from_ = nullptr;

@@ -62,7 +62,7 @@ def bracket_curvature(model: Robot, theta, rank_tolerance: float = DEFAULT_RANK_
     Raises
     ------
     ValueError
-        If ``theta`` is not ``n_joints`` finite values, or ``rank_tolerance`` is not in (0, 1).
+        If ``theta`` is not ``n_joints`` finite values, or ``rank_tolerance`` is not in [1e-16, 0.5].
     """
     g = perturbation_core(model).bracket_curvature(theta, as_rank_tolerance(rank_tolerance))
     return BracketCurvature(np.asarray(g.basis), np.asarray(g.vertical), np.asarray(g.singular_values), g.rank,
@@ -81,6 +81,6 @@ def zpm_distance(model: Robot, a, b, rank_tolerance: float = DEFAULT_RANK_TOLERA
     Raises
     ------
     ValueError
-        If ``a`` or ``b`` is not ``n_joints`` finite values, or ``rank_tolerance`` is not in (0, 1).
+        If ``a`` or ``b`` is not ``n_joints`` finite values, or ``rank_tolerance`` is not in [1e-16, 0.5].
     """
     return float(perturbation_core(model).zpm_distance(a, b, as_rank_tolerance(rank_tolerance)).total)

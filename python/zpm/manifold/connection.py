@@ -116,6 +116,13 @@ def connect_on_zpm(
     Notes
     -----
     {settings}
+
+    ZPM-RRT joins its trees with another profile of the same settings,
+    ``zpm._core.ConnectorSettings.planner_joins()``: one guess per attempt,
+    16 steps, the validity check at iteration 4 and no brackets' loop (a
+    failed join costs one coarse solve; the trees soon offer other pairs).
+    Passing ``guesses=1, steps=16, bracket_guess=False`` here reproduces its
+    joins but for that earlier check.
     """
     model_core = perturbation_core(model)
     n = model.n_joints

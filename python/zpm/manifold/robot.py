@@ -157,7 +157,7 @@ class Robot:
             The joint displacement to project.
         rank_tolerance : float
             Singular values of the selected rows S of P at or below this
-            times the largest count as zero, in (0, 1).
+            times the largest count as zero, in [1e-16, 0.5].
 
         Returns
         -------

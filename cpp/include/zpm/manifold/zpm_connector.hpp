@@ -98,9 +98,17 @@ struct ConnectorSettings {
   static constexpr ParameterRange kModes{1, 1, 16}, kSteps{4, 1, 1000}, kMaxStep{1e-6, 0.01, 1.0},
       kMaxIterations{0, 1, 10000}, kGuesses{1, 1, 1000}, kSpread{0.0, 0.1, 100.0}, kTolerance{1e-14, 1e-14, 1e-3},
       kMaxArc{1e-3, 1.0, 1e4}, kStepIterations{1, 1, 1000}, kStepResidual{1e-16, 1e-13, 1e-6},
-      kRankTolerance{1e-16, 1e-10, 0.5}, kCheckIteration{0, 1, 10000}, kCheckError{0.0, 0.01, 1.0};
+      kCheckIteration{0, 1, 10000}, kCheckError{0.0, 0.01, 1.0};
   /// Throws std::invalid_argument naming the first setting outside its range.
   void check() const;
+
+  /// The profile ZPMRRT joins its trees with (and ZPMRRTstar): one initial
+  /// guess per attempt (a failed attempt costs one solve; the trees soon offer
+  /// other pairs), 16 steps and a validity check at iteration 4 (most attempts
+  /// end colliding: coarser and earlier makes them cheaper; a connected curve
+  /// is refined all the same), and no brackets' loop (it joined more gaps, but
+  /// its loops then left the limits or collided: no plan was faster).
+  static ConnectorSettings planner_joins();
 };
 
 /// Why a connection stopped.

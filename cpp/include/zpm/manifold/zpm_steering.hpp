@@ -35,8 +35,7 @@ struct SteeringSettings {
   double rank_tolerance = kDefaultRankTolerance;
 
   /// The ranges of the settings without one above, declared once: check() and the bindings read them.
-  static constexpr ParameterRange kMaxIterations{1, 1, 1000}, kResidualTolerance{1e-16, 1e-13, 1e-6},
-      kRankTolerance{1e-16, 1e-10, 0.5};
+  static constexpr ParameterRange kMaxIterations{1, 1, 1000}, kResidualTolerance{1e-16, 1e-13, 1e-6};
   /// Throws std::invalid_argument naming the first setting outside its range.
   void check() const;
 };

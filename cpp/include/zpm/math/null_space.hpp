@@ -7,14 +7,21 @@
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
 
+#include "zpm/math/range.hpp"
+
 namespace zpm {
 
 /// Singular values below rank_tolerance times the largest count as zero.
 constexpr double kDefaultRankTolerance = 1e-9;
+/// Every rank tolerance's range, from Python to the planner's settings: above
+/// 0.5 a map's second singular value would count as zero against a first of
+/// only twice its size; below 1e-16 rounding counts as rank.
+constexpr ParameterRange kRankToleranceRange{1e-16, 1e-10, 0.5};
 
 /// The paper's method: the right singular vectors of S past its numerical
 /// rank, from Eigen::JacobiSVD. Writes an orthonormal n x (n - rank) basis and
-/// returns the rank (0 if S is zero).
+/// returns the rank (0 if S is zero). Throws std::invalid_argument naming
+/// rank_tolerance outside kRankToleranceRange.
 int null_space_basis(const Eigen::Ref<const Eigen::MatrixXd>& s, double rank_tolerance, Eigen::MatrixXd& basis);
 
 /// Projects vectors onto null(S) as delta - S^T (S S^T)^-1 S delta, at O(r n)
@@ -27,6 +34,7 @@ class NullSpaceProjector {
   static constexpr double kMaxGramCondition = 1e6;
   static constexpr int kMaxRows = 6;
 
+  /// Throws std::invalid_argument naming rank_tolerance outside kRankToleranceRange.
   explicit NullSpaceProjector(int n_joints, double rank_tolerance = kDefaultRankTolerance);
 
   /// out = projection of delta onto null(s); returns rank(s). Throws
