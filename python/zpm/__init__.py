@@ -14,7 +14,7 @@ from .manifold.steering import SteeredPath, steer_along_zpm
 from .planar.collision import CollisionWorld
 from .planar.models import COMPONENTS, ChainModel, CustomChain, FreeFloatingChain, ViscousChain
 from .planning import (PLANNERS, GoalError, HandGoal, PlannerParameter, PlanResult, TaskRank, check_parameters, goal_error,
-                       plan, planner_parameters, task_rank)
+                       hand_goal_at, plan, planner_parameters, task_rank)
 from .scenarios import Scenario
 from .spatial import shapes
 from .spatial.collision import SpatialCollisionWorld
@@ -62,6 +62,7 @@ __all__ = [
     "Fluid",
     "FreeFloatingRobot",
     "goal_error",
+    "hand_goal_at",
     "GoalError",
     "HandGoal",
     "view",

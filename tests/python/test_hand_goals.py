@@ -255,3 +255,43 @@ def test_an_executed_hand_goal_plan_reports_where_the_hand_ended():
     assert planned.position[0] < 1e-7 and executed.position[0] > planned.position[0]
     with pytest.raises(ValueError, match="base_motion must have shape"):
         zpm.goal_error(robot, goal, run.q, scene.world, base_motion=np.eye(3))
+
+
+def test_hand_goal_at_puts_the_planar_hands_where_the_chains_own_kinematics_does():
+    scene = scenarios.emplacement(2)
+    rng = np.random.default_rng(4)
+    for _ in range(3):
+        theta = rng.uniform(-1.0, 1.0, scene.model.n_joints)
+        _, ends, _ = joint_points(theta, scene.model.base_link, scene.model.link_length)
+        c, s = np.cos(scene.base_pose[2]), np.sin(scene.base_pose[2])
+        for body, end in (("left", ends[0]), ("right", ends[-1])):
+            goal = zpm.hand_goal_at(scene.model, theta, body, world=scene.world, with_orientation=True)
+            np.testing.assert_allclose(goal.position, scene.base_pose[:2] + np.array([[c, -s], [s, c]]) @ end,
+                                       atol=1e-12)
+            assert goal.body == body and goal.orientation.shape == (3, 3)
+    # The paper's stipulated shape puts the hands on its targets.
+    hands = [zpm.hand_goal_at(scene.model, scene.goal, body, world=scene.world).position for body in ("left", "right")]
+    np.testing.assert_allclose(hands, scene.targets, atol=1e-6)
+
+
+def test_hand_goal_at_a_zero_momentum_arm_is_the_virtual_manipulators_by_pinocchio():
+    scene = scenarios.free_floating_arm(7, n_starts=1)
+    robot, start = scene.model, scene.starts[0]
+    oracle = CentroidalMap(robot)
+    q = scene.goal + 0.3
+    goal = zpm.hand_goal_at(robot, q, with_orientation=True, world=scene.world, starts=scene.starts)
+
+    def placement_and_centre(shape):
+        configuration = np.concatenate([[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0], shape])
+        pin.forwardKinematics(oracle.model, oracle.data, configuration)
+        centre = pin.centerOfMass(oracle.model, oracle.data, configuration)
+        return pin.SE3(oracle.data.oMi[robot.n_joints + 1]), np.array(centre)  # the last body, on the last joint
+
+    hand, centre = placement_and_centre(q)
+    _, start_centre = placement_and_centre(start)
+    np.testing.assert_allclose(goal.position, hand.translation - centre + start_centre, atol=1e-12)
+    np.testing.assert_allclose(goal.orientation, hand.rotation, atol=1e-12)
+    with pytest.raises(ValueError, match="body"):
+        zpm.hand_goal_at(robot, q, "no such body", starts=scene.starts)
+    with pytest.raises(ValueError, match="theta"):
+        zpm.hand_goal_at(robot, q[:-1], starts=scene.starts)

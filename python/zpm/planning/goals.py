@@ -17,7 +17,7 @@ from typing import Sequence
 import numpy as np
 
 from .. import _core
-from .._validation import as_array, as_positive, as_rank_tolerance
+from .._validation import as_array, as_bool, as_positive, as_rank_tolerance
 from ..manifold.robot import DEFAULT_RANK_TOLERANCE, MEASURING_STEP, Connection, Robot, as_robot
 from ..poses import planar_pose_matrix, rotation_vector
 
@@ -155,11 +155,28 @@ def task_core(model, goals: Sequence[HandGoal], world=None, starts=None):
         ``scenario.starts`` for start shapes of different centres of mass.
     """
     model = as_robot(model)
+    _require_goal_frame(model)
+    base = scene_base_pose(model, world)
+    return _spatial_task(model, goals, base, starts) if model.spatial else _planar_task(model, goals, base)
+
+
+def _require_goal_frame(model: Robot) -> None:
     if not (_base_held_in_place(model) or (model.spatial and _attitude_held(model))):
         raise ValueError(f"goal: a hand goal needs the base held in place (components {model.base_components}) or, "
                          f"for a zero-momentum 3D robot, its attitude held; this robot holds {model.components}")
-    base = scene_base_pose(model, world)
-    return _spatial_task(model, goals, base, starts) if model.spatial else _planar_task(model, goals, base)
+
+
+def _start_centre(model, starts) -> np.ndarray | None:
+    """The centre of mass the start shapes share, for a robot whose base translates (None if it is held)."""
+    if _base_held_in_place(model):
+        return None
+    if starts is None or len(starts) == 0:
+        raise ValueError("scenario.starts: a robot whose base translates needs its start shapes for the goal's frame")
+    centres = np.array([model.centre_of_mass(s) for s in np.atleast_2d(starts)])
+    if np.abs(centres - centres[0]).max() > 1e-9 * model.length_scale:
+        raise ValueError("scenario.starts: their centres of mass differ, so the hand goal's world frame would "
+                         "depend on the start; give start shapes that share one")
+    return centres[0]
 
 
 def goal_body(model, goal: HandGoal) -> str:
@@ -198,15 +215,7 @@ def _planar_task(model, goals, base_pose: np.ndarray):
 
 
 def _spatial_task(model, goals, base: np.ndarray, starts):
-    start_com = None
-    if not _base_held_in_place(model):
-        if starts is None or len(starts) == 0:
-            raise ValueError("scenario.starts: a robot whose base translates needs its start shapes for the goal's frame")
-        centres = np.array([model.centre_of_mass(s) for s in np.atleast_2d(starts)])
-        if np.abs(centres - centres[0]).max() > 1e-9 * model.length_scale:
-            raise ValueError("scenario.starts: their centres of mass differ, so the hand goal's world frame would "
-                             "depend on the start; give start shapes that share one")
-        start_com = centres[0]
+    start_com = _start_centre(model, starts)
     rotation, origin = base[:3, :3], base[:3, 3]
     targets = []
     for k, goal in enumerate(goals):
@@ -294,6 +303,54 @@ def _goal_frame(model, goal: HandGoal, poses: np.ndarray, shape: np.ndarray, bas
     return frame
 
 
+def hand_goal_at(model, theta, body: str | None = None, *, with_orientation: bool = False, world=None, starts=None,
+                 tolerance: float = 1e-9, orientation_tolerance: float = 1e-9) -> HandGoal:
+    """The goal that shape ``theta`` reaches: ``body``'s frame where ``theta`` puts it in the plan's world frame.
+
+    That frame is the one :func:`zpm.plan` holds the goal in: the scene's
+    base pose for a robot whose base is held in place; for a zero-momentum 3D
+    robot holding its attitude, the virtual manipulator (the base moves so
+    that the centre of mass stays where the start shapes put it). A goal
+    made here is reached by construction; whether a plan on the ZPM gets
+    there is the question.
+
+    Parameters
+    ----------
+    model : Robot
+    theta : array_like, shape (n_joints,)
+    body : str, optional
+        A body or frame name (3D), ``"left"`` or ``"right"`` (planar); default as :class:`HandGoal`'s.
+    with_orientation : bool
+        Also fix the frame's world orientation.
+    world, starts : optional
+        The scene (its base pose) and start shapes, as :func:`zpm.plan` has them.
+    tolerance, orientation_tolerance : float
+        The goal's, as :class:`HandGoal` takes them.
+
+    Raises
+    ------
+    ValueError
+        Naming ``theta`` or ``body``, or as :func:`zpm.task_rank` for a robot
+        or start shapes that give the goal no world frame.
+    """
+    model = as_robot(model)
+    theta = as_array(theta, "theta", (model.n_joints,))
+    _require_goal_frame(model)
+    probe = HandGoal(np.zeros(3 if model.spatial else 2), body=body)
+    names = tuple(model.frames) if model.spatial else HANDS
+    if goal_body(model, probe) not in names:
+        raise ValueError(f"body must be one of {names}, got {body!r}")
+    base = scene_base_pose(model, world)
+    base = base.copy() if model.spatial else planar_pose_matrix(base)
+    centre = _start_centre(model, np.atleast_2d(theta) if starts is None else starts)
+    if centre is not None:  # the virtual manipulator: the base moves so that the centre of mass stays
+        base[:3, 3] += base[:3, :3] @ (centre - model.centre_of_mass(theta))
+    frame = _goal_frame(model, probe, base @ model.body_poses(theta), theta, base)
+    dim = 3 if model.spatial else 2
+    return HandGoal(frame[:dim, 3], frame[:3, :3] if as_bool(with_orientation, "with_orientation") else None, body=body,
+                    tolerance=tolerance, orientation_tolerance=orientation_tolerance)
+
+
 def task_rank(model, theta, goal, rank_tolerance: float = DEFAULT_RANK_TOLERANCE, world=None, starts=None) -> TaskRank:
     """How the ZPM reaches a goal region at ``theta``: the rank and singular values of J N.
 
@@ -310,7 +367,7 @@ def task_rank(model, theta, goal, rank_tolerance: float = DEFAULT_RANK_TOLERANCE
     theta : array_like, shape (n_joints,)
     goal : HandGoal or sequence of HandGoal
     rank_tolerance : float
-        Singular values at or below this times the largest count as zero, in (0, 1).
+        Singular values at or below this times the largest count as zero, in [1e-16, 0.5].
     world, starts : optional
         The scene (its base pose) and start shapes, as :func:`zpm.plan` has them.
     """

@@ -23,8 +23,8 @@ except ImportError as missing:
 
 from .. import __version__, scenarios
 
-from ..experiments import (benchmark, dof_study, execution_study, paper, reynolds_study, satellite_reach, scaling,
-                           sweeps, tvlqr)
+from ..experiments import (benchmark, dof_study, execution_study, goals_study, paper, reynolds_study, satellite_reach,
+                           scaling, sweeps, tvlqr)
 from ..experiments.drawing import draw
 from ..experiments.protocol import SHAPE_TOLERANCE
 from ..experiments.summary import one_line
@@ -259,6 +259,11 @@ def run_reynolds(args) -> int:
 
 def run_satellite_reach(args) -> int:
     return _study_command(args, satellite_reach, "reach", turn=args.turn, seeds=args.seeds, first_seed=args.seed,
+                          time_limit=args.time_limit)
+
+
+def run_goals(args) -> int:
+    return _study_command(args, goals_study, "goals", scenes=args.scenes, seeds=args.seeds, first_seed=args.seed,
                           time_limit=args.time_limit)
 
 
@@ -530,6 +535,14 @@ def build_parser() -> argparse.ArgumentParser:
                        help=f"the shoulder's turn, rad (default {satellite_reach.TURN:g})")
     study_options(reach, satellite_reach, "reach", "turn")
     reach.set_defaults(run=run_satellite_reach)
+
+    goals = commands.add_parser("goals", help="the goals study: plans to hand goals, beside the stipulated shape "
+                                "and reaction null-space steering")
+    goals.add_argument("--out", default="zpm-out/goals", help="output directory (default: zpm-out/goals)")
+    goals.add_argument("--scenes", nargs="+", choices=goals_study.SCENES, default=list(goals_study.SCENES),
+                       help="scenes (default: all)")
+    study_options(goals, goals_study, "goals", "scene and method")
+    goals.set_defaults(run=run_goals)
 
     viewing = commands.add_parser("view", help="show a scene and a path in the browser (viser)",
                                   description="Serve an interactive 3D view of a scene playing a saved or newly "
