@@ -432,7 +432,7 @@ void run_planning(int seeds, double time_limit, const std::string& out) {
         request.params = method.params;
         request.seed = static_cast<std::uint32_t>(seed);
         request.time_limit = method.time_limit > 0.0 ? method.time_limit : time_limit;
-        const PlanResult outcome = plan_once(request);
+        const PlanAttempt outcome = plan_once(request);
         solved += outcome.solved;
         times.push_back(outcome.planning_time);
         for (std::size_t c = 0; c < std::size(kCostCheckpoints) && method.time_limit > 0.0; ++c)

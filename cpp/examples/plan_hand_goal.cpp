@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
   request.task = task;
   request.starts = scene.starts;
   request.time_limit = seconds;
-  const zpm::PlanResult exact = zpm::plan_once(request);
+  const zpm::PlanAttempt exact = zpm::plan_once(request);
   if (!exact.solved) return std::printf("ZPM-RRT: %s\n", exact.status.c_str()), 1;
   report("ZPM-RRT", *task, *scene.model, exact.path, exact.planning_time);
 

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BracketCurvature', 'Chain', 'CollisionShape', 'CollisionWorld', 'ConnectorSettings', 'DEFAULT_RANK_TOLERANCE', 'FrameTask', 'HandTask', 'JointLimits', 'PLANNERS', 'PerturbationMap', 'PerturbationModel', 'PlanResult', 'PlannerParameter', 'RANK_TOLERANCE_RANGE', 'Scenario', 'ShapeValidity', 'SpatialCollisionWorld', 'SpatialModel', 'SpatialTree', 'SteeredPath', 'SteeringSettings', 'TaskMap', 'UrdfRobot', 'ZpmConnection', 'ZpmDistance', 'callback_model', 'centre_of_mass', 'check_planner_parameters', 'connect', 'integrate_base', 'land_on_task', 'load_emplacement', 'load_stl', 'load_urdf', 'mechanical_model', 'plan_once', 'planner_parameters', 'solve_task', 'spatial_viscous_rods', 'spatial_zero_momentum', 'steer', 'task_reach', 'u_shapes', 'viscous_model', 'with_base_body']
+__all__: list[str] = ['BracketCurvature', 'Chain', 'CollisionShape', 'CollisionWorld', 'ConnectorSettings', 'DEFAULT_RANK_TOLERANCE', 'FrameTask', 'HandTask', 'JointLimits', 'PLANNERS', 'PerturbationMap', 'PerturbationModel', 'PlanAttempt', 'PlannerParameter', 'RANK_TOLERANCE_RANGE', 'Scenario', 'ShapeValidity', 'SpatialCollisionWorld', 'SpatialModel', 'SpatialTree', 'SteeredPath', 'SteeringSettings', 'TaskMap', 'UrdfRobot', 'ZpmConnection', 'ZpmDistance', 'callback_model', 'centre_of_mass', 'check_planner_parameters', 'connect', 'integrate_base', 'land_on_task', 'load_emplacement', 'load_stl', 'load_urdf', 'mechanical_model', 'plan_once', 'planner_parameters', 'solve_task', 'spatial_viscous_rods', 'spatial_zero_momentum', 'steer', 'task_reach', 'u_shapes', 'viscous_model', 'with_base_body']
 class Chain:
     """
     A planar serial chain: n_links links of equal length, the base frame on base_link.
@@ -491,9 +491,9 @@ class PlannerParameter:
         """
         OMPL's range suggestion (low:step:high, or a,b,...).
         """
-class PlanResult:
+class PlanAttempt:
     """
-    One planning attempt's result.
+    One planning attempt's result (zpm.plan gathers attempts into a PlanResult).
     """
     @property
     def cost_history(self) -> list[tuple[float, float]]:
@@ -890,7 +890,7 @@ def mechanical_model(chain: Chain, link_mass: typing.SupportsFloat | typing.Supp
     """
     Zero total momentum of uniform rods, M = diag(m, m, m l^2 / 12); the base link's own mass and inertia.
     """
-def plan_once(model: PerturbationMap, world: ShapeValidity, goal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], starts: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], planner: str, params: collections.abc.Mapping[str, str], seed: typing.SupportsInt | typing.SupportsIndex, time_limit: typing.SupportsFloat | typing.SupportsIndex, task: TaskMap | None = None) -> PlanResult:
+def plan_once(model: PerturbationMap, world: ShapeValidity, goal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], starts: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], planner: str, params: collections.abc.Mapping[str, str], seed: typing.SupportsInt | typing.SupportsIndex, time_limit: typing.SupportsFloat | typing.SupportsIndex, task: TaskMap | None = None) -> PlanAttempt:
     """
     One planning attempt from any row of starts to goal (empty with a task: a shape on its region); ValueError names a bad argument or parameter.
     """

@@ -67,7 +67,7 @@ TEST(SpatialPlanning, ExactPlansKeepTheBasesAttitude) {
   // 2-core machine, once timed out at 20 s (the plan is the same whatever the
   // time, until a timeout).
   request.time_limit = 300.0;
-  const PlanResult outcome = plan_once(request);
+  const PlanAttempt outcome = plan_once(request);
   ASSERT_TRUE(outcome.solved) << outcome.status;
   EXPECT_TRUE(outcome.exact);
   EXPECT_EQ((outcome.path.row(0) - request.starts.row(outcome.start_index)).norm(), 0.0);
@@ -157,7 +157,7 @@ TEST(SpatialPlanning, ExactPlansAmongObstaclesAreValidAndKeepTheAttitude) {
   request.starts = starts;
   request.params = {{"connection", "exact"}, {"dt", "0.05"}};
   request.time_limit = 300.0;  // a bound for the sanitized build, not a speed test
-  const PlanResult outcome = plan_once(request);
+  const PlanAttempt outcome = plan_once(request);
   ASSERT_TRUE(outcome.solved) << outcome.status;
   EXPECT_TRUE(outcome.exact);
   EXPECT_LT((outcome.path.bottomRows<1>().transpose() - goal).norm(), 1e-12);

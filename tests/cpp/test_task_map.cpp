@@ -159,7 +159,7 @@ TEST(ZPMRRT, ExactPlansToAHandGoalEndOnTheRegion) {
   request.task = std::make_shared<HandTask>(model->chain(), Pose2::Zero(),
                                             std::vector<HandTarget>{{0, scene.targets.row(0).transpose()}, {1, scene.targets.row(1).transpose()}});
   request.time_limit = 10.0;
-  const PlanResult outcome = plan_once(request);
+  const PlanAttempt outcome = plan_once(request);
   ASSERT_TRUE(outcome.solved) << outcome.status;
   EXPECT_TRUE(outcome.exact);
   EXPECT_GT(outcome.landings, 0u);

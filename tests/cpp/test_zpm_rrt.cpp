@@ -283,7 +283,7 @@ TEST(ZPMRRT, BridgesJoinTreesThatMeetOnlyAcrossGaps) {
 
   request.params.erase("bridge_radius");
   request.time_limit = 300.0;  // a bound, not a speed test (the sanitized build is slow)
-  const zpm::PlanResult outcome = zpm::plan_once(request);
+  const zpm::PlanAttempt outcome = zpm::plan_once(request);
   ASSERT_TRUE(outcome.solved) << outcome.status;
   EXPECT_TRUE(outcome.exact);
   const zpm::RowMatrix poses = zpm::as_rows(zpm::integrate_base(*scene.model, outcome.path, zpm::Pose2::Zero(), 1e-3));

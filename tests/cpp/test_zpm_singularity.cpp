@@ -98,7 +98,7 @@ TEST(ZpmSingularity, ExactPlanningRefusesAnIsolatedStartShapeAtOnce) {
   request.starts = folded_at_the_base_link(scene.model->chain()).transpose();
   request.params = {{"connection", "exact"}};
   request.time_limit = 30.0;  // the status tells a refusal from a timeout
-  const zpm::PlanResult outcome = zpm::plan_once(request);
+  const zpm::PlanAttempt outcome = zpm::plan_once(request);
   EXPECT_FALSE(outcome.solved);
   EXPECT_NE(outcome.status.find("reachable on the ZPM"), std::string::npos) << outcome.status;
 }

@@ -53,22 +53,22 @@ void bind_planning(py::module_& m) {
   m.def("check_planner_parameters", &check_planner_parameters, py::arg("planner"), py::arg("params"),
         "Check parameter values (as text) as plan_once would, without planning; ValueError names the first bad one.");
 
-  py::class_<PlanResult>(m, "PlanResult", "One planning attempt's result.")
-      .def_readonly("solved", &PlanResult::solved, "Whether a start shape was joined to the goal shape.")
-      .def_readonly("status", &PlanResult::status, "OMPL's status, or why a solution was refused.")
-      .def_readonly("refused", &PlanResult::refused, "Whether the planner refused the problem (no retry can help).")
-      .def_readonly("path", &PlanResult::path, "(k, n_joints) from starts[start_index] to the goal.")
-      .def_readonly("start_index", &PlanResult::start_index, "Row of starts the path begins at, -1 if unsolved.")
-      .def_readonly("zpm_entry", &PlanResult::zpm_entry, "path[zpm_entry:] lies on the ZPM.")
-      .def_readonly("exact", &PlanResult::exact, "ZPM-RRT's path lies on the ZPM throughout.")
-      .def_readonly("smoothing_reduction", &PlanResult::smoothing_reduction, "Arc (rad) smoothing removed.")
-      .def_readonly("planning_time", &PlanResult::planning_time, "Seconds in the planner.")
-      .def_readonly("tree_size", &PlanResult::tree_size, "Vertices in the planner's trees.")
-      .def_readonly("params", &PlanResult::params, "Every planner parameter as used.")
-      .def_readonly("cost_history", &PlanResult::cost_history,
+  py::class_<PlanAttempt>(m, "PlanAttempt", "One planning attempt's result (zpm.plan gathers attempts into a PlanResult).")
+      .def_readonly("solved", &PlanAttempt::solved, "Whether a start shape was joined to the goal shape.")
+      .def_readonly("status", &PlanAttempt::status, "OMPL's status, or why a solution was refused.")
+      .def_readonly("refused", &PlanAttempt::refused, "Whether the planner refused the problem (no retry can help).")
+      .def_readonly("path", &PlanAttempt::path, "(k, n_joints) from starts[start_index] to the goal.")
+      .def_readonly("start_index", &PlanAttempt::start_index, "Row of starts the path begins at, -1 if unsolved.")
+      .def_readonly("zpm_entry", &PlanAttempt::zpm_entry, "path[zpm_entry:] lies on the ZPM.")
+      .def_readonly("exact", &PlanAttempt::exact, "ZPM-RRT's path lies on the ZPM throughout.")
+      .def_readonly("smoothing_reduction", &PlanAttempt::smoothing_reduction, "Arc (rad) smoothing removed.")
+      .def_readonly("planning_time", &PlanAttempt::planning_time, "Seconds in the planner.")
+      .def_readonly("tree_size", &PlanAttempt::tree_size, "Vertices in the planner's trees.")
+      .def_readonly("params", &PlanAttempt::params, "Every planner parameter as used.")
+      .def_readonly("cost_history", &PlanAttempt::cost_history,
                     "ZPM-RRT*: (seconds into planning, arc of the best path) at each improvement.")
-      .def_readonly("goal", &PlanResult::goal, "The shape the path ends on (the goal, or where it landed on the task).")
-      .def_readonly("landings", &PlanResult::landings, "Landings on the task's region tried (ZPM-RRT, exact mode).");
+      .def_readonly("goal", &PlanAttempt::goal, "The shape the path ends on (the goal, or where it landed on the task).")
+      .def_readonly("landings", &PlanAttempt::landings, "Landings on the task's region tried (ZPM-RRT, exact mode).");
   m.def(
       "plan_once",
       [](MapPtr model, WorldPtr world, const Eigen::VectorXd& goal, const RowMatrix& starts,
@@ -89,7 +89,7 @@ void bind_planning(py::module_& m) {
         };
         PlanRequest request{model, world, goal, task.value_or(nullptr), starts, planner, params, seed, time_limit, 0.0,
                             interrupt};
-        PlanResult outcome;
+        PlanAttempt outcome;
         {
           py::gil_scoped_release release;
           outcome = plan_once(request);

@@ -152,7 +152,7 @@ void check_planner_parameters(const std::string& planner, const std::map<std::st
   for (const auto& [name, value] : params) set_parameter(instance->params(), name, value);
 }
 
-PlanResult plan_once(const PlanRequest& request) {
+PlanAttempt plan_once(const PlanRequest& request) {
   if (!request.model) throw std::invalid_argument("model must not be null");
   if (!request.world) throw std::invalid_argument("world must not be null");
   const int n = request.world->n_joints();
@@ -175,7 +175,7 @@ PlanResult plan_once(const PlanRequest& request) {
   if (goal.size() == 0) {
     std::optional<Eigen::VectorXd> found = goal_on_task(request, si);
     if (!found) {
-      PlanResult outcome;
+      PlanAttempt outcome;
       outcome.refused = true;
       outcome.status = "No valid shape was found on the task's goal region";
       planner->params().getParams(outcome.params);
@@ -195,7 +195,7 @@ PlanResult plan_once(const PlanRequest& request) {
   if (request.interrupt) ptc = ob::plannerOrTerminationCondition(ptc, ob::PlannerTerminationCondition(request.interrupt));
   const auto begin = std::chrono::steady_clock::now();
   const ob::PlannerStatus status = planner->solve(ptc);
-  PlanResult outcome;
+  PlanAttempt outcome;
   outcome.planning_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   outcome.status = status.asString();
   // OMPL's start is our goal shape and its goal states our start shapes.

@@ -36,7 +36,9 @@ struct PlanRequest {
   std::function<bool()> interrupt;            ///< polled by the planner; true stops it
 };
 
-struct PlanResult {
+/// One attempt of plan_once: its path and measures. zpm.plan in Python retries
+/// attempts and gathers them into a PlanResult.
+struct PlanAttempt {
   bool solved = false;
   std::string status;       ///< OMPL's status ("Exact solution", "Timeout", ...), or why a solution was refused
   bool refused = false;     ///< the planner refused the problem (no usable goal or start shape): no retry can help
@@ -77,6 +79,6 @@ void check_planner_parameters(const std::string& planner, const std::map<std::st
 /// size or not finite (goal may be empty with a task), a task of another joint count, an unknown planner, an unknown parameter or one out of
 /// its declared range, a time_limit that is not positive or a negative resolution.
 /// ZPM-RRT* runs until time_limit (or interrupt), returning the best path found.
-PlanResult plan_once(const PlanRequest& request);
+PlanAttempt plan_once(const PlanRequest& request);
 
 }  // namespace zpm
