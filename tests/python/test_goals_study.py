@@ -15,7 +15,7 @@ def test_every_method_on_a_paper_scene_and_a_3d_one_gives_measured_rows():
     by_method = {row["method"]: row for row in rows}
     assert set(by_method) == {"exact", "hop", "rns", "hop-shape"}
     exact = by_method["exact"]
-    assert exact["success"] and exact["hand_error"] < 1e-8 and max(exact["translation"], exact["rotation"]) < 1e-6
+    assert exact["success"] and exact["hand_error"] < 1e-8 and exact["held_displacement"] < 1e-6
     # The hop mode moves the base, and its hands with it; the stipulated shape then misses the targets.
     assert by_method["hop-shape"]["success"] and by_method["hop-shape"]["hand_error"] > 1e-4
     arm = goals_study.run_task("free_floating_arm", "rns", 1, 2.0)[0]

@@ -13,8 +13,9 @@ Each task is one plan, one attempt of ``time_limit`` s:
 
 A row per task: success, planning time, arc, the hand's position error in
 the world after integrating the base along the path (scene length units),
-the base's whole-path displacement (largest translation and rotation
-component), landings, and why an unsolved plan stopped. ``zpm goals`` runs
+the base's displacement after the whole path (its largest translation and
+rotation component, and the largest of the components the robot holds),
+landings, and why an unsolved plan stopped. ``zpm goals`` runs
 it and writes ``goals.csv``, ``goals.json`` and ``goals.md``.
 """
 
@@ -81,16 +82,19 @@ def run_task(name: str, method: str, seed: int, time_limit: float) -> list[dict]
     result = plan(layout, seed=seed, time_limit=time_limit, attempts=1, **options)
     row = {"scene": name, "method": method, "seed": seed, "time_limit": time_limit, "success": result.solved,
            "planning_time": result.planning_time, "landings": result.landings, "message": result.message,
-           "arc_length": math.nan, "hand_error": math.nan, "translation": math.nan, "rotation": math.nan}
+           "arc_length": math.nan, "hand_error": math.nan, "translation": math.nan, "rotation": math.nan,
+           "held_displacement": math.nan}
     if result.solved:
+        model = layout.model
         displacement = np.abs(np.asarray(result.base_displacement))
-        translation, rotation = (displacement[:3], displacement[3:]) if displacement.size == 6 else \
-            (displacement[:2], displacement[2:])
+        dim = 3 if model.spatial else 2
+        held = [model.base_components.index(c) for c in model.components]
         error = result.goal_error if result.goal_error is not None else goal_error(
-            layout.model, goal, result.path, layout.world)  # hop-shape: the same hands, measured alike
+            model, goal, result.path, layout.world)  # hop-shape: the same hands, measured alike
         row.update(arc_length=float(np.linalg.norm(np.diff(result.path, axis=0), axis=1).sum()),
-                   hand_error=float(error.position.max() / layout.model.length_scale),
-                   translation=float(translation.max()), rotation=float(rotation.max()))
+                   hand_error=float(error.position.max() / model.length_scale),
+                   translation=float(displacement[:dim].max()), rotation=float(displacement[dim:].max()),
+                   held_displacement=float(displacement[held].max()))
     return [row]
 
 
@@ -113,19 +117,20 @@ def run_study(out: Path, scenes=SCENES, seeds: int = SEEDS, first_seed: int = 0,
 
 def cells(rows: list[dict]) -> list[dict]:
     """Per scene and method: plans, solved, and over the solved ones the planning time's median and 90th
-    percentile, the median arc, the largest hand error and the displacement's median and largest (the larger
-    of translation and rotation); and why the others stopped, counted."""
+    percentile, the median arc, the largest hand error and the held displacement's median and largest; and why
+    the others stopped, counted."""
     out = []
     for name in dict.fromkeys(r["scene"] for r in rows):
         for method in dict.fromkeys(r["method"] for r in rows if r["scene"] == name):
             group = [r for r in rows if r["scene"] == name and r["method"] == method]
             solved = [r for r in group if r["success"]]
             times = [r["planning_time"] for r in solved]
-            moved = [max(r["translation"], r["rotation"]) for r in solved]
+            moved = [r["held_displacement"] for r in solved]
             reasons: dict[str, int] = {}
             for r in group:
-                if not r["success"]:
-                    reasons[r["message"] or "unsolved"] = reasons.get(r["message"] or "unsolved", 0) + 1
+                if not r["success"]:  # the reason without its counts: "no start shape landed (3 collision)"
+                    reason = (r["message"] or "unsolved").split(" (")[0]
+                    reasons[reason] = reasons.get(reason, 0) + 1
 
             def stat(values, function):
                 return float(function(values)) if values else math.nan
@@ -162,8 +167,8 @@ def markdown(summary: list[dict], meta: dict) -> str:
              "One attempt per plan. exact and hop: ZPM-RRT to the hand goal; hop-shape: the hop mode to the "
              "paper's stipulated goal shape, the hands measured alike; rns: reaction null-space steering. Hand "
              "error: the largest over the goal's hands, in the world after integrating the base along the path, "
-             "in scene length units. Displacement: the larger of the base's largest translation component (length "
-             "units) and rotation component (rad), along the whole path.", "",
+             "in scene length units. Displacement: the largest of the base components the robot holds (length "
+             "units, rad) after the whole path; a zero-momentum arm holding its attitude translates by design.", "",
              "| scene | method | solved | median time (s) | p90 (s) | median arc (rad) | largest hand error "
              "| displacement, median / largest | unsolved, why |",
              "|---|---|---:|---:|---:|---:|---:|---:|---|"]
