@@ -38,7 +38,7 @@ def test_exact_plans_to_the_papers_hand_goals_end_on_the_targets(n_obstacles):
         assert result.solved and result.exact, result.message
         hands, base = planar_hands_in_world(scene, result.path)
         error = np.linalg.norm(hands - scene.targets, axis=1) / scene.model.length_scale
-        assert error.max() < 1e-8, error
+        assert error.max() < 1e-9, error  # the final landing in the frame the base reached
         assert np.abs(base - scene.base_pose).max() < 1e-7
         np.testing.assert_allclose(result.goal_error.position, np.linalg.norm(hands - scene.targets, axis=1),
                                    atol=1e-10)

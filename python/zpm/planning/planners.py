@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from typing import Any
 
 import numpy as np
@@ -9,7 +10,9 @@ import numpy as np
 from .. import _core
 from .._validation import as_array, as_int, as_positive
 from ..manifold._parts import perturbation_core, scene_core
-from .goals import as_goals, goal_error, task_core
+from ..manifold.robot import MEASURING_STEP
+from ..poses import planar_pose_matrix
+from .goals import HandGoal, as_goals, goal_error, scene_base_pose, task_core
 from .parameters import MAX_TIME_LIMIT, PLANNERS, parameter_text, planner_parameters
 from .reaction_null_space import RNS, land_from_starts, steering_settings
 from .results import PlanResult
@@ -132,7 +135,12 @@ def plan(
                   params=dict(outcome.params), planner=planner, seed=seed, landings=outcome.landings,
                   cost_history=np.array(outcome.cost_history, dtype=float).reshape(-1, 2))
     if outcome.solved:
-        return _solved(model, goals, world, np.asarray(outcome.path), start_index=int(usable[outcome.start_index]),
+        path = np.asarray(outcome.path)
+        if goals is not None and outcome.exact:
+            begin = time.monotonic()
+            path = _relanded(model, model_core, world, goals, path, starts[usable])
+            common["planning_time"] += time.monotonic() - begin
+        return _solved(model, goals, world, path, start_index=int(usable[outcome.start_index]),
                        zpm_entry=outcome.zpm_entry, exact=outcome.exact,
                        smoothing_reduction=outcome.smoothing_reduction,
                        message=f"solved on attempt {attempt + 1}", **common)
@@ -150,6 +158,33 @@ def _reaction_null_space(model, model_core, world, task, goals, starts, usable, 
                        message=f"landed from start {index} after {sum(stops.values())} that did not", **common)
     how = ", ".join(f"{count} {why}" for why, count in sorted(stops.items())) or "none tried"
     return _unsolved(model, f"no start shape landed ({how})", **common)
+
+
+def _relanded(model, model_core, world, goals, path: np.ndarray, starts: np.ndarray) -> np.ndarray:
+    """An exact plan lands on the region with the base where it started; the whole path's drift (about 1e-9)
+    moves the hands by as much. For a robot holding its base in place, one more landing, on the goals as seen
+    from where the base actually is, takes the hands back onto their targets; the path is kept if that fails."""
+    if goal_error(model, goals, path, world).reached or set(model.components) != set(model.base_components):
+        return path
+    start = scene_base_pose(model, world)
+    end = model.integrate_base(path, start, MEASURING_STEP)[-1]
+    if not model.spatial:
+        start, end = planar_pose_matrix(start), planar_pose_matrix(end)
+    seen = start @ np.linalg.inv(end)  # a world point w sits where start @ inv(end) @ w would with the base unmoved
+    dim = 3 if model.spatial else 2
+
+    def moved(goal: HandGoal) -> HandGoal:
+        position = (seen @ np.r_[goal.position, np.zeros(3 - dim), 1.0])[:dim]
+        orientation = None if goal.orientation is None else seen[:3, :3] @ goal.orientation
+        return HandGoal(position, orientation, body=goal.body, tolerance=goal.tolerance,
+                        orientation_tolerance=goal.orientation_tolerance)
+
+    task = task_core(model, tuple(moved(g) for g in goals), world, starts)
+    states, stop, _ = _core.land_on_task(model_core, task, world._core, path[-1], _core.SteeringSettings())
+    if stop != "reached":
+        return path
+    landed = np.vstack([path, np.asarray(states)[1:]])
+    return landed if goal_error(model, goals, landed, world).reached else path
 
 
 def _solved(model, goals, world, path: np.ndarray, **fields) -> PlanResult:
