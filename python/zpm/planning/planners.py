@@ -164,13 +164,17 @@ def _relanded(model, model_core, world, goals, path: np.ndarray, starts: np.ndar
     """An exact plan lands on the region with the base where it started; the whole path's drift (about 1e-9)
     moves the hands by as much. For a robot holding its base in place, one more landing, on the goals as seen
     from where the base actually is, takes the hands back onto their targets; the path is kept if that fails."""
-    if goal_error(model, goals, path, world).reached or set(model.components) != set(model.base_components):
+    if set(model.components) != set(model.base_components):
         return path
     start = scene_base_pose(model, world)
+
+    def as_matrix(pose: np.ndarray) -> np.ndarray:
+        return pose if model.spatial else planar_pose_matrix(pose)
+
     end = model.integrate_base(path, start, MEASURING_STEP)[-1]
-    if not model.spatial:
-        start, end = planar_pose_matrix(start), planar_pose_matrix(end)
-    seen = start @ np.linalg.inv(end)  # a world point w sits where start @ inv(end) @ w would with the base unmoved
+    if goal_error(model, goals, path, world, np.linalg.solve(as_matrix(start), as_matrix(end))).reached:
+        return path
+    seen = as_matrix(start) @ np.linalg.inv(as_matrix(end))  # where a world point sits, seen from the unmoved base
     dim = 3 if model.spatial else 2
 
     def moved(goal: HandGoal) -> HandGoal:
@@ -183,8 +187,11 @@ def _relanded(model, model_core, world, goals, path: np.ndarray, starts: np.ndar
     states, stop, _ = _core.land_on_task(model_core, task, world._core, path[-1], _core.SteeringSettings())
     if stop != "reached":
         return path
-    landed = np.vstack([path, np.asarray(states)[1:]])
-    return landed if goal_error(model, goals, landed, world).reached else path
+    landing = np.asarray(states)
+    end = model.integrate_base(landing, end, MEASURING_STEP)[-1]  # the base along the landing alone
+    landed = np.vstack([path, landing[1:]])
+    reached = goal_error(model, goals, landed, world, np.linalg.solve(as_matrix(start), as_matrix(end))).reached
+    return landed if reached else path
 
 
 def _solved(model, goals, world, path: np.ndarray, **fields) -> PlanResult:
