@@ -132,7 +132,8 @@ def _planar_rotation_angle(orientation: np.ndarray) -> float:
     return float(np.arctan2(orientation[1, 0], orientation[0, 0]))
 
 
-def _base_held_in_place(model: Robot) -> bool:
+def base_held_in_place(model: Robot) -> bool:
+    """Whether every base component counts as perturbation: a plan on the ZPM keeps the base where it is."""
     return set(model.components) == set(model.base_components)
 
 
@@ -161,14 +162,14 @@ def task_core(model, goals: Sequence[HandGoal], world=None, starts=None):
 
 
 def _require_goal_frame(model: Robot) -> None:
-    if not (_base_held_in_place(model) or (model.spatial and _attitude_held(model))):
+    if not (base_held_in_place(model) or (model.spatial and _attitude_held(model))):
         raise ValueError(f"goal: a hand goal needs the base held in place (components {model.base_components}) or, "
                          f"for a zero-momentum 3D robot, its attitude held; this robot holds {model.components}")
 
 
 def _start_centre(model, starts) -> np.ndarray | None:
     """The centre of mass the start shapes share, for a robot whose base translates (None if it is held)."""
-    if _base_held_in_place(model):
+    if base_held_in_place(model):
         return None
     if starts is None or len(starts) == 0:
         raise ValueError("scenario.starts: a robot whose base translates needs its start shapes for the goal's frame")
@@ -184,6 +185,11 @@ def goal_body(model, goal: HandGoal) -> str:
     if goal.body is not None:
         return goal.body
     return model.body_names[-1] if model.spatial else "right"
+
+
+def base_matrix(model: Robot, pose) -> np.ndarray:
+    """A base pose as a 4 x 4 matrix (a copy): a 3D robot's as it is, a planar one's ``(x, y, psi)`` in z = 0."""
+    return np.array(pose, dtype=float) if model.spatial else planar_pose_matrix(pose)
 
 
 def scene_base_pose(model: Robot, world) -> np.ndarray:
@@ -273,12 +279,9 @@ def goal_error(model, goals, path, world=None, base_motion=None) -> GoalError:
     path = as_array(path, "path", (None, model.n_joints))
     start = scene_base_pose(model, world)
     if base_motion is not None:
-        start = start if model.spatial else planar_pose_matrix(start)
-        base = start @ as_array(base_motion, "base_motion", (4, 4))
+        base = base_matrix(model, start) @ as_array(base_motion, "base_motion", (4, 4))
     else:
-        base = model.integrate_base(path, start, MEASURING_STEP)[-1]
-        if not model.spatial:
-            base = planar_pose_matrix(base)
+        base = base_matrix(model, model.integrate_base(path, start, MEASURING_STEP)[-1])
     poses = base @ model.body_poses(path[-1])
     position, orientation, reached = [], [], True
     for goal in goals:
@@ -340,8 +343,7 @@ def hand_goal_at(model, theta, body: str | None = None, *, with_orientation: boo
     names = tuple(model.frames) if model.spatial else HANDS
     if goal_body(model, probe) not in names:
         raise ValueError(f"body must be one of {names}, got {body!r}")
-    base = scene_base_pose(model, world)
-    base = base.copy() if model.spatial else planar_pose_matrix(base)
+    base = base_matrix(model, scene_base_pose(model, world))
     centre = _start_centre(model, np.atleast_2d(theta) if starts is None else starts)
     if centre is not None:  # the virtual manipulator: the base moves so that the centre of mass stays
         base[:3, 3] += base[:3, :3] @ (centre - model.centre_of_mass(theta))

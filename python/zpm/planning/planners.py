@@ -11,8 +11,8 @@ from .. import _core
 from .._validation import as_array, as_int, as_positive
 from ..manifold._parts import perturbation_core, scene_core
 from ..manifold.robot import MEASURING_STEP
-from ..poses import planar_pose_matrix
-from .goals import HandGoal, as_goals, goal_error, scene_base_pose, task_core
+from .goals import (HandGoal, as_goals, base_held_in_place, base_matrix, goal_error, scene_base_pose,
+                    task_core)
 from .parameters import MAX_TIME_LIMIT, PLANNERS, parameter_text, planner_parameters
 from .reaction_null_space import RNS, land_from_starts, steering_settings
 from .results import PlanResult
@@ -164,17 +164,14 @@ def _relanded(model, model_core, world, goals, path: np.ndarray, starts: np.ndar
     """An exact plan lands on the region with the base where it started; the whole path's drift (about 1e-9)
     moves the hands by as much. For a robot holding its base in place, one more landing, on the goals as seen
     from where the base actually is, takes the hands back onto their targets; the path is kept if that fails."""
-    if set(model.components) != set(model.base_components):
+    if not base_held_in_place(model):
         return path
     start = scene_base_pose(model, world)
-
-    def as_matrix(pose: np.ndarray) -> np.ndarray:
-        return pose if model.spatial else planar_pose_matrix(pose)
-
     end = model.integrate_base(path, start, MEASURING_STEP)[-1]
-    if goal_error(model, goals, path, world, np.linalg.solve(as_matrix(start), as_matrix(end))).reached:
+    origin = base_matrix(model, start)
+    if goal_error(model, goals, path, world, np.linalg.solve(origin, base_matrix(model, end))).reached:
         return path
-    seen = as_matrix(start) @ np.linalg.inv(as_matrix(end))  # where a world point sits, seen from the unmoved base
+    seen = origin @ np.linalg.inv(base_matrix(model, end))  # where a world point sits, seen from the unmoved base
     dim = 3 if model.spatial else 2
 
     def moved(goal: HandGoal) -> HandGoal:
@@ -190,7 +187,7 @@ def _relanded(model, model_core, world, goals, path: np.ndarray, starts: np.ndar
     landing = np.asarray(states)
     end = model.integrate_base(landing, end, MEASURING_STEP)[-1]  # the base along the landing alone
     landed = np.vstack([path, landing[1:]])
-    reached = goal_error(model, goals, landed, world, np.linalg.solve(as_matrix(start), as_matrix(end))).reached
+    reached = goal_error(model, goals, landed, world, np.linalg.solve(origin, base_matrix(model, end))).reached
     return landed if reached else path
 
 
