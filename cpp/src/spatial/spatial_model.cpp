@@ -62,16 +62,20 @@ SpatialModel::SpatialModel(std::shared_ptr<const SpatialTree> tree, std::vector<
 
 void SpatialModel::perturbation_map(const Eigen::Ref<const Eigen::VectorXd>& q, SpatialTreeData& data,
                                          Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> p) const {
-  if (inertial_) zero_momentum_map(*tree_, q, data, p);
-  else metric_model_map(*tree_, metrics_, q, data, p);
+  sweep(q, data, p, nullptr);
+}
+
+void SpatialModel::sweep(const Eigen::Ref<const Eigen::VectorXd>& q, SpatialTreeData& data,
+                         Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> p, MetricSweep<6>* record) const {
+  if (inertial_) zero_momentum_map(*tree_, q, data, p, record);
+  else metric_model_map(*tree_, metrics_, q, data, p, record);
 }
 
 void SpatialModel::perturbation_map_derivative(const Eigen::Ref<const Eigen::VectorXd>& q, Scratch& scratch,
                                                Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> p,
                                                Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> derivative) const {
   auto& tree_scratch = static_cast<TreeScratch&>(scratch);
-  if (inertial_) zero_momentum_map(*tree_, q, tree_scratch.data, p, &tree_scratch.sweep);
-  else metric_model_map(*tree_, metrics_, q, tree_scratch.data, p, &tree_scratch.sweep);
+  sweep(q, tree_scratch.data, p, &tree_scratch.sweep);
   metric_map_derivative<6>(tree_scratch.sweep, relations_, p, derivative);
 }
 

@@ -65,6 +65,10 @@ class SpatialModel final : public PerturbationMap {
   double base_displacement(const Eigen::Ref<const RowMatrix>& path) const override;
 
  private:
+  // P by the inertia sweep or the general metric sweep, and with a record what its derivative needs.
+  void sweep(const Eigen::Ref<const Eigen::VectorXd>& q, SpatialTreeData& data,
+             Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> p, MetricSweep<6>* record) const;
+
   std::shared_ptr<const SpatialTree> tree_;
   std::vector<Matrix6> metrics_;
   std::map<std::string, double> parameters_;
